@@ -1,0 +1,230 @@
+// The block API: what a block declares and what the engine calls.
+//
+// A block type is a class derived from Block with
+//   - a static `description()` — type name, one-line doc, ports, parameters (with units,
+//     defaults, ranges and docs) — the single source for `piezosim blocks`, `describe` and
+//     docs/blocks.md, and
+//   - a constructor taking `const BlockArgs&` that reads its parameters and declares what the
+//     description cannot know in advance (state sizes, sample time, variadic ports).
+// It registers itself with one line in its .cpp: `PZ_REGISTER_BLOCK(ClassName);`.
+//
+// Values live outside the block: every output port is a slice of the engine's contiguous signal
+// buffer, every input port points at the slice of the output that drives it, and the continuous
+// state is a slice of the solver's state vector (passed in through the Context, because the
+// solver evaluates trial states). Discrete state may live in members; `initialize()` resets it.
+//
+// Calls, in the order the engine makes them at one instant t (see framework/engine.hpp):
+//   on_time_event()  — a scheduled event of this block is due at t (mode switch of a source)
+//   output()         — compute outputs from t, state and inputs (pure: may be called in trial
+//                      stages with ctx.major == false; must not change the block's memory)
+//   update()         — discrete blocks at their sample hits: advance discrete state
+//   commit()         — blocks with memory but no rate of their own: accept the present input
+//   derivatives()    — continuous blocks, at every solver stage
+//   zero_crossings() / on_zero_crossing() — state events located by the solver's root finding
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framework/parameter.hpp"
+#include "framework/rational.hpp"
+
+namespace piezosim {
+
+/// A port width that is inferred at build time from the connected driver.
+inline constexpr int kInferredWidth = 0;
+
+/// Documentation and defaults of one port.
+struct PortSpec {
+  std::string name;
+  int width = 1;           ///< fixed width, or kInferredWidth
+  std::string unit;        ///< SI unit of the signal
+  std::string doc;         ///< one line
+  bool feedthrough = true;  ///< inputs only: the outputs depend on this input at the same instant
+  bool declared_by_block = false;  ///< doc only; the constructor declares it (variadic ports)
+};
+
+/// The static description of a block type.
+struct BlockDescription {
+  std::string type;  ///< "<family>.<name>", e.g. "plant.second_order"
+  std::string doc;   ///< one line
+  std::vector<PortSpec> inputs;
+  std::vector<PortSpec> outputs;
+  std::vector<ParamSpec> params;
+
+  BlockDescription& input(std::string name, int width, std::string unit, std::string doc,
+                          bool feedthrough = true);
+  BlockDescription& output(std::string name, int width, std::string unit, std::string doc);
+  /// A family of ports the constructor declares itself (math.sum's u1, u2, …).
+  BlockDescription& variadic_input(std::string pattern, std::string unit, std::string doc,
+                                   bool feedthrough = true);
+  BlockDescription& variadic_output(std::string pattern, std::string unit, std::string doc);
+  BlockDescription& param(ParamSpec spec);
+
+  const ParamSpec* find_param(const std::string& name) const;
+};
+
+/// When a block's outputs change.
+struct SampleTime {
+  enum class Kind {
+    kInherited,   ///< algebraic: evaluated whenever its inputs may have changed
+    kContinuous,  ///< changes continuously in time (has continuous state or depends on t)
+    kDiscrete,    ///< changes only at t = offset + k·period (zero-order hold in between)
+    kConstant,    ///< never changes after initialization
+  };
+  Kind kind = Kind::kInherited;
+  Rational period{0, 1};
+  Rational offset{0, 1};
+
+  static SampleTime inherited() { return {}; }
+  static SampleTime continuous() { return {Kind::kContinuous, {}, {}}; }
+  static SampleTime constant() { return {Kind::kConstant, {}, {}}; }
+  static SampleTime discrete(Rational period, Rational offset = {0, 1}) {
+    return {Kind::kDiscrete, period, offset};
+  }
+};
+
+/// What the engine passes to every call.
+struct Context {
+  double t = 0.0;            ///< s
+  const double* x = nullptr;  ///< the whole continuous state vector being evaluated
+  bool major = true;         ///< false inside solver trial stages: do not change memory
+};
+
+/// Where metric blocks put what they computed (/metrics/<block>/<name> in the output file).
+class MetricSink {
+ public:
+  virtual ~MetricSink() = default;
+  virtual void metric(const std::string& block, const std::string& name, double value,
+                      const std::string& unit) = 0;
+};
+
+/// Everything a block constructor receives.
+struct BlockArgs {
+  std::string name;
+  const BlockDescription* description = nullptr;
+  const Parameters* params = nullptr;
+};
+
+/// A scheduled time event: at first + k·period (k = 0, 1, …; period zero = once).
+struct TimeEventSpec {
+  Rational first;
+  Rational period{0, 1};
+};
+
+class Block {
+ public:
+  /// Declares the ports of the description that are not `declared_by_block`.
+  explicit Block(const BlockArgs& args);
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  // ---- Calls made by the engine (see the header comment for the order). ----
+
+  /// Called once when every input width is known; sets the widths of inferred outputs.
+  /// The default gives every inferred output the width of input 0, and fails if inputs of
+  /// inferred width disagree.
+  virtual void finalize_widths();
+  /// Resets discrete memory and writes the initial continuous state (x0 has
+  /// continuous_state_size() entries). Called before every run.
+  virtual void initialize(double* x0) { (void)x0; }
+  /// Computes every output from ctx.t, the state and the inputs.
+  virtual void output(const Context& ctx) = 0;
+  /// Continuous blocks: writes dx/dt (continuous_state_size() entries).
+  virtual void derivatives(const Context& ctx, double* dxdt) const { (void)ctx; (void)dxdt; }
+  /// Discrete blocks: advances the discrete state at a sample hit, after output() and logging.
+  virtual void update(const Context& ctx) { (void)ctx; }
+  /// Blocks with memory (needs_commit()): accepts the present inputs at a major time.
+  virtual void commit(const Context& ctx) { (void)ctx; }
+  /// A time event of this block is due at ctx.t: switch mode before outputs are evaluated.
+  virtual void on_time_event(const Context& ctx) { (void)ctx; }
+  /// Writes zero_crossing_count() values whose sign changes are events.
+  virtual void zero_crossings(const Context& ctx, double* g) const { (void)ctx; (void)g; }
+  /// A zero crossing was located at ctx.t; `fired[i]` is +1 (rising), −1 (falling) or 0.
+  /// The block may change its mode or its own continuous state `x` (block-local slice).
+  virtual void on_zero_crossing(const Context& ctx, double* x, const int* fired) {
+    (void)ctx; (void)x; (void)fired;
+  }
+  /// Reports metrics at the end of a run (or when it stops early).
+  virtual void report(MetricSink& sink) const { (void)sink; }
+
+  // ---- Introspection used by the engine and the loader. ----
+
+  const std::string& name() const { return name_; }
+  const std::string& type() const { return description_->type; }
+  const BlockDescription& description() const { return *description_; }
+
+  struct InputPort {
+    std::string name;
+    int width;
+    bool feedthrough;
+    std::string unit;
+    const double* data = nullptr;  ///< set by the engine to the driving output's values
+  };
+  struct OutputPort {
+    std::string name;
+    int width;
+    std::string unit;
+    double* data = nullptr;  ///< set by the engine: a slice of the signal buffer
+  };
+
+  const std::vector<InputPort>& inputs() const { return inputs_; }
+  const std::vector<OutputPort>& outputs() const { return outputs_; }
+  std::vector<InputPort>& mutable_inputs() { return inputs_; }
+  std::vector<OutputPort>& mutable_outputs() { return outputs_; }
+  int find_input(const std::string& port) const;   ///< −1 if absent
+  int find_output(const std::string& port) const;  ///< −1 if absent
+
+  const SampleTime& sample_time() const { return sample_time_; }
+  int continuous_state_size() const { return continuous_state_size_; }
+  int zero_crossing_count() const { return zero_crossing_count_; }
+  const std::vector<int>& zero_crossing_directions() const { return zero_crossing_directions_; }
+  bool needs_commit() const { return needs_commit_; }
+  bool has_feedthrough() const;
+  const std::vector<TimeEventSpec>& time_events() const { return time_events_; }
+
+  /// Set by the engine: offset of this block's slice in the continuous state vector.
+  void set_state_offset(int offset) { state_offset_ = offset; }
+  int state_offset() const { return state_offset_; }
+
+ protected:
+  // ---- Declarations, for constructors. ----
+  int declare_input(std::string name, int width, std::string unit = {}, bool feedthrough = true);
+  int declare_output(std::string name, int width, std::string unit = {});
+  void set_input_width(int port, int width) { inputs_[port].width = width; }
+  void set_output_width(int port, int width) { outputs_[port].width = width; }
+  void declare_continuous_state(int size) { continuous_state_size_ = size; }
+  /// `directions[i]`: +1 only rising, −1 only falling, 0 both.
+  void declare_zero_crossings(int count, std::vector<int> directions = {});
+  void set_sample_time(SampleTime st) { sample_time_ = st; }
+  void declare_time_event(TimeEventSpec ev) { time_events_.push_back(ev); }
+  void set_needs_commit() { needs_commit_ = true; }
+
+  // ---- Fast accessors, for evaluation calls. ----
+  const double* in(int port) const { return inputs_[port].data; }
+  double* out(int port) const { return outputs_[port].data; }
+  int in_width(int port) const { return inputs_[port].width; }
+  int out_width(int port) const { return outputs_[port].width; }
+  /// This block's continuous state inside ctx.x.
+  const double* state(const Context& ctx) const { return ctx.x + state_offset_; }
+
+ private:
+  std::string name_;
+  const BlockDescription* description_;
+  std::vector<InputPort> inputs_;
+  std::vector<OutputPort> outputs_;
+  SampleTime sample_time_;
+  int continuous_state_size_ = 0;
+  int zero_crossing_count_ = 0;
+  std::vector<int> zero_crossing_directions_;
+  bool needs_commit_ = false;
+  std::vector<TimeEventSpec> time_events_;
+  int state_offset_ = 0;
+};
+
+}  // namespace piezosim

@@ -1,0 +1,37 @@
+#include "framework/error.hpp"
+
+#include <sstream>
+
+namespace piezosim {
+
+std::string SourceLocation::str() const {
+  std::string s = file.empty() ? std::string("<scenario>") : file;
+  if (line > 0) {
+    s += ":" + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
+  }
+  return s;
+}
+
+std::string format_diagnostic(const SourceLocation& where, const std::string& what,
+                              const std::string& hint) {
+  std::string s = where.str() + ": error: " + what;
+  if (!hint.empty()) s += "\n  hint: " + hint;
+  return s;
+}
+
+UserError::UserError(SourceLocation where, std::string what, std::string hint)
+    : Error(format_diagnostic(where, what, hint)),
+      where_(std::move(where)),
+      message_(std::move(what)),
+      hint_(std::move(hint)) {}
+
+ParameterError::ParameterError(std::string parameter, std::string what, std::string hint)
+    : Error(parameter + ": " + what),
+      parameter_(std::move(parameter)),
+      message_(std::move(what)),
+      hint_(std::move(hint)) {}
+
+RunError::RunError(double time, std::string what) : Error(std::move(what)), time_(time) {}
+
+}  // namespace piezosim

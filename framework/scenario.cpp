@@ -1,0 +1,631 @@
+#include "framework/scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "framework/registry.hpp"
+
+namespace piezosim {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Locations and messages
+
+struct Reader {
+  std::string path;
+  /// Keys set by --set have no source in the file; messages name the override instead.
+  std::map<const toml::node*, std::string> override_of;
+
+  SourceLocation at(const toml::node& node) const {
+    const auto it = override_of.find(&node);
+    if (it != override_of.end()) return SourceLocation{"--set " + it->second, 0, 0};
+    const auto& src = node.source();
+    return SourceLocation{path, src.begin.line, src.begin.column};
+  }
+  SourceLocation at(const toml::key& key) const {
+    const auto& src = key.source();
+    return SourceLocation{path, src.begin.line, src.begin.column};
+  }
+  SourceLocation file_only() const { return SourceLocation{path, 0, 0}; }
+
+  [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
+                         const std::string& hint = {}) const {
+    throw ScenarioError(where, what, hint);
+  }
+};
+
+const char* toml_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {
+  const std::string near = nearest_name(key, valid);
+  std::string hint = near.empty() ? std::string() : "did you mean '" + near + "'? ";
+  return hint + "valid keys: " + join(valid);
+}
+
+std::optional<double> as_number(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = n.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Typed readers for the framework's own tables
+
+double read_number(const Reader& r, const toml::node& n, const std::string& key) {
+  const auto v = as_number(n);
+  if (!v) r.fail(r.at(n), "'" + key + "' must be a number, got " + toml_type_name(n));
+  if (!std::isfinite(*v)) {
+    r.fail(r.at(n), "'" + key + "' must be a finite number", "write a finite value");
+  }
+  return *v;
+}
+
+double read_positive(const Reader& r, const toml::node& n, const std::string& key) {
+  const double v = read_number(r, n, key);
+  if (!(v > 0)) r.fail(r.at(n), "'" + key + "' must be > 0, got " + std::to_string(v));
+  return v;
+}
+
+/// A time written as a number (50e-6) or an exact fraction string ("1/3000").
+Rational read_time(const Reader& r, const toml::node& n, const std::string& key,
+                   bool allow_zero) {
+  std::optional<Rational> value;
+  if (const auto* s = n.as_string()) {
+    value = Rational::parse(s->get());
+    if (!value) {
+      r.fail(r.at(n), "'" + key + "' = \"" + s->get() + "\" is not a time",
+             "write a number in seconds (50e-6) or an exact fraction (\"1/3000\")");
+    }
+  } else if (const auto v = as_number(n)) {
+    if (!std::isfinite(*v)) r.fail(r.at(n), "'" + key + "' must be a finite time in seconds");
+    if (*v < 0) {
+      r.fail(r.at(n), "'" + key + "' must not be negative, got " + std::to_string(*v),
+             "times are in seconds from the start of the run");
+    }
+    value = Rational::from_double(*v);
+    if (!value) r.fail(r.at(n), "'" + key + "' cannot be represented as a time");
+  } else {
+    r.fail(r.at(n), "'" + key + "' must be a time in seconds, got " + toml_type_name(n),
+           "write a number (50e-6) or an exact fraction string (\"1/3000\")");
+  }
+  if (!allow_zero && value->is_zero()) {
+    r.fail(r.at(n), "'" + key + "' must be > 0, got 0");
+  }
+  return *value;
+}
+
+std::string read_string(const Reader& r, const toml::node& n, const std::string& key) {
+  const auto* s = n.as_string();
+  if (s == nullptr) r.fail(r.at(n), "'" + key + "' must be a string, got " + toml_type_name(n));
+  return s->get();
+}
+
+/// "block.port" written as one string.
+PortRef read_port_ref(const Reader& r, const toml::node& n, const std::string& key) {
+  const std::string text = read_string(r, n, key);
+  const auto dot = text.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
+      text.find('.', dot + 1) != std::string::npos) {
+    r.fail(r.at(n), "'" + text + "' is not a port reference",
+           "write \"block.port\", e.g. \"stage.y\"");
+  }
+  return PortRef{text.substr(0, dot), text.substr(dot + 1), r.at(n)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Block parameters: TOML node → ParamValue of the declared kind
+
+ParamValue read_param(const Reader& r, const ParamSpec& spec, const toml::node& n,
+                      const std::string& block) {
+  const std::string what = "parameter '" + spec.name + "' of block '" + block + "'";
+  const auto wrong_kind = [&]() -> ParamValue {
+    r.fail(r.at(n), what + " must be a " + kind_name(spec.kind) + ", got " + toml_type_name(n),
+           spec.name + ": " + spec.doc + (spec.unit.empty() ? "" : " [" + spec.unit + "]"));
+  };
+  const auto number_list = [&](const toml::array& arr) {
+    std::vector<double> out;
+    for (const auto& el : arr) {
+      const auto v = as_number(el);
+      if (!v) {
+        r.fail(r.at(el), what + " must hold numbers only, got " + toml_type_name(el));
+      }
+      out.push_back(*v);
+    }
+    return out;
+  };
+  switch (spec.kind) {
+    case ParamKind::kNumber:
+      if (const auto v = as_number(n)) return *v;
+      return wrong_kind();
+    case ParamKind::kInteger:
+      if (const auto* i = n.as_integer()) return static_cast<std::int64_t>(i->get());
+      if (n.is_floating_point()) {
+        r.fail(r.at(n), what + " must be a whole number, got a float",
+               "write it without a decimal point, e.g. 3");
+      }
+      return wrong_kind();
+    case ParamKind::kBool:
+      if (const auto* b = n.as_boolean()) return b->get();
+      return wrong_kind();
+    case ParamKind::kString:
+      if (const auto* s = n.as_string()) return s->get();
+      return wrong_kind();
+    case ParamKind::kNumberList:
+      if (const auto* a = n.as_array()) return number_list(*a);
+      return wrong_kind();
+    case ParamKind::kStringList:
+      if (const auto* a = n.as_array()) {
+        std::vector<std::string> out;
+        for (const auto& el : *a) {
+          const auto* s = el.as_string();
+          if (s == nullptr) {
+            r.fail(r.at(el), what + " must hold strings only, got " + toml_type_name(el));
+          }
+          out.push_back(s->get());
+        }
+        return out;
+      }
+      return wrong_kind();
+    case ParamKind::kMatrix: {
+      if (const auto v = as_number(n)) return Eigen::MatrixXd::Constant(1, 1, *v);
+      const auto* a = n.as_array();
+      if (a == nullptr) return wrong_kind();
+      if (a->empty()) return Eigen::MatrixXd(0, 0);
+      if (!a->front().is_array()) {
+        const auto row = number_list(*a);
+        Eigen::MatrixXd m(1, static_cast<Eigen::Index>(row.size()));
+        for (std::size_t c = 0; c < row.size(); ++c) m(0, static_cast<Eigen::Index>(c)) = row[c];
+        return m;
+      }
+      std::vector<std::vector<double>> rows;
+      for (const auto& el : *a) {
+        const auto* row = el.as_array();
+        if (row == nullptr) {
+          r.fail(r.at(el), what + ": every row of a matrix must be an array of numbers",
+                 "write [[a, b], [c, d]]");
+        }
+        rows.push_back(number_list(*row));
+        if (rows.back().size() != rows.front().size()) {
+          r.fail(r.at(el), what + ": row " + std::to_string(rows.size() - 1) + " has " +
+                               std::to_string(rows.back().size()) + " entries, row 0 has " +
+                               std::to_string(rows.front().size()),
+                 "every row of a matrix must have the same length");
+        }
+      }
+      Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                        static_cast<Eigen::Index>(rows.front().size()));
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        for (std::size_t j = 0; j < rows[i].size(); ++j) {
+          m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+        }
+      }
+      return m;
+    }
+    case ParamKind::kPeriod:
+      return read_time(r, n, spec.name, true);
+  }
+  return wrong_kind();
+}
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+
+void read_simulation(const Reader& r, const toml::table& t, Scenario& sc) {
+  bool have_end = false;
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    if (k == "t_end") {
+      sc.t_end = read_time(r, node, k, false);
+      sc.t_end_where = r.at(node);
+      have_end = true;
+    } else {
+      r.fail(r.at(key), "unknown key '" + k + "' in [simulation]", unknown_key_hint(k, {"t_end"}));
+    }
+  }
+  if (!have_end) {
+    r.fail(r.at(t), "[simulation] needs 't_end'", "add `t_end = 0.2` (seconds)");
+  }
+}
+
+struct SolverKey {
+  SolverKeyDoc doc;
+  void (*read)(const Reader&, const toml::node&, SolverSpec&);
+};
+
+const std::vector<SolverKey>& solver_keys() {
+  // One table of key → reader: the loader and the docs both use it (ARKODE arkode_cli pattern).
+  static const std::vector<SolverKey> keys = {
+      {{"method", "string", "\"erk\"",
+        "erk (ERKStep, adaptive explicit), ark (ARKStep implicit, dense linear solver, for stiff "
+        "models), mri (MRIStep multirate; needs fast and max_step), rk4 (fixed step = max_step)"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         const std::string m = read_string(r, n, "method");
+         static const std::vector<std::string> methods = {"erk", "ark", "mri", "rk4"};
+         bool known = false;
+         for (const auto& x : methods) known = known || x == m;
+         if (!known) {
+           const std::string near = nearest_name(m, methods);
+           r.fail(r.at(n), "unknown solver method '" + m + "'",
+                  (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                      "methods: erk, ark, mri, rk4");
+         }
+         s.settings.method = m;
+       }},
+      {{"rtol", "number", "1e-6", "relative tolerance of the adaptive methods"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         s.settings.rtol = read_positive(r, n, "rtol");
+       }},
+      {{"atol", "number", "1e-9", "absolute tolerance (units of the states)"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         s.settings.atol = read_positive(r, n, "atol");
+       }},
+      {{"max_step", "number", "0 (unlimited)",
+        "largest step in s; the fixed step of rk4 and the slow step of mri"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         s.settings.max_step = read_positive(r, n, "max_step");
+       }},
+      {{"fast", "list of block names", "[]", "mri: the blocks whose states are integrated fast"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         const auto* a = n.as_array();
+         if (a == nullptr) {
+           r.fail(r.at(n), "'fast' must be a list of block names", "write fast = [\"rod\"]");
+         }
+         for (const auto& el : *a) {
+           s.fast_blocks.push_back(PortRef{read_string(r, el, "fast"), "", r.at(el)});
+         }
+       }},
+      {{"fast_step", "number", "0 (adaptive)", "mri: fixed step of the fast integrator in s"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         s.settings.fast_step = read_positive(r, n, "fast_step");
+       }},
+      {{"max_internal_steps", "integer", "1000000",
+        "most internal steps between two events before the run fails"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         const auto* i = n.as_integer();
+         if (i == nullptr || i->get() < 1) {
+           r.fail(r.at(n), "'max_internal_steps' must be a positive integer");
+         }
+         s.settings.max_internal_steps = i->get();
+       }},
+  };
+  return keys;
+}
+
+void read_solver(const Reader& r, const toml::table& t, Scenario& sc) {
+  sc.solver.where = r.at(t);
+  std::vector<std::string> names;
+  for (const auto& k : solver_keys()) names.push_back(k.doc.key);
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    const SolverKey* found = nullptr;
+    for (const auto& sk : solver_keys()) {
+      if (k == sk.doc.key) found = &sk;
+    }
+    if (found == nullptr) {
+      r.fail(r.at(key), "unknown key '" + k + "' in [solver]", unknown_key_hint(k, names));
+    }
+    found->read(r, node, sc.solver);
+  }
+  const auto& s = sc.solver.settings;
+  if (s.method == "rk4" && s.max_step <= 0) {
+    r.fail(r.at(t), "method \"rk4\" needs 'max_step' (its fixed step)",
+           "add `max_step = 5e-6` to [solver]");
+  }
+  if (s.method == "mri" && s.max_step <= 0) {
+    r.fail(r.at(t), "method \"mri\" needs 'max_step' (its slow step)",
+           "add `max_step = 5e-6` to [solver]");
+  }
+  if (s.method == "mri" && sc.solver.fast_blocks.empty()) {
+    r.fail(r.at(t), "method \"mri\" needs 'fast', the blocks of the fast partition",
+           "add `fast = [\"block\"]` to [solver]");
+  }
+  if (s.method != "mri" && !sc.solver.fast_blocks.empty()) {
+    r.fail(r.at(t), "'fast' applies only to method \"mri\"", "remove it or set method = \"mri\"");
+  }
+}
+
+void read_blocks(const Reader& r, const toml::node& node, Scenario& sc) {
+  const auto* arr = node.as_array();
+  if (arr == nullptr || !arr->is_array_of_tables()) {
+    r.fail(r.at(node), "'block' must be an array of tables", "write each block as [[block]]");
+  }
+  std::map<std::string, SourceLocation> seen;
+  for (const auto& el : *arr) {
+    const toml::table& t = *el.as_table();
+    BlockEntry entry;
+    entry.where = r.at(t);
+    const toml::node* name = t.get("name");
+    const toml::node* type = t.get("type");
+    if (name == nullptr) {
+      r.fail(entry.where, "a [[block]] has no 'name'", "add `name = \"stage\"` to the block");
+    }
+    entry.name = read_string(r, *name, "name");
+    if (!is_identifier(entry.name)) {
+      r.fail(r.at(*name), "block name '" + entry.name + "' is not a plain identifier",
+             "use letters, digits and '_', starting with a letter (e.g. \"stage_x\")");
+    }
+    if (type == nullptr) {
+      r.fail(entry.where, "block '" + entry.name + "' has no 'type'",
+             "add `type = \"...\"`; `piezosim blocks` lists the types");
+    }
+    entry.type = read_string(r, *type, "type");
+    entry.type_where = r.at(*type);
+    if (const auto it = seen.find(entry.name); it != seen.end()) {
+      r.fail(r.at(*name), "duplicate block name '" + entry.name + "' (first defined at " +
+                              it->second.str() + ")",
+             "give every block a unique name");
+    }
+    seen.emplace(entry.name, r.at(*name));
+    const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
+    if (reg == nullptr) {
+      const std::string near = BlockRegistry::instance().nearest(entry.type);
+      r.fail(entry.type_where, "unknown block type '" + entry.type + "'",
+             (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                 "`piezosim blocks` lists every type");
+    }
+    std::vector<std::string> valid;
+    for (const auto& p : reg->description.params) valid.push_back(p.name);
+    for (auto&& [key, value] : t) {
+      const std::string k(key.str());
+      if (k == "name" || k == "type") continue;
+      const ParamSpec* spec = reg->description.find_param(k);
+      if (spec == nullptr) {
+        const std::string near = nearest_name(k, valid);
+        r.fail(r.at(key), "unknown parameter '" + k + "' for block '" + entry.name + "' (" +
+                              entry.type + ")",
+               (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                   (valid.empty() ? std::string("this type has no parameters")
+                                  : "parameters: " + join(valid)) +
+                   "; `piezosim describe " + entry.type + "` documents them");
+      }
+      entry.params.set(k, read_param(r, *spec, value, entry.name), r.at(value));
+    }
+    for (const auto& p : reg->description.params) {
+      if (p.is_required && !entry.params.has(p.name)) {
+        r.fail(entry.where, "block '" + entry.name + "' (" + entry.type +
+                                ") is missing required parameter '" + p.name + "'",
+               "add `" + p.name + " = …`: " + p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]"));
+      }
+    }
+    sc.blocks.push_back(std::move(entry));
+  }
+}
+
+void read_connections(const Reader& r, const toml::table& t, Scenario& sc) {
+  std::map<std::string, SourceLocation> driven;
+  const auto add = [&](PortRef input, const toml::node& value) {
+    const std::string key = input.str();
+    if (const auto it = driven.find(key); it != driven.end()) {
+      r.fail(input.where, "input '" + key + "' is driven twice (also at " + it->second.str() + ")",
+             "an input has exactly one driver; use math.sum to add signals");
+    }
+    driven.emplace(key, input.where);
+    sc.connections.push_back(Connection{std::move(input), read_port_ref(r, value, key)});
+  };
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    if (const auto* sub = node.as_table()) {
+      // `pid.r = "ref.y"` is a dotted key: table pid, key r.
+      for (auto&& [port, value] : *sub) {
+        if (value.is_table()) {
+          r.fail(r.at(port), "'" + k + "." + std::string(port.str()) + "' is not a port",
+                 "write `block.port = \"block.port\"`");
+        }
+        add(PortRef{k, std::string(port.str()), r.at(port)}, value);
+      }
+    } else {
+      const auto dot = k.find('.');
+      if (dot == std::string::npos) {
+        r.fail(r.at(key), "connection key '" + k + "' is not a port",
+               "write `block.port = \"block.port\"`, e.g. `stage.u = \"pid.u\"`");
+      }
+      add(PortRef{k.substr(0, dot), k.substr(dot + 1), r.at(key)}, node);
+    }
+  }
+}
+
+void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
+  LogSpec& log = sc.log;
+  log.where = r.at(t);
+  static const std::vector<std::string> keys = {"file", "signals", "period", "t_from", "t_to"};
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    if (k == "file") {
+      log.file = read_string(r, node, k);
+      if (log.file.empty()) r.fail(r.at(node), "'file' must not be empty");
+    } else if (k == "signals") {
+      const auto* a = node.as_array();
+      if (a == nullptr) {
+        r.fail(r.at(node), "'signals' must be a list of \"block.port\" strings",
+               "write signals = [\"stage.y\", \"pid.u\"]");
+      }
+      for (const auto& el : *a) log.signals.push_back(read_port_ref(r, el, "signals"));
+    } else if (k == "period") {
+      if (const auto* s = node.as_string(); s != nullptr && s->get() == "step") {
+        log.mode = LogSpec::Mode::kEveryStep;
+      } else {
+        log.mode = LogSpec::Mode::kPeriod;
+        log.period = read_time(r, node, k, false);
+      }
+    } else if (k == "t_from") {
+      log.t_from = read_time(r, node, k, true);
+    } else if (k == "t_to") {
+      log.t_to = read_time(r, node, k, true);
+    } else {
+      r.fail(r.at(key), "unknown key '" + k + "' in [log]", unknown_key_hint(k, keys));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// --set overrides
+
+void apply_override(Reader& r, toml::table& root, const std::string& text) {
+  const SourceLocation where{"--set " + text, 0, 0};
+  const auto eq = text.find('=');
+  const std::string path = eq == std::string::npos ? text : text.substr(0, eq);
+  const auto dot = path.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == path.size()) {
+    throw ScenarioError(where, "override '" + text + "' is not block.param=value",
+                        "write e.g. --set pid.kp=3e5 or --set solver.rtol=1e-9");
+  }
+  const std::string owner = path.substr(0, dot);
+  const std::string key = path.substr(dot + 1);
+  const std::string value_text = text.substr(eq + 1);
+  // The value is TOML (3e5, "1/3000", [1, 2], true); a bare word is taken as a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value_text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{};
+    parsed.insert("v", value_text);
+  }
+  toml::node& value = *parsed.get("v");
+
+  toml::table* target = nullptr;
+  if (auto* blocks = root.get_as<toml::array>("block")) {
+    for (auto& el : *blocks) {
+      auto* t = el.as_table();
+      if (t == nullptr) continue;
+      const auto* n = t->get_as<std::string>("name");
+      if (n != nullptr && n->get() == owner) target = t;
+    }
+  }
+  if (target == nullptr && (owner == "simulation" || owner == "solver" || owner == "log")) {
+    if (root.get(owner) == nullptr) root.insert(owner, toml::table{});
+    target = root.get_as<toml::table>(owner);
+  }
+  if (target == nullptr) {
+    throw ScenarioError(where, "override '" + text + "': no block named '" + owner + "'",
+                        "name a block of the scenario, or simulation / solver / log");
+  }
+  target->insert_or_assign(key, value);
+  r.override_of[target->get(key)] = text;
+}
+
+}  // namespace
+
+const BlockEntry* Scenario::find_block(const std::string& name) const {
+  for (const auto& b : blocks) {
+    if (b.name == name) return &b;
+  }
+  return nullptr;
+}
+
+const std::vector<SolverKeyDoc>& solver_key_docs() {
+  static const std::vector<SolverKeyDoc> docs = [] {
+    std::vector<SolverKeyDoc> out;
+    for (const auto& k : solver_keys()) out.push_back(k.doc);
+    return out;
+  }();
+  return docs;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& path,
+                        const std::vector<std::string>& overrides) {
+  Reader r{path, {}};
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
+                        "TOML syntax: " + std::string(e.description()),
+                        "see https://toml.io for the syntax; strings need double quotes");
+  }
+  Scenario sc;
+  sc.path = path;
+  sc.overrides = overrides;
+  for (const auto& o : overrides) apply_override(r, root, o);
+  if (overrides.empty()) {
+    sc.text_as_run = text;
+  } else {
+    std::ostringstream os;
+    os << "# " << path << " as run, with";
+    for (const auto& o : overrides) os << " --set " << o;
+    os << "\n" << toml::toml_formatter(root) << "\n";
+    sc.text_as_run = os.str();
+  }
+
+  static const std::vector<std::string> sections = {"simulation", "solver", "block",
+                                                    "connections", "log"};
+  for (auto&& [key, node] : root) {
+    const std::string k(key.str());
+    bool known = false;
+    for (const auto& s : sections) known = known || s == k;
+    if (!known) {
+      r.fail(r.at(key), "unknown top-level key '" + k + "'",
+             unknown_key_hint(k, sections) +
+                 " (a key written after a [[block]] header belongs to that block)");
+    }
+    if (k != "block" && !node.is_table()) {
+      r.fail(r.at(node), "'" + k + "' must be a table", "write it as [" + k + "]");
+    }
+  }
+  const toml::table* sim = root.get_as<toml::table>("simulation");
+  if (sim == nullptr) {
+    r.fail(r.file_only(), "the scenario has no [simulation] table",
+           "add\n    [simulation]\n    t_end = 0.2   # s");
+  }
+  read_simulation(r, *sim, sc);
+  if (const auto* t = root.get_as<toml::table>("solver")) read_solver(r, *t, sc);
+  if (const toml::node* b = root.get("block")) read_blocks(r, *b, sc);
+  if (sc.blocks.empty()) {
+    r.fail(r.file_only(), "the scenario has no blocks", "add a [[block]] with name and type");
+  }
+  if (const auto* t = root.get_as<toml::table>("connections")) read_connections(r, *t, sc);
+  if (const auto* t = root.get_as<toml::table>("log")) read_log(r, *t, sc);
+  for (const auto& f : sc.solver.fast_blocks) {
+    if (sc.find_block(f.block) == nullptr) {
+      r.fail(f.where, "'fast' names unknown block '" + f.block + "'",
+             "list blocks defined with [[block]]");
+    }
+  }
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ScenarioError(SourceLocation{path, 0, 0}, "cannot open the scenario file",
+                        "check the path; scenarios/ holds the examples");
+  }
+  std::ostringstream os;
+  os << in.rdbuf();
+  return parse_scenario(os.str(), path, overrides);
+}
+
+}  // namespace piezosim

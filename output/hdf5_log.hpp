@@ -1,0 +1,115 @@
+// The HDF5 run file.
+//
+// Layout (documented for users in docs/user-guide.md):
+//   /scenario                 string dataset: the scenario text as run (after --set overrides)
+//   /signals/<block>/<port>   float64, rows × width, chunked and extendible; attributes
+//                             unit, block_type, sample_period (s; 0 = continuous, -1 = solver steps)
+//                             and its time axis attached as an HDF5 dimension scale (dim 0)
+//   /time/<axis>              float64 time vectors (s), HDF5 dimension scales, attribute unit = "s"
+//   /meta                     group; attributes: version, status, solver settings, statistics
+//   /metrics/<block>/<name>   float64 scalars with attribute unit
+//
+// Crash safety: datasets are created up front, then the file is switched to SWMR write mode and
+// flushed after every chunk, so a killed process leaves a file readable up to its last flush.
+// close() reopens the file normally to add /meta and /metrics.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace piezosim {
+
+struct LoggedSignal {
+  std::string block;
+  std::string port;
+  std::string block_type;
+  std::string unit;
+  int width = 1;
+  double sample_period = 0.0;  ///< s; 0 continuous, -1 every solver step
+  int time_axis = 0;           ///< index returned by add_time_axis()
+};
+
+/// A value stored in /meta: a number, an integer or a string.
+struct MetaValue {
+  enum class Kind { kNumber, kInteger, kString } kind = Kind::kString;
+  double number = 0;
+  std::int64_t integer = 0;
+  std::string text;
+  static MetaValue of(double v) { MetaValue m; m.kind = Kind::kNumber; m.number = v; return m; }
+  static MetaValue of(std::int64_t v) { MetaValue m; m.kind = Kind::kInteger; m.integer = v; return m; }
+  static MetaValue of(std::string v) { MetaValue m; m.kind = Kind::kString; m.text = std::move(v); return m; }
+};
+
+struct MetricValue {
+  std::string block;
+  std::string name;
+  double value = 0;
+  std::string unit;
+};
+
+class Hdf5Log {
+ public:
+  /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
+  Hdf5Log(const std::string& path, const std::string& scenario_text);
+  ~Hdf5Log();  ///< closes if still open (never throws)
+  Hdf5Log(const Hdf5Log&) = delete;
+  Hdf5Log& operator=(const Hdf5Log&) = delete;
+
+  /// Declares /time/<name>; returns its index. Before begin() only.
+  int add_time_axis(const std::string& name);
+  /// Declares /signals/<block>/<port>; returns its index. Before begin() only.
+  int add_signal(const LoggedSignal& signal);
+  /// Creates every dataset, attaches scales, enters SWMR mode.
+  void begin();
+
+  /// Appends one time value to an axis. Every signal on the axis must get exactly one row per
+  /// time value.
+  void append_time(int axis, double t) { axes_[axis].buffer.push_back(t); }
+  /// Appends one row (`width` values) to a signal.
+  void append_row(int signal, const double* values) {
+    auto& b = signals_[signal].buffer;
+    b.insert(b.end(), values, values + signals_[signal].info.width);
+  }
+
+  /// Call after the rows of one instant are appended: flushes when a buffer holds a chunk.
+  void flush_if_full() {
+    for (const auto& a : axes_) {
+      if (a.buffer.size() >= kChunkRows) { flush(); return; }
+    }
+  }
+  /// Writes buffered rows to the file and flushes it.
+  void flush();
+  /// Flushes, then reopens to write /meta attributes and /metrics. Safe to call once.
+  void close(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics);
+
+  const std::string& path() const { return path_; }
+  /// Rows per chunk and per flush.
+  static constexpr std::size_t kChunkRows = 4096;
+
+ private:
+  struct Axis {
+    std::string name;
+    std::int64_t dataset = -1;
+    std::uint64_t rows_written = 0;
+    std::vector<double> buffer;
+  };
+  struct Signal {
+    LoggedSignal info;
+    std::int64_t dataset = -1;
+    std::uint64_t rows_written = 0;
+    std::vector<double> buffer;
+  };
+
+  std::string path_;
+  std::string scenario_text_;
+  std::int64_t file_ = -1;
+  bool begun_ = false;
+  bool closed_ = false;
+  std::vector<Axis> axes_;
+  std::vector<Signal> signals_;
+};
+
+}  // namespace piezosim

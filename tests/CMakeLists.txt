@@ -1,0 +1,22 @@
+# One doctest binary holding every unit; ctest sees each TEST_CASE separately.
+file(GLOB_RECURSE PZ_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/benchmarks/")
+add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
+target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest)
+target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(piezosim_tests PRIVATE
+  PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
+add_dependencies(piezosim_tests piezosim)
+
+include(doctest)
+doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Benchmarks are programs, not tests.
+file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
+foreach(src ${PZ_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} $<TARGET_OBJECTS:piezosim_blocks>)
+  target_link_libraries(${name} PRIVATE piezosim_core)
+endforeach()
