@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "output/hdf5_handle.hpp"
+
 namespace piezosim {
 
 struct LoggedSignal {
@@ -92,20 +94,28 @@ class Hdf5Log {
  private:
   struct Axis {
     std::string name;
-    std::int64_t dataset = -1;
+    H5Id dataset;  ///< /time/<name>; open from begin() until close
     std::uint64_t rows_written = 0;
     std::vector<double> buffer;
   };
   struct Signal {
     LoggedSignal info;
-    std::int64_t dataset = -1;
+    H5Id dataset;  ///< /signals/<block>/<port>; open from begin() until close
     std::uint64_t rows_written = 0;
     std::vector<double> buffer;
   };
 
+  /// begin() without its state checks (close() uses it for a log that was never begun).
+  void create_layout();
+  /// Extends every dataset by its buffered rows and writes them (no H5Fflush).
+  void write_buffers();
+  /// Shared by close() and the destructor: flush, close, reopen, /meta and /metrics.
+  void finish(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics,
+              bool make_layout);
+
   std::string path_;
   std::string scenario_text_;
-  std::int64_t file_ = -1;
+  H5Id file_;  // declared before axes_/signals_, so it is destroyed after their datasets
   bool begun_ = false;
   bool closed_ = false;
   std::vector<Axis> axes_;

@@ -1,0 +1,56 @@
+#include "blocks/math/delay.hpp"
+
+#include <algorithm>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Delay::description() {
+  BlockDescription d;
+  d.type = "math.delay";
+  d.doc = "Discrete delay: y_k = u_{k−samples} at the hits of `period` (initial before).";
+  d.input("u", kInferredWidth, "", "input, sampled at the hits (width inferred)",
+          /*feedthrough=*/false)
+      .output("y", kInferredWidth, "", "the delayed input, held between hits")
+      .param(Param::period("period", "sample period").positive().required())
+      .param(Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1}))
+      .param(Param::integer("samples", "1", "delay in whole sample periods").at_least(1).defaults_to(std::int64_t{1}))
+      .param(Param::number("initial", "", "output before `samples` hits have passed").defaults_to(0.0));
+  return d;
+}
+
+Delay::Delay(const BlockArgs& args)
+    : Block(args),
+      samples_(static_cast<std::size_t>(args.params->integer("samples"))),
+      initial_(args.params->number("initial")) {
+  set_sample_time(SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+}
+
+void Delay::finalize_widths() {
+  Block::finalize_widths();
+  line_.assign(samples_ * static_cast<std::size_t>(in_width(0)), initial_);
+}
+
+void Delay::initialize(double* x0) {
+  (void)x0;
+  std::fill(line_.begin(), line_.end(), initial_);
+  head_ = 0;
+}
+
+void Delay::output(const Context& ctx) {
+  (void)ctx;
+  const auto w = static_cast<std::size_t>(out_width(0));
+  std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * w), w, out(0));
+}
+
+void Delay::update(const Context& ctx) {
+  (void)ctx;
+  const auto w = static_cast<std::size_t>(in_width(0));
+  std::copy_n(in(0), w, line_.begin() + static_cast<std::ptrdiff_t>(head_ * w));
+  head_ = (head_ + 1) % samples_;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Delay);

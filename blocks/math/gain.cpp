@@ -1,0 +1,43 @@
+#include "blocks/math/gain.hpp"
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Gain::description() {
+  BlockDescription d;
+  d.type = "math.gain";
+  d.doc = "y = gain·u: a number scales elementwise, an m×n matrix multiplies (u width n, y width m).";
+  d.input("u", kInferredWidth, "", "input (width inferred; n for an m×n matrix gain)")
+      .output("y", kInferredWidth, "", "output (width of u; m for an m×n matrix gain)")
+      .param(Param::matrix("gain", "", "a number, or a matrix written as a list of rows")
+                 .required()
+                 .non_empty());
+  return d;
+}
+
+Gain::Gain(const BlockArgs& args) : Block(args), matrix_(args.params->matrix("gain")) {
+  is_scalar_ = matrix_.rows() == 1 && matrix_.cols() == 1;
+  if (is_scalar_) {
+    scalar_ = matrix_(0, 0);
+  } else {
+    set_input_width(0, static_cast<int>(matrix_.cols()));
+    set_output_width(0, static_cast<int>(matrix_.rows()));
+  }
+}
+
+void Gain::output(const Context& ctx) {
+  (void)ctx;
+  if (is_scalar_) {
+    const double* u = in(0);
+    double* y = out(0);
+    for (int i = 0, n = out_width(0); i < n; ++i) y[i] = scalar_ * u[i];
+    return;
+  }
+  Eigen::Map<Eigen::VectorXd> y(out(0), matrix_.rows());
+  y.noalias() = matrix_ * Eigen::Map<const Eigen::VectorXd>(in(0), matrix_.cols());
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Gain);

@@ -1,0 +1,63 @@
+#include "blocks/math/integrator.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Integrator::description() {
+  BlockDescription d;
+  d.type = "math.integrator";
+  d.doc = "y(t) = initial + ∫ u dt (continuous state; no feedthrough).";
+  d.input("u", kInferredWidth, "", "the rate (width inferred, or that of `initial`)",
+          /*feedthrough=*/false)
+      .output("y", kInferredWidth, "", "the integral")
+      .param(Param::matrix("initial", "", "initial value: a number (every entry) or a list")
+                 .defaults_to(0.0)
+                 .non_empty());
+  return d;
+}
+
+Integrator::Integrator(const BlockArgs& args) : Block(args) {
+  const Eigen::MatrixXd& init = args.params->matrix("initial");
+  if (init.rows() != 1 && init.cols() != 1) {
+    throw ParameterError("initial",
+                         "must be a number or a list, got a " + std::to_string(init.rows()) +
+                             "×" + std::to_string(init.cols()) + " matrix");
+  }
+  initial_.assign(init.data(), init.data() + init.size());
+  broadcast_ = initial_.size() == 1;
+  if (!broadcast_) {
+    const int width = static_cast<int>(initial_.size());
+    set_input_width(0, width);
+    set_output_width(0, width);
+    declare_continuous_state(width);
+  }
+  set_sample_time(SampleTime::continuous());
+}
+
+void Integrator::finalize_widths() {
+  if (broadcast_) {
+    const int width = in_width(0);
+    set_output_width(0, width);
+    declare_continuous_state(width);
+    initial_.assign(static_cast<std::size_t>(width), initial_.front());
+  }
+}
+
+void Integrator::initialize(double* x0) { std::copy(initial_.begin(), initial_.end(), x0); }
+
+void Integrator::output(const Context& ctx) {
+  std::copy_n(state(ctx), out_width(0), out(0));
+}
+
+void Integrator::derivatives(const Context& ctx, double* dxdt) const {
+  (void)ctx;
+  std::copy_n(in(0), in_width(0), dxdt);
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Integrator);

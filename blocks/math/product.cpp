@@ -1,0 +1,68 @@
+#include "blocks/math/product.hpp"
+
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Product::description() {
+  BlockDescription d;
+  d.type = "math.product";
+  d.doc = "y = u1 · u2 · … elementwise; `ops` gives '*' (multiply) or '/' (divide) per input.";
+  d.variadic_input("u1, u2, …", "", "inputs, one per character of `ops` (same inferred width)")
+      .output("y", kInferredWidth, "", "the product (width of the inputs)")
+      .param(Param::string("ops", "one '*' or '/' per input, e.g. \"*/\" for u1/u2")
+                 .defaults_to(std::string("**")));
+  return d;
+}
+
+Product::Product(const BlockArgs& args) : Block(args) {
+  const std::string& ops = args.params->string("ops");
+  if (ops.empty()) {
+    throw ParameterError("ops", "must have at least one character", "write e.g. \"**\"");
+  }
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    if (ops[i] != '*' && ops[i] != '/') {
+      throw ParameterError("ops",
+                           std::string("character ") + std::to_string(i + 1) + " is '" + ops[i] +
+                               "'; only '*' and '/' are allowed",
+                           "write one '*' or '/' per input, e.g. \"*/\"");
+    }
+    divide_.push_back(ops[i] == '/');
+    declare_input("u" + std::to_string(i + 1), kInferredWidth, "", true);
+  }
+}
+
+void Product::finalize_widths() {
+  const int width = in_width(0);
+  for (int i = 1; i < static_cast<int>(divide_.size()); ++i) {
+    if (in_width(i) != width) {
+      throw ParameterError("ops",
+                           "inputs must have the same width, but u1 has " +
+                               std::to_string(width) + " and u" + std::to_string(i + 1) +
+                               " has " + std::to_string(in_width(i)),
+                           "connect signals of equal width");
+    }
+  }
+  set_output_width(0, width);
+}
+
+void Product::output(const Context& ctx) {
+  (void)ctx;
+  double* y = out(0);
+  const int width = out_width(0);
+  for (int j = 0; j < width; ++j) y[j] = 1.0;
+  for (std::size_t i = 0; i < divide_.size(); ++i) {
+    const double* u = in(static_cast<int>(i));
+    if (divide_[i]) {
+      for (int j = 0; j < width; ++j) y[j] /= u[j];
+    } else {
+      for (int j = 0; j < width; ++j) y[j] *= u[j];
+    }
+  }
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Product);

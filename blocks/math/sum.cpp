@@ -1,0 +1,66 @@
+#include "blocks/math/sum.hpp"
+
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Sum::description() {
+  BlockDescription d;
+  d.type = "math.sum";
+  d.doc = "y = ±u1 ±u2 ± …, elementwise; one input per character of `signs`.";
+  d.variadic_input("u1, u2, …", "", "inputs, one per sign (all of the same inferred width)")
+      .output("y", kInferredWidth, "", "the signed sum (width of the inputs)")
+      .param(Param::string("signs", "one '+' or '-' per input, e.g. \"+-\" for u1 − u2")
+                 .defaults_to(std::string("++")));
+  return d;
+}
+
+Sum::Sum(const BlockArgs& args) : Block(args) {
+  const std::string& signs = args.params->string("signs");
+  if (signs.empty()) {
+    throw ParameterError("signs", "must have at least one character", "write e.g. \"+-\"");
+  }
+  for (std::size_t i = 0; i < signs.size(); ++i) {
+    if (signs[i] != '+' && signs[i] != '-') {
+      throw ParameterError("signs",
+                           std::string("character ") + std::to_string(i + 1) + " is '" +
+                               signs[i] + "'; only '+' and '-' are allowed",
+                           "write one '+' or '-' per input, e.g. \"+-\"");
+    }
+    signs_.push_back(signs[i] == '+' ? 1.0 : -1.0);
+    declare_input("u" + std::to_string(i + 1), kInferredWidth, "", true);
+  }
+}
+
+void Sum::finalize_widths() {
+  const int width = in_width(0);
+  for (int i = 1; i < static_cast<int>(signs_.size()); ++i) {
+    if (in_width(i) != width) {
+      throw ParameterError("signs",
+                           "inputs must have the same width, but u1 has " +
+                               std::to_string(width) + " and u" + std::to_string(i + 1) +
+                               " has " + std::to_string(in_width(i)),
+                           "connect signals of equal width, or use math.mux/demux");
+    }
+  }
+  set_output_width(0, width);
+}
+
+void Sum::output(const Context& ctx) {
+  (void)ctx;
+  double* y = out(0);
+  const int width = out_width(0);
+  const double* u0 = in(0);
+  for (int j = 0; j < width; ++j) y[j] = signs_[0] * u0[j];
+  for (std::size_t i = 1; i < signs_.size(); ++i) {
+    const double* u = in(static_cast<int>(i));
+    const double s = signs_[i];
+    for (int j = 0; j < width; ++j) y[j] += s * u[j];
+  }
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Sum);

@@ -1,0 +1,208 @@
+#include "blocks/trajectory/from_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string_view>
+
+#include "blocks/trajectory/event_time.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+namespace {
+
+constexpr int kY = 0;
+constexpr int kDy = 1;
+constexpr int kDdy = 2;
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+bool parse_number(std::string_view field, double& value) {
+  if (field.empty()) return false;
+  const std::string text(field);
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno != ERANGE && std::isfinite(value);
+}
+
+bool is_hdf5_path(const std::string& path) {
+  for (const char* ext : {".h5", ".hdf5", ".he5"}) {
+    const std::string e(ext);
+    const auto pos = path.find(e);
+    if (pos == std::string::npos) continue;
+    const auto after = pos + e.size();
+    if (after == path.size() || path[after] == ':') return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+BlockDescription FromFileTrajectory::description() {
+  BlockDescription d;
+  d.type = "trajectory.from_file";
+  d.doc = "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.";
+  d.output("y", kInferredWidth, "", "the value (width = number of value columns)")
+      .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
+      .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
+      .param(Param::string("file", "path of the CSV file (time column first, then values)")
+                 .required())
+      .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
+                 .one_of({"linear", "hold"})
+                 .defaults_to(std::string("linear")));
+  return d;
+}
+
+FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : Block(args) {
+  const std::string& path = args.params->string("file");
+  linear_ = args.params->string("interpolation") == "linear";
+  if (is_hdf5_path(path)) {
+    throw ParameterError("file", "'" + path + "': reading HDF5 datasets is not yet supported",
+                         "export the table to CSV (header row, time in the first column)");
+  }
+  std::ifstream in(path);
+  if (!in) {
+    throw ParameterError("file", "cannot open '" + path + "'",
+                         "check the path (relative paths are taken from the scenario's folder)");
+  }
+  const auto fail = [&](std::size_t line, const std::string& what, const std::string& hint) {
+    throw ParameterError("file", path + ":" + std::to_string(line) + ": " + what, hint);
+  };
+
+  std::string line;
+  std::size_t line_no = 0;
+  std::size_t columns = 0;  // from the header
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string_view text = trim(line);
+    if (text.empty() || text.front() == '#') continue;
+    const std::vector<std::string_view> fields = split_fields(text);
+    if (columns == 0) {
+      double probe = 0.0;
+      if (parse_number(fields.front(), probe)) {
+        fail(line_no, "the first row is numeric, but the file must start with a header row",
+             "add a header such as `t,y`");
+      }
+      if (fields.size() < 2) {
+        fail(line_no, "the header has one column; need time and at least one value column",
+             "write e.g. `t,y` and two numbers per row");
+      }
+      columns = fields.size();
+      continue;
+    }
+    if (fields.size() != columns) {
+      fail(line_no,
+           "has " + std::to_string(fields.size()) + " fields, the header has " +
+               std::to_string(columns),
+           "give every row a time and one value per value column");
+    }
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      double v = 0.0;
+      if (!parse_number(fields[c], v)) {
+        fail(line_no,
+             "column " + std::to_string(c + 1) + ": '" + std::string(fields[c]) +
+                 "' is not a finite number",
+             "");
+      }
+      if (c == 0) {
+        if (!times_.empty() && !(v > times_.back())) {
+          fail(line_no, "time " + std::string(fields[c]) + " does not increase",
+               "sample times must be strictly increasing");
+        }
+        times_.push_back(v);
+      } else {
+        values_.push_back(v);
+      }
+    }
+  }
+  if (columns == 0) fail(line_no, "the file is empty", "write a header row and data rows");
+  if (times_.empty()) fail(line_no, "the file has a header but no data rows", "add data rows");
+  width_ = static_cast<int>(columns) - 1;
+  for (int port : {kY, kDy, kDdy}) set_output_width(port, width_);
+  set_sample_time(SampleTime::continuous());
+
+  // Events at every sample time t_i ≥ 0; one periodic event when they are evenly spaced.
+  std::vector<Rational> instants;
+  for (double t : times_) {
+    if (t >= 0.0) instants.push_back(event_time(t));
+  }
+  bool uniform = instants.size() >= 3;
+  std::optional<Rational> step;
+  if (uniform) {
+    step = rational_sub(instants[1], instants[0]);
+    uniform = step.has_value() && !step->is_zero();
+  }
+  for (std::size_t i = 2; uniform && i < instants.size(); ++i) {
+    const auto d = rational_sub(instants[i], instants[i - 1]);
+    uniform = d.has_value() && *d == *step;
+  }
+  if (uniform) {
+    declare_time_event({instants.front(), *step});
+  } else {
+    for (const Rational& r : instants) declare_time_event({r, Rational{0, 1}});
+  }
+}
+
+std::int64_t FromFileTrajectory::segment_at(double t) const {
+  const auto it = std::lower_bound(times_.begin(), times_.end(), t);
+  auto i = static_cast<std::int64_t>(it - times_.begin());  // first t_i ≥ t
+  const double tol = 1e-12 * std::max(1.0, std::abs(t));
+  if (it != times_.end() && *it - t <= tol) return i;  // t is t_i (up to rounding)
+  return i - 1;
+}
+
+void FromFileTrajectory::initialize(double* x0) {
+  (void)x0;
+  segment_ = segment_at(0.0);
+}
+
+void FromFileTrajectory::output(const Context& ctx) {
+  const auto n = static_cast<std::int64_t>(times_.size());
+  const auto w = static_cast<std::size_t>(width_);
+  double* y = out(kY);
+  double* dy = out(kDy);
+  std::fill_n(out(kDdy), w, 0.0);
+  if (segment_ < 0 || segment_ >= n - 1 || !linear_) {
+    const std::int64_t row = std::clamp<std::int64_t>(segment_, 0, n - 1);
+    std::copy_n(values_.begin() + row * width_, w, y);
+    std::fill_n(dy, w, 0.0);
+    return;
+  }
+  const auto s = static_cast<std::size_t>(segment_);
+  const double dt = times_[s + 1] - times_[s];
+  const double tau = ctx.t - times_[s];
+  const double* a = values_.data() + s * w;
+  const double* b = a + w;
+  for (std::size_t j = 0; j < w; ++j) {
+    const double slope = (b[j] - a[j]) / dt;
+    y[j] = a[j] + slope * tau;
+    dy[j] = slope;
+  }
+}
+
+void FromFileTrajectory::on_time_event(const Context& ctx) { segment_ = segment_at(ctx.t); }
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::FromFileTrajectory);

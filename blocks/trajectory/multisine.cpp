@@ -1,0 +1,75 @@
+#include "blocks/trajectory/multisine.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription MultisineTrajectory::description() {
+  BlockDescription d;
+  d.type = "trajectory.multisine";
+  d.doc = "A sum of sines: y = offset + Σ amplitudes[i]·sin(2π·frequencies[i]·t + phases[i]).";
+  d.output("y", 1, "", "the value")
+      .output("dy", 1, "/s", "first time derivative (analytic)")
+      .output("ddy", 1, "/s^2", "second time derivative (analytic)")
+      .param(Param::numbers("amplitudes", "", "peak amplitude of each component")
+                 .required()
+                 .non_empty())
+      .param(Param::numbers("frequencies", "Hz", "frequency of each component (same length)")
+                 .required()
+                 .non_negative())
+      .param(Param::numbers("phases", "rad", "phase of each component; empty = all zero")
+                 .defaults_to(std::vector<double>{}))
+      .param(Param::number("offset", "", "value added to the sum").defaults_to(0.0));
+  return d;
+}
+
+MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
+    : Block(args),
+      amplitudes_(args.params->numbers("amplitudes")),
+      phases_(args.params->numbers("phases")),
+      offset_(args.params->number("offset")) {
+  const std::vector<double>& f = args.params->numbers("frequencies");
+  const std::size_t n = amplitudes_.size();
+  if (f.size() != n) {
+    throw ParameterError("frequencies",
+                         "has " + std::to_string(f.size()) + " values but `amplitudes` has " +
+                             std::to_string(n),
+                         "give one frequency per amplitude");
+  }
+  if (phases_.empty()) {
+    phases_.assign(n, 0.0);
+  } else if (phases_.size() != n) {
+    throw ParameterError("phases",
+                         "has " + std::to_string(phases_.size()) +
+                             " values but `amplitudes` has " + std::to_string(n),
+                         "give one phase per amplitude, or leave `phases` out for all zero");
+  }
+  omegas_.reserve(n);
+  for (double fi : f) omegas_.push_back(2.0 * std::numbers::pi * fi);
+  set_sample_time(SampleTime::continuous());
+}
+
+void MultisineTrajectory::output(const Context& ctx) {
+  double y = offset_;
+  double dy = 0.0;
+  double ddy = 0.0;
+  for (std::size_t i = 0; i < amplitudes_.size(); ++i) {
+    const double arg = omegas_[i] * ctx.t + phases_[i];
+    const double s = std::sin(arg);
+    const double c = std::cos(arg);
+    y += amplitudes_[i] * s;
+    dy += amplitudes_[i] * omegas_[i] * c;
+    ddy -= amplitudes_[i] * omegas_[i] * omegas_[i] * s;
+  }
+  out(0)[0] = y;
+  out(1)[0] = dy;
+  out(2)[0] = ddy;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::MultisineTrajectory);

@@ -1,0 +1,24 @@
+// trajectory.multisine: y = offset + Σ_i amplitudes[i]·sin(2π·frequencies[i]·t + phases[i]).
+#pragma once
+
+#include <vector>
+
+#include "framework/block.hpp"
+
+namespace piezosim::blocks {
+
+class MultisineTrajectory final : public Block {
+ public:
+  static BlockDescription description();
+  explicit MultisineTrajectory(const BlockArgs& args);
+
+  void output(const Context& ctx) override;
+
+ private:
+  std::vector<double> amplitudes_;
+  std::vector<double> omegas_;  // rad/s
+  std::vector<double> phases_;
+  double offset_;
+};
+
+}  // namespace piezosim::blocks

@@ -1,0 +1,44 @@
+#include "blocks/trajectory/sine.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription SineTrajectory::description() {
+  BlockDescription d;
+  d.type = "trajectory.sine";
+  d.doc = "A sine wave: y = offset + amplitude·sin(2π·frequency·t + phase).";
+  d.output("y", 1, "", "the value")
+      .output("dy", 1, "/s", "first time derivative (analytic)")
+      .output("ddy", 1, "/s^2", "second time derivative (analytic)")
+      .param(Param::number("amplitude", "", "peak amplitude").defaults_to(1.0))
+      .param(Param::number("frequency", "Hz", "frequency").non_negative().required())
+      .param(Param::number("phase", "rad", "phase at t = 0").defaults_to(0.0))
+      .param(Param::number("offset", "", "value added to the sine").defaults_to(0.0));
+  return d;
+}
+
+SineTrajectory::SineTrajectory(const BlockArgs& args)
+    : Block(args),
+      amplitude_(args.params->number("amplitude")),
+      omega_(2.0 * std::numbers::pi * args.params->number("frequency")),
+      phase_(args.params->number("phase")),
+      offset_(args.params->number("offset")) {
+  set_sample_time(SampleTime::continuous());
+}
+
+void SineTrajectory::output(const Context& ctx) {
+  const double arg = omega_ * ctx.t + phase_;
+  const double s = std::sin(arg);
+  const double c = std::cos(arg);
+  out(0)[0] = offset_ + amplitude_ * s;
+  out(1)[0] = amplitude_ * omega_ * c;
+  out(2)[0] = -amplitude_ * omega_ * omega_ * s;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::SineTrajectory);

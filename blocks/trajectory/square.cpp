@@ -1,0 +1,60 @@
+#include "blocks/trajectory/square.hpp"
+
+#include <cmath>
+
+#include "blocks/trajectory/event_time.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription SquareTrajectory::description() {
+  BlockDescription d;
+  d.type = "trajectory.square";
+  d.doc = "A square wave: offset + amplitude for the first half of each period, offset − "
+          "amplitude for the second.";
+  d.output("y", 1, "", "the value (switches at every half period, a scheduled event)")
+      .output("dy", 1, "/s", "first time derivative: zero on both sides of every switch")
+      .output("ddy", 1, "/s^2", "second time derivative: zero")
+      .param(Param::number("amplitude", "", "half the peak-to-peak swing").defaults_to(1.0))
+      .param(Param::number("frequency", "Hz", "frequency").positive().required())
+      .param(Param::number("offset", "", "mean value").defaults_to(0.0));
+  return d;
+}
+
+SquareTrajectory::SquareTrajectory(const BlockArgs& args)
+    : Block(args),
+      amplitude_(args.params->number("amplitude")),
+      offset_(args.params->number("offset")) {
+  const double f = args.params->number("frequency");
+  // 1/(2f) from the fraction the user wrote (50 Hz → 1/100 s), not from the double 0.5/f.
+  std::optional<Rational> half;
+  if (const auto fr = Rational::from_double(f)) half = rational_div(Rational{1, 2}, *fr);
+  half_ = half && !half->is_zero() ? *half : event_time(0.5 / f);
+  half_seconds_ = half_.to_double();
+  if (!(half_seconds_ > 0.0)) {
+    throw ParameterError("frequency", "is too high: its half period rounds to zero");
+  }
+  set_sample_time(SampleTime::continuous());
+  declare_time_event({half_, half_});
+}
+
+void SquareTrajectory::initialize(double* x0) {
+  (void)x0;
+  high_ = true;
+}
+
+void SquareTrajectory::output(const Context& ctx) {
+  (void)ctx;
+  out(0)[0] = high_ ? offset_ + amplitude_ : offset_ - amplitude_;
+  out(1)[0] = 0.0;
+  out(2)[0] = 0.0;
+}
+
+void SquareTrajectory::on_time_event(const Context& ctx) {
+  // ctx.t is k half periods up to rounding; the parity of k is the level (idempotent).
+  high_ = std::llround(ctx.t / half_seconds_) % 2 == 0;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::SquareTrajectory);

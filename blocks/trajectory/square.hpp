@@ -1,0 +1,31 @@
+// trajectory.square: offset + amplitude in the first half of each period, offset − amplitude
+// in the second.
+#pragma once
+
+#include <cstdint>
+
+#include "framework/block.hpp"
+
+namespace piezosim::blocks {
+
+/// y = offset + amplitude·sgn(sin 2πft), right-continuous: high on [k/f, k/f + 1/(2f)), low on
+/// [k/f + 1/(2f), (k+1)/f). Every half period is a scheduled event; the level comes from the
+/// stored half-period index.
+class SquareTrajectory final : public Block {
+ public:
+  static BlockDescription description();
+  explicit SquareTrajectory(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) override;
+  void on_time_event(const Context& ctx) override;
+
+ private:
+  double amplitude_;
+  double offset_;
+  Rational half_;        // 1/(2f) exactly, s
+  double half_seconds_;  // half_ as a double
+  bool high_ = true;
+};
+
+}  // namespace piezosim::blocks

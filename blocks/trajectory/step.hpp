@@ -1,0 +1,26 @@
+// trajectory.step: `initial` before `time`, `final` from `time` on.
+#pragma once
+
+#include "framework/block.hpp"
+
+namespace piezosim::blocks {
+
+/// A step whose switch is a scheduled time event: the output takes `final` at t = `time`
+/// exactly (right-continuous), and the solver never integrates across the jump.
+class StepTrajectory final : public Block {
+ public:
+  static BlockDescription description();
+  explicit StepTrajectory(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) override;
+  void on_time_event(const Context& ctx) override;
+
+ private:
+  Rational time_;
+  double initial_;
+  double final_;
+  bool switched_ = false;  // the mode: set by the event, never by comparing t with time_
+};
+
+}  // namespace piezosim::blocks

@@ -1,0 +1,88 @@
+#include "blocks/trajectory/triangle.hpp"
+
+#include <cmath>
+
+#include "blocks/trajectory/event_time.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription TriangleTrajectory::description() {
+  BlockDescription d;
+  d.type = "trajectory.triangle";
+  d.doc = "A triangle wave between `low` and `high` at slope ±`rate`; starts at `low`, rising.";
+  d.output("y", 1, "", "the value")
+      .output("dy", 1, "/s", "first time derivative: +rate rising, −rate falling")
+      .output("ddy", 1, "/s^2", "second time derivative: zero")
+      .param(Param::number("low", "", "lower corner value (the value at t = 0)").defaults_to(0.0))
+      .param(Param::number("high", "", "upper corner value (> low)").required())
+      .param(Param::number("rate", "/s", "slope magnitude, units of y per second")
+                 .positive()
+                 .required());
+  return d;
+}
+
+TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
+    : Block(args),
+      low_(args.params->number("low")),
+      high_(args.params->number("high")),
+      rate_(args.params->number("rate")) {
+  if (!(high_ > low_)) {
+    throw ParameterError("high", "must be greater than `low`",
+                         "the wave runs between low and high; swap them or widen the span");
+  }
+  // The half period (high − low)/rate as an exact fraction of the decimal values the user
+  // wrote, falling back to the double quotient when they have no small fraction.
+  std::optional<Rational> half;
+  const auto hi = Rational::from_double(std::abs(high_));
+  const auto lo = Rational::from_double(std::abs(low_));
+  const auto rate = Rational::from_double(rate_);
+  if (hi && lo && rate) {
+    std::optional<Rational> span;
+    if (high_ >= 0 && low_ >= 0) {
+      span = rational_sub(*hi, *lo);
+    } else if (high_ >= 0) {
+      span = rational_add(*hi, *lo);  // low < 0
+    } else {
+      span = rational_sub(*lo, *hi);  // both negative: |low| − |high|
+    }
+    if (span) half = rational_div(*span, *rate);
+  }
+  half_ = half && !half->is_zero() ? *half : event_time((high_ - low_) / rate_);
+  half_seconds_ = half_.to_double();
+  if (!(half_seconds_ > 0.0)) {
+    throw ParameterError("rate", "gives a zero half period (high − low)/rate",
+                         "use a smaller rate or a wider span");
+  }
+  set_sample_time(SampleTime::continuous());
+  declare_time_event({half_, half_});
+}
+
+void TriangleTrajectory::initialize(double* x0) {
+  (void)x0;
+  segment_ = 0;
+  segment_start_ = 0.0;
+}
+
+void TriangleTrajectory::output(const Context& ctx) {
+  const double ramp = rate_ * (ctx.t - segment_start_);
+  if (segment_ % 2 == 0) {
+    out(0)[0] = low_ + ramp;
+    out(1)[0] = rate_;
+  } else {
+    out(0)[0] = high_ - ramp;
+    out(1)[0] = -rate_;
+  }
+  out(2)[0] = 0.0;
+}
+
+void TriangleTrajectory::on_time_event(const Context& ctx) {
+  // ctx.t is a corner t_k up to rounding: recover k rather than counting events, so a repeated
+  // or initial call is harmless.
+  segment_ = std::llround(ctx.t / half_seconds_);
+  segment_start_ = multiple_of(half_, segment_);
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::TriangleTrajectory);

@@ -1,0 +1,280 @@
+// piezosim — the command line.
+//
+//   piezosim run FILE [-o OUT] [--set block.param=value]... [--quiet]
+//   piezosim validate FILE [--set …] [--rates]
+//   piezosim blocks | describe TYPE | docs | --help | --version
+//
+// Exit status: 0 success, 2 user error (scenario, command line), 3 run failure (solver,
+// non-finite value), 130 interrupted by Ctrl-C (the output file is still valid).
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "framework/block_docs.hpp"
+#include "framework/diagram.hpp"
+#include "framework/engine.hpp"
+#include "framework/registry.hpp"
+#include "framework/scenario.hpp"
+#include "output/hdf5_log.hpp"
+
+namespace {
+
+using namespace piezosim;
+
+constexpr int kExitOk = 0;
+constexpr int kExitUser = 2;
+constexpr int kExitRun = 3;
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+const char* kUsage =
+    "usage: piezosim <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run FILE [-o OUT.h5] [--set block.param=value]... [--quiet]\n"
+    "                       run a scenario and write its HDF5 log\n"
+    "  validate FILE [--set …] [--rates]\n"
+    "                       check a scenario without running it; --rates prints each block's rate\n"
+    "  blocks               list every block type\n"
+    "  describe TYPE        ports and parameters of a block type (or: describe solver)\n"
+    "  docs                 print docs/blocks.md (the block reference)\n"
+    "  --help, --version\n"
+    "\n"
+    "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted\n";
+
+struct Args {
+  std::string command;
+  std::string file;
+  std::string output;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  bool rates = false;
+  std::string type;
+};
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "piezosim: error: " << what << "\n  hint: run `piezosim --help`\n";
+  std::exit(kExitUser);
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  if (argc < 2) {
+    std::cerr << kUsage;
+    std::exit(kExitUser);
+  }
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) usage_error(std::string(flag) + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "-o" || arg == "--output") {
+      a.output = value("-o");
+    } else if (arg == "--set") {
+      a.overrides.push_back(value("--set"));
+    } else if (arg.rfind("--set=", 0) == 0) {
+      a.overrides.push_back(arg.substr(6));
+    } else if (arg == "--quiet" || arg == "-q") {
+      a.quiet = true;
+    } else if (arg == "--rates") {
+      a.rates = true;
+    } else if (!arg.empty() && arg[0] == '-') {
+      usage_error("unknown option '" + arg + "'");
+    } else if (a.command == "describe" && a.type.empty()) {
+      a.type = arg;
+    } else if (a.file.empty()) {
+      a.file = arg;
+    } else {
+      usage_error("unexpected argument '" + arg + "'");
+    }
+  }
+  return a;
+}
+
+std::string default_output(const Scenario& sc) {
+  if (!sc.log.file.empty()) return sc.log.file;
+  std::string stem = sc.path;
+  const auto slash = stem.find_last_of('/');
+  if (slash != std::string::npos) stem = stem.substr(slash + 1);
+  const auto dot = stem.find_last_of('.');
+  if (dot != std::string::npos) stem = stem.substr(0, dot);
+  return stem + ".h5";
+}
+
+std::map<std::string, MetaValue> meta_of(const Scenario& sc, const Simulator& sim,
+                                         const RunResult& r) {
+  std::map<std::string, MetaValue> m;
+  const auto& s = r.stats;
+  const char* status = r.status == RunResult::Status::kCompleted   ? "completed"
+                       : r.status == RunResult::Status::kFailed    ? "failed"
+                                                                   : "interrupted";
+  m["version"] = MetaValue::of(std::string(PIEZOSIM_VERSION));
+  m["status"] = MetaValue::of(std::string(status));
+  m["message"] = MetaValue::of(r.message);
+  m["scenario_path"] = MetaValue::of(sc.path);
+  std::string overrides;
+  for (const auto& o : sc.overrides) overrides += (overrides.empty() ? "" : " ") + o;
+  m["overrides"] = MetaValue::of(overrides);
+  m["t_end"] = MetaValue::of(sc.t_end.to_double());
+  m["t_reached"] = MetaValue::of(s.t_reached);
+  m["ticks_per_second"] = MetaValue::of(static_cast<std::int64_t>(sim.time_base().ticks_per_second()));
+  m["solver_method"] = MetaValue::of(sim.solver_settings().method);
+  m["solver"] = MetaValue::of(sim.solver_description());
+  m["solver_rtol"] = MetaValue::of(sim.solver_settings().rtol);
+  m["solver_atol"] = MetaValue::of(sim.solver_settings().atol);
+  m["solver_max_step"] = MetaValue::of(sim.solver_settings().max_step);
+  m["steps"] = MetaValue::of(static_cast<std::int64_t>(s.solver.steps));
+  m["rhs_evals"] = MetaValue::of(static_cast<std::int64_t>(s.solver.rhs_evals));
+  m["failed_steps"] = MetaValue::of(static_cast<std::int64_t>(s.solver.failed_steps));
+  m["resets"] = MetaValue::of(static_cast<std::int64_t>(s.solver.resets));
+  m["zero_crossings"] = MetaValue::of(static_cast<std::int64_t>(s.zero_crossings));
+  m["time_events"] = MetaValue::of(static_cast<std::int64_t>(s.time_events));
+  m["sample_hits"] = MetaValue::of(static_cast<std::int64_t>(s.sample_hits));
+  m["instants"] = MetaValue::of(static_cast<std::int64_t>(s.instants));
+  m["logged_rows"] = MetaValue::of(static_cast<std::int64_t>(s.logged_rows));
+  m["wall_time"] = MetaValue::of(s.wall_time);
+  return m;
+}
+
+void print_summary(const Scenario& sc, const Simulator& sim, const RunResult& r,
+                   const std::string& out) {
+  const auto& s = r.stats;
+  std::printf("piezosim %s: %s\n", PIEZOSIM_VERSION, sc.path.c_str());
+  std::printf("  simulated   %.6g s of %.6g s in %.3f s wall time\n", s.t_reached,
+              sc.t_end.to_double(), s.wall_time);
+  std::printf("  solver      %s\n", sim.solver_description().c_str());
+  std::printf("  steps %ld, rhs evaluations %ld, failed steps %ld, resets %ld\n", s.solver.steps,
+              s.solver.rhs_evals, s.solver.failed_steps, s.solver.resets);
+  std::printf("  events      %ld instants, %ld sample hits, %ld time events, %ld zero crossings\n",
+              s.instants, s.sample_hits, s.time_events, s.zero_crossings);
+  if (!r.metrics.empty()) {
+    std::printf("  metrics\n");
+    for (const auto& m : r.metrics) {
+      std::printf("    %-16s %-20s %.6g %s\n", m.block.c_str(), m.name.c_str(), m.value,
+                  m.unit.c_str());
+    }
+  }
+  std::printf("  output      %s (%ld rows)\n", out.c_str(), s.logged_rows);
+}
+
+int command_run(const Args& a, bool validate_only) {
+  if (a.file.empty()) usage_error(a.command + " needs a scenario FILE");
+  try {
+    const Scenario sc = load_scenario(a.file, a.overrides);
+    auto diagram = Diagram::build(sc);
+    Simulator sim(*diagram, sc);
+    if (validate_only) {
+      std::printf("%s: ok — %d blocks, %zu connections, %d continuous states, base tick 1/%lld s\n",
+                  a.file.c_str(), diagram->size(), sc.connections.size(), diagram->state_size(),
+                  static_cast<long long>(sim.time_base().ticks_per_second()));
+      if (a.rates) {
+        for (int v : diagram->order()) {
+          const auto& node = diagram->nodes()[static_cast<std::size_t>(v)];
+          std::printf("  %-20s %-32s %s\n", node.block->name().c_str(), node.block->type().c_str(),
+                      node.rate.str().c_str());
+        }
+      }
+      return kExitOk;
+    }
+    const std::string out = a.output.empty() ? default_output(sc) : a.output;
+    std::unique_ptr<Hdf5Log> log;
+    try {
+      log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
+    } catch (const Error& e) {
+      std::cerr << "piezosim: error: cannot create the output file '" << out << "': " << e.what()
+                << "\n  hint: check that the folder exists and is writable, or pass -o\n";
+      return kExitUser;
+    }
+    std::signal(SIGINT, on_sigint);
+    const bool show_progress = !a.quiet && isatty(STDERR_FILENO);
+    if (show_progress) {
+      sim.set_progress_callback([start = std::chrono::steady_clock::now()](double f) {
+        if (std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
+        const int filled = static_cast<int>(f * 30);
+        std::fprintf(stderr, "\r  [%s%s] %3.0f%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                     std::string(static_cast<std::size_t>(30 - filled), ' ').c_str(), 100 * f);
+      });
+    }
+    const RunResult r = sim.run(log.get(), &g_interrupted);
+    if (show_progress) std::fprintf(stderr, "\r%50s\r", "");
+    log->close(meta_of(sc, sim, r), r.metrics);
+    if (!a.quiet) print_summary(sc, sim, r, out);
+    if (r.status == RunResult::Status::kFailed) {
+      std::cerr << "piezosim: run failed: " << r.message << "\n  the output file " << out
+                << " holds everything logged up to t = " << r.stats.t_reached << " s\n";
+      return kExitRun;
+    }
+    if (r.status == RunResult::Status::kInterrupted) {
+      std::cerr << "piezosim: " << r.message << "; " << out << " is valid up to there\n";
+      return kExitInterrupted;
+    }
+    return kExitOk;
+  } catch (const UserError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUser;
+  } catch (const RunError& e) {
+    std::cerr << "piezosim: run failed: " << e.what() << "\n";
+    return kExitRun;
+  } catch (const std::exception& e) {
+    std::cerr << "piezosim: error: " << e.what() << "\n";
+    return kExitRun;
+  }
+}
+
+int command_describe(const Args& a) {
+  if (a.type.empty()) usage_error("describe needs a block TYPE; `piezosim blocks` lists them");
+  if (a.type == "solver") {
+    std::cout << solver_keys_text();
+    return kExitOk;
+  }
+  const auto* e = BlockRegistry::instance().find(a.type);
+  if (e == nullptr) {
+    const std::string near = BlockRegistry::instance().nearest(a.type);
+    std::cerr << "piezosim: error: unknown block type '" << a.type << "'\n  hint: "
+              << (near.empty() ? std::string() : "did you mean '" + near + "'? ")
+              << "`piezosim blocks` lists every type\n";
+    return kExitUser;
+  }
+  std::cout << describe_text(e->description);
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
+                    std::strcmp(argv[1], "help") == 0)) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::cout << "piezosim " << PIEZOSIM_VERSION << "\n";
+    return kExitOk;
+  }
+  const Args a = parse_args(argc, argv);
+  if (a.command == "run") return command_run(a, false);
+  if (a.command == "validate") return command_run(a, true);
+  if (a.command == "blocks") {
+    std::cout << block_list_text();
+    return kExitOk;
+  }
+  if (a.command == "describe") return command_describe(a);
+  if (a.command == "docs") {
+    std::cout << blocks_markdown();
+    return kExitOk;
+  }
+  usage_error("unknown command '" + a.command + "'");
+}

@@ -1,0 +1,419 @@
+#include "framework/diagram.hpp"
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <boost/graph/topological_sort.hpp>
+#include <functional>
+#include <map>
+
+#include "framework/block_factory.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim {
+
+namespace {
+
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+
+std::string join_names(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+template <typename Ports>
+std::vector<std::string> port_names(const Ports& ports) {
+  std::vector<std::string> out;
+  for (const auto& p : ports) out.push_back(p.name);
+  return out;
+}
+
+}  // namespace
+
+std::string SignalRate::str() const {
+  switch (kind) {
+    case Kind::kConstant: return "constant";
+    case Kind::kContinuous: return "continuous";
+    case Kind::kMultiRate: return "piecewise constant (several rates)";
+    case Kind::kDiscrete: {
+      std::string s = "discrete, period " + period.str() + " s";
+      if (!offset.is_zero()) s += ", offset " + offset.str() + " s";
+      return s;
+    }
+  }
+  return "?";
+}
+
+std::unique_ptr<Diagram> Diagram::build(const Scenario& sc) {
+  auto d = std::make_unique<Diagram>();
+  d->create_blocks(sc);
+  d->connect(sc);
+  d->infer_widths(sc);
+  d->order_blocks(sc);
+  d->propagate_rates();
+  d->make_lists();
+  d->allocate();
+  return d;
+}
+
+int Diagram::find(const std::string& name) const {
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].block->name() == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void Diagram::create_blocks(const Scenario& sc) {
+  for (const BlockEntry& e : sc.blocks) {
+    Node node;
+    node.entry = &e;
+    node.params = std::make_unique<Parameters>(e.params);
+    try {
+      node.block = make_block(e.type, e.name, *node.params);
+    } catch (const ParameterError& pe) {
+      SourceLocation where = e.params.location(pe.parameter());
+      if (where.line == 0 && where.file.empty()) where = e.where;
+      throw ScenarioError(where,
+                          "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
+                              "' " + pe.message(),
+                          pe.hint().empty() ? "`piezosim describe " + e.type +
+                                                  "` documents its parameters"
+                                            : pe.hint());
+    } catch (const ScenarioError&) {
+      throw;
+    } catch (const Error& err) {
+      throw ScenarioError(e.where, "block '" + e.name + "' (" + e.type + "): " + err.what());
+    }
+    nodes_.push_back(std::move(node));
+  }
+}
+
+void Diagram::connect(const Scenario& sc) {
+  std::vector<std::string> names;
+  for (const auto& n : nodes_) names.push_back(n.block->name());
+  input_connections_.assign(nodes_.size(), {});
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    input_connections_[i].assign(nodes_[i].block->inputs().size(), nullptr);
+    nodes_[i].drivers.assign(nodes_[i].block->inputs().size(), -1);
+    nodes_[i].driver_ports.assign(nodes_[i].block->inputs().size(), -1);
+  }
+  const auto find_block = [&](const PortRef& ref, const char* role) {
+    const int b = find(ref.block);
+    if (b < 0) {
+      const std::string near = nearest_name(ref.block, names);
+      throw ScenarioError(ref.where,
+                          std::string("unknown block '") + ref.block + "' in " + role + " '" +
+                              ref.str() + "'",
+                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                              "blocks: " + join_names(names));
+    }
+    return b;
+  };
+  for (const Connection& c : sc.connections) {
+    const int to = find_block(c.input, "connection");
+    const int from = find_block(c.output, "connection");
+    Block& tb = *nodes_[to].block;
+    Block& fb = *nodes_[from].block;
+    const int in = tb.find_input(c.input.port);
+    if (in < 0) {
+      const auto valid = port_names(tb.inputs());
+      const std::string near = nearest_name(c.input.port, valid);
+      throw ScenarioError(c.input.where,
+                          "block '" + tb.name() + "' (" + tb.type() + ") has no input '" +
+                              c.input.port + "'",
+                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                              (valid.empty() ? std::string("it has no inputs")
+                                             : "inputs: " + join_names(valid)));
+    }
+    const int out = fb.find_output(c.output.port);
+    if (out < 0) {
+      const auto valid = port_names(fb.outputs());
+      const std::string near = nearest_name(c.output.port, valid);
+      throw ScenarioError(c.output.where,
+                          "block '" + fb.name() + "' (" + fb.type() + ") has no output '" +
+                              c.output.port + "'",
+                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                              (valid.empty() ? std::string("it has no outputs")
+                                             : "outputs: " + join_names(valid)));
+    }
+    input_connections_[to][in] = &c;
+    nodes_[to].drivers[in] = from;
+    nodes_[to].driver_ports[in] = out;
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Block& b = *nodes_[i].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      if (nodes_[i].drivers[p] < 0) {
+        throw ScenarioError(nodes_[i].entry->where,
+                            "input '" + b.name() + "." + b.inputs()[p].name +
+                                "' is not connected",
+                            "add `" + b.name() + "." + b.inputs()[p].name +
+                                " = \"block.port\"` to [connections]");
+      }
+    }
+  }
+}
+
+void Diagram::infer_widths(const Scenario&) {
+  std::vector<bool> done(nodes_.size(), false);
+  const auto output_width = [&](int b, int port) {
+    return nodes_[b].block->outputs()[static_cast<std::size_t>(port)].width;
+  };
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (done[i]) continue;
+      Block& b = *nodes_[i].block;
+      bool ready = true;
+      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+        if (output_width(nodes_[i].drivers[p], nodes_[i].driver_ports[p]) == kInferredWidth) {
+          ready = false;
+        }
+      }
+      if (!ready) continue;
+      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+        const int w = output_width(nodes_[i].drivers[p], nodes_[i].driver_ports[p]);
+        auto& in = b.mutable_inputs()[p];
+        if (in.width != kInferredWidth && in.width != w) {
+          const Connection* c = input_connections_[i][p];
+          throw ScenarioError(c->input.where,
+                              "width mismatch: input '" + c->input.str() + "' has width " +
+                                  std::to_string(in.width) + " but '" + c->output.str() +
+                                  "' has width " + std::to_string(w),
+                              "connect a signal of width " + std::to_string(in.width) +
+                                  ", or use math.demux / math.mux to split or join signals");
+        }
+        in.width = w;
+      }
+      try {
+        b.finalize_widths();
+      } catch (const ParameterError& pe) {
+        throw ScenarioError(nodes_[i].entry->where,
+                            "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
+                            pe.hint());
+      }
+      for (const auto& o : b.outputs()) {
+        if (o.width <= 0) {
+          throw ScenarioError(nodes_[i].entry->where,
+                              "block '" + b.name() + "': output '" + o.name +
+                                  "' has no width after inference");
+        }
+      }
+      done[i] = true;
+      progress = true;
+    }
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (!done[i]) {
+      throw ScenarioError(nodes_[i].entry->where,
+                          "cannot infer the port widths of block '" + nodes_[i].block->name() +
+                              "': it sits on a loop of blocks whose widths all follow their inputs",
+                          "give one block on the loop a fixed width (e.g. a plant or a mux)");
+    }
+  }
+}
+
+void Diagram::order_blocks(const Scenario&) {
+  const std::size_t n = nodes_.size();
+  Graph g(n);
+  // Edge driver → block for every feedthrough input (per input port, as declared).
+  for (std::size_t i = 0; i < n; ++i) {
+    const Block& b = *nodes_[i].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      if (b.inputs()[p].feedthrough) {
+        boost::add_edge(static_cast<std::size_t>(nodes_[i].drivers[p]), i, g);
+      }
+    }
+  }
+  std::vector<int> component(n);
+  const int count = boost::strong_components(
+      g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
+  std::vector<int> members(static_cast<std::size_t>(count), 0);
+  for (int c : component) ++members[static_cast<std::size_t>(c)];
+  for (std::size_t i = 0; i < n; ++i) {
+    bool self_loop = false;
+    const Block& b = *nodes_[i].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      self_loop = self_loop || (b.inputs()[p].feedthrough &&
+                                nodes_[i].drivers[p] == static_cast<int>(i));
+    }
+    if (members[static_cast<std::size_t>(component[i])] < 2 && !self_loop) continue;
+    // Walk the cycle inside the component: from block i, follow a feedthrough input whose
+    // driver is in the same component until a block repeats.
+    std::vector<std::size_t> path;
+    std::vector<int> via;
+    std::vector<int> seen(n, -1);
+    std::size_t cur = i;
+    while (seen[cur] < 0) {
+      seen[cur] = static_cast<int>(path.size());
+      path.push_back(cur);
+      const Block& cb = *nodes_[cur].block;
+      for (std::size_t p = 0; p < cb.inputs().size(); ++p) {
+        const auto drv = static_cast<std::size_t>(nodes_[cur].drivers[p]);
+        if (cb.inputs()[p].feedthrough && component[drv] == component[cur]) {
+          via.push_back(static_cast<int>(p));
+          cur = drv;
+          break;
+        }
+      }
+    }
+    // path[seen[cur]..] is the cycle, walked against the signal flow; print it with the flow.
+    std::vector<std::string> hops;
+    const Connection* first = nullptr;
+    for (std::size_t k = path.size(); k-- > static_cast<std::size_t>(seen[cur]);) {
+      const Connection* c = input_connections_[path[k]][static_cast<std::size_t>(via[k])];
+      if (first == nullptr) first = c;
+      hops.push_back(c->output.str() + " → " + c->input.str());
+    }
+    std::string cycle;
+    for (const auto& h : hops) cycle += "\n    " + h;
+    throw ScenarioError(first->input.where,
+                        "algebraic loop: every block on this cycle feeds its input straight "
+                        "through to its output:" + cycle,
+                        "break the loop with a block without direct feedthrough: insert a "
+                        "math.delay or a daq.sample_hold (with delay = 1), or a continuous plant");
+  }
+  std::vector<std::size_t> reversed;
+  boost::topological_sort(g, std::back_inserter(reversed));
+  order_.assign(reversed.rbegin(), reversed.rend());
+  // Keep unrelated blocks in scenario order, for readable listings: a stable sort by depth.
+  std::vector<int> depth(n, 0);
+  for (int v : order_) {
+    const Block& b = *nodes_[static_cast<std::size_t>(v)].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      if (b.inputs()[p].feedthrough) {
+        const int drv = nodes_[static_cast<std::size_t>(v)].drivers[p];
+        depth[static_cast<std::size_t>(v)] =
+            std::max(depth[static_cast<std::size_t>(v)], depth[static_cast<std::size_t>(drv)] + 1);
+      }
+    }
+  }
+  std::vector<int> by_depth(n);
+  for (std::size_t i = 0; i < n; ++i) by_depth[i] = static_cast<int>(i);
+  std::stable_sort(by_depth.begin(), by_depth.end(),
+                   [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
+  order_ = by_depth;
+}
+
+void Diagram::propagate_rates() {
+  using K = SignalRate::Kind;
+  for (int v : order_) {
+    Node& node = nodes_[static_cast<std::size_t>(v)];
+    const Block& b = *node.block;
+    const SampleTime& st = b.sample_time();
+    SignalRate& rate = node.rate;
+    if (st.kind == SampleTime::Kind::kDiscrete) {
+      rate = {K::kDiscrete, st.period, st.offset};
+    } else if (st.kind == SampleTime::Kind::kContinuous || b.continuous_state_size() > 0) {
+      rate = {K::kContinuous, {}, {}};
+    } else if (st.kind == SampleTime::Kind::kConstant) {
+      rate = {K::kConstant, {}, {}};
+    } else {
+      // Inherited: the fastest of the feedthrough drivers (they precede v in the order).
+      rate = {K::kConstant, {}, {}};
+      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+        if (!b.inputs()[p].feedthrough) continue;
+        const SignalRate& dr = nodes_[static_cast<std::size_t>(node.drivers[p])].rate;
+        if (dr.kind == K::kContinuous || rate.kind == K::kConstant) {
+          if (rate.kind != K::kContinuous) rate = dr;
+        } else if (dr.kind == K::kMultiRate ||
+                   (dr.kind == K::kDiscrete && rate.kind == K::kDiscrete &&
+                    !(dr.period == rate.period && dr.offset == rate.offset))) {
+          if (rate.kind != K::kContinuous) rate = {K::kMultiRate, {}, {}};
+        }
+      }
+      // A block with memory fed by continuous signals must see every accepted step; time
+      // events of its own make it continuous too.
+      if (!b.time_events().empty() && rate.kind != K::kContinuous) rate = {K::kMultiRate, {}, {}};
+    }
+  }
+}
+
+void Diagram::make_lists() {
+  const std::size_t n = nodes_.size();
+  using K = SignalRate::Kind;
+  // needed[v]: v's outputs are read (directly or through feedthrough) by what we evaluate.
+  const auto closure = [&](const std::vector<int>& roots) {
+    std::vector<bool> needed(n, false);
+    std::function<void(int)> need = [&](int v) {
+      if (needed[static_cast<std::size_t>(v)]) return;
+      needed[static_cast<std::size_t>(v)] = true;
+      const Block& b = *nodes_[static_cast<std::size_t>(v)].block;
+      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+        if (b.inputs()[p].feedthrough) need(nodes_[static_cast<std::size_t>(v)].drivers[p]);
+      }
+    };
+    for (int r : roots) {
+      const Block& b = *nodes_[static_cast<std::size_t>(r)].block;
+      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+        need(nodes_[static_cast<std::size_t>(r)].drivers[p]);
+      }
+      // Zero-crossing functions may read the block's own outputs.
+      if (b.zero_crossing_count() > 0) need(r);
+    }
+    std::vector<int> list;
+    for (int v : order_) {
+      if (needed[static_cast<std::size_t>(v)] &&
+          nodes_[static_cast<std::size_t>(v)].rate.kind == K::kContinuous) {
+        list.push_back(v);
+      }
+    }
+    return list;
+  };
+  state_size_ = 0;
+  root_count_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Block& b = *nodes_[i].block;
+    if (b.continuous_state_size() > 0) {
+      b.set_state_offset(state_size_);
+      state_size_ += b.continuous_state_size();
+      state_blocks_.push_back(static_cast<int>(i));
+    }
+    if (b.zero_crossing_count() > 0) {
+      root_count_ += b.zero_crossing_count();
+      root_blocks_.push_back(static_cast<int>(i));
+    }
+  }
+  rhs_outputs_ = closure(state_blocks_);
+  root_outputs_ = closure(root_blocks_);
+  for (int v : order_) {
+    if (nodes_[static_cast<std::size_t>(v)].rate.kind == K::kContinuous) {
+      continuous_outputs_.push_back(v);
+    }
+  }
+}
+
+void Diagram::allocate() {
+  std::size_t total = 0;
+  for (const auto& node : nodes_) {
+    for (const auto& o : node.block->outputs()) total += static_cast<std::size_t>(o.width);
+  }
+  signals_.assign(total, 0.0);
+  std::size_t offset = 0;
+  for (auto& node : nodes_) {
+    for (auto& o : node.block->mutable_outputs()) {
+      o.data = signals_.data() + offset;
+      offset += static_cast<std::size_t>(o.width);
+    }
+  }
+  for (auto& node : nodes_) {
+    auto& ins = node.block->mutable_inputs();
+    for (std::size_t p = 0; p < ins.size(); ++p) {
+      const Block& drv = *nodes_[static_cast<std::size_t>(node.drivers[p])].block;
+      ins[p].data = drv.outputs()[static_cast<std::size_t>(node.driver_ports[p])].data;
+    }
+  }
+}
+
+std::vector<int> Diagram::root_directions() const {
+  std::vector<int> dirs;
+  for (int v : root_blocks_) {
+    const auto& d = nodes_[static_cast<std::size_t>(v)].block->zero_crossing_directions();
+    dirs.insert(dirs.end(), d.begin(), d.end());
+  }
+  return dirs;
+}
+
+}  // namespace piezosim

@@ -1,0 +1,95 @@
+// The built diagram: block instances wired to one contiguous signal buffer, with the evaluation
+// order and the per-purpose evaluation lists resolved once (DESIGN §3, step 1).
+//
+// Build steps, each failing with a ScenarioError located in the scenario:
+//   1. create every block (make_block: defaults, ranges, the block's own checks);
+//   2. resolve connections (unknown block or port, unconnected input);
+//   3. infer widths along connections and check them (width mismatch);
+//   4. order: a Boost.Graph digraph with an edge A → B when an output of A drives an input of B
+//      that has direct feedthrough; a strongly connected component of it is an algebraic loop,
+//      reported with every block.port on the cycle; otherwise a topological sort gives the order;
+//   5. rates: each block's outputs are constant, discrete (period, offset), piecewise constant
+//      with several discrete rates, or continuous — inherited blocks take the rate of their
+//      feedthrough drivers, as Simulink propagates sample times;
+//   6. evaluation lists: what the solver's RHS must evaluate (the non-held ancestors of the
+//      continuous states), what the root function must evaluate, what an accepted step must.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/block.hpp"
+#include "framework/scenario.hpp"
+
+namespace piezosim {
+
+/// The rate of a block's outputs after propagation.
+struct SignalRate {
+  enum class Kind { kConstant, kDiscrete, kMultiRate, kContinuous };
+  Kind kind = Kind::kConstant;
+  Rational period{0, 1};  ///< kDiscrete
+  Rational offset{0, 1};  ///< kDiscrete
+  std::string str() const;  ///< "constant", "discrete 1/20000 s", "continuous", …
+};
+
+class Diagram {
+ public:
+  /// Builds from a parsed scenario. @throws ScenarioError.
+  static std::unique_ptr<Diagram> build(const Scenario& scenario);
+
+  struct Node {
+    std::unique_ptr<Parameters> params;
+    std::unique_ptr<Block> block;
+    const BlockEntry* entry = nullptr;
+    SignalRate rate;
+    std::vector<int> drivers;  ///< per input: index of the driving block
+    std::vector<int> driver_ports;
+  };
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  Block& block(int i) const { return *nodes_[static_cast<std::size_t>(i)].block; }
+  int size() const { return static_cast<int>(nodes_.size()); }
+  /// Index of the block named `name`, or −1.
+  int find(const std::string& name) const;
+
+  /// Every block in evaluation (topological) order.
+  const std::vector<int>& order() const { return order_; }
+  /// Blocks whose output() the solver's RHS must call, in order.
+  const std::vector<int>& rhs_outputs() const { return rhs_outputs_; }
+  /// Blocks with continuous state.
+  const std::vector<int>& state_blocks() const { return state_blocks_; }
+  /// Blocks whose output() the root function must call, in order.
+  const std::vector<int>& root_outputs() const { return root_outputs_; }
+  /// Blocks with zero-crossing functions.
+  const std::vector<int>& root_blocks() const { return root_blocks_; }
+  /// Blocks whose outputs vary continuously, in order (accepted-step evaluation).
+  const std::vector<int>& continuous_outputs() const { return continuous_outputs_; }
+
+  int state_size() const { return state_size_; }
+  int root_count() const { return root_count_; }
+  std::vector<int> root_directions() const;
+
+  /// The values of every output port, contiguous.
+  std::vector<double>& signals() { return signals_; }
+
+ private:
+  void create_blocks(const Scenario& sc);
+  void connect(const Scenario& sc);
+  void infer_widths(const Scenario& sc);
+  void order_blocks(const Scenario& sc);
+  void propagate_rates();
+  void make_lists();
+  void allocate();
+
+  std::vector<Node> nodes_;
+  std::vector<std::vector<const Connection*>> input_connections_;
+  std::vector<int> order_;
+  std::vector<int> rhs_outputs_, state_blocks_, root_outputs_, root_blocks_,
+      continuous_outputs_;
+  int state_size_ = 0;
+  int root_count_ = 0;
+  std::vector<double> signals_;
+};
+
+}  // namespace piezosim

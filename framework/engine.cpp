@@ -1,0 +1,609 @@
+#include "framework/engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "framework/registry.hpp"
+
+namespace piezosim {
+
+struct Simulator::RateGroup {
+  Rational period;
+  Rational offset;
+  std::int64_t period_ticks = 0;
+  std::int64_t offset_ticks = 0;
+  std::int64_t next = 0;
+  bool hit_now = false;
+  std::vector<int> blocks;
+};
+
+struct Simulator::TimeEventSource {
+  int block = 0;
+  std::int64_t first = 0;
+  std::int64_t period = 0;  ///< 0 = once
+  std::int64_t next = -1;   ///< −1 = no more
+};
+
+struct Simulator::LogAxis {
+  enum class Trigger { kPeriod, kGroup, kContinuous, kInstants, kStep, kConstant };
+  Trigger trigger = Trigger::kContinuous;
+  std::string name;
+  int writer_index = -1;
+  int group = -1;
+  std::int64_t period = 0;
+  std::int64_t next = 0;
+  bool done = false;  ///< kConstant: logged once
+  double sample_period = 0.0;
+  struct Entry {
+    int block;
+    int port;
+    int writer_index = -1;
+    const double* data = nullptr;
+  };
+  std::vector<Entry> signals;
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string seconds_text(double s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", s);
+  return buf;
+}
+
+class CollectingSink final : public MetricSink {
+ public:
+  explicit CollectingSink(std::vector<MetricValue>& out) : out_(out) {}
+  void metric(const std::string& block, const std::string& name, double value,
+              const std::string& unit) override {
+    out_.push_back(MetricValue{block, name, value, unit});
+  }
+
+ private:
+  std::vector<MetricValue>& out_;
+};
+
+}  // namespace
+
+Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
+    : diagram_(diagram), scenario_(scenario), settings_(scenario.solver.settings) {
+  const int n = diagram_.size();
+  std::vector<Rational> times;
+  for (int v = 0; v < n; ++v) {
+    const Block& b = diagram_.block(v);
+    if (b.sample_time().kind == SampleTime::Kind::kDiscrete) {
+      times.push_back(b.sample_time().period);
+      times.push_back(b.sample_time().offset);
+    }
+    for (const auto& ev : b.time_events()) {
+      times.push_back(ev.first);
+      times.push_back(ev.period);
+    }
+  }
+  const LogSpec& log = scenario_.log;
+  if (log.mode == LogSpec::Mode::kPeriod) times.push_back(log.period);
+  times.push_back(log.t_from);
+  if (log.t_to) times.push_back(*log.t_to);
+  time_base_ = TimeBase::for_times(times, scenario_.t_end);
+  end_tick_ = time_base_.ticks(scenario_.t_end);
+  if (!time_base_.exact()) {
+    std::fprintf(stderr,
+                 "piezosim: warning: the periods of this scenario have no common tick up to "
+                 "1 ps; times are rounded to 1 ps (largest rounding %.3g s)\n",
+                 time_base_.max_rounding());
+  }
+
+  // Rate groups: blocks that share period and offset hit together.
+  group_of_block_.assign(static_cast<std::size_t>(n), -1);
+  for (int v : diagram_.order()) {
+    const Block& b = diagram_.block(v);
+    if (b.sample_time().kind != SampleTime::Kind::kDiscrete) continue;
+    const SampleTime& st = b.sample_time();
+    int g = -1;
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+      if (groups_[k]->period == st.period && groups_[k]->offset == st.offset) g = static_cast<int>(k);
+    }
+    if (g < 0) {
+      auto grp = std::make_unique<RateGroup>();
+      grp->period = st.period;
+      grp->offset = st.offset;
+      grp->period_ticks = time_base_.ticks(st.period);
+      grp->offset_ticks = time_base_.ticks(st.offset);
+      if (grp->period_ticks <= 0) {
+        throw ScenarioError(diagram_.nodes()[static_cast<std::size_t>(v)].entry->where,
+                            "block '" + b.name() + "': period " + st.period.str() +
+                                " s is shorter than the time resolution",
+                            "use a period of at least 1 ps");
+      }
+      groups_.push_back(std::move(grp));
+      g = static_cast<int>(groups_.size()) - 1;
+    }
+    groups_[static_cast<std::size_t>(g)]->blocks.push_back(v);
+    group_of_block_[static_cast<std::size_t>(v)] = g;
+  }
+  for (int v = 0; v < n; ++v) {
+    for (const auto& ev : diagram_.block(v).time_events()) {
+      TimeEventSource src;
+      src.block = v;
+      src.first = time_base_.ticks(ev.first);
+      src.period = time_base_.ticks(ev.period);
+      time_events_.push_back(src);
+    }
+  }
+  hitting_.assign(static_cast<std::size_t>(n), 0);
+
+  for (int v : diagram_.order()) {
+    const auto& node = diagram_.nodes()[static_cast<std::size_t>(v)];
+    if (node.block->needs_commit() && node.rate.kind == SignalRate::Kind::kContinuous) {
+      commit_continuous_.push_back(v);
+    }
+  }
+  one_step_ = !commit_continuous_.empty() || log.mode == LogSpec::Mode::kEveryStep;
+
+  // MRI partition.
+  if (settings_.method == "mri") {
+    settings_.fast_mask.assign(static_cast<std::size_t>(diagram_.state_size()), false);
+    std::vector<bool> fast(static_cast<std::size_t>(n), false);
+    for (const PortRef& f : scenario_.solver.fast_blocks) {
+      const int v = diagram_.find(f.block);
+      if (diagram_.block(v).continuous_state_size() == 0) {
+        throw ScenarioError(f.where, "fast block '" + f.block + "' has no continuous state",
+                            "list blocks with states (plants, integrators) in 'fast'");
+      }
+      fast[static_cast<std::size_t>(v)] = true;
+    }
+    for (int v : diagram_.state_blocks()) {
+      const Block& b = diagram_.block(v);
+      if (fast[static_cast<std::size_t>(v)]) {
+        fast_blocks_.push_back(v);
+        for (int k = 0; k < b.continuous_state_size(); ++k) {
+          settings_.fast_mask[static_cast<std::size_t>(b.state_offset() + k)] = true;
+        }
+      } else {
+        slow_blocks_.push_back(v);
+      }
+    }
+  }
+
+  // Log signals: resolve names now so that a typo fails before the run starts.
+  std::vector<std::pair<int, int>> selected;
+  if (log.signals.empty()) {
+    for (int v = 0; v < n; ++v) {
+      for (std::size_t p = 0; p < diagram_.block(v).outputs().size(); ++p) {
+        selected.emplace_back(v, static_cast<int>(p));
+      }
+    }
+  } else {
+    std::vector<std::string> names;
+    for (int v = 0; v < n; ++v) names.push_back(diagram_.block(v).name());
+    for (const PortRef& ref : log.signals) {
+      const int v = diagram_.find(ref.block);
+      if (v < 0) {
+        const std::string near = nearest_name(ref.block, names);
+        throw ScenarioError(ref.where, "[log] names unknown block '" + ref.block + "'",
+                            near.empty() ? "log signals are \"block.port\""
+                                         : "did you mean '" + near + "'?");
+      }
+      const Block& b = diagram_.block(v);
+      const int p = b.find_output(ref.port);
+      if (p < 0) {
+        std::vector<std::string> ports;
+        std::string list;
+        for (const auto& o : b.outputs()) {
+          ports.push_back(o.name);
+          list += (list.empty() ? "" : ", ") + o.name;
+        }
+        const std::string near = nearest_name(ref.port, ports);
+        throw ScenarioError(ref.where,
+                            "[log]: block '" + b.name() + "' (" + b.type() + ") has no output '" +
+                                ref.port + "'",
+                            (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+                                "outputs: " + list);
+      }
+      for (const auto& [sv, sp] : selected) {
+        if (sv == v && sp == p) {
+          throw ScenarioError(ref.where, "[log] lists '" + ref.str() + "' twice",
+                              "list each signal once");
+        }
+      }
+      selected.emplace_back(v, p);
+    }
+  }
+  const auto axis_for = [&](LogAxis::Trigger trig, int group, const std::string& name,
+                            double sample_period) -> LogAxis& {
+    for (auto& a : axes_) {
+      if (a->trigger == trig && a->group == group) return *a;
+    }
+    auto a = std::make_unique<LogAxis>();
+    a->trigger = trig;
+    a->group = group;
+    a->name = name;
+    a->sample_period = sample_period;
+    axes_.push_back(std::move(a));
+    return *axes_.back();
+  };
+  for (const auto& [v, p] : selected) {
+    LogAxis* axis = nullptr;
+    if (log.mode == LogSpec::Mode::kPeriod) {
+      axis = &axis_for(LogAxis::Trigger::kPeriod, -1, "log", log.period.to_double());
+      axis->period = time_base_.ticks(log.period);
+    } else if (log.mode == LogSpec::Mode::kEveryStep) {
+      axis = &axis_for(LogAxis::Trigger::kStep, -1, "step", -1.0);
+    } else {
+      const SignalRate& rate = diagram_.nodes()[static_cast<std::size_t>(v)].rate;
+      switch (rate.kind) {
+        case SignalRate::Kind::kConstant:
+          axis = &axis_for(LogAxis::Trigger::kConstant, -1, "constant", 0.0);
+          break;
+        case SignalRate::Kind::kContinuous:
+          axis = &axis_for(LogAxis::Trigger::kContinuous, -1, "continuous", 0.0);
+          one_step_ = true;
+          break;
+        case SignalRate::Kind::kMultiRate:
+          axis = &axis_for(LogAxis::Trigger::kInstants, -1, "instants", 0.0);
+          break;
+        case SignalRate::Kind::kDiscrete: {
+          int g = -1;
+          for (std::size_t k = 0; k < groups_.size(); ++k) {
+            if (groups_[k]->period == rate.period && groups_[k]->offset == rate.offset) {
+              g = static_cast<int>(k);
+            }
+          }
+          std::string name = "discrete_" + seconds_text(rate.period.to_double());
+          if (!rate.offset.is_zero()) name += "_offset_" + seconds_text(rate.offset.to_double());
+          axis = &axis_for(LogAxis::Trigger::kGroup, g, name, rate.period.to_double());
+          break;
+        }
+      }
+    }
+    axis->signals.push_back(LogAxis::Entry{v, p});
+  }
+  if (log.mode != LogSpec::Mode::kPeriod) {
+    // Window edges are instants of their own, so that the first and last rows of a
+    // continuous log fall exactly on t_from and t_to.
+    if (!log.t_from.is_zero()) extra_stops_.push_back(time_base_.ticks(log.t_from));
+    if (log.t_to) extra_stops_.push_back(time_base_.ticks(*log.t_to));
+  }
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::evaluate(const std::vector<int>& list, const Context& ctx) {
+  for (int v : list) diagram_.block(v).output(ctx);
+}
+
+void Simulator::rhs(double t, const double* x, double* dxdt, Partition part) {
+  const Context ctx{t, x, false};
+  evaluate(diagram_.rhs_outputs(), ctx);
+  const auto derivs = [&](const std::vector<int>& blocks) {
+    for (int v : blocks) {
+      const Block& b = diagram_.block(v);
+      b.derivatives(ctx, dxdt + b.state_offset());
+    }
+  };
+  const auto zero = [&](const std::vector<int>& blocks) {
+    for (int v : blocks) {
+      const Block& b = diagram_.block(v);
+      std::fill_n(dxdt + b.state_offset(), b.continuous_state_size(), 0.0);
+    }
+  };
+  switch (part) {
+    case Partition::kAll:
+      derivs(diagram_.state_blocks());
+      break;
+    case Partition::kSlow:
+      derivs(slow_blocks_);
+      zero(fast_blocks_);
+      break;
+    case Partition::kFast:
+      derivs(fast_blocks_);
+      zero(slow_blocks_);
+      break;
+  }
+}
+
+void Simulator::roots(double t, const double* x, double* g) {
+  const Context ctx{t, x, false};
+  evaluate(diagram_.root_outputs(), ctx);
+  int k = 0;
+  for (int v : diagram_.root_blocks()) {
+    const Block& b = diagram_.block(v);
+    b.zero_crossings(ctx, g + k);
+    k += b.zero_crossing_count();
+  }
+}
+
+std::string Simulator::non_finite_block(const double* x) const {
+  for (int v : diagram_.order()) {
+    const Block& b = diagram_.block(v);
+    for (int k = 0; x != nullptr && k < b.continuous_state_size(); ++k) {
+      const double val = x[b.state_offset() + k];
+      if (!std::isfinite(val)) {
+        return "block '" + b.name() + "' (" + b.type() + "): state " + std::to_string(k) + " = " +
+               seconds_text(val);
+      }
+    }
+    for (const auto& o : b.outputs()) {
+      for (int k = 0; k < o.width; ++k) {
+        if (!std::isfinite(o.data[k])) {
+          return "block '" + b.name() + "' (" + b.type() + "): output " + o.name + "[" +
+                 std::to_string(k) + "] = " + seconds_text(o.data[k]);
+        }
+      }
+    }
+  }
+  return {};
+}
+
+void Simulator::check_finite(double t) const {
+  const auto& sig = diagram_.signals();
+  bool finite = std::all_of(sig.begin(), sig.end(), [](double v) { return std::isfinite(v); });
+  const double* x = integrator_ ? integrator_->state() : x_.data();
+  for (int k = 0; finite && k < diagram_.state_size(); ++k) finite = std::isfinite(x[k]);
+  if (!finite) {
+    throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
+                          " s: " + non_finite_block(x));
+  }
+}
+
+void Simulator::log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step) {
+  if (log_ == nullptr) return;
+  const LogSpec& spec = scenario_.log;
+  const double t_from = spec.t_from.to_double();
+  const double t_to = spec.t_to ? spec.t_to->to_double() : std::numeric_limits<double>::infinity();
+  if (t < t_from || t > t_to) return;
+  bool wrote = false;
+  for (auto& a : axes_) {
+    bool due = false;
+    switch (a->trigger) {
+      case LogAxis::Trigger::kPeriod:
+        due = instant && tick == a->next;
+        if (due) a->next += a->period;
+        break;
+      case LogAxis::Trigger::kGroup:
+        due = instant && groups_[static_cast<std::size_t>(a->group)]->hit_now;
+        break;
+      case LogAxis::Trigger::kContinuous:
+      case LogAxis::Trigger::kStep:
+        due = instant || solver_step;
+        break;
+      case LogAxis::Trigger::kInstants:
+        due = instant;
+        break;
+      case LogAxis::Trigger::kConstant:
+        due = !a->done;
+        a->done = true;
+        break;
+    }
+    if (!due) continue;
+    log_->append_time(a->writer_index, t);
+    for (const auto& e : a->signals) log_->append_row(e.writer_index, e.data);
+    ++stats_.logged_rows;
+    wrote = true;
+  }
+  if (wrote) log_->flush_if_full();
+}
+
+void Simulator::process_instant(std::int64_t tick) {
+  const double t = time_base_.seconds(tick);
+  const double* x = integrator_ ? integrator_->state() : x_.data();
+  const Context ctx{t, x, true};
+  bool changed = first_instant_;
+  for (auto& g : groups_) {
+    g->hit_now = g->next == tick;
+    if (!g->hit_now) continue;
+    changed = true;
+    for (int v : g->blocks) hitting_[static_cast<std::size_t>(v)] = 1;
+  }
+  for (auto& te : time_events_) {
+    if (te.next != tick) continue;
+    diagram_.block(te.block).on_time_event(ctx);
+    ++stats_.time_events;
+    changed = true;
+    te.next = te.period > 0 ? te.next + te.period : -1;
+  }
+  const auto& nodes = diagram_.nodes();
+  for (int v : diagram_.order()) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
+    if (group_of_block_[static_cast<std::size_t>(v)] >= 0 && !hitting_[static_cast<std::size_t>(v)]) {
+      continue;  // a discrete block between hits holds its output
+    }
+    if (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_) continue;
+    node.block->output(ctx);
+  }
+  check_finite(t);
+  log_axes_at(t, tick, true, false);
+  for (int v : diagram_.order()) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
+    if (hitting_[static_cast<std::size_t>(v)]) {
+      node.block->update(ctx);
+      ++stats_.sample_hits;
+    }
+    if (!node.block->needs_commit()) continue;
+    // Commit when this block's inputs may have changed: always for continuous ones, at a hit
+    // of their own rate for discrete ones, at any change for the rest.
+    bool commit = false;
+    switch (node.rate.kind) {
+      case SignalRate::Kind::kContinuous: commit = true; break;
+      case SignalRate::Kind::kConstant: commit = first_instant_; break;
+      case SignalRate::Kind::kMultiRate: commit = changed; break;
+      case SignalRate::Kind::kDiscrete: {
+        commit = first_instant_;
+        for (const auto& g : groups_) {
+          if (g->hit_now && g->period == node.rate.period && g->offset == node.rate.offset) {
+            commit = true;
+          }
+        }
+        break;
+      }
+    }
+    if (commit) node.block->commit(ctx);
+  }
+  for (auto& g : groups_) {
+    if (!g->hit_now) continue;
+    for (int v : g->blocks) hitting_[static_cast<std::size_t>(v)] = 0;
+    g->next += g->period_ticks;
+  }
+  if (changed && integrator_ && !first_instant_) {
+    std::copy_n(integrator_->state(), x_.size(), x_.begin());
+    integrator_->reset(t, x_.data());
+  }
+  ++stats_.instants;
+  first_instant_ = false;
+}
+
+void Simulator::after_step(double t, bool is_zero_crossing) {
+  const double* x = integrator_->state();
+  if (is_zero_crossing) {
+    std::copy_n(x, x_.size(), x_.begin());
+    integrator_->root_info(root_fired_.data());
+    const Context ctx{t, x_.data(), true};
+    int k = 0;
+    for (int v : diagram_.root_blocks()) {
+      Block& b = diagram_.block(v);
+      const int count = b.zero_crossing_count();
+      bool fired = false;
+      for (int i = 0; i < count; ++i) fired = fired || root_fired_[static_cast<std::size_t>(k + i)] != 0;
+      if (fired) {
+        b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
+        ++stats_.zero_crossings;
+      }
+      k += count;
+    }
+    x = x_.data();
+  }
+  const Context ctx{t, x, true};
+  evaluate(diagram_.continuous_outputs(), ctx);
+  check_finite(t);
+  log_axes_at(t, -1, false, true);
+  for (int v : commit_continuous_) diagram_.block(v).commit(ctx);
+  if (is_zero_crossing) integrator_->reset(t, x_.data());
+}
+
+void Simulator::advance_to(double t_stop) {
+  if (!integrator_) return;
+  while (integrator_->time() < t_stop) {
+    const AdvanceOutcome outcome = integrator_->advance(t_stop, one_step_);
+    if (outcome == AdvanceOutcome::kReachedStop) return;
+    after_step(integrator_->time(), outcome == AdvanceOutcome::kRoot);
+  }
+}
+
+RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
+  const auto wall_start = Clock::now();
+  RunResult result;
+  stats_ = RunStatistics{};
+  log_ = log;
+  first_instant_ = true;
+  const int n = diagram_.size();
+
+  x_.assign(static_cast<std::size_t>(diagram_.state_size()), 0.0);
+  std::fill(diagram_.signals().begin(), diagram_.signals().end(), 0.0);
+  for (int v = 0; v < n; ++v) {
+    Block& b = diagram_.block(v);
+    b.initialize(x_.data() + b.state_offset());
+  }
+  for (auto& g : groups_) g->next = g->offset_ticks;
+  for (auto& te : time_events_) te.next = te.first;
+  const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);
+  const std::int64_t to_tick =
+      scenario_.log.t_to ? time_base_.ticks(*scenario_.log.t_to) : end_tick_;
+  for (auto& a : axes_) {
+    a->done = false;
+    if (a->trigger == LogAxis::Trigger::kPeriod) {
+      a->next = (from_tick + a->period - 1) / a->period * a->period;
+    }
+  }
+
+  if (log_ != nullptr) {
+    for (auto& a : axes_) {
+      a->writer_index = log_->add_time_axis(a->name);
+      for (auto& e : a->signals) {
+        const Block& b = diagram_.block(e.block);
+        const auto& port = b.outputs()[static_cast<std::size_t>(e.port)];
+        LoggedSignal s;
+        s.block = b.name();
+        s.port = port.name;
+        s.block_type = b.type();
+        s.unit = port.unit;
+        s.width = port.width;
+        s.sample_period = a->sample_period;
+        s.time_axis = a->writer_index;
+        e.writer_index = log_->add_signal(s);
+        e.data = port.data;
+      }
+    }
+    log_->begin();
+  }
+
+  integrator_.reset();
+  root_fired_.assign(static_cast<std::size_t>(diagram_.root_count()), 0);
+  auto last_progress = wall_start;
+  try {
+    if (diagram_.state_size() > 0) {
+      integrator_ = make_integrator(settings_, *this, diagram_.state_size(), diagram_.root_count(),
+                                    diagram_.root_directions());
+      integrator_->initialize(0.0, x_.data());
+      solver_description_ = integrator_->description();
+    } else {
+      solver_description_ = "none (no continuous states)";
+    }
+    std::int64_t tick = 0;
+    process_instant(0);
+    while (tick < end_tick_) {
+      std::int64_t next = end_tick_;
+      for (const auto& g : groups_) next = std::min(next, g->next);
+      for (const auto& te : time_events_) {
+        if (te.next > tick) next = std::min(next, te.next);
+      }
+      for (const auto& a : axes_) {
+        if (a->trigger == LogAxis::Trigger::kPeriod && a->next > tick && a->next <= to_tick) {
+          next = std::min(next, a->next);
+        }
+      }
+      for (std::int64_t s : extra_stops_) {
+        if (s > tick) next = std::min(next, s);
+      }
+      advance_to(time_base_.seconds(next));
+      process_instant(next);
+      tick = next;
+      stats_.t_reached = time_base_.seconds(tick);
+      if ((stats_.instants & 255) == 0) {
+        if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
+          result.status = RunResult::Status::kInterrupted;
+          result.message = "interrupted at t = " + seconds_text(stats_.t_reached) + " s";
+          break;
+        }
+        if (progress_) {
+          const auto now = Clock::now();
+          if (now - last_progress > std::chrono::milliseconds(200)) {
+            last_progress = now;
+            progress_(static_cast<double>(tick) / static_cast<double>(end_tick_));
+          }
+        }
+      }
+    }
+  } catch (const RunError& e) {
+    result.status = RunResult::Status::kFailed;
+    result.message = e.what();
+    const std::string culprit = non_finite_block(integrator_ ? integrator_->state() : x_.data());
+    if (!culprit.empty() && result.message.find(culprit) == std::string::npos) {
+      result.message += "; first non-finite value: " + culprit;
+    }
+    stats_.t_reached = e.time();
+  }
+  if (integrator_) stats_.solver = integrator_->stats();
+  CollectingSink sink(result.metrics);
+  for (int v = 0; v < n; ++v) diagram_.block(v).report(sink);
+  stats_.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  result.stats = stats_;
+  log_ = nullptr;
+  return result;
+}
+
+}  // namespace piezosim

@@ -1,0 +1,140 @@
+// The engine: a discrete-event scheduler wrapped around a continuous integrator (DESIGN §3).
+//
+// Time is int64 ticks (framework/time_base.hpp). The event queue holds the next sample hit of
+// every rate group (blocks sharing period and offset), every scheduled time event of a block,
+// every log time and t_end. A run is, in pseudocode:
+//
+//   initialize every block (discrete memory, initial continuous state x0)
+//   t = 0
+//   loop:
+//     ── the instant t (all of it happens at the same t, in this order) ──
+//     1. the continuous state has been advanced exactly to t (or is x0)
+//     2. blocks with a time event due at t switch mode            (on_time_event)
+//     3. outputs are evaluated in the sorted order; a discrete block that hits at t computes
+//        its new output from its state and current inputs; one that does not hit holds
+//     4. the values at t are logged (a logged zero-order-hold output at a hit is the new value)
+//     5. discrete blocks that hit update their state                (update)
+//        blocks with memory and no rate of their own accept the inputs (commit)
+//     6. if anything hit or switched, the integrator is reset at t (no stale FSAL stage or
+//        error history across the jump of its inputs)
+//     if t == t_end: stop
+//     ── between instants ──
+//     t_next = the earliest entry of the event queue
+//     the solver advances the continuous state to exactly t_next (tstop); in the solver's
+//     trial stages only the blocks the derivatives depend on are evaluated (ctx.major false);
+//     when a zero crossing is located at t_z < t_next: outputs at t_z, the block handles it
+//     (on_zero_crossing may change its mode or state), log, commit, reset, continue;
+//     when a block with memory is fed continuously, or signals are logged at every step, the
+//     solver returns after each accepted step: outputs, log, commit
+//     t = t_next
+//
+// Hits shared by several rates happen in one instant: every block that hits is evaluated in
+// the one sorted order (so a 1 kHz block fed by a 3 kHz block sees that block's new output),
+// then all of them update in the same order.
+//
+// Failures: a solver error or a non-finite state or output stops the run with a RunError that
+// names the time, the solver's reason, and the first block (in sorted order) whose state or
+// output is not finite. Everything logged up to then stays in the file.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/diagram.hpp"
+#include "framework/scenario.hpp"
+#include "framework/time_base.hpp"
+#include "output/hdf5_log.hpp"
+#include "solvers/integrator.hpp"
+
+namespace piezosim {
+
+struct RunStatistics {
+  SolverStats solver;
+  long instants = 0;        ///< event-queue instants processed
+  long sample_hits = 0;     ///< block sample hits (one per block per hit)
+  long time_events = 0;     ///< scheduled block events
+  long zero_crossings = 0;  ///< located state events
+  long logged_rows = 0;     ///< rows appended over all time axes
+  double wall_time = 0.0;   ///< s
+  double t_reached = 0.0;   ///< s
+};
+
+struct RunResult {
+  enum class Status { kCompleted, kFailed, kInterrupted };
+  Status status = Status::kCompleted;
+  std::string message;  ///< the failure, when status != kCompleted
+  RunStatistics stats;
+  std::vector<MetricValue> metrics;
+};
+
+class Simulator final : private OdeProblem {
+ public:
+  /// Prepares a run of `diagram` (which must outlive the simulator) with the scenario's solver,
+  /// horizon and log settings. @throws ScenarioError for log entries naming unknown ports, or
+  /// mri's fast blocks without states.
+  Simulator(Diagram& diagram, const Scenario& scenario);
+  ~Simulator() override;
+
+  /// Runs from t = 0 to t_end. Logs to `log` when non-null (declares its axes and signals,
+  /// calls begin(), appends rows; the caller closes it). Solver failures and non-finite values
+  /// are returned as kFailed, not thrown; `interrupt` (if set) is polled at every instant.
+  RunResult run(Hdf5Log* log, const std::atomic<bool>* interrupt = nullptr);
+
+  /// Called about every 0.2 s of wall time with the fraction of t_end done.
+  void set_progress_callback(std::function<void(double)> cb) { progress_ = std::move(cb); }
+
+  const TimeBase& time_base() const { return time_base_; }
+  const SolverSettings& solver_settings() const { return settings_; }
+  /// Human-readable solver name ("ERKStep …"), after run().
+  const std::string& solver_description() const { return solver_description_; }
+
+ private:
+  struct RateGroup;
+  struct TimeEventSource;
+  struct LogAxis;
+
+  // OdeProblem
+  void rhs(double t, const double* x, double* dxdt, Partition part) override;
+  void roots(double t, const double* x, double* g) override;
+
+  void setup_schedule();
+  void setup_log_axes(Hdf5Log* log);
+  void process_instant(std::int64_t tick);
+  void advance_to(double t_stop);
+  void after_step(double t, bool is_zero_crossing);
+  void log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step);
+  void check_finite(double t) const;
+  std::string non_finite_block(const double* x) const;
+  void evaluate(const std::vector<int>& list, const Context& ctx);
+
+  Diagram& diagram_;
+  const Scenario& scenario_;
+  SolverSettings settings_;
+  TimeBase time_base_;
+  std::int64_t end_tick_ = 0;
+  std::unique_ptr<Integrator> integrator_;
+  std::string solver_description_;
+  std::vector<double> x_;  ///< engine copy of the continuous state (initial, or after events)
+  std::vector<double> root_values_;
+  std::vector<int> root_fired_;
+
+  std::vector<std::unique_ptr<RateGroup>> groups_;
+  std::vector<TimeEventSource> time_events_;
+  std::vector<std::unique_ptr<LogAxis>> axes_;
+  std::vector<int> group_of_block_;     ///< −1 when the block is not discrete
+  std::vector<char> hitting_;           ///< per block, during one instant
+  std::vector<int> commit_continuous_;  ///< needs_commit blocks with continuous rate
+  std::vector<int> fast_blocks_;        ///< mri: state blocks in the fast partition
+  std::vector<int> slow_blocks_;
+  std::vector<std::int64_t> extra_stops_;  ///< log window edges
+  bool one_step_ = false;
+  bool first_instant_ = true;
+  Hdf5Log* log_ = nullptr;
+  RunStatistics stats_;
+  std::function<void(double)> progress_;
+};
+
+}  // namespace piezosim

@@ -1,0 +1,512 @@
+// The HDF5 run file; see hdf5_log.hpp for the layout contract.
+//
+// Life cycle of the file:
+//   constructor  H5Fcreate (latest format, so that SWMR is possible) and /scenario
+//   begin()      every group, dataset, attribute and dimension scale, then H5Fstart_swmr_write.
+//                HDF5 1.10 forbids creating objects or attributes in SWMR mode, which is why the
+//                whole layout (including /meta with status = "running") exists before it.
+//   flush()      H5Dset_extent + hyperslab H5Dwrite per dataset, then H5Fflush. SWMR orders the
+//                metadata writes so that the file on disk is consistent after every flush.
+//   close()      flush, H5Fclose (clears the SWMR marks), reopen normally, /meta and /metrics.
+#include "output/hdf5_log.hpp"
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include <algorithm>
+#include <limits>
+#include <set>
+#include <type_traits>
+#include <utility>
+
+#include "framework/error.hpp"
+
+namespace piezosim {
+
+// H5Id (hdf5_handle.hpp) stores ids as int64_t and closers as int(int64_t) without <hdf5.h>.
+static_assert(std::is_same_v<hid_t, std::int64_t>, "H5Id assumes hid_t is int64_t (HDF5 >= 1.10)");
+static_assert(std::is_same_v<herr_t, int>, "H5Id assumes herr_t is int");
+
+namespace {
+
+/// Largest chunk of a signal dataset. kChunkRows rows of a wide signal would make chunks (and the
+/// chunk cache) needlessly large; halving keeps chunk_rows a divisor of kChunkRows, so the
+/// flush_if_full() writes stay chunk-aligned.
+constexpr std::size_t kMaxChunkBytes = std::size_t{1} << 20;
+
+/// Turns off HDF5's printing of its error stack on stderr: errors become exceptions carrying the
+/// same information instead. The setting is per thread in a thread-safe HDF5 build, so every
+/// entry point calls this (it is cheap) rather than relying on the thread that built the log.
+void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+/// The description of the innermost (first detected) entry of the HDF5 error stack, e.g.
+/// "unable to open file: name = '/x/run.h5', errno = 2, error message = 'No such file or
+/// directory'", which is the one that says what actually went wrong. Clears the stack.
+std::string hdf5_error_detail() {
+  struct Walk {
+    std::string innermost;
+    std::string api_function;
+  } walk;
+  // Upward walk: entry 0 is the innermost frame, the last one the public API function.
+  auto visit = [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
+    auto* w = static_cast<Walk*>(data);
+    if (n == 0 && e->desc != nullptr) w->innermost = e->desc;
+    if (e->func_name != nullptr) w->api_function = e->func_name;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &walk);
+  H5Eclear2(H5E_DEFAULT);
+  if (walk.innermost.empty()) return "no HDF5 error description";
+  if (walk.api_function.empty()) return walk.innermost;
+  return walk.api_function + ": " + walk.innermost;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw Error("HDF5 run file '" + path + "': " + what + " (" + hdf5_error_detail() + ")");
+}
+
+/// Misuse of the class (not an HDF5 failure): no HDF5 detail to add.
+[[noreturn]] void misuse(const std::string& path, const std::string& what) {
+  throw Error("HDF5 run file '" + path + "': " + what);
+}
+
+void check(herr_t status, const std::string& path, const std::string& what) {
+  if (status < 0) fail(path, what);
+}
+
+H5Id own(hid_t id, H5Id::CloseFn close, const std::string& path, const std::string& what) {
+  if (id < 0) fail(path, what);
+  return H5Id(id, close);
+}
+
+H5Id make_plist(hid_t cls, const std::string& path) {
+  return own(H5Pcreate(cls), H5Pclose, path, "cannot create a property list");
+}
+
+/// File access: the latest format is what SWMR requires (check-summed metadata, v2 object
+/// headers, extensible-array chunk indices). File locking is best effort so that the log still
+/// works on file systems without flock (some NFS / container mounts).
+H5Id make_fapl(const std::string& path) {
+  H5Id fapl = make_plist(H5P_FILE_ACCESS, path);
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), path,
+        "cannot select the latest file format");
+  check(H5Pset_file_locking(fapl.get(), true, true), path, "cannot configure file locking");
+  return fapl;
+}
+
+/// Creation property list without object modification times, so that the same run produces
+/// the same file bytes (times are the only run-dependent bytes HDF5 would otherwise add).
+H5Id make_untimed_plist(hid_t cls, const std::string& path) {
+  H5Id plist = make_plist(cls, path);
+  check(H5Pset_obj_track_times(plist.get(), false), path, "cannot disable object time tracking");
+  return plist;
+}
+
+H5Id make_utf8_string_type(const std::string& path) {
+  H5Id type = own(H5Tcopy(H5T_C_S1), H5Tclose, path, "cannot create a string type");
+  check(H5Tset_size(type.get(), H5T_VARIABLE), path, "cannot make a variable-length string type");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), path, "cannot make a UTF-8 string type");
+  return type;
+}
+
+H5Id make_scalar_space(const std::string& path) {
+  return own(H5Screate(H5S_SCALAR), H5Sclose, path, "cannot create a scalar dataspace");
+}
+
+/// `where` names the object in error messages, e.g. "/signals/motor/omega".
+void write_string_attribute(hid_t object, const std::string& where, const std::string& name,
+                            const std::string& value, const std::string& path) {
+  const std::string what = "attribute '" + name + "' of " + where;
+  H5Id type = make_utf8_string_type(path);
+  H5Id space = make_scalar_space(path);
+  H5Id attr = own(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                             H5P_DEFAULT),
+                  H5Aclose, path, "cannot create " + what);
+  const char* text = value.c_str();
+  check(H5Awrite(attr.get(), type.get(), &text), path, "cannot write " + what);
+  check(attr.reset(), path, "cannot close " + what);
+}
+
+template <typename T>
+void write_scalar_attribute(hid_t object, const std::string& where, const std::string& name,
+                            hid_t file_type, hid_t memory_type, T value, const std::string& path) {
+  const std::string what = "attribute '" + name + "' of " + where;
+  H5Id space = make_scalar_space(path);
+  H5Id attr = own(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                             H5P_DEFAULT),
+                  H5Aclose, path, "cannot create " + what);
+  check(H5Awrite(attr.get(), memory_type, &value), path, "cannot write " + what);
+  check(attr.reset(), path, "cannot close " + what);
+}
+
+H5Id create_group(hid_t parent, const std::string& name, const std::string& where, hid_t gcpl,
+                  const std::string& path) {
+  return own(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, path,
+             "cannot create group " + where);
+}
+
+/// Opens `name` in `parent` when it exists, else creates it.
+H5Id open_or_create_group(hid_t parent, const std::string& name, const std::string& where,
+                          hid_t gcpl, const std::string& path) {
+  const htri_t exists = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
+  if (exists < 0) fail(path, "cannot look up " + where);
+  if (exists > 0) {
+    return own(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), H5Gclose, path,
+               "cannot open group " + where);
+  }
+  return create_group(parent, name, where, gcpl, path);
+}
+
+/// Group and dataset names become HDF5 link names: '/' would silently create a deeper path and
+/// "." names the parent itself, so both are refused with a message naming the culprit.
+void check_name(const std::string& name, const std::string& role, const std::string& path) {
+  if (name.empty() || name == "." || name.find('/') != std::string::npos) {
+    misuse(path, "invalid " + role + " name '" + name + "' (must be non-empty, not '.', no '/')");
+  }
+}
+
+std::string signal_where(const LoggedSignal& s) { return "/signals/" + s.block + "/" + s.port; }
+
+/// Rows per chunk for a signal of `width` columns: kChunkRows, halved while the chunk is over
+/// kMaxChunkBytes (never below one row).
+hsize_t chunk_rows_for(int width) {
+  std::size_t rows = Hdf5Log::kChunkRows;
+  const std::size_t row_bytes = static_cast<std::size_t>(width) * sizeof(double);
+  while (rows > 1 && rows * row_bytes > kMaxChunkBytes) rows /= 2;
+  return rows;
+}
+
+/// Dataset creation for an appendable float64 dataset: chunked, no times, NaN fill. The NaN fill
+/// makes a row that was counted in the extent but whose data never reached the disk (a kill in
+/// the middle of a flush) read as NaN instead of a plausible-looking 0.
+H5Id make_append_dcpl(int rank, const hsize_t* chunk, const std::string& path) {
+  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path);
+  check(H5Pset_chunk(dcpl.get(), rank, chunk), path, "cannot set the chunk size");
+  const double fill = std::numeric_limits<double>::quiet_NaN();
+  check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &fill), path, "cannot set fill value");
+  return dcpl;
+}
+
+/// Dataset access: a chunk cache of two chunks. One flush writes at most kChunkRows rows, which
+/// touch at most two chunks when flushes are not chunk-aligned (an explicit flush()); the default
+/// 1 MiB per dataset would keep up to 1 MiB of stale chunks alive for every logged signal.
+H5Id make_append_dapl(std::size_t chunk_bytes, const std::string& path) {
+  H5Id dapl = make_plist(H5P_DATASET_ACCESS, path);
+  check(H5Pset_chunk_cache(dapl.get(), 13, 2 * chunk_bytes, 1.0), path,
+        "cannot set the chunk cache");
+  return dapl;
+}
+
+/// Appends `rows` rows of `width` doubles from `data` at row `first` of a 1-D (width 0) or 2-D
+/// dataset: extend, select the new rows in the file, write.
+void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
+                 const double* data, const std::string& where, const std::string& path) {
+  const hsize_t new_dims[2] = {first + rows, width};
+  check(H5Dset_extent(dataset, new_dims), path, "cannot extend " + where);
+  H5Id file_space =
+      own(H5Dget_space(dataset), H5Sclose, path, "cannot get the dataspace of " + where);
+  const hsize_t start[2] = {first, 0};
+  const hsize_t count[2] = {rows, width};
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
+        path, "cannot select rows in " + where);
+  H5Id memory_space = own(H5Screate_simple(rank, count, nullptr), H5Sclose, path,
+                          "cannot create a memory dataspace for " + where);
+  check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT,
+                 data),
+        path, "cannot write rows to " + where);
+}
+
+}  // namespace
+
+Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
+    : path_(path), scenario_text_(scenario_text) {
+  silence_hdf5_errors();
+  H5Id fapl = make_fapl(path_);
+  // A file creation list is also a group creation list (for the root group): no times there too.
+  H5Id fcpl = make_untimed_plist(H5P_FILE_CREATE, path_);
+  file_ = own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose, path_,
+              "cannot create file");
+
+  H5Id type = make_utf8_string_type(path_);
+  H5Id space = make_scalar_space(path_);
+  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path_);
+  H5Id dataset = own(H5Dcreate2(file_.get(), "scenario", type.get(), space.get(), H5P_DEFAULT,
+                                dcpl.get(), H5P_DEFAULT),
+                     H5Dclose, path_, "cannot create /scenario");
+  const char* text = scenario_text_.c_str();
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), path_,
+        "cannot write /scenario");
+  check(dataset.reset(), path_, "cannot close /scenario");
+}
+
+Hdf5Log::~Hdf5Log() {
+  if (closed_) return;
+  closed_ = true;
+  try {
+    // Datasets are only created when the engine got as far as begin(): a log abandoned before
+    // that is closed as is, with its /meta saying why it holds no signals.
+    finish({{"status", MetaValue::of(std::string("incomplete"))}}, {}, /*make_layout=*/false);
+  } catch (...) {
+    // A destructor must not throw; the members' H5Id destructors still release every id.
+  }
+}
+
+int Hdf5Log::add_time_axis(const std::string& name) {
+  if (begun_ || closed_) misuse(path_, "add_time_axis('" + name + "') after begin()");
+  check_name(name, "time axis", path_);
+  for (const auto& a : axes_) {
+    if (a.name == name) misuse(path_, "time axis '" + name + "' declared twice");
+  }
+  Axis axis;
+  axis.name = name;
+  axes_.push_back(std::move(axis));
+  return static_cast<int>(axes_.size() - 1);
+}
+
+int Hdf5Log::add_signal(const LoggedSignal& signal) {
+  const std::string where = signal_where(signal);
+  if (begun_ || closed_) misuse(path_, "add_signal(" + where + ") after begin()");
+  check_name(signal.block, "block", path_);
+  check_name(signal.port, "port", path_);
+  if (signal.width < 1) {
+    misuse(path_, where + " has width " + std::to_string(signal.width) + " (must be >= 1)");
+  }
+  if (signal.time_axis < 0 || static_cast<std::size_t>(signal.time_axis) >= axes_.size()) {
+    misuse(path_, where + " refers to time axis " + std::to_string(signal.time_axis) + ", but " +
+                      std::to_string(axes_.size()) + " axes are declared");
+  }
+  for (const auto& s : signals_) {
+    if (s.info.block == signal.block && s.info.port == signal.port) {
+      misuse(path_, "signal " + where + " declared twice");
+    }
+  }
+  Signal s;
+  s.info = signal;
+  signals_.push_back(std::move(s));
+  return static_cast<int>(signals_.size() - 1);
+}
+
+void Hdf5Log::begin() {
+  if (begun_) misuse(path_, "begin() called twice");
+  if (closed_) misuse(path_, "begin() after close()");
+  create_layout();
+}
+
+void Hdf5Log::create_layout() {
+  silence_hdf5_errors();
+  const hid_t file = file_.get();
+  H5Id gcpl = make_untimed_plist(H5P_GROUP_CREATE, path_);
+
+  H5Id time_group = create_group(file, "time", "/time", gcpl.get(), path_);
+  for (auto& axis : axes_) {
+    const std::string where = "/time/" + axis.name;
+    const hsize_t dims[1] = {0};
+    const hsize_t max_dims[1] = {H5S_UNLIMITED};
+    const hsize_t chunk[1] = {kChunkRows};
+    H5Id space = own(H5Screate_simple(1, dims, max_dims), H5Sclose, path_,
+                     "cannot create the dataspace of " + where);
+    H5Id dcpl = make_append_dcpl(1, chunk, path_);
+    H5Id dapl = make_append_dapl(kChunkRows * sizeof(double), path_);
+    axis.dataset = own(H5Dcreate2(time_group.get(), axis.name.c_str(), H5T_IEEE_F64LE,
+                                  space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
+                       H5Dclose, path_, "cannot create " + where);
+    check(H5DSset_scale(axis.dataset.get(), axis.name.c_str()), path_,
+          "cannot make " + where + " a dimension scale");
+    write_string_attribute(axis.dataset.get(), where, "unit", "s", path_);
+  }
+
+  H5Id signals_group = create_group(file, "signals", "/signals", gcpl.get(), path_);
+  std::map<std::string, H5Id> block_groups;
+  for (auto& signal : signals_) {
+    const LoggedSignal& info = signal.info;
+    const std::string where = signal_where(info);
+    auto group = block_groups.find(info.block);
+    if (group == block_groups.end()) {
+      group = block_groups
+                  .emplace(info.block, create_group(signals_group.get(), info.block,
+                                                    "/signals/" + info.block, gcpl.get(), path_))
+                  .first;
+    }
+    const auto width = static_cast<hsize_t>(info.width);
+    const hsize_t dims[2] = {0, width};
+    const hsize_t max_dims[2] = {H5S_UNLIMITED, width};
+    const hsize_t chunk[2] = {chunk_rows_for(info.width), width};
+    H5Id space = own(H5Screate_simple(2, dims, max_dims), H5Sclose, path_,
+                     "cannot create the dataspace of " + where);
+    H5Id dcpl = make_append_dcpl(2, chunk, path_);
+    H5Id dapl = make_append_dapl(chunk[0] * chunk[1] * sizeof(double), path_);
+    signal.dataset = own(H5Dcreate2(group->second.get(), info.port.c_str(), H5T_IEEE_F64LE,
+                                    space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
+                         H5Dclose, path_, "cannot create " + where);
+    const hid_t ds = signal.dataset.get();
+    write_string_attribute(ds, where, "unit", info.unit, path_);
+    write_string_attribute(ds, where, "block_type", info.block_type, path_);
+    write_scalar_attribute(ds, where, "sample_period", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                           info.sample_period, path_);
+    const Axis& axis = axes_[static_cast<std::size_t>(info.time_axis)];
+    check(H5DSattach_scale(ds, axis.dataset.get(), 0), path_,
+          "cannot attach /time/" + axis.name + " to " + where);
+    check(H5DSset_label(ds, 0, "time"), path_, "cannot label dimension 0 of " + where);
+    check(H5DSset_label(ds, 1, "component"), path_, "cannot label dimension 1 of " + where);
+  }
+
+  // /meta and /metrics exist from the start, since nothing can be created once in SWMR mode:
+  // a killed run leaves status = "running"; close() replaces it.
+  H5Id meta_group = create_group(file, "meta", "/meta", gcpl.get(), path_);
+  write_string_attribute(meta_group.get(), "/meta", "status", "running", path_);
+  H5Id metrics_group = create_group(file, "metrics", "/metrics", gcpl.get(), path_);
+
+  // Groups may stay open across H5Fstart_swmr_write, but closing them first keeps the only open
+  // objects the datasets we append to.
+  block_groups.clear();
+  check(signals_group.reset(), path_, "cannot close /signals");
+  check(time_group.reset(), path_, "cannot close /time");
+  check(meta_group.reset(), path_, "cannot close /meta");
+  check(metrics_group.reset(), path_, "cannot close /metrics");
+
+  check(H5Fstart_swmr_write(file), path_, "cannot start SWMR write mode");
+
+  // Reserving now makes append_time()/append_row() allocation-free as long as the engine calls
+  // flush_if_full() after each instant (rows appended before begin() are kept).
+  for (auto& axis : axes_) axis.buffer.reserve(std::max(axis.buffer.size(), kChunkRows));
+  for (auto& signal : signals_) {
+    const std::size_t chunk_values = kChunkRows * static_cast<std::size_t>(signal.info.width);
+    signal.buffer.reserve(std::max(signal.buffer.size(), chunk_values));
+  }
+  begun_ = true;
+}
+
+void Hdf5Log::write_buffers() {
+  // Every signal must have exactly one row per time value of its axis; a mismatch is an engine
+  // bug that would silently misalign data and time, so it is refused before anything is written.
+  for (const auto& signal : signals_) {
+    const Axis& axis = axes_[static_cast<std::size_t>(signal.info.time_axis)];
+    const auto width = static_cast<std::size_t>(signal.info.width);
+    const std::uint64_t signal_rows = signal.rows_written + signal.buffer.size() / width;
+    const std::uint64_t axis_rows = axis.rows_written + axis.buffer.size();
+    if (signal.buffer.size() % width != 0 || signal_rows != axis_rows) {
+      misuse(path_, "cannot flush " + signal_where(signal.info) + ": it has " +
+                        std::to_string(signal.buffer.size() / width) + "+" +
+                        std::to_string(signal.buffer.size() % width) + "/" +
+                        std::to_string(width) + " rows buffered and " +
+                        std::to_string(signal.rows_written) + " written, but its time axis /time/" +
+                        axis.name + " has " + std::to_string(axis_rows) + " rows");
+    }
+  }
+  // Signals before time axes: a reader that trusts the time axis length then only sees rows
+  // whose signal data was handed to HDF5 first.
+  for (auto& signal : signals_) {
+    if (signal.buffer.empty()) continue;
+    const auto width = static_cast<std::size_t>(signal.info.width);
+    const std::size_t rows = signal.buffer.size() / width;
+    append_rows(signal.dataset.get(), 2, width, signal.rows_written, rows, signal.buffer.data(),
+                signal_where(signal.info), path_);
+    signal.rows_written += rows;
+    signal.buffer.clear();  // keeps the capacity
+  }
+  for (auto& axis : axes_) {
+    if (axis.buffer.empty()) continue;
+    const std::size_t rows = axis.buffer.size();
+    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, axis.buffer.data(),
+                "/time/" + axis.name, path_);
+    axis.rows_written += rows;
+    axis.buffer.clear();
+  }
+}
+
+void Hdf5Log::flush() {
+  if (!begun_) misuse(path_, "flush() before begin()");
+  if (closed_) misuse(path_, "flush() after close()");
+  silence_hdf5_errors();
+  write_buffers();
+  check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), path_, "cannot flush file");
+}
+
+void Hdf5Log::close(const std::map<std::string, MetaValue>& meta,
+                    const std::vector<MetricValue>& metrics) {
+  // A second call is a no-op rather than an error, so that an engine can call close() again on
+  // its failure path after a first close() threw, without masking the original exception.
+  if (closed_) return;
+  closed_ = true;  // also on failure: the destructor must not retry a close that threw
+  std::map<std::string, MetaValue> full_meta = meta;
+  // "complete" only says the writer finished the file; the engine is expected to pass its own
+  // status (e.g. the run outcome), which takes precedence.
+  full_meta.emplace("status", MetaValue::of(std::string("complete")));
+  finish(full_meta, metrics, /*make_layout=*/true);
+}
+
+void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
+                     const std::vector<MetricValue>& metrics, bool make_layout) {
+  silence_hdf5_errors();
+  // The layout contract holds even for a run that never got to begin() (0 rows everywhere).
+  if (!begun_ && make_layout) create_layout();
+  if (begun_) {
+    write_buffers();
+  }
+  // Close every dataset before the file; the default (weak) close degree would otherwise keep
+  // the file open behind H5Fclose and the reopen below would fail on the SWMR lock.
+  for (auto& axis : axes_) check(axis.dataset.reset(), path_, "cannot close /time/" + axis.name);
+  for (auto& signal : signals_) {
+    check(signal.dataset.reset(), path_, "cannot close " + signal_where(signal.info));
+  }
+  check(file_.reset(), path_, "cannot close file");
+
+  // Reopen without SWMR: attributes and new datasets can only be created outside SWMR mode.
+  H5Id fapl = make_fapl(path_);
+  H5Id file = own(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose, path_,
+                  "cannot reopen file to write /meta and /metrics");
+  H5Id gcpl = make_untimed_plist(H5P_GROUP_CREATE, path_);
+
+  H5Id meta_group = open_or_create_group(file.get(), "meta", "/meta", gcpl.get(), path_);
+  for (const auto& [name, value] : meta) {
+    // begin() wrote status = "running"; replace it (and anything else re-set) wholesale.
+    const htri_t exists = H5Aexists(meta_group.get(), name.c_str());
+    if (exists < 0) fail(path_, "cannot look up attribute '" + name + "' of /meta");
+    if (exists > 0) {
+      check(H5Adelete(meta_group.get(), name.c_str()), path_,
+            "cannot replace attribute '" + name + "' of /meta");
+    }
+    switch (value.kind) {
+      case MetaValue::Kind::kNumber:
+        write_scalar_attribute(meta_group.get(), "/meta", name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                               value.number, path_);
+        break;
+      case MetaValue::Kind::kInteger:
+        write_scalar_attribute(meta_group.get(), "/meta", name, H5T_STD_I64LE, H5T_NATIVE_INT64,
+                               value.integer, path_);
+        break;
+      case MetaValue::Kind::kString:
+        write_string_attribute(meta_group.get(), "/meta", name, value.text, path_);
+        break;
+    }
+  }
+  check(meta_group.reset(), path_, "cannot close /meta");
+
+  H5Id metrics_group = open_or_create_group(file.get(), "metrics", "/metrics", gcpl.get(), path_);
+  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path_);
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& metric : metrics) {
+    check_name(metric.block, "metric block", path_);
+    check_name(metric.name, "metric", path_);
+    const std::string block_where = "/metrics/" + metric.block;
+    const std::string where = block_where + "/" + metric.name;
+    if (!seen.emplace(metric.block, metric.name).second) {
+      misuse(path_, "metric " + where + " given twice");
+    }
+    H5Id block_group =
+        open_or_create_group(metrics_group.get(), metric.block, block_where, gcpl.get(), path_);
+    H5Id space = make_scalar_space(path_);
+    H5Id dataset = own(H5Dcreate2(block_group.get(), metric.name.c_str(), H5T_IEEE_F64LE,
+                                  space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                       H5Dclose, path_, "cannot create " + where);
+    check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                   &metric.value),
+          path_, "cannot write " + where);
+    write_string_attribute(dataset.get(), where, "unit", metric.unit, path_);
+    check(dataset.reset(), path_, "cannot close " + where);
+  }
+  check(metrics_group.reset(), path_, "cannot close /metrics");
+  check(file.reset(), path_, "cannot close file after writing /meta and /metrics");
+}
+
+}  // namespace piezosim
