@@ -49,8 +49,8 @@ std::unique_ptr<Diagram> Diagram::build(const Scenario& sc) {
   auto d = std::make_unique<Diagram>();
   d->create_blocks(sc);
   d->connect(sc);
-  d->infer_widths(sc);
   d->order_blocks(sc);
+  d->infer_widths(sc);
   d->propagate_rates();
   d->make_lists();
   d->allocate();
@@ -156,61 +156,99 @@ void Diagram::connect(const Scenario& sc) {
 }
 
 void Diagram::infer_widths(const Scenario&) {
+  // Widths flow along connections: a block is finalised once its inputs' widths are known.
+  // On a loop of blocks whose widths all follow their inputs (a gain fed back through a
+  // delay), no block is ever ready; then the first block with some known input takes that
+  // width for its unknown ones, and the guess is checked like any connection at the end.
   std::vector<bool> done(nodes_.size(), false);
-  const auto output_width = [&](int b, int port) {
-    return nodes_[b].block->outputs()[static_cast<std::size_t>(port)].width;
+  const auto driver_width = [&](std::size_t i, std::size_t p) {
+    const auto& node = nodes_[i];
+    return nodes_[static_cast<std::size_t>(node.drivers[p])]
+        .block->outputs()[static_cast<std::size_t>(node.driver_ports[p])]
+        .width;
   };
-  bool progress = true;
-  while (progress) {
-    progress = false;
+  const auto finalize = [&](std::size_t i, int guess) {
+    Block& b = *nodes_[i].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      int w = driver_width(i, p);
+      if (w == kInferredWidth) w = guess;
+      auto& in = b.mutable_inputs()[p];
+      if (in.width == kInferredWidth) in.width = w;
+    }
+    try {
+      b.finalize_widths();
+    } catch (const ParameterError& pe) {
+      throw ScenarioError(nodes_[i].entry->where,
+                          "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
+                          pe.hint().empty() ? "check the widths of the signals it is fed"
+                                            : pe.hint());
+    }
+    for (const auto& o : b.outputs()) {
+      if (o.width <= 0) {
+        throw ScenarioError(nodes_[i].entry->where,
+                            "block '" + b.name() + "': output '" + o.name +
+                                "' has no width after inference",
+                            "check the block's width parameters");
+      }
+    }
+    done[i] = true;
+  };
+  std::size_t remaining = nodes_.size();
+  while (remaining > 0) {
+    bool progress = false;
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       if (done[i]) continue;
-      Block& b = *nodes_[i].block;
       bool ready = true;
-      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-        if (output_width(nodes_[i].drivers[p], nodes_[i].driver_ports[p]) == kInferredWidth) {
+      for (std::size_t p = 0; p < nodes_[i].block->inputs().size(); ++p) {
+        const int w = driver_width(i, p);
+        // An input of fixed width does not wait for its driver: the check below covers it.
+        if (w == kInferredWidth && nodes_[i].block->inputs()[p].width == kInferredWidth) {
           ready = false;
         }
       }
       if (!ready) continue;
-      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-        const int w = output_width(nodes_[i].drivers[p], nodes_[i].driver_ports[p]);
-        auto& in = b.mutable_inputs()[p];
-        if (in.width != kInferredWidth && in.width != w) {
-          const Connection* c = input_connections_[i][p];
-          throw ScenarioError(c->input.where,
-                              "width mismatch: input '" + c->input.str() + "' has width " +
-                                  std::to_string(in.width) + " but '" + c->output.str() +
-                                  "' has width " + std::to_string(w),
-                              "connect a signal of width " + std::to_string(in.width) +
-                                  ", or use math.demux / math.mux to split or join signals");
-        }
-        in.width = w;
-      }
-      try {
-        b.finalize_widths();
-      } catch (const ParameterError& pe) {
-        throw ScenarioError(nodes_[i].entry->where,
-                            "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
-                            pe.hint());
-      }
-      for (const auto& o : b.outputs()) {
-        if (o.width <= 0) {
-          throw ScenarioError(nodes_[i].entry->where,
-                              "block '" + b.name() + "': output '" + o.name +
-                                  "' has no width after inference");
-        }
-      }
-      done[i] = true;
+      finalize(i, kInferredWidth);
+      --remaining;
       progress = true;
+    }
+    if (progress) continue;
+    bool guessed = false;
+    for (std::size_t i = 0; i < nodes_.size() && !guessed; ++i) {
+      if (done[i]) continue;
+      for (std::size_t p = 0; p < nodes_[i].block->inputs().size() && !guessed; ++p) {
+        const int w = driver_width(i, p);
+        if (w != kInferredWidth) {
+          finalize(i, w);
+          --remaining;
+          guessed = true;
+        }
+      }
+    }
+    if (!guessed) {
+      for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        if (!done[i]) {
+          throw ScenarioError(
+              nodes_[i].entry->where,
+              "cannot infer the port widths of block '" + nodes_[i].block->name() +
+                  "': it sits on a loop of blocks whose widths all follow their inputs",
+              "give one block on the loop a fixed width (e.g. a plant or a mux)");
+        }
+      }
     }
   }
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    if (!done[i]) {
-      throw ScenarioError(nodes_[i].entry->where,
-                          "cannot infer the port widths of block '" + nodes_[i].block->name() +
-                              "': it sits on a loop of blocks whose widths all follow their inputs",
-                          "give one block on the loop a fixed width (e.g. a plant or a mux)");
+    const Block& b = *nodes_[i].block;
+    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      const int w = driver_width(i, p);
+      if (b.inputs()[p].width != w) {
+        const Connection* c = input_connections_[i][p];
+        throw ScenarioError(c->input.where,
+                            "width mismatch: input '" + c->input.str() + "' has width " +
+                                std::to_string(b.inputs()[p].width) + " but '" + c->output.str() +
+                                "' has width " + std::to_string(w),
+                            "connect a signal of width " + std::to_string(b.inputs()[p].width) +
+                                ", or use math.demux / math.mux to split or join signals");
+      }
     }
   }
 }

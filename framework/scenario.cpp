@@ -36,7 +36,8 @@ struct Reader {
 
   [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
                          const std::string& hint = {}) const {
-    throw ScenarioError(where, what, hint);
+    throw ScenarioError(where, what,
+                        hint.empty() ? "docs/user-guide.md describes the scenario format" : hint);
   }
 };
 
@@ -87,7 +88,10 @@ double read_number(const Reader& r, const toml::node& n, const std::string& key)
 
 double read_positive(const Reader& r, const toml::node& n, const std::string& key) {
   const double v = read_number(r, n, key);
-  if (!(v > 0)) r.fail(r.at(n), "'" + key + "' must be > 0, got " + std::to_string(v));
+  if (!(v > 0)) {
+    r.fail(r.at(n), "'" + key + "' must be > 0, got " + std::to_string(v),
+           "write a positive number");
+  }
   return v;
 }
 
@@ -114,14 +118,18 @@ Rational read_time(const Reader& r, const toml::node& n, const std::string& key,
            "write a number (50e-6) or an exact fraction string (\"1/3000\")");
   }
   if (!allow_zero && value->is_zero()) {
-    r.fail(r.at(n), "'" + key + "' must be > 0, got 0");
+    r.fail(r.at(n), "'" + key + "' must be > 0, got 0",
+           "a duration or period must be positive, in seconds");
   }
   return *value;
 }
 
 std::string read_string(const Reader& r, const toml::node& n, const std::string& key) {
   const auto* s = n.as_string();
-  if (s == nullptr) r.fail(r.at(n), "'" + key + "' must be a string, got " + toml_type_name(n));
+  if (s == nullptr) {
+    r.fail(r.at(n), "'" + key + "' must be a string, got " + toml_type_name(n),
+           "write it in double quotes");
+  }
   return s->get();
 }
 

@@ -376,6 +376,32 @@ void Hdf5Log::create_layout() {
   begun_ = true;
 }
 
+void Hdf5Log::drop_partial_instant() {
+  std::vector<std::uint64_t> complete(axes_.size());
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    complete[i] = axes_[i].rows_written + axes_[i].buffer.size();
+  }
+  for (const auto& signal : signals_) {
+    auto& rows = complete[static_cast<std::size_t>(signal.info.time_axis)];
+    const auto width = static_cast<std::size_t>(signal.info.width);
+    rows = std::min<std::uint64_t>(rows, signal.rows_written + signal.buffer.size() / width);
+  }
+  // Only one row of excess is an interrupted instant; more is an engine bug, which is left for
+  // write_buffers() to report rather than silently discarding data.
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    auto& buffer = axes_[i].buffer;
+    const std::uint64_t excess = axes_[i].rows_written + buffer.size() - complete[i];
+    if (excess == 1 && !buffer.empty()) buffer.pop_back();
+  }
+  for (auto& signal : signals_) {
+    const auto width = static_cast<std::size_t>(signal.info.width);
+    auto& buffer = signal.buffer;
+    const std::uint64_t rows = signal.rows_written + buffer.size() / width;
+    const std::uint64_t excess = rows - complete[static_cast<std::size_t>(signal.info.time_axis)];
+    if (excess == 1 && buffer.size() >= width) buffer.resize(buffer.size() - width);
+  }
+}
+
 void Hdf5Log::write_buffers() {
   // Every signal must have exactly one row per time value of its axis; a mismatch is an engine
   // bug that would silently misalign data and time, so it is refused before anything is written.
@@ -441,6 +467,7 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
   // The layout contract holds even for a run that never got to begin() (0 rows everywhere).
   if (!begun_ && make_layout) create_layout();
   if (begun_) {
+    drop_partial_instant();
     write_buffers();
   }
   // Close every dataset before the file; the default (weak) close degree would otherwise keep

@@ -56,7 +56,7 @@ class Hdf5Log {
  public:
   /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
   Hdf5Log(const std::string& path, const std::string& scenario_text);
-  ~Hdf5Log();  ///< closes if still open (never throws)
+  ~Hdf5Log();  ///< closes if still open, with /meta status = "incomplete" (never throws)
   Hdf5Log(const Hdf5Log&) = delete;
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
@@ -82,9 +82,12 @@ class Hdf5Log {
       if (a.buffer.size() >= kChunkRows) { flush(); return; }
     }
   }
-  /// Writes buffered rows to the file and flushes it.
+  /// Writes buffered rows to the file and flushes it. @throws Error if a signal's row count
+  /// differs from its time axis'.
   void flush();
-  /// Flushes, then reopens to write /meta attributes and /metrics. Safe to call once.
+  /// Flushes, then reopens to write /meta attributes and /metrics. /meta gets status = "complete"
+  /// unless `meta` has its own "status". Rows of an instant that did not reach every signal of its
+  /// axis (one interrupted instant) are dropped. Calls after the first do nothing.
   void close(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics);
 
   const std::string& path() const { return path_; }
@@ -107,6 +110,9 @@ class Hdf5Log {
 
   /// begin() without its state checks (close() uses it for a log that was never begun).
   void create_layout();
+  /// Drops the rows of one instant that did not reach every dataset of its axis (an exception
+  /// between append_time() and the last append_row()), so that close() can still succeed.
+  void drop_partial_instant();
   /// Extends every dataset by its buffered rows and writes them (no H5Fflush).
   void write_buffers();
   /// Shared by close() and the destructor: flush, close, reopen, /meta and /metrics.

@@ -1,5 +1,7 @@
 // ark: ARKODE ARKStep, fully implicit (SDIRK, L-stable) with Newton iterations on a dense direct
 // linear solver and a difference-quotient Jacobian — for stiff problems.
+#include <limits>
+
 #include <arkode/arkode_arkstep.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -31,6 +33,13 @@ class ArkIntegrator final : public sundials::ArkodeIntegrator {
     // No Jacobian function is set: ARKODE's difference quotients use the RHS.
     check(ARKStepSetLinearSolver(mem_.get(), linear_solver_.get(), matrix_.get()),
           "ARKStepSetLinearSolver", ARKStepGetLinReturnFlagName);
+    // By default ARKStep keeps the Newton matrix I - γJ until γ (∝ h) changes by 20 %. With a
+    // good Jacobian its convergence-rate estimate then accepts the first Newton iterate, whose
+    // error (∝ the change of γ) the embedded error estimate cannot see: a last step shortened
+    // onto t_stop by 8 % put a 1e-5 error into x' = -x at rtol = 1e-8. Rebuilding the matrix on
+    // any change of γ reuses the stored Jacobian (no RHS calls), costing one small LU.
+    check(ARKStepSetDeltaGammaMax(mem_.get(), std::numeric_limits<double>::min()),
+          "ARKStepSetDeltaGammaMax", ARKStepGetReturnFlagName);
     description_ = std::string("ARKStep implicit (SUNDIALS ") + sundials_compat::kVersion +
                    "), SDIRK 4(3) [ARKODE_SDIRK_5_3_4], Newton + dense LU, difference-quotient "
                    "Jacobian, rtol=" +

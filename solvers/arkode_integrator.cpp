@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "framework/error.hpp"
+#include "solvers/zero_crossing.hpp"
 
 namespace piezosim::sundials {
 
@@ -16,7 +17,10 @@ ArkodeIntegrator::ArkodeIntegrator(OdeProblem& problem, int size, int root_count
       root_count_(root_count),
       root_directions_(root_directions.empty() ? std::vector<int>(root_count, 0)
                                                : root_directions),
-      root_info_(root_count, 0) {
+      root_info_(root_count, 0),
+      slope_(size),
+      g_before_(root_count),
+      g_after_(root_count) {
   callbacks_.problem = &problem;
   callbacks_.size = size;
 }
@@ -79,6 +83,9 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
   double t_internal = t_;
   check(api_.get_current_time(driven_mem_, &t_internal), api_.get_current_time_name, api_.flag_name);
   const bool covered = t_stop <= t_internal;
+  const double sliver = kSliverUlps * std::numeric_limits<double>::epsilon() *
+                        std::max(std::abs(t_), std::abs(t_stop));
+  if (!covered && t_stop - t_ <= sliver) return bridge(t_stop);
   if (!covered) {
     check(api_.set_stop_time(driven_mem_, t_stop), api_.set_stop_time_name, api_.flag_name);
   }
@@ -91,6 +98,7 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
     t_ = t_ret;  // on failure ARKODE returns its last good point; the state matches it
     callbacks_.rethrow_pending();
     if (flag < 0) throw_solver_error(flag, api_.evolve_name, t_ret, errors_, api_.flag_name);
+    check_finite(api_.evolve_name);
 
     switch (flag) {
       case ARK_ROOT_RETURN:
@@ -117,6 +125,45 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
   }
 }
 
+void ArkodeIntegrator::check_finite(const char* call) const {
+  // Fixed slow steps (mri) have no error test that would reject a NaN; ERKStep/ARKStep reject
+  // it, but a "successful" non-finite state must never reach the engine.
+  const double* y = N_VGetArrayPointer(y_.get());
+  for (int i = 0; i < size_; ++i) {
+    if (!std::isfinite(y[i])) {
+      throw SolverError(t_, call, "NONFINITE_STATE",
+                        "state entry " + std::to_string(i) + " is " + std::to_string(y[i]));
+    }
+  }
+}
+
+AdvanceOutcome ArkodeIntegrator::bridge(double t_stop) {
+  double* y = N_VGetArrayPointer(y_.get());
+  OdeProblem& problem = *callbacks_.problem;
+  if (root_count_ > 0) problem.roots(t_, y, g_before_.data());
+  problem.rhs(t_, y, slope_.data(), Partition::kAll);
+  ++bridge_rhs_evals_;
+  // Over a few hundred ulps of time the Euler error (dt² |x''| / 2) is far below any tolerance.
+  const double dt = t_stop - t_;
+  for (int i = 0; i < size_; ++i) y[i] += dt * slope_[i];
+  check_finite("explicit Euler bridge");
+  errors_.clear();
+  check(api_.reset(driven_mem_, t_stop, y_.get()), api_.reset_name, api_.flag_name);
+  t_ = t_stop;
+  if (root_count_ == 0) return AdvanceOutcome::kReachedStop;
+
+  // The restart forgets the signs before it, so the crossing test is done here.
+  problem.roots(t_stop, y, g_after_.data());
+  bool fired = false;
+  for (int i = 0; i < root_count_; ++i) {
+    root_info_[i] = zero_crossing(root_directions_[i], g_before_[i], g_after_[i]);
+    fired = fired || root_info_[i] != 0;
+  }
+  if (!fired) return AdvanceOutcome::kReachedStop;
+  ++root_events_;
+  return AdvanceOutcome::kRoot;
+}
+
 void ArkodeIntegrator::root_info(int* fired) const {
   std::copy(root_info_.begin(), root_info_.end(), fired);
 }
@@ -124,6 +171,7 @@ void ArkodeIntegrator::root_info(int* fired) const {
 SolverStats ArkodeIntegrator::stats() const {
   SolverStats s;
   module_stats(s);
+  s.rhs_evals += bridge_rhs_evals_;
   s.root_events = root_events_;
   s.resets = resets_;
   return s;

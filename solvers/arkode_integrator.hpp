@@ -11,9 +11,16 @@
 //  - reset(t, x) reinitialises the stepper (no step size, error or FSAL history survives) and
 //    re-evaluates the zero-crossing functions at t; a function that is exactly zero there stays
 //    quiet until it moves away from zero.
-//  - on a SolverError, time()/state() are the last point ARKODE reached successfully.
+//  - an interval shorter than kSliverUlps ulps of t is not handed to ARKODE (a fresh start
+//    refuses it as ARK_TOO_CLOSE, and MRIStep's inner stages would have zero length): it is
+//    bridged by one explicit Euler step plus a silent *Reset at t_stop, with zero crossings
+//    checked between its ends (such a kRoot is reported at time() == t_stop).
+//  - on a SolverError or a rethrown exception, state() is ARKODE's last accepted state, time()
+//    the time ARKODE reported with the failure (which can be a stage time inside the failed
+//    step); reset() before advancing again.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "solvers/integrator.hpp"
@@ -65,6 +72,9 @@ struct StepperApi {
 
 class ArkodeIntegrator : public Integrator {
  public:
+  /// Intervals up to this many ulps of max(|t|, |t_stop|) are bridged without ARKODE.
+  static constexpr double kSliverUlps = 1024.0;
+
   void initialize(double t0, const double* x0) override;
   void reset(double t, const double* x) override;
   AdvanceOutcome advance(double t_stop, bool one_step) override;
@@ -102,8 +112,10 @@ class ArkodeIntegrator : public Integrator {
   CallbackData callbacks_;
 
  private:
-  AdvanceOutcome finish(int flag, double t_ret, double t_stop);
   void reinit(double t, const double* x);
+  AdvanceOutcome bridge(double t_stop);
+  /// Throws SolverError (flag NONFINITE_STATE) if the state holds a NaN or an infinity.
+  void check_finite(const char* call) const;
 
   StepperApi api_;
   void* driven_mem_ = nullptr;
@@ -111,10 +123,15 @@ class ArkodeIntegrator : public Integrator {
   int root_count_;
   std::vector<int> root_directions_;
   std::vector<int> root_info_;
+  // bridge() work space, allocated once.
+  std::vector<double> slope_;
+  std::vector<double> g_before_;
+  std::vector<double> g_after_;
   double t_ = 0.0;
   bool initialized_ = false;
   long root_events_ = 0;
   long resets_ = 0;
+  long bridge_rhs_evals_ = 0;
 };
 
 }  // namespace piezosim::sundials

@@ -433,6 +433,35 @@ TEST_CASE("Hdf5Log: the destructor closes an unclosed log with status incomplete
   CHECK(string_attribute(meta.get(), "status") == "incomplete");
 }
 
+TEST_CASE("Hdf5Log: an instant interrupted by an exception is dropped on close") {
+  constexpr std::size_t kRows = Hdf5Log::kChunkRows + 10;
+  for (const bool use_destructor : {false, true}) {
+    CAPTURE(use_destructor);
+    TempDir dir;
+    const std::string path = dir.file("interrupted.h5");
+    {
+      Hdf5Log log(path, "x");
+      const int axis = log.add_time_axis("t");
+      log.add_signal({"a", "x", "A", "", 1, 0, axis});
+      log.add_signal({"a", "q", "A", "", 2, 0, axis});
+      log.begin();
+      append_instants(log, axis, {{0, 1}, {1, 2}}, 0, kRows);
+      // The next instant: time and the first signal, then the second block "throws".
+      log.append_time(axis, time_value(axis, kRows));
+      const double x = signal_value(0, kRows, 0);
+      log.append_row(0, &x);
+      CHECK_THROWS_AS(log.flush(), piezosim::Error);  // flush() itself stays strict
+      if (!use_destructor) log.close({{"status", MetaValue::of(std::string("failed"))}}, {});
+    }
+    H5Id file = open_file(path);
+    check_time_values(file.get(), "/time/t", 0, kRows);
+    check_signal_values(file.get(), "/signals/a/x", 0, 1, kRows);
+    check_signal_values(file.get(), "/signals/a/q", 1, 2, kRows);
+    H5Id meta(H5Gopen2(file.get(), "/meta", H5P_DEFAULT), H5Gclose);
+    CHECK(string_attribute(meta.get(), "status") == (use_destructor ? "incomplete" : "failed"));
+  }
+}
+
 TEST_CASE("Hdf5Log: a log destroyed before begin() leaves a readable file") {
   TempDir dir;
   const std::string path = dir.file("early.h5");
@@ -491,6 +520,17 @@ TEST_CASE("Hdf5Log: a process killed after flush() leaves exactly the flushed ro
   H5Id t = open_dataset(file.get(), "/time/t");
   H5Id x = open_dataset(file.get(), "/signals/a/x");
   CHECK(H5DSis_attached(x.get(), t.get(), 0) > 0);
+
+  // Plain (non-SWMR) readers such as h5dump need the writer marks cleared first: `h5clear -s`.
+  if (std::system("h5clear --version >/dev/null 2>&1") == 0) {
+    const std::string copy = dir.file("killed_cleared.h5");
+    fs::copy_file(path, copy);
+    REQUIRE(std::system(("h5clear -s '" + copy + "' >/dev/null 2>&1").c_str()) == 0);
+    H5Id cleared = open_file(copy);
+    check_signal_values(cleared.get(), "/signals/a/q", 1, 2, kFlushedRows);
+  } else {
+    MESSAGE("h5clear not available: plain-open check skipped");
+  }
 }
 
 TEST_CASE("Hdf5Log: an unwritable path throws Error naming the path") {

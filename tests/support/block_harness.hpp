@@ -1,6 +1,11 @@
-// Drives one block by hand for unit tests: set inputs, call output/update/derivatives.
+// Drives one block by hand for unit tests: set inputs, call output/update/derivatives, fire the
+// block's scheduled time events in order as the engine does.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -44,7 +49,12 @@ class BlockHarness {
   }
 
   Block& block() { return *block_; }
-  void initialize() { block_->initialize(x_.data()); }
+  /// Resets the block (initial state into state()) and the time-event bookkeeping.
+  void initialize() {
+    block_->initialize(x_.data());
+    next_event_.assign(block_->time_events().size(), 0);
+    events_fired_ = 0;
+  }
 
   void set_input(const std::string& port, std::vector<double> v) {
     const int i = block_->find_input(port);
@@ -77,12 +87,63 @@ class BlockHarness {
   }
   std::vector<double>& state() { return x_; }
 
+  /// Calls on_time_event, in time order, for every occurrence of the block's time events that
+  /// is due at or before t and has not fired yet (as the engine does before evaluating
+  /// outputs at t). Occurrence k of {first, period} is at first + k·period.
+  void fire_time_events(double t) {
+    const auto& specs = block_->time_events();
+    while (true) {
+      std::size_t best = specs.size();
+      double best_time = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        if (specs[i].period.is_zero() && next_event_[i] > 0) continue;  // a one-shot, done
+        const double ti = event_time(specs[i], next_event_[i]);
+        if (ti < best_time) {
+          best_time = ti;
+          best = i;
+        }
+      }
+      if (best == specs.size() || best_time > t + 1e-12 * std::max(1.0, std::abs(t))) return;
+      ++next_event_[best];
+      ++events_fired_;
+      block_->on_time_event(context(best_time));
+    }
+  }
+  /// fire_time_events(t), then output() at t: the outputs the engine computes at a major time.
+  void advance(double t) {
+    fire_time_events(t);
+    eval(t);
+  }
+  /// How many on_time_event calls fire_time_events made since initialize().
+  int time_events_fired() const { return events_fired_; }
+  /// Occurrence k of a time event, in seconds.
+  static double event_time(const TimeEventSpec& spec, std::int64_t k) {
+    const long double first = static_cast<long double>(spec.first.num) / spec.first.den;
+    const long double period = static_cast<long double>(spec.period.num) / spec.period.den;
+    return static_cast<double>(first + static_cast<long double>(k) * period);
+  }
+
  private:
   Parameters params_;
   std::unique_ptr<Block> block_;
   std::vector<std::vector<double>> inputs_;
   std::vector<std::vector<double>> outputs_;
   std::vector<double> x_;
+  std::vector<std::int64_t> next_event_;  // per time event: index of the next occurrence
+  int events_fired_ = 0;
 };
+
+/// The ParameterError raised by constructing `type` with `values` (and finalising its widths
+/// with `input_widths`), or a ParameterError naming "<none>" when construction succeeds.
+inline ParameterError parameter_error(const std::string& type,
+                                      std::map<std::string, ParamValue> values,
+                                      std::vector<int> input_widths = {}) {
+  try {
+    BlockHarness h(type, std::move(values), std::move(input_widths));
+  } catch (const ParameterError& e) {
+    return e;
+  }
+  return ParameterError("<none>", "no ParameterError was raised");
+}
 
 }  // namespace piezosim::testing

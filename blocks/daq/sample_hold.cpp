@@ -1,0 +1,204 @@
+#include "blocks/daq/sample_hold.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+namespace internal {
+
+namespace {
+inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+}  // namespace
+
+void Xoshiro256StarStar::reseed(std::uint64_t seed) {
+  std::uint64_t sm = seed;
+  for (auto& s : s_) s = splitmix64(sm);
+}
+
+std::uint64_t Xoshiro256StarStar::next() {
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+double portable_log(double x) {
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF  // a fused multiply-add would change the last bits per platform
+#endif
+  // x = m·2^e with m in [√½, √2), so r = (m − 1)/(m + 1) has |r| ≤ 0.1716 and r² ≤ 0.0295.
+  int e = 0;
+  double m = std::frexp(x, &e);  // m in [½, 1), exact
+  if (m < 0.70710678118654752440) {
+    m *= 2.0;
+    --e;
+  }
+  const double r = (m - 1.0) / (m + 1.0);
+  const double r2 = r * r;
+  // ln m = 2(r + r³/3 + r⁵/5 + …); 0.0295¹² < 1e-18, so terms up to r²⁵ suffice.
+  double p = 1.0 / 25.0;
+  for (int k = 11; k >= 0; --k) p = p * r2 + 1.0 / static_cast<double>(2 * k + 1);
+  // ln 2 split into a part exact in 32 bits and the rest (fdlibm's ln2_hi, ln2_lo).
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  const double de = static_cast<double>(e);
+  return de * kLn2Hi + (de * kLn2Lo + 2.0 * r * p);
+}
+
+double NormalGenerator::next() {
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  double u = 0.0;
+  double v = 0.0;
+  double s = 0.0;
+  do {
+    u = 2.0 * uniform_.uniform() - 1.0;  // exact: 53-bit uniform, doubled, minus 1
+    v = 2.0 * uniform_.uniform() - 1.0;
+    s = u * u + v * v;
+  } while (s >= 1.0 || s == 0.0);
+  const double f = std::sqrt(-2.0 * portable_log(s) / s);
+  spare_ = v * f;
+  has_spare_ = true;
+  return u * f;
+}
+
+}  // namespace internal
+
+BlockDescription SampleHold::description() {
+  BlockDescription d;
+  d.type = "daq.sample_hold";
+  d.doc = "Samples u every `period` with optional noise, saturation, quantisation and delay; "
+          "holds between hits.";
+  d.input("u", kInferredWidth, "", "the continuous signal (width inferred; channels in order)")
+      .output("y", kInferredWidth, "", "the converted sample, held between hits")
+      .param(Param::period("period", "sample period").positive().required())
+      .param(Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1}))
+      .param(Param::integer("bits", "1", "resolution: 2^bits levels over `range`; 0 = none")
+                 .non_negative()
+                 .at_most(52)
+                 .defaults_to(std::int64_t{0}))
+      .param(Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped")
+                 .of_length(2))
+      .param(Param::number("noise_rms", "", "standard deviation of additive Gaussian noise, "
+                                            "added before saturation and quantisation")
+                 .non_negative()
+                 .defaults_to(0.0))
+      .param(Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1}))
+      .param(Param::integer("delay", "1", "transport delay in whole sample periods")
+                 .non_negative()
+                 .at_most(1e9)
+                 .defaults_to(std::int64_t{0}));
+  return d;
+}
+
+SampleHold::SampleHold(const BlockArgs& args)
+    : Block(args),
+      noise_rms_(args.params->number("noise_rms")),
+      seed_(static_cast<std::uint64_t>(args.params->integer("seed"))),
+      delay_(static_cast<std::size_t>(args.params->integer("delay"))),
+      normal_(seed_) {
+  const auto bits = args.params->integer("bits");
+  if (args.params->has("range")) {
+    const std::vector<double>& range = args.params->numbers("range");
+    if (range.size() != 2) {
+      throw ParameterError("range", "must be [lo, hi], got " + std::to_string(range.size()) +
+                                        " values");
+    }
+    lo_ = range[0];
+    hi_ = range[1];
+    if (!(lo_ < hi_)) {
+      throw ParameterError("range", "must be [lo, hi] with lo < hi", "e.g. range = [-10.0, 10.0]");
+    }
+    saturate_ = true;
+  }
+  if (bits > 0) {
+    if (!saturate_) {
+      throw ParameterError("bits", "quantisation needs the converter's span `range`",
+                           "add range = [lo, hi], or set bits = 0");
+    }
+    quantise_ = true;
+    const double levels = std::ldexp(1.0, static_cast<int>(bits));
+    step_ = (hi_ - lo_) / levels;
+    top_level_ = levels - 1.0;
+  }
+  mutable_inputs()[0].feedthrough = delay_ == 0;
+  set_sample_time(SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+}
+
+void SampleHold::finalize_widths() {
+  Block::finalize_widths();
+  const auto w = static_cast<std::size_t>(in_width(0));
+  noise_.assign(w, 0.0);
+  line_.assign(delay_ * w, 0.0);
+}
+
+void SampleHold::draw_noise() {
+  if (noise_rms_ == 0.0) return;  // noise_ stays zero; no deviates are consumed
+  for (double& n : noise_) n = noise_rms_ * normal_.next();
+}
+
+void SampleHold::initialize(double* x0) {
+  (void)x0;
+  normal_.reseed(seed_);
+  std::fill(noise_.begin(), noise_.end(), 0.0);
+  draw_noise();
+  std::fill(line_.begin(), line_.end(), 0.0);
+  head_ = 0;
+}
+
+double SampleHold::convert(int j) const {
+  double v = in(0)[j] + noise_[static_cast<std::size_t>(j)];
+  if (saturate_) v = std::min(std::max(v, lo_), hi_);
+  if (quantise_) {
+    const double i = std::min(std::floor((v - lo_) / step_ + 0.5), top_level_);
+    v = lo_ + step_ * i;
+  }
+  return v;
+}
+
+void SampleHold::output(const Context& ctx) {
+  (void)ctx;
+  double* y = out(0);
+  const int w = out_width(0);
+  if (delay_ == 0) {
+    for (int j = 0; j < w; ++j) y[j] = convert(j);
+  } else {
+    std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * static_cast<std::size_t>(w)),
+                w, y);
+  }
+}
+
+void SampleHold::update(const Context& ctx) {
+  (void)ctx;
+  if (delay_ > 0) {
+    const int w = in_width(0);
+    double* slot = line_.data() + head_ * static_cast<std::size_t>(w);
+    for (int j = 0; j < w; ++j) slot[j] = convert(j);
+    head_ = (head_ + 1) % delay_;
+  }
+  draw_noise();
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::SampleHold);

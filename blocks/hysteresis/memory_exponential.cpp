@@ -1,0 +1,70 @@
+#include "blocks/hysteresis/memory_exponential.hpp"
+
+#include "framework/error.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription MemoryExponential::description() {
+  BlockDescription d;
+  d.type = "hysteresis.memory_exponential";
+  d.doc = "Memory-based hysteresis model with exponential mapping between turning points, "
+          "Eq. (2.6)–(2.10), open/closed memory allocation.";
+  d.input("u", 1, "V", "input voltage, inside `range`")
+      .output("y", 1, "m", "displacement (the unit of `output_range`, e.g. µm)")
+      .param(Param::number("a_ascending", "1", "shape a of ascending curves (paper: 0.37)")
+                 .required())
+      .param(Param::number("tau_ascending", "1/V", "shape τ of ascending curves (paper: -0.019)")
+                 .required())
+      .param(Param::number("a_descending", "1", "shape a of descending curves (paper: 0.58)")
+                 .required())
+      .param(Param::number("tau_descending", "1/V",
+                           "shape τ of descending curves (paper: 0.0074)")
+                 .required())
+      .param(hysteresis::range_param_spec("V", "input range [v_min, v_max]: the threshold points"))
+      .param(hysteresis::output_range_param_spec(
+          "m", "output at the threshold points [x_min, x_max] (e.g. µm)"))
+      .param(hysteresis::memory_units_param_spec())
+      .param(hysteresis::allocation_param_spec());
+  return d;
+}
+
+MemoryExponential::MemoryExponential(const BlockArgs& args) : Block(args) {
+  const Parameters& params = *args.params;
+  const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, true);
+  const double a_asc = params.number("a_ascending");
+  const double tau_asc = params.number("tau_ascending");
+  const double a_desc = params.number("a_descending");
+  const double tau_desc = params.number("tau_descending");
+  const double width = p.v_max - p.v_min;
+  hysteresis::check_exponential_shape("a_ascending", a_asc, tau_asc, width, +1, "V");
+  hysteresis::check_exponential_shape("a_descending", a_desc, tau_desc, width, -1, "V");
+  v_min_ = p.v_min;
+  v_max_ = p.v_max;
+  machine_ = Machine(hysteresis::ExponentialMappingFamily(a_asc, tau_asc, a_desc, tau_desc),
+                     p.v_min, p.x_min, p.v_max, p.x_max, p.units, p.allocation);
+  set_needs_commit();
+}
+
+void MemoryExponential::initialize(double* x0) {
+  (void)x0;
+  machine_.reset();
+}
+
+double MemoryExponential::checked_input(const Context& ctx) const {
+  const double v = in(0)[0];
+  if (!(v >= v_min_ && v <= v_max_)) {
+    throw RunError(ctx.t, hysteresis::outside_range_message(name(), "u", v, "V", v_min_, v_max_));
+  }
+  return v;
+}
+
+void MemoryExponential::output(const Context& ctx) {
+  out(0)[0] = machine_.evaluate(checked_input(ctx));
+}
+
+void MemoryExponential::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::MemoryExponential);

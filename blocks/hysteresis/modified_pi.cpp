@@ -1,0 +1,46 @@
+#include "blocks/hysteresis/modified_pi.hpp"
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription ModifiedPrandtlIshlinskii::description() {
+  BlockDescription d;
+  d.type = "hysteresis.modified_pi";
+  d.doc = "Modified Prandtl–Ishlinskii operator: plays with a descending-threshold factor η_i, "
+          "Eq. (2.3)–(2.4).";
+  d.input("u", 1, "V", "operator input (voltage)")
+      .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
+      .param(hysteresis::thresholds_param_spec())
+      .param(hysteresis::weights_param_spec())
+      .param(hysteresis::eta_param_spec())
+      .param(hysteresis::initial_states_param_spec());
+  return d;
+}
+
+ModifiedPrandtlIshlinskii::ModifiedPrandtlIshlinskii(const BlockArgs& args) : Block(args) {
+  hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/true);
+  bank_ = hysteresis::PlayBank(std::move(p.thresholds), std::move(p.eta), std::move(p.weights),
+                               std::move(p.initial_states));
+  set_needs_commit();
+}
+
+void ModifiedPrandtlIshlinskii::initialize(double* x0) {
+  (void)x0;
+  bank_.reset();
+}
+
+void ModifiedPrandtlIshlinskii::output(const Context& ctx) {
+  (void)ctx;
+  // Eq. (2.4) (not printed): y = Σ w_i max{u − r_i, min{u + η_i r_i, z_i}}, committed z_i.
+  out(0)[0] = bank_.output(in(0)[0]);
+}
+
+void ModifiedPrandtlIshlinskii::commit(const Context& ctx) {
+  (void)ctx;
+  bank_.commit(in(0)[0]);
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::ModifiedPrandtlIshlinskii);

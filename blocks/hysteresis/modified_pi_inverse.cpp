@@ -1,0 +1,116 @@
+#include "blocks/hysteresis/modified_pi_inverse.hpp"
+
+#include "framework/error.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription ModifiedPrandtlIshlinskiiInverse::description() {
+  BlockDescription d;
+  d.type = "hysteresis.modified_pi_inverse";
+  d.doc = "Inverse of the modified PI operator from the direct parameters: Eq. (2.5) "
+          "(analytic) or a per-sample exact inversion.";
+  d.input("y", 1, "m", "desired output of the direct operator (the weights' output unit)")
+      .output("u", 1, "V", "input of the direct operator that produces y")
+      .param(hysteresis::thresholds_param_spec())
+      .param(hysteresis::weights_param_spec())
+      .param(hysteresis::eta_param_spec())
+      .param(hysteresis::initial_states_param_spec())
+      .param(Param::string("method",
+                           "\"analytic\": Eq. (2.5) with η shared (exact on rising branches or "
+                           "for a uniform η); \"exact\": numerical inversion of the direct "
+                           "operator at each sample")
+                 .one_of({"analytic", "exact"})
+                 .defaults_to(std::string("exact")));
+  return d;
+}
+
+ModifiedPrandtlIshlinskiiInverse::ModifiedPrandtlIshlinskiiInverse(const BlockArgs& args)
+    : Block(args) {
+  hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/true);
+  exact_ = args.params->string("method") == "exact";
+  const std::size_t n = p.thresholds.size();
+  if (p.thresholds[0] != 0.0) {
+    throw ParameterError("thresholds", "must start with r_0 = 0 for the inverse",
+                         "the inverse of Eq. (2.5) needs an operator without play "
+                         "(w'_0 = 1/w_0); add a threshold 0");
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!(p.thresholds[i] > p.thresholds[i - 1])) {
+      throw ParameterError("thresholds", "must be strictly increasing for the inverse",
+                           "sort the operators by threshold (element " + std::to_string(i) +
+                               " is not larger than element " + std::to_string(i - 1) + ")");
+    }
+  }
+  if (!(p.weights[0] > 0.0)) {
+    throw ParameterError("weights", "w_0 must be > 0 for the inverse",
+                         "the zero-threshold operator's weight is the initial slope");
+  }
+  double partial = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    partial += p.weights[i];
+    if (exact_ && p.weights[i] < 0.0) {
+      throw ParameterError("weights", "must be non-negative for method = \"exact\"",
+                           "element " + std::to_string(i) +
+                               " is negative: the direct operator would not be monotone");
+    }
+    if (!exact_ && !(partial > 0.0)) {
+      throw ParameterError("weights", "every partial sum Σ_{j≤i} w_j must be > 0",
+                           "the partial sum up to element " + std::to_string(i) +
+                               " is not positive: the virgin curve is not increasing");
+    }
+  }
+  inverse_ = hysteresis::pi_inverse_parameters(p.thresholds, p.weights);
+  if (exact_) {
+    direct_ = hysteresis::PlayBank(p.thresholds, p.eta, p.weights, p.initial_states);
+  } else {
+    // Eq. (2.5) as the paper states it: the inverse reuses η_i (ERRATA 3).
+    analytic_ = hysteresis::PlayBank(inverse_.thresholds, p.eta, inverse_.weights,
+                                     hysteresis::pi_inverse_initial_states(p.weights,
+                                                                           p.initial_states));
+  }
+  set_needs_commit();
+}
+
+void ModifiedPrandtlIshlinskiiInverse::initialize(double* x0) {
+  (void)x0;
+  analytic_.reset();
+  direct_.reset();
+  cached_ = false;
+}
+
+double ModifiedPrandtlIshlinskiiInverse::solve(double y) const {
+  if (cached_ && cached_y_ == y) return cached_u_;
+  const double u = exact_ ? direct_.solve_input(y) : analytic_.output(y);
+  cached_ = true;
+  cached_y_ = y;
+  cached_u_ = u;
+  return u;
+}
+
+void ModifiedPrandtlIshlinskiiInverse::output(const Context& ctx) {
+  (void)ctx;
+  out(0)[0] = solve(in(0)[0]);
+}
+
+void ModifiedPrandtlIshlinskiiInverse::commit(const Context& ctx) {
+  (void)ctx;
+  const double y = in(0)[0];
+  if (exact_) {
+    direct_.commit(solve(y));  // the direct states advance with the input that was output
+  } else {
+    analytic_.commit(y);
+  }
+  cached_ = false;
+}
+
+void ModifiedPrandtlIshlinskiiInverse::report(MetricSink& sink) const {
+  for (std::size_t i = 0; i < inverse_.weights.size(); ++i) {
+    sink.metric(name(), "w_prime_" + std::to_string(i), inverse_.weights[i], "V/m");
+    sink.metric(name(), "r_prime_" + std::to_string(i), inverse_.thresholds[i], "m");
+  }
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::ModifiedPrandtlIshlinskiiInverse);

@@ -1,0 +1,45 @@
+#include "blocks/hysteresis/prandtl_ishlinskii.hpp"
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription PrandtlIshlinskii::description() {
+  BlockDescription d;
+  d.type = "hysteresis.prandtl_ishlinskii";
+  d.doc = "Classical Prandtl–Ishlinskii operator: weighted sum of play (backlash) operators, "
+          "Eq. (2.1)–(2.2).";
+  d.input("u", 1, "V", "operator input (voltage)")
+      .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
+      .param(hysteresis::thresholds_param_spec())
+      .param(hysteresis::weights_param_spec())
+      .param(hysteresis::initial_states_param_spec());
+  return d;
+}
+
+PrandtlIshlinskii::PrandtlIshlinskii(const BlockArgs& args) : Block(args) {
+  hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/false);
+  bank_ = hysteresis::PlayBank(std::move(p.thresholds), std::move(p.eta), std::move(p.weights),
+                               std::move(p.initial_states));
+  set_needs_commit();
+}
+
+void PrandtlIshlinskii::initialize(double* x0) {
+  (void)x0;
+  bank_.reset();
+}
+
+void PrandtlIshlinskii::output(const Context& ctx) {
+  (void)ctx;
+  // Eq. (2.2) with ERRATA 1, evaluated against the committed states only.
+  out(0)[0] = bank_.output(in(0)[0]);
+}
+
+void PrandtlIshlinskii::commit(const Context& ctx) {
+  (void)ctx;
+  bank_.commit(in(0)[0]);
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::PrandtlIshlinskii);

@@ -1,0 +1,50 @@
+#include "blocks/math/demux.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Demux::description() {
+  BlockDescription d;
+  d.type = "math.demux";
+  d.doc = "Splits u into consecutive pieces y1, y2, … of the given widths.";
+  d.input("u", kInferredWidth, "", "the vector to split (width = sum of `widths`)")
+      .variadic_output("y1, y2, …", "", "the pieces, in order")
+      .param(Param::numbers("widths", "1", "width of each output, e.g. [1, 1] for two scalars")
+                 .required()
+                 .non_empty()
+                 .at_least(1));
+  return d;
+}
+
+Demux::Demux(const BlockArgs& args) : Block(args) {
+  const std::vector<double>& w = args.params->numbers("widths");
+  int total = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
+      throw ParameterError("widths",
+                           "element " + std::to_string(i) + " must be a whole number >= 1");
+    }
+    const int width = static_cast<int>(w[i]);
+    declare_output("y" + std::to_string(i + 1), width, "");
+    total += width;
+  }
+  set_input_width(0, total);
+}
+
+void Demux::output(const Context& ctx) {
+  (void)ctx;
+  const double* u = in(0);
+  for (int i = 0, n = static_cast<int>(outputs().size()); i < n; ++i) {
+    std::copy_n(u, out_width(i), out(i));
+    u += out_width(i);
+  }
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Demux);

@@ -1,0 +1,61 @@
+#include "blocks/math/mux.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription Mux::description() {
+  BlockDescription d;
+  d.type = "math.mux";
+  d.doc = "Concatenates the inputs u1, u2, … into y = [u1; u2; …].";
+  d.variadic_input("u1, u2, …", "", "inputs, in the order they appear in y")
+      .output("y", kInferredWidth, "", "the concatenation (width = sum of the input widths)")
+      .param(Param::integer("inputs", "1", "number of inputs, of inferred widths")
+                 .at_least(1)
+                 .defaults_to(std::int64_t{2}))
+      .param(Param::numbers("widths", "1", "width of each input; when given, overrides `inputs`")
+                 .at_least(1));
+  return d;
+}
+
+Mux::Mux(const BlockArgs& args) : Block(args) {
+  std::vector<int> widths;
+  if (args.params->has("widths")) {
+    const std::vector<double>& w = args.params->numbers("widths");
+    if (w.empty()) throw ParameterError("widths", "must not be empty", "e.g. widths = [1, 2]");
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
+        throw ParameterError("widths", "element " + std::to_string(i) +
+                                           " must be a whole number >= 1");
+      }
+      widths.push_back(static_cast<int>(w[i]));
+    }
+  } else {
+    widths.assign(static_cast<std::size_t>(args.params->integer("inputs")), kInferredWidth);
+  }
+  for (std::size_t i = 0; i < widths.size(); ++i) {
+    declare_input("u" + std::to_string(i + 1), widths[i], "", true);
+  }
+}
+
+void Mux::finalize_widths() {
+  int total = 0;
+  for (const auto& port : inputs()) total += port.width;
+  set_output_width(0, total);
+}
+
+void Mux::output(const Context& ctx) {
+  (void)ctx;
+  double* y = out(0);
+  for (int i = 0, n = static_cast<int>(inputs().size()); i < n; ++i) {
+    y = std::copy_n(in(i), in_width(i), y);
+  }
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::Mux);

@@ -1,0 +1,116 @@
+#include "blocks/metrics/tracking_error.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+namespace {
+constexpr int kR = 0;
+constexpr int kY = 1;
+}  // namespace
+
+BlockDescription TrackingError::description() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  BlockDescription d;
+  d.type = "metrics.tracking_error";
+  d.doc = "Tracking metrics of e = r − y over [t_from, t_to]: max |e|, RMS e, max |e| in % of "
+          "r's range.";
+  d.input("r", 1, "", "reference")
+      .input("y", 1, "", "measured or plant output")
+      .output("e", 1, "", "the error r − y")
+      .param(Param::number("t_from", "s", "start of the window").non_negative().defaults_to(0.0))
+      .param(Param::number("t_to", "s", "end of the window (default: end of the run)")
+                 .non_negative()
+                 .defaults_to(kInf))
+      .param(Param::period("period", "sample the error at these hits (default: every major "
+                                     "time step)")
+                 .positive())
+      .param(Param::period("offset", "time of the first hit, with `period`")
+                 .non_negative()
+                 .defaults_to(Rational{0, 1}))
+      .param(Param::string("unit", "unit of r and y, for the reported values")
+                 .defaults_to(std::string("m")));
+  return d;
+}
+
+TrackingError::TrackingError(const BlockArgs& args)
+    : Block(args),
+      t_from_(args.params->number("t_from")),
+      t_to_(args.params->number("t_to")),
+      unit_(args.params->string("unit")) {
+  if (!(t_from_ <= t_to_)) {
+    throw ParameterError("t_to", "must be >= `t_from`", "the window is [t_from, t_to]");
+  }
+  discrete_ = args.params->has("period");
+  if (discrete_) {
+    set_sample_time(SampleTime::discrete(args.params->period("period"),
+                                         args.params->period("offset")));
+  } else {
+    set_sample_time(SampleTime::inherited());
+    set_needs_commit();
+  }
+}
+
+void TrackingError::Accumulator::add(double e, double r) {
+  const double a = std::abs(e);
+  if (count == 0) {
+    max_abs = a;
+    r_min = r;
+    r_max = r;
+  } else {
+    max_abs = std::max(max_abs, a);
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  sum_sq += e * e;
+  ++count;
+}
+
+void TrackingError::initialize(double* x0) {
+  (void)x0;
+  done_ = Accumulator{};
+  has_pending_ = false;
+}
+
+void TrackingError::output(const Context& ctx) {
+  (void)ctx;
+  out(0)[0] = in(kR)[0] - in(kY)[0];
+}
+
+void TrackingError::take_sample(double t) {
+  if (t < t_from_ || t > t_to_) return;
+  if (has_pending_ && t != pending_t_) done_.add(pending_e_, pending_r_);
+  has_pending_ = true;
+  pending_t_ = t;
+  pending_r_ = in(kR)[0];
+  pending_e_ = pending_r_ - in(kY)[0];
+}
+
+void TrackingError::update(const Context& ctx) {
+  if (discrete_) take_sample(ctx.t);
+}
+
+void TrackingError::commit(const Context& ctx) {
+  if (!discrete_) take_sample(ctx.t);
+}
+
+void TrackingError::report(MetricSink& sink) const {
+  Accumulator all = done_;
+  if (has_pending_) all.add(pending_e_, pending_r_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool any = all.count > 0;
+  const double span = all.r_max - all.r_min;
+  sink.metric(name(), "max_abs_error", any ? all.max_abs : nan, unit_);
+  sink.metric(name(), "rms_error", any ? std::sqrt(all.sum_sq / static_cast<double>(all.count)) : nan,
+              unit_);
+  sink.metric(name(), "max_error_percent", any && span > 0.0 ? 100.0 * all.max_abs / span : nan,
+              "%");
+  sink.metric(name(), "samples", static_cast<double>(all.count), "1");
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::TrackingError);

@@ -1,0 +1,103 @@
+#include "blocks/plant/state_space.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+namespace {
+std::string dims(const Eigen::MatrixXd& m) {
+  return std::to_string(m.rows()) + "×" + std::to_string(m.cols());
+}
+std::string dims(Eigen::Index r, Eigen::Index c) {
+  return std::to_string(r) + "×" + std::to_string(c);
+}
+}  // namespace
+
+BlockDescription StateSpacePlant::description() {
+  BlockDescription d;
+  d.type = "plant.state_space";
+  d.doc = "Linear plant x' = A x + B u, y = C x + D u.";
+  d.input("u", kInferredWidth, "", "input (width = columns of B); feeds y only when D ≠ 0")
+      .output("y", kInferredWidth, "", "output (width = rows of C)")
+      .param(Param::matrix("A", "1/s", "state matrix, n×n, as a list of rows").required().non_empty())
+      .param(Param::matrix("B", "", "input matrix, n×m (a single row of n values is read as a column)")
+                 .required()
+                 .non_empty())
+      .param(Param::matrix("C", "", "output matrix, p×n").required().non_empty())
+      .param(Param::matrix("D", "", "feedthrough matrix, p×m (default: zero)"))
+      .param(Param::numbers("x0", "", "initial state, n values (default: zero)")
+                 .defaults_to(std::vector<double>{}));
+  return d;
+}
+
+StateSpacePlant::StateSpacePlant(const BlockArgs& args)
+    : Block(args),
+      a_(args.params->matrix("A")),
+      b_(args.params->matrix("B")),
+      c_(args.params->matrix("C")) {
+  const Eigen::Index n = a_.rows();
+  if (a_.cols() != n) {
+    throw ParameterError("A", "must be square, got " + dims(a_),
+                         "write A as a list of n rows of n values");
+  }
+  if (b_.rows() == 1 && n > 1 && b_.cols() == n) b_.transposeInPlace();  // [b1, …, bn] → column
+  if (b_.rows() != n) {
+    throw ParameterError("B", "must have " + std::to_string(n) + " rows (A is " + dims(a_) +
+                                  "), got " + dims(b_),
+                         "B is n×m: one row per state, one column per input");
+  }
+  const Eigen::Index m = b_.cols();
+  if (c_.cols() != n) {
+    throw ParameterError("C", "must have " + std::to_string(n) + " columns (A is " + dims(a_) +
+                                  "), got " + dims(c_),
+                         "C is p×n: one row per output, one column per state");
+  }
+  const Eigen::Index p = c_.rows();
+  if (args.params->has("D")) {
+    d_ = args.params->matrix("D");
+    if (d_.rows() == 1 && d_.cols() == 1 && d_(0, 0) == 0.0) d_ = Eigen::MatrixXd::Zero(p, m);
+    if (d_.rows() != p || d_.cols() != m) {
+      throw ParameterError("D", "must be " + dims(p, m) + " (C is " + dims(c_) + ", B is " +
+                                    dims(b_) + "), got " + dims(d_),
+                           "D is p×m: one row per output, one column per input");
+    }
+  } else {
+    d_ = Eigen::MatrixXd::Zero(p, m);
+  }
+  has_feedthrough_ = (d_.array() != 0.0).any();
+
+  x0_ = args.params->numbers("x0");
+  if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
+  if (static_cast<Eigen::Index>(x0_.size()) != n) {
+    throw ParameterError("x0", "must have " + std::to_string(n) + " values (A is " + dims(a_) +
+                                   "), got " + std::to_string(x0_.size()));
+  }
+
+  set_input_width(0, static_cast<int>(m));
+  set_output_width(0, static_cast<int>(p));
+  mutable_inputs()[0].feedthrough = has_feedthrough_;
+  declare_continuous_state(static_cast<int>(n));
+  set_sample_time(SampleTime::continuous());
+}
+
+void StateSpacePlant::initialize(double* x0) { std::copy(x0_.begin(), x0_.end(), x0); }
+
+void StateSpacePlant::output(const Context& ctx) {
+  Eigen::Map<Eigen::VectorXd> y(out(0), c_.rows());
+  y.noalias() = c_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), a_.rows());
+  // Read u only with feedthrough: without it the engine may evaluate y before u is computed.
+  if (has_feedthrough_) y.noalias() += d_ * Eigen::Map<const Eigen::VectorXd>(in(0), b_.cols());
+}
+
+void StateSpacePlant::derivatives(const Context& ctx, double* dxdt) const {
+  Eigen::Map<Eigen::VectorXd> dx(dxdt, a_.rows());
+  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), a_.rows());
+  dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(in(0), b_.cols());
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::StateSpacePlant);

@@ -1,0 +1,86 @@
+#include "blocks/plant/transfer_function.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+BlockDescription TransferFunctionPlant::description() {
+  BlockDescription d;
+  d.type = "plant.transfer_function";
+  d.doc = "Linear plant H(s) = num(s)/den(s) (descending powers of s), proper.";
+  d.input("u", 1, "", "input; feeds y only when deg num = deg den")
+      .output("y", 1, "", "output")
+      .param(Param::numbers("num", "", "numerator coefficients, highest power of s first")
+                 .required()
+                 .non_empty())
+      .param(Param::numbers("den", "", "denominator coefficients, highest power of s first "
+                                       "(den[0] ≠ 0)")
+                 .required()
+                 .non_empty());
+  return d;
+}
+
+TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args) {
+  std::vector<double> num = args.params->numbers("num");
+  const std::vector<double>& den = args.params->numbers("den");
+  if (den.front() == 0.0) {
+    throw ParameterError("den", "the leading coefficient den[0] must be nonzero",
+                         "drop leading zeros: den lists the highest power of s first");
+  }
+  // Leading zeros of num do not raise its degree.
+  const auto first = std::find_if(num.begin(), num.end(), [](double v) { return v != 0.0; });
+  num.erase(num.begin(), first);
+  if (num.empty()) num.push_back(0.0);
+  const std::size_t n = den.size() - 1;
+  if (num.size() > den.size()) {
+    throw ParameterError("num",
+                         "has degree " + std::to_string(num.size() - 1) +
+                             ", above the degree of den (" + std::to_string(n) +
+                             "): the transfer function is not proper",
+                         "a physical plant needs deg num <= deg den");
+  }
+  const double lead = den.front();
+  std::vector<double> a(n + 1);  // a[k]: coefficient of s^(n−k), a[0] = 1
+  std::vector<double> b(n + 1, 0.0);
+  for (std::size_t k = 0; k <= n; ++k) a[k] = den[k] / lead;
+  std::copy(num.begin(), num.end(), b.begin() + static_cast<std::ptrdiff_t>(n + 1 - num.size()));
+  for (double& v : b) v /= lead;
+
+  d_ = b[0];
+  a_.resize(n);
+  c_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a_[i] = a[n - i];
+    c_[i] = b[n - i] - d_ * a[n - i];
+  }
+  mutable_inputs()[0].feedthrough = d_ != 0.0;
+  declare_continuous_state(static_cast<int>(n));
+  set_sample_time(n == 0 ? SampleTime::inherited() : SampleTime::continuous());
+}
+
+void TransferFunctionPlant::initialize(double* x0) { std::fill_n(x0, a_.size(), 0.0); }
+
+void TransferFunctionPlant::output(const Context& ctx) {
+  const double* x = state(ctx);
+  double y = 0.0;
+  for (std::size_t i = 0; i < c_.size(); ++i) y += c_[i] * x[i];
+  if (d_ != 0.0) y += d_ * in(0)[0];  // u is only read with feedthrough
+  out(0)[0] = y;
+}
+
+void TransferFunctionPlant::derivatives(const Context& ctx, double* dxdt) const {
+  const std::size_t n = a_.size();
+  if (n == 0) return;
+  const double* x = state(ctx);
+  double last = in(0)[0];
+  for (std::size_t i = 0; i < n; ++i) last -= a_[i] * x[i];
+  for (std::size_t i = 0; i + 1 < n; ++i) dxdt[i] = x[i + 1];
+  dxdt[n - 1] = last;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::TransferFunctionPlant);

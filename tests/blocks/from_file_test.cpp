@@ -1,0 +1,114 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "support/block_harness.hpp"
+
+namespace {
+using piezosim::Rational;
+using piezosim::testing::BlockHarness;
+using piezosim::testing::parameter_error;
+namespace fs = std::filesystem;
+
+// Writes `text` to a fresh file in the temporary directory and returns its path.
+std::string write_file(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "piezosim_from_file_test";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+}  // namespace
+
+TEST_CASE("trajectory.from_file: linear interpolation, slope, end values held") {
+  const std::string path = write_file("linear.csv",
+                                      "# a comment\n"
+                                      "t, y\n"
+                                      "0.0, 1.0\n"
+                                      "0.5, 2.0\n"
+                                      "\n"
+                                      "1.5, 0.0\r\n");
+  BlockHarness h("trajectory.from_file", {{"file", path}});
+  // Non-uniform times: one event per sample time.
+  REQUIRE(h.block().time_events().size() == 3);
+  CHECK(h.block().time_events()[1].first == Rational{1, 2});
+  CHECK(h.block().time_events()[2].first == Rational{3, 2});
+
+  h.advance(0.0);
+  CHECK(h.out("y") == 1.0);
+  CHECK(h.out("dy") == 2.0);
+  h.advance(0.25);
+  CHECK(h.out("y") == doctest::Approx(1.5).epsilon(1e-15));
+  h.eval(0.5);  // last stage before the kink: the first segment's slope
+  CHECK(h.out("dy") == 2.0);
+  h.advance(0.5);
+  CHECK(h.out("y") == doctest::Approx(2.0).epsilon(1e-15));
+  CHECK(h.out("dy") == -2.0);
+  h.advance(1.0);
+  CHECK(h.out("y") == doctest::Approx(1.0).epsilon(1e-15));
+  h.advance(1.5);
+  CHECK(h.out("y") == 0.0);
+  CHECK(h.out("dy") == 0.0);
+  h.advance(7.0);
+  CHECK(h.out("y") == 0.0);
+  CHECK(h.out("ddy") == 0.0);
+}
+
+TEST_CASE("trajectory.from_file: hold, several value columns, a uniform table's periodic event") {
+  const std::string path = write_file("hold.csv",
+                                      "time,x,z\n"
+                                      "0.1,1,10\n"
+                                      "0.2,2,20\n"
+                                      "0.3,3,30\n"
+                                      "0.4,4,40\n");
+  BlockHarness h("trajectory.from_file", {{"file", path}, {"interpolation", std::string("hold")}});
+  REQUIRE(h.block().time_events().size() == 1);
+  CHECK(h.block().time_events()[0].first == Rational{1, 10});
+  CHECK(h.block().time_events()[0].period == Rational{1, 10});
+  CHECK(h.output("y").size() == 2);
+
+  h.advance(0.0);  // before the table: its first row
+  CHECK(h.output("y") == std::vector<double>{1.0, 10.0});
+  h.advance(0.15);
+  CHECK(h.output("y") == std::vector<double>{1.0, 10.0});
+  h.eval(0.2);  // last stage before the jump
+  CHECK(h.output("y") == std::vector<double>{1.0, 10.0});
+  h.advance(0.2);
+  CHECK(h.output("y") == std::vector<double>{2.0, 20.0});
+  CHECK(h.output("dy") == std::vector<double>{0.0, 0.0});
+  h.advance(0.39);
+  CHECK(h.output("y") == std::vector<double>{3.0, 30.0});
+  h.advance(2.0);  // after the table (periodic events keep coming: harmless)
+  CHECK(h.output("y") == std::vector<double>{4.0, 40.0});
+}
+
+TEST_CASE("trajectory.from_file: malformed files are ParameterErrors naming the file and line") {
+  const auto message = [](const std::string& name, const std::string& text) {
+    const auto e = parameter_error("trajectory.from_file", {{"file", write_file(name, text)}});
+    CHECK(e.parameter() == "file");
+    return e.message();
+  };
+  std::string m = message("ragged.csv", "t,y\n0,1\n1,2,3\n");
+  CHECK(m.find("ragged.csv:3") != std::string::npos);
+  m = message("text.csv", "t,y\n0,1\n1,abc\n");
+  CHECK(m.find("text.csv:3") != std::string::npos);
+  CHECK(m.find("abc") != std::string::npos);
+  m = message("order.csv", "t,y\n0,1\n1,2\n1,3\n");
+  CHECK(m.find("order.csv:4") != std::string::npos);
+  m = message("noheader.csv", "0,1\n1,2\n");
+  CHECK(m.find("noheader.csv:1") != std::string::npos);
+  m = message("empty.csv", "t,y\n");
+  CHECK(m.find("no data") != std::string::npos);
+
+  auto e = parameter_error("trajectory.from_file", {{"file", std::string("/nonexistent/ref.csv")}});
+  CHECK(e.parameter() == "file");
+  CHECK(e.message().find("/nonexistent/ref.csv") != std::string::npos);
+  e = parameter_error("trajectory.from_file", {{"file", std::string("data.h5:/ref/y")}});
+  CHECK(e.parameter() == "file");
+  CHECK(e.message().find("not yet supported") != std::string::npos);
+  e = parameter_error("trajectory.from_file",
+                      {{"file", write_file("ok.csv", "t,y\n0,1\n")},
+                       {"interpolation", std::string("cubic")}});
+  CHECK(e.parameter() == "interpolation");
+}

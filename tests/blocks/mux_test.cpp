@@ -1,0 +1,31 @@
+#include <doctest/doctest.h>
+
+#include "support/block_harness.hpp"
+
+namespace {
+using piezosim::testing::BlockHarness;
+using piezosim::testing::parameter_error;
+using V = std::vector<double>;
+}  // namespace
+
+TEST_CASE("math.mux: concatenates inferred-width inputs in order") {
+  BlockHarness h("math.mux", {{"inputs", std::int64_t{3}}}, {1, 2, 1});
+  CHECK(h.block().outputs()[0].width == 4);
+  h.set_input("u1", V{1.0});
+  h.set_input("u2", V{2.0, 3.0});
+  h.set_input("u3", V{4.0});
+  h.eval(0.0);
+  CHECK(h.output("y") == V{1.0, 2.0, 3.0, 4.0});
+}
+
+TEST_CASE("math.mux: widths fix the input widths") {
+  BlockHarness h("math.mux", {{"widths", V{2.0, 1.0}}});
+  CHECK(h.block().inputs().size() == 2);
+  CHECK(h.block().inputs()[0].width == 2);
+  CHECK(h.block().outputs()[0].width == 3);
+  h.set_input("u1", V{5.0, 6.0});
+  h.set_input("u2", V{7.0});
+  h.eval(0.0);
+  CHECK(h.output("y") == V{5.0, 6.0, 7.0});
+  CHECK(parameter_error("math.mux", {{"widths", V{1.5}}}).parameter() == "widths");
+}
