@@ -36,6 +36,7 @@ struct Simulator::LogAxis {
   std::int64_t period = 0;
   std::int64_t next = 0;
   bool done = false;  ///< kConstant: logged once
+  bool due_now = false;  ///< kPeriod: the present instant is a log time
   double sample_period = 0.0;
   struct Entry {
     int block;
@@ -362,8 +363,7 @@ void Simulator::log_axes_at(double t, std::int64_t tick, bool instant, bool solv
     bool due = false;
     switch (a->trigger) {
       case LogAxis::Trigger::kPeriod:
-        due = instant && tick == a->next;
-        if (due) a->next += a->period;
+        due = instant && a->due_now;
         break;
       case LogAxis::Trigger::kGroup:
         due = instant && groups_[static_cast<std::size_t>(a->group)]->hit_now;
@@ -406,6 +406,12 @@ void Simulator::process_instant(std::int64_t tick) {
     ++stats_.time_events;
     changed = true;
     te.next = te.period > 0 ? te.next + te.period : -1;
+  }
+  // Log times are instants whether or not a file is written, so that logging never changes
+  // the solver's steps.
+  for (auto& a : axes_) {
+    a->due_now = a->trigger == LogAxis::Trigger::kPeriod && a->next == tick;
+    if (a->due_now) a->next += a->period;
   }
   const auto& nodes = diagram_.nodes();
   for (int v : diagram_.order()) {

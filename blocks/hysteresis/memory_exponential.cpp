@@ -65,6 +65,10 @@ void MemoryExponential::output(const Context& ctx) {
 
 void MemoryExponential::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
 
+void MemoryExponential::report(MetricSink& sink) const {
+  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::MemoryExponential);

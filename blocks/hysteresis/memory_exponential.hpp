@@ -24,6 +24,9 @@ class MemoryExponential final : public Block {
   void initialize(double* x0) override;
   void output(const Context& ctx) override;
   void commit(const Context& ctx) override;
+  /// Metric `peak_turning_points`: the most turning points stored at once (the memory_units
+  /// an unlimited model needed on this run; with a limit, at most memory_units).
+  void report(MetricSink& sink) const override;
 
   const Machine& machine() const { return machine_; }
 

@@ -71,6 +71,10 @@ void MemoryExponentialInverse::output(const Context& ctx) {
 
 void MemoryExponentialInverse::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
 
+void MemoryExponentialInverse::report(MetricSink& sink) const {
+  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::MemoryExponentialInverse);

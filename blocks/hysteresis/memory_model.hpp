@@ -23,6 +23,7 @@
 // so it neither changes the memory nor allocates; commit(v) applies the overlay.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -121,6 +122,9 @@ struct MachineState {
   double v_prev = 0.0;
   double x_prev = 0.0;
   int d_last = 0;  ///< sign of the last non-zero input increment (0 at rest)
+  /// Turning points stored right after this step's reversal (−1: no reversal recorded). A
+  /// turning point can be recorded and wiped within the same step; it still needs a place.
+  int recorded = -1;
 };
 
 /// A family of curves: the linear mapping of polynomial reference curves, Eq. (2.11)–(2.13),
@@ -251,6 +255,8 @@ class MemoryMachine {
     state_.v_prev = t_min_.v;
     state_.x_prev = t_min_.x;
     state_.d_last = 0;
+    state_.recorded = -1;
+    peak_ = 0;
     cached_ = false;
   }
 
@@ -275,6 +281,7 @@ class MemoryMachine {
     cached_overlay_->apply(points_);
     state_ = cached_state_;
     cached_ = false;
+    peak_ = std::max(peak_, state_.recorded);  // the stored count only grows at reversals
   }
 
   /// The reference curves: lower(v) = M(v; T_min→T_max), upper(v) = M(v; T_max→T_min).
@@ -288,6 +295,9 @@ class MemoryMachine {
     for (const auto& p : points_) n += p.threshold ? 0 : 1;
     return n;
   }
+  /// The most turning points stored at any moment since reset(), including one recorded and
+  /// wiped within the same step: the `memory_units` an unlimited model needed so far.
+  int peak_turning_points() const { return peak_; }
   const MachineState& state() const { return state_; }
   const Family& family() const { return family_; }
 
@@ -295,6 +305,7 @@ class MemoryMachine {
   bool full(const MemoryOverlay& s) const { return units_ && s.size() >= *units_ + 2; }
 
   void step(MemoryOverlay& s, MachineState& st, double v) const {
+    st.recorded = -1;
     if (v == st.v_prev) return;  // a dwell records nothing; x_prev is the output
     const int m = v > st.v_prev ? 1 : -1;
     if (st.d_last != 0 && m != st.d_last) reversal(s, st, m);
@@ -317,6 +328,8 @@ class MemoryMachine {
     if (full(s)) s.pop_front();  // open and full: drop the most distant (oldest) target
     s.push_back(c);
     const int n = s.size();
+    st.recorded = 0;
+    for (int i = 0; i < n; ++i) st.recorded += s.at(i).threshold ? 0 : 1;
     st.curve = n >= 2 ? family_.map(s.at(n - 1), s.at(n - 2), n - 2) : family_.unit(c, m);
   }
 
@@ -362,6 +375,7 @@ class MemoryMachine {
   TurningPoint t_min_, t_max_;
   std::vector<TurningPoint> points_;
   MachineState state_;
+  int peak_ = 0;
   // The last evaluation (allocation-free): commit() of the same input applies it.
   mutable bool cached_ = false;
   mutable double cached_v_ = 0.0;

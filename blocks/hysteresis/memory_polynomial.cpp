@@ -65,6 +65,10 @@ void MemoryPolynomial::output(const Context& ctx) {
 
 void MemoryPolynomial::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
 
+void MemoryPolynomial::report(MetricSink& sink) const {
+  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::MemoryPolynomial);

@@ -68,7 +68,7 @@ std::vector<double> analytic_impacts(double h, double g, double e, int n) {
 }  // namespace
 
 TEST_CASE("zero crossing: bounce times within 1e-9 s of the analytic ones") {
-  for (const char* solver : {"method = \"erk\"\nrtol = 1e-10\natol = 1e-12",
+  for (const char* solver : {"method = \"rk4\"\nmax_step = 1e-3", "method = \"erk\"\nrtol = 1e-10\natol = 1e-12",
                              "method = \"rk4\"\nmax_step = 1e-3"}) {
     CAPTURE(solver);
     const std::string text = std::string(R"(
@@ -84,6 +84,7 @@ height = 1.0
 period = 1e-2
 )";
     auto run = testing::run_text(text);
+    CAPTURE(run->result.message);
     REQUIRE(run->result.status == RunResult::Status::kCompleted);
     const auto& ball = dynamic_cast<BouncingBall&>(run->block("ball"));
     const auto expected = analytic_impacts(1.0, 9.81, 0.8, 3);

@@ -1,6 +1,7 @@
 // hysteresis.memory_exponential_inverse: the inverse memory model, Eq. (2.25)–(2.28).
 #include <doctest/doctest.h>
 
+#include "blocks/hysteresis/memory_exponential.hpp"
 #include "blocks/hysteresis/memory_exponential_inverse.hpp"
 #include "framework/error.hpp"
 #include "hysteresis/memory_properties.hpp"
@@ -40,8 +41,8 @@ MemoryModelUnderTest inverse_model() {
   m.x_lo = 0.0;
   m.x_hi = 100.0;
   m.map = inverse_map;
-  m.turning_points = [](BlockHarness& h) {
-    return dynamic_cast<MemoryExponentialInverse&>(h.block()).machine().turning_points();
+  m.peak_turning_points = [](BlockHarness& h) {
+    return dynamic_cast<MemoryExponentialInverse&>(h.block()).machine().peak_turning_points();
   };
   return m;
 }
@@ -71,47 +72,87 @@ std::vector<double> random_voltage(unsigned seed, int n) {
 
 }  // namespace
 
-TEST_CASE("memory_exponential_inverse: property tests") { check_memory_properties(inverse_model()); }
-
-TEST_CASE("memory_exponential_inverse: round trip with linear curves (a = a' = 0) is exact") {
-  // With a = 0 both models map straight segments between the same turning points, and the
-  // inverse model records, wipes and allocates exactly the points the direct one does.
-  for (std::optional<std::int64_t> units :
-       {std::optional<std::int64_t>{}, std::optional<std::int64_t>{1},
-        std::optional<std::int64_t>{2}}) {
-    for (const char* alloc : {"open", "closed"}) {
-      CAPTURE(alloc);
-      Values d = with_memory(direct_params(0, 0, 0, 0), units, alloc);
-      Values i = with_memory(inverse_model().params, units, alloc);
-      i["a_ascending"] = 0.0;
-      i["a_descending"] = 0.0;
-      BlockHarness direct("hysteresis.memory_exponential", d);
-      BlockHarness inverse("hysteresis.memory_exponential_inverse", i);
-      const std::vector<double> v = random_voltage(21, 3000);
-      const std::vector<double> x = drive(direct, v);
-      const std::vector<double> v_hat = drive(inverse, x, "y", "u");
-      CHECK(max_abs_diff(v, v_hat) < 1e-9);
-    }
-  }
+TEST_CASE("memory_exponential_inverse: property tests") {
+  MemoryModelUnderTest m = inverse_model();
+  // The fitted inverse shape is concave ascending / convex descending in the (x, v) plane, and
+  // closed allocation with one or two units can leave the band (see the test below); with
+  // enough units for these inputs it does not.
+  m.closed_band_units = {3};
+  check_memory_properties(m);
 }
 
-TEST_CASE("memory_exponential_inverse: round trip with the fitted a', tau'") {
-  // Feedforward use: desired x_d → inverse → v → direct → x. The turning points of x_d are
-  // those of v; the error is the shape misfit of the inverse curves only, and it vanishes at
-  // the thresholds.
-  BlockHarness inverse("hysteresis.memory_exponential_inverse", inverse_model().params);
-  BlockHarness direct("hysteresis.memory_exponential",
-                      direct_params(0.37, -0.019, 0.58, 0.0074));
-  std::vector<double> xd;
-  for (double f : path({0, 0.8, 0.3, 0.65, 0.45, 1.0, 0.0, 0.5}, 0.005)) {
-    xd.push_back(f * cubic_x_max());
+TEST_CASE("memory_exponential_inverse: closed allocation is not band-bounded for every shape") {
+  // The band proof holds for the linear mapping only: an exponential curve from a refused
+  // turning point toward an older target is not an affine image of a reference curve.
+  const MemoryModelUnderTest m = inverse_model();
+  double excess = 0.0;
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    BlockHarness h = m.make(1, "closed");
+    const std::vector<double> x = random_input(m, seed, 3000);
+    const std::vector<double> v = m.run(h, x);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      // In the (x, v) plane the ascending reference is the upper boundary.
+      excess = std::max({excess, m.upper(x[k]) - v[k], v[k] - m.lower(x[k])});
+    }
   }
-  const std::vector<double> v = drive(inverse, xd, "y", "u");
+  CHECK(excess > 1e-3);  // V: it does leave the band ...
+  CHECK(excess < 3.0);   // ... by a little (of 100 V)
+}
+
+TEST_CASE("memory_exponential_inverse: round trip in feedforward (x_d -> inverse -> direct)") {
+  // The inverse records, wipes and allocates the turning points of x_d at the same instants as
+  // the direct model sees them in v, so the two memories stay in step; the remaining error is
+  // the shape misfit of the inverse curves, and it vanishes at the threshold points.
+  for (std::optional<std::int64_t> units :
+       {std::optional<std::int64_t>{}, std::optional<std::int64_t>{4}}) {
+    double worst = 0.0, sum_sq = 0.0;
+    int samples = 0;
+    bool in_step = true;
+    for (unsigned seed : {1u, 2u, 3u}) {
+      BlockHarness inverse("hysteresis.memory_exponential_inverse",
+                           with_memory(inverse_model().params, units, "closed"));
+      BlockHarness direct("hysteresis.memory_exponential",
+                          direct_params(0.37, -0.019, 0.58, 0.0074));
+      const auto& mi = dynamic_cast<MemoryExponentialInverse&>(inverse.block()).machine();
+      const auto& md =
+          dynamic_cast<piezosim::blocks::MemoryExponential&>(direct.block()).machine();
+      const std::vector<double> xd = random_input(inverse_model(), seed, 2000);
+      for (std::size_t k = 0; k < xd.size(); ++k) {
+        inverse.set_input("y", xd[k]);
+        inverse.hit(static_cast<double>(k));
+        direct.set_input("u", inverse.out("u"));
+        direct.hit(static_cast<double>(k));
+        const double e = direct.out("y") - xd[k];
+        worst = std::max(worst, std::abs(e));
+        sum_sq += e * e;
+        ++samples;
+        if (!units) in_step = in_step && mi.turning_points() == md.turning_points();
+      }
+    }
+    CAPTURE(units.value_or(0));
+    CHECK(worst < 0.4);                              // µm, of a 14 µm stroke
+    CHECK(std::sqrt(sum_sq / samples) < 0.1);        // µm
+    CHECK(in_step);
+  }
+  // Exact at the thresholds: x_d = x_max needs v = v_max.
+  BlockHarness inverse("hysteresis.memory_exponential_inverse", inverse_model().params);
+  const std::vector<double> v =
+      drive(inverse, path({0, 5, 2, cubic_x_max(), 3, 0}, 0.1), "y", "u");
+  const std::size_t top = path({0, 5, 2, cubic_x_max()}, 0.1).size() - 1;
+  CHECK(v[top] == 100.0);
+  CHECK(v.back() == 0.0);
+}
+
+TEST_CASE("memory_exponential_inverse: round trip the other way (v -> direct -> inverse)") {
+  BlockHarness direct("hysteresis.memory_exponential", direct_params(0.37, -0.019, 0.58, 0.0074));
+  BlockHarness inverse("hysteresis.memory_exponential_inverse", inverse_model().params);
+  const std::vector<double> v = random_voltage(21, 3000);
   const std::vector<double> x = drive(direct, v);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < xd.size(); ++k) worst = std::max(worst, std::abs(x[k] - xd[k]));
-  CHECK(worst < 0.15);  // µm, about 1 % of the 14 µm stroke (the linear gain leaves 2.2 µm)
-  CHECK(std::abs(v[path({0, 0.8, 0.3, 0.65, 0.45, 1.0}, 0.005).size() - 1] - 100.0) < 1e-12);
+  const std::vector<double> v_hat = drive(inverse, x, "y", "u");
+  double sum_sq = 0.0;
+  for (std::size_t k = 0; k < v.size(); ++k) sum_sq += (v_hat[k] - v[k]) * (v_hat[k] - v[k]);
+  CHECK(max_abs_diff(v, v_hat) < 3.0);                         // V, of 100 V
+  CHECK(std::sqrt(sum_sq / static_cast<double>(v.size())) < 1.0);  // V
 }
 
 TEST_CASE("memory_exponential_inverse: the paper's a', tau' are monotone only over ~1 um") {

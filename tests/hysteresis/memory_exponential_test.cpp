@@ -38,8 +38,8 @@ MemoryModelUnderTest exponential_model() {
   m.x_lo = 0.0;
   m.x_hi = cubic_x_max();
   m.map = exponential_map;
-  m.turning_points = [](BlockHarness& h) {
-    return dynamic_cast<MemoryExponential&>(h.block()).machine().turning_points();
+  m.peak_turning_points = [](BlockHarness& h) {
+    return dynamic_cast<MemoryExponential&>(h.block()).machine().peak_turning_points();
   };
   return m;
 }

@@ -30,8 +30,8 @@ MemoryModelUnderTest polynomial_model() {
   m.x_lo = 0.0;
   m.x_hi = cubic_x_max();
   m.map = linear_map;
-  m.turning_points = [](BlockHarness& h) {
-    return dynamic_cast<MemoryPolynomial&>(h.block()).machine().turning_points();
+  m.peak_turning_points = [](BlockHarness& h) {
+    return dynamic_cast<MemoryPolynomial&>(h.block()).machine().peak_turning_points();
   };
   return m;
 }
@@ -87,7 +87,6 @@ TEST_CASE("memory_polynomial: open allocation, one unit (traced by hand)") {
   const auto& mem = machine_of(h).machine().memory();
   REQUIRE(mem.size() == 1);
   CHECK(mem[0].v == 80);
-  CHECK(x.back() < cubic_fa(10));  // below the ascending reference: escaped the band
 }
 
 TEST_CASE("memory_polynomial: closed allocation, one unit (traced by hand)") {

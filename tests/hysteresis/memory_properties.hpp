@@ -27,8 +27,12 @@ struct MemoryModelUnderTest {
   double lo = 0, hi = 100;   ///< input range
   double x_lo = 0, x_hi = 0; ///< outputs at the threshold points
   MappingFormula map;
-  /// Turning points stored by the block in `h` (threshold points not counted).
-  std::function<int(BlockHarness& h)> turning_points;
+  /// The block's peak number of stored turning points (threshold points not counted).
+  std::function<int(BlockHarness& h)> peak_turning_points;
+  /// Memory sizes for which closed allocation must stay inside the reference curves. Proved for
+  /// the linear mapping with a convex ascending and a concave descending reference; for the
+  /// exponential mapping it depends on the shape (see docs/hysteresis.md).
+  std::vector<std::int64_t> closed_band_units = {1, 2, 3};
 
   double at(double fraction) const { return lo + fraction * (hi - lo); }
   double step() const { return (hi - lo) / 400.0; }
@@ -190,8 +194,10 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
     CHECK(worst < 1e-12);
   }
 
-  SUBCASE("boundedness by the reference curves under closed allocation") {
-    for (std::int64_t units : {1, 2, 3}) {
+  SUBCASE("boundedness by the reference curves (unlimited memory, and closed allocation)") {
+    std::vector<std::optional<std::int64_t>> sizes = {std::nullopt};
+    for (std::int64_t n : m.closed_band_units) sizes.push_back(n);
+    for (std::optional<std::int64_t> units : sizes) {
       for (unsigned seed : {1u, 2u, 3u, 4u}) {
         BlockHarness h = m.make(units, "closed");
         const std::vector<double> u = random_input(m, seed, 3000);
@@ -202,7 +208,7 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
           const double hi = std::max(m.lower(u[k]), m.upper(u[k]));
           excess = std::max({excess, lo - x[k], x[k] - hi});
         }
-        CAPTURE(units);
+        CAPTURE(units.value_or(0));
         CAPTURE(seed);
         CHECK(excess < m.x_tol());
       }
@@ -232,15 +238,10 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
     for (unsigned seed : {5u, 6u, 7u}) {
       const std::vector<double> u = random_input(m, seed, 400);
       BlockHarness full = m.make();
-      std::vector<double> x_full;
-      int depth = 0;
-      for (std::size_t k = 0; k < u.size(); ++k) {
-        full.set_input(m.in, u[k]);
-        full.hit(static_cast<double>(k));
-        x_full.push_back(full.out(m.out));
-        depth = std::max(depth, m.turning_points(full));
-      }
+      const std::vector<double> x_full = m.run(full, u);
+      const int depth = m.peak_turning_points(full);
       CAPTURE(depth);
+      REQUIRE(depth >= 2);
       BlockHarness open = m.make(depth, "open");
       BlockHarness closed = m.make(depth, "closed");
       BlockHarness lean = m.make(std::max(1, depth - 1), "closed");
