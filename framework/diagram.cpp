@@ -337,34 +337,47 @@ void Diagram::order_blocks(const Scenario&) {
 
 void Diagram::propagate_rates() {
   using K = SignalRate::Kind;
-  for (int v : order_) {
-    Node& node = nodes_[static_cast<std::size_t>(v)];
-    const Block& b = *node.block;
-    const SampleTime& st = b.sample_time();
-    SignalRate& rate = node.rate;
-    if (st.kind == SampleTime::Kind::kDiscrete) {
-      rate = {K::kDiscrete, st.period, st.offset};
-    } else if (st.kind == SampleTime::Kind::kContinuous || b.continuous_state_size() > 0) {
-      rate = {K::kContinuous, {}, {}};
-    } else if (st.kind == SampleTime::Kind::kConstant) {
-      rate = {K::kConstant, {}, {}};
-    } else {
-      // Inherited: the fastest of the feedthrough drivers (they precede v in the order).
-      rate = {K::kConstant, {}, {}};
-      for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-        if (!b.inputs()[p].feedthrough) continue;
-        const SignalRate& dr = nodes_[static_cast<std::size_t>(node.drivers[p])].rate;
-        if (dr.kind == K::kContinuous || rate.kind == K::kConstant) {
-          if (rate.kind != K::kContinuous) rate = dr;
-        } else if (dr.kind == K::kMultiRate ||
-                   (dr.kind == K::kDiscrete && rate.kind == K::kDiscrete &&
-                    !(dr.period == rate.period && dr.offset == rate.offset))) {
-          if (rate.kind != K::kContinuous) rate = {K::kMultiRate, {}, {}};
+  // An inherited block takes the fastest rate among the drivers it reads at the same instant:
+  // its feedthrough inputs, and for a block with memory (commit) every input. The second kind
+  // may close a loop, so iterate to a fixed point; rates only ever get faster
+  // (constant < discrete < several rates < continuous), so this ends.
+  const auto rank = [](const SignalRate& r) { return static_cast<int>(r.kind); };
+  for (auto& node : nodes_) node.rate = {K::kConstant, {}, {}};
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int v : order_) {
+      Node& node = nodes_[static_cast<std::size_t>(v)];
+      const Block& b = *node.block;
+      const SampleTime& st = b.sample_time();
+      SignalRate rate;
+      if (st.kind == SampleTime::Kind::kDiscrete) {
+        rate = {K::kDiscrete, st.period, st.offset};
+      } else if (st.kind == SampleTime::Kind::kContinuous || b.continuous_state_size() > 0) {
+        rate = {K::kContinuous, {}, {}};
+      } else if (st.kind == SampleTime::Kind::kConstant) {
+        rate = {K::kConstant, {}, {}};
+      } else {
+        rate = {K::kConstant, {}, {}};
+        for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+          if (!b.inputs()[p].feedthrough && !b.needs_commit()) continue;
+          const SignalRate& dr = nodes_[static_cast<std::size_t>(node.drivers[p])].rate;
+          if (rank(dr) > rank(rate) && !(rate.kind == K::kDiscrete && dr.kind == K::kDiscrete)) {
+            rate = dr;
+          } else if (dr.kind == K::kDiscrete && rate.kind == K::kDiscrete &&
+                     !(dr.period == rate.period && dr.offset == rate.offset)) {
+            rate = {K::kMultiRate, {}, {}};
+          }
+        }
+        if (!b.time_events().empty() && rank(rate) < rank(SignalRate{K::kMultiRate, {}, {}})) {
+          rate = {K::kMultiRate, {}, {}};
         }
       }
-      // A block with memory fed by continuous signals must see every accepted step; time
-      // events of its own make it continuous too.
-      if (!b.time_events().empty() && rate.kind != K::kContinuous) rate = {K::kMultiRate, {}, {}};
+      if (rate.kind != node.rate.kind || !(rate.period == node.rate.period) ||
+          !(rate.offset == node.rate.offset)) {
+        node.rate = rate;
+        changed = true;
+      }
     }
   }
 }

@@ -16,8 +16,7 @@ TEST_CASE("math.gain: a number scales elementwise with the width of u") {
 }
 
 TEST_CASE("math.gain: an m×n matrix multiplies, u width n and y width m") {
-  Eigen::MatrixXd g(2, 3);
-  g << 1, 2, 3, -1, 0, 0.5;
+  const Eigen::MatrixXd g{{1.0, 2.0, 3.0}, {-1.0, 0.0, 0.5}};
   BlockHarness h("math.gain", {{"gain", g}});
   CHECK(h.block().inputs()[0].width == 3);
   CHECK(h.block().outputs()[0].width == 2);

@@ -82,3 +82,33 @@ inline double max_abs_diff(const std::vector<double>& a, const std::vector<doubl
 }
 
 }  // namespace piezosim::testing::hyst
+
+namespace piezosim::testing::hyst {
+
+/// One classical Runge–Kutta step of a continuous block's state; `set_inputs(t)` sets the
+/// block's inputs at time t.
+template <class SetInputs>
+void rk4_step(BlockHarness& h, double t, double dt, SetInputs set_inputs) {
+  std::vector<double>& x = h.state();
+  const std::vector<double> x0 = x;
+  const auto stage = [&](double ts, const std::vector<double>& xs) {
+    x = xs;
+    set_inputs(ts);
+    return h.derivatives(ts);
+  };
+  const std::size_t n = x0.size();
+  std::vector<double> xs(n);
+  const std::vector<double> k1 = stage(t, x0);
+  for (std::size_t i = 0; i < n; ++i) xs[i] = x0[i] + 0.5 * dt * k1[i];
+  const std::vector<double> k2 = stage(t + 0.5 * dt, xs);
+  for (std::size_t i = 0; i < n; ++i) xs[i] = x0[i] + 0.5 * dt * k2[i];
+  const std::vector<double> k3 = stage(t + 0.5 * dt, xs);
+  for (std::size_t i = 0; i < n; ++i) xs[i] = x0[i] + dt * k3[i];
+  const std::vector<double> k4 = stage(t + dt, xs);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = x0[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+  set_inputs(t + dt);
+}
+
+}  // namespace piezosim::testing::hyst

@@ -260,3 +260,35 @@ TEST_CASE("contract: advance before initialize or backwards in time is a logic e
     CHECK_THROWS_AS(integrator->advance(std::nan(""), false), Error);
   }
 }
+
+TEST_CASE("contract: stats().rhs_evals counts every call of the RHS") {
+  for (const auto& method : testing::all_methods()) {
+    CAPTURE(method);
+    const double omega = 3.0;
+    LambdaProblem problem(
+        [omega](double, const double* x, double* dxdt, Partition part) {
+          dxdt[0] = part == Partition::kFast ? 0.0 : x[1];
+          dxdt[1] = part == Partition::kSlow ? 0.0 : -omega * omega * x[0];
+        },
+        [](double, const double* x, double* g) { g[0] = x[0]; });
+    SolverSettings s = testing::accurate_settings(method);
+    s.rtol = 1e-6;
+    s.atol = 1e-8;
+    auto integrator = make_integrator(s, problem, 2, 1, {});
+    const double x0[] = {1.0, 0.0};
+    integrator->initialize(0.0, x0);
+    int roots = 0;
+    for (int k = 1; k <= 20; ++k) {
+      while (integrator->advance(0.1 * k, false) == AdvanceOutcome::kRoot) {
+        ++roots;
+        integrator->reset(integrator->time(), integrator->state());
+      }
+    }
+    CHECK(roots == 2);  // cos(3t) crosses zero at π/6 and π/2 within 2 s
+    const SolverStats st = integrator->stats();
+    CHECK(st.rhs_evals == problem.rhs_calls);
+    CHECK(st.root_events == 2);
+    CHECK(st.resets == 2);
+    CHECK(st.steps > 0);
+  }
+}

@@ -1,0 +1,67 @@
+#include "blocks/hysteresis/bouc_wen.hpp"
+
+#include <cmath>
+
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+namespace {
+constexpr int kU = 0;
+constexpr int kDu = 1;
+constexpr int kY = 0;
+constexpr int kH = 1;
+}  // namespace
+
+BlockDescription BoucWen::description() {
+  BlockDescription d;
+  d.type = "hysteresis.bouc_wen";
+  d.doc = "Bouc–Wen hysteresis (continuous state): y = d·u − h, "
+          "dh/dt = α d u̇ − β|u̇||h|^(n−1) h − γ u̇ |h|^n.";
+  d.input("u", 1, "V", "input voltage")
+      .input("du", 1, "V/s", "time derivative of u (e.g. a trajectory block's `dy`)",
+             /*feedthrough=*/false)
+      .output("y", 1, "m", "displacement d·u − h (in the unit of d·V, e.g. µm)")
+      .output("h", 1, "m", "hysteretic state h")
+      .param(Param::number("d", "m/V", "linear (piezo) gain; d·V in the output unit").required())
+      .param(Param::number("alpha", "1", "α: scale of the hysteretic term").required())
+      .param(Param::number("beta", "1/V", "β (per V·m^(n−1) for n ≠ 1)").required())
+      .param(Param::number("gamma", "1/V", "γ (per V·m^(n−1) for n ≠ 1)").required())
+      .param(Param::number("n", "1", "exponent n ≥ 1 (sharpness of the transition)")
+                 .at_least(1.0)
+                 .defaults_to(1.0))
+      .param(Param::number("h0", "m", "initial hysteretic state h(0)").defaults_to(0.0));
+  return d;
+}
+
+BoucWen::BoucWen(const BlockArgs& args)
+    : Block(args),
+      d_(args.params->number("d")),
+      alpha_(args.params->number("alpha")),
+      beta_(args.params->number("beta")),
+      gamma_(args.params->number("gamma")),
+      n_(args.params->number("n")),
+      h0_(args.params->number("h0")) {
+  declare_continuous_state(1);
+  set_sample_time(SampleTime::continuous());
+}
+
+void BoucWen::initialize(double* x0) { x0[0] = h0_; }
+
+void BoucWen::output(const Context& ctx) {
+  const double h = state(ctx)[0];
+  out(kY)[0] = d_ * in(kU)[0] - h;
+  out(kH)[0] = h;
+}
+
+void BoucWen::derivatives(const Context& ctx, double* dxdt) const {
+  const double h = state(ctx)[0];
+  const double du = in(kDu)[0];
+  const double abs_h = std::abs(h);
+  const double pow_n1 = n_ == 1.0 ? 1.0 : std::pow(abs_h, n_ - 1.0);  // |h|^{n−1}
+  dxdt[0] = alpha_ * d_ * du - beta_ * std::abs(du) * pow_n1 * h - gamma_ * du * pow_n1 * abs_h;
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::BoucWen);
