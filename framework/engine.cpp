@@ -341,6 +341,42 @@ std::string Simulator::non_finite_block(const double* x) const {
   return {};
 }
 
+std::string Simulator::failure_culprit() {
+  const double* x = integrator_ ? integrator_->state() : x_.data();
+  std::string culprit = non_finite_block(x);
+  if (!culprit.empty()) return "first non-finite value: " + culprit;
+  if (!integrator_ || diagram_.state_size() == 0) return {};
+  // The solver gave up before anything overflowed: look at the derivatives at the last
+  // state, then at the largest state, to say which block drove it there.
+  std::vector<double> dxdt(x_.size(), 0.0);
+  try {
+    rhs(integrator_->time(), x, dxdt.data(), Partition::kAll);
+  } catch (const std::exception&) {
+    return {};
+  }
+  int worst = -1;
+  double worst_value = -1.0;
+  for (int v : diagram_.state_blocks()) {
+    const Block& b = diagram_.block(v);
+    for (int k = 0; k < b.continuous_state_size(); ++k) {
+      const double d = dxdt[static_cast<std::size_t>(b.state_offset() + k)];
+      if (!std::isfinite(d)) {
+        return "first non-finite value: block '" + b.name() + "' (" + b.type() +
+               "): derivative of state " + std::to_string(k) + " = " + seconds_text(d);
+      }
+      const double mag = std::abs(x[b.state_offset() + k]);
+      if (mag > worst_value) {
+        worst_value = mag;
+        worst = v;
+      }
+    }
+  }
+  if (worst < 0) return {};
+  const Block& b = diagram_.block(worst);
+  return "largest state: block '" + b.name() + "' (" + b.type() + ") at |x| = " +
+         seconds_text(worst_value);
+}
+
 void Simulator::check_finite(double t) const {
   const auto& sig = diagram_.signals();
   bool finite = std::all_of(sig.begin(), sig.end(), [](double v) { return std::isfinite(v); });
@@ -597,9 +633,9 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   } catch (const RunError& e) {
     result.status = RunResult::Status::kFailed;
     result.message = e.what();
-    const std::string culprit = non_finite_block(integrator_ ? integrator_->state() : x_.data());
+    const std::string culprit = failure_culprit();
     if (!culprit.empty() && result.message.find(culprit) == std::string::npos) {
-      result.message += "; first non-finite value: " + culprit;
+      result.message += "; " + culprit;
     }
     stats_.t_reached = e.time();
   }

@@ -108,6 +108,9 @@ class Simulator final : private OdeProblem {
   void log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step);
   void check_finite(double t) const;
   std::string non_finite_block(const double* x) const;
+  /// After a failure: the block whose state or output is not finite, or else the one whose
+  /// derivative is not finite, or else the one with the largest state.
+  std::string failure_culprit();
   void evaluate(const std::vector<int>& list, const Context& ctx);
 
   Diagram& diagram_;

@@ -92,6 +92,8 @@ struct CallbackData {
   /// that a problem which fills every entry still yields a clean split. Null = trust the problem.
   const unsigned char* fast_mask = nullptr;
   int size = 0;
+  /// The integrator itself, for callbacks that need more than the problem (ark's Jacobian).
+  void* owner = nullptr;
 
   /// Rethrows (and clears) a pending exception; a no-op when there is none.
   void rethrow_pending() {

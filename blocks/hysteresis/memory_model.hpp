@@ -33,19 +33,19 @@
 
 namespace piezosim::hysteresis {
 
-/// One stored point of the memory.
+/// One stored point of the memory. (No default member initialisers: scratch points in the
+/// per-sample overlay are written before they are read, and zeroing them costs time.)
 struct TurningPoint {
-  double v = 0.0;   ///< input
-  double x = 0.0;   ///< output
-  int kind = 0;     ///< +1: a maximum (an ascending curve heads for it); −1: a minimum
-  bool threshold = false;  ///< one of the two threshold points (range end points)
+  double v;        ///< input
+  double x;        ///< output
+  int kind;        ///< +1: a maximum (an ascending curve heads for it); −1: a minimum
+  bool threshold;  ///< one of the two threshold points (range end points)
 };
 
 /// A curve of the machine: the mapping M(·; P1→P2) of a family, or the unit-scale curve
 /// U(·; P1, r). The coefficients c0, c1 are precomputed by the family.
 struct MemoryCurve {
-  TurningPoint start;  ///< P1
-  TurningPoint end;    ///< P2 (mapping curves)
+  TurningPoint start{0.0, 0.0, 0, false};  ///< P1 (P2 enters only through the coefficients)
   int direction = 1;   ///< r: +1 ascending shape, −1 descending shape
   int target = -1;     ///< index into the memory, −1 = no target
   double c0 = 0.0;     ///< family coefficient (linear: f_r(v1); exponential: a_r)
@@ -154,7 +154,6 @@ class LinearMappingFamily {
   MemoryCurve map(const TurningPoint& p1, const TurningPoint& p2, int target) const {
     MemoryCurve c;
     c.start = p1;
-    c.end = p2;
     c.direction = p2.v > p1.v ? 1 : -1;
     c.target = target;
     c.c0 = f(c.direction, p1.v);
@@ -165,7 +164,6 @@ class LinearMappingFamily {
   MemoryCurve unit(const TurningPoint& p1, int direction) const {
     MemoryCurve c;
     c.start = p1;
-    c.end = p1;
     c.direction = direction;
     c.c0 = f(direction, p1.v);
     c.c1 = 1.0;
@@ -197,7 +195,6 @@ class ExponentialMappingFamily {
   MemoryCurve map(const TurningPoint& p1, const TurningPoint& p2, int target) const {
     MemoryCurve c;
     c.start = p1;
-    c.end = p2;
     c.direction = p2.v > p1.v ? 1 : -1;
     c.target = target;
     c.c0 = c.direction > 0 ? a_asc_ : a_desc_;
@@ -209,7 +206,6 @@ class ExponentialMappingFamily {
   MemoryCurve unit(const TurningPoint& p1, int direction) const {
     MemoryCurve c;
     c.start = p1;
-    c.end = p1;
     c.direction = direction;
     c.c0 = direction > 0 ? a_asc_ : a_desc_;
     c.c2 = direction > 0 ? tau_asc_ : tau_desc_;
@@ -262,26 +258,49 @@ class MemoryMachine {
 
   /// The output for input v from the committed memory; changes nothing observable.
   double evaluate(double v) const {
-    if (cached_ && cached_v_ == v && cached_overlay_->base() == points_.data()) {
-      return cached_state_.x_prev;
-    }
-    MemoryOverlay overlay(points_);
-    MachineState st = state_;
-    step(overlay, st, v);
+    if (cached_ && cached_v_ == v && cached_base_ == points_.data()) return cached_x_;
     cached_ = true;
     cached_v_ = v;
-    cached_overlay_ = overlay;
-    cached_state_ = st;
-    return st.x_prev;
+    cached_base_ = points_.data();
+    // Fast path (most samples): a dwell, or a move on in the same direction that does not
+    // reach the current target — only v_prev, x_prev and d_last change.
+    if (v == state_.v_prev) {
+      cached_fast_ = true;
+      cached_m_ = state_.d_last;
+      cached_x_ = state_.x_prev;
+      return cached_x_;
+    }
+    const int m = v > state_.v_prev ? 1 : -1;
+    const int j = state_.curve.target;
+    if ((state_.d_last == 0 || m == state_.d_last) &&
+        (j < 0 || m * (v - points_[static_cast<std::size_t>(j)].v) < 0)) {
+      cached_fast_ = true;
+      cached_m_ = m;
+      cached_x_ = family_.eval(state_.curve, v);
+      return cached_x_;
+    }
+    // The full step runs on the cache (allocation-free scratch), never on the memory.
+    cached_fast_ = false;
+    cached_overlay_.emplace(points_);
+    cached_state_ = state_;
+    step(*cached_overlay_, cached_state_, v);
+    cached_x_ = cached_state_.x_prev;
+    return cached_x_;
   }
 
   /// Accepts input v into the memory.
   void commit(double v) {
     evaluate(v);
-    cached_overlay_->apply(points_);
-    state_ = cached_state_;
+    if (cached_fast_) {
+      state_.v_prev = v;
+      state_.x_prev = cached_x_;
+      state_.d_last = cached_m_;
+    } else {
+      cached_overlay_->apply(points_);
+      state_ = cached_state_;
+      peak_ = std::max(peak_, state_.recorded);  // the stored count only grows at reversals
+    }
     cached_ = false;
-    peak_ = std::max(peak_, state_.recorded);  // the stored count only grows at reversals
   }
 
   /// The reference curves: lower(v) = M(v; T_min→T_max), upper(v) = M(v; T_max→T_min).
@@ -328,8 +347,8 @@ class MemoryMachine {
     if (full(s)) s.pop_front();  // open and full: drop the most distant (oldest) target
     s.push_back(c);
     const int n = s.size();
-    st.recorded = 0;
-    for (int i = 0; i < n; ++i) st.recorded += s.at(i).threshold ? 0 : 1;
+    // Threshold points only ever sit at the front (they are oldest and never wiped).
+    st.recorded = n - (n > 0 && s.at(0).threshold ? 1 : 0) - (n > 1 && s.at(1).threshold ? 1 : 0);
     st.curve = n >= 2 ? family_.map(s.at(n - 1), s.at(n - 2), n - 2) : family_.unit(c, m);
   }
 
@@ -378,7 +397,11 @@ class MemoryMachine {
   int peak_ = 0;
   // The last evaluation (allocation-free): commit() of the same input applies it.
   mutable bool cached_ = false;
+  mutable bool cached_fast_ = false;
+  mutable int cached_m_ = 0;
   mutable double cached_v_ = 0.0;
+  mutable double cached_x_ = 0.0;
+  mutable const TurningPoint* cached_base_ = nullptr;
   mutable std::optional<MemoryOverlay> cached_overlay_;
   mutable MachineState cached_state_;
 };

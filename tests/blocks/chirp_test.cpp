@@ -20,7 +20,7 @@ double instantaneous_frequency(BlockHarness& h, double amplitude, double offset)
 }  // namespace
 
 TEST_CASE("trajectory.chirp: a linear sweep from f0 to f1, then a sine at f1") {
-  const double a = 2.0, off = 0.5, f0 = 1.0, f1 = 21.0, dur = 2.0;
+  const double a = 2.0, off = 0.5, f0 = 1.7, f1 = 21.3, dur = 2.0;
   BlockHarness h("trajectory.chirp",
                  {{"amplitude", a}, {"f0", f0}, {"f1", f1}, {"duration", dur}, {"offset", off}});
   REQUIRE(h.block().time_events().size() == 1);
