@@ -1,12 +1,12 @@
 // ark: ARKODE ARKStep, fully implicit (SDIRK, L-stable) with Newton iterations on a dense direct
 // linear solver and a difference-quotient Jacobian — for stiff problems.
-#include <algorithm>
-#include <cmath>
-#include <limits>
-
 #include <arkode/arkode_arkstep.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "solvers/arkode_integrator.hpp"
 #include "solvers/integrator_factories.hpp"
@@ -18,8 +18,7 @@ class ArkIntegrator final : public sundials::ArkodeIntegrator {
  public:
   ArkIntegrator(const SolverSettings& settings, OdeProblem& problem, int size, int root_count,
                 const std::vector<int>& root_directions)
-      : ArkodeIntegrator(problem, size, root_count, root_directions,
-                         PZ_STEPPER_API(ARKStep)),
+      : ArkodeIntegrator(problem, size, root_count, root_directions, PZ_STEPPER_API(ARKStep)),
         matrix_(SUNDenseMatrix(size, size, context_)),
         linear_solver_(matrix_ ? SUNLinSol_Dense(y_.get(), matrix_.get(), context_) : nullptr),
         mem_(ARKStepCreate(nullptr, &sundials::rhs_all, 0.0, y_.get(), context_)) {
@@ -28,8 +27,8 @@ class ArkIntegrator final : public sundials::ArkodeIntegrator {
     sundials::check_created(mem_.get(), "ARKStepCreate", errors_);
     attach(mem_.get(), settings);
     // SDIRK 5(3)4 is L-stable, so components far faster than the step are damped, not amplified.
-    check(ARKStepSetTableNum(mem_.get(), ARKODE_SDIRK_5_3_4, ARKODE_ERK_NONE),
-          "ARKStepSetTableNum", ARKStepGetReturnFlagName);
+    check(ARKStepSetTableNum(mem_.get(), ARKODE_SDIRK_5_3_4, ARKODE_ERK_NONE), "ARKStepSetTableNum",
+          ARKStepGetReturnFlagName);
     check(ARKStepSetMaxStep(mem_.get(), settings.max_step), "ARKStepSetMaxStep",
           ARKStepGetReturnFlagName);
     check(ARKStepSetLinearSolver(mem_.get(), linear_solver_.get(), matrix_.get()),
@@ -128,8 +127,8 @@ class ArkIntegrator final : public sundials::ArkodeIntegrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_ark_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_ark_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions) {
   return std::make_unique<ArkIntegrator>(settings, problem, size, root_count, root_directions);
 }

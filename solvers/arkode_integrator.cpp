@@ -9,14 +9,12 @@
 namespace piezosim::sundials {
 
 ArkodeIntegrator::ArkodeIntegrator(OdeProblem& problem, int size, int root_count,
-                                   const std::vector<int>& root_directions,
-                                   const StepperApi& api)
+                                   const std::vector<int>& root_directions, const StepperApi& api)
     : y_(make_vector(size, context_)),
       api_(api),
       size_(size),
       root_count_(root_count),
-      root_directions_(root_directions.empty() ? std::vector<int>(root_count, 0)
-                                               : root_directions),
+      root_directions_(root_directions.empty() ? std::vector<int>(root_count, 0) : root_directions),
       root_info_(root_count, 0),
       slope_(size),
       g_before_(root_count),
@@ -42,8 +40,8 @@ void ArkodeIntegrator::attach(void* mem, const SolverSettings& settings) {
   if (root_count_ > 0) {
     check(api_.root_init(driven_mem_, root_count_, &sundials::roots), api_.root_init_name,
           api_.flag_name);
-    check(api_.set_root_direction(driven_mem_, root_directions_.data()), api_.set_root_direction_name,
-          api_.flag_name);
+    check(api_.set_root_direction(driven_mem_, root_directions_.data()),
+          api_.set_root_direction_name, api_.flag_name);
     // A function that is zero at a restart is expected (the engine resets on the event itself);
     // ARKODE would warn about it.
     check(api_.set_no_inactive_root_warn(driven_mem_), api_.set_no_inactive_root_warn_name,
@@ -81,7 +79,8 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
   // its internal time is an error, and none is needed: NORMAL mode then interpolates at t_stop
   // (after checking the rest of that step for further roots).
   double t_internal = t_;
-  check(api_.get_current_time(driven_mem_, &t_internal), api_.get_current_time_name, api_.flag_name);
+  check(api_.get_current_time(driven_mem_, &t_internal), api_.get_current_time_name,
+        api_.flag_name);
   const bool covered = t_stop <= t_internal;
   const double sliver = kSliverUlps * std::numeric_limits<double>::epsilon() *
                         std::max(std::abs(t_), std::abs(t_stop));

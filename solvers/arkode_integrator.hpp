@@ -60,15 +60,24 @@ struct StepperApi {
 
 // Fills a StepperApi from a module prefix (ERKStep, ARKStep, MRIStep), so that each recorded
 // call name is exactly the function called.
-#define PZ_STEPPER_API(P)                                                                   \
-  ::piezosim::sundials::StepperApi {                                                        \
-    #P "Evolve", P##Evolve, #P "SetStopTime", P##SetStopTime, #P "Reset", P##Reset,         \
-        #P "GetCurrentTime", P##GetCurrentTime, #P "GetRootInfo", P##GetRootInfo,           \
-        #P "RootInit", P##RootInit, #P "SetRootDirection", P##SetRootDirection,             \
-        #P "SetNoInactiveRootWarn", P##SetNoInactiveRootWarn, #P "SetUserData",             \
-        P##SetUserData, #P "SetErrHandlerFn", P##SetErrHandlerFn, #P "SetMaxNumSteps",      \
-        P##SetMaxNumSteps, #P "SStolerances", P##SStolerances, P##GetReturnFlagName         \
+// clang-format off
+#define PZ_STEPPER_API(P)                                            \
+  ::piezosim::sundials::StepperApi {                                 \
+    #P "Evolve", P##Evolve,                                          \
+    #P "SetStopTime", P##SetStopTime,                                \
+    #P "Reset", P##Reset,                                            \
+    #P "GetCurrentTime", P##GetCurrentTime,                          \
+    #P "GetRootInfo", P##GetRootInfo,                                \
+    #P "RootInit", P##RootInit,                                      \
+    #P "SetRootDirection", P##SetRootDirection,                      \
+    #P "SetNoInactiveRootWarn", P##SetNoInactiveRootWarn,            \
+    #P "SetUserData", P##SetUserData,                                \
+    #P "SetErrHandlerFn", P##SetErrHandlerFn,                        \
+    #P "SetMaxNumSteps", P##SetMaxNumSteps,                          \
+    #P "SStolerances", P##SStolerances,                              \
+    P##GetReturnFlagName                                             \
   }
+// clang-format on
 
 class ArkodeIntegrator : public Integrator {
  public:

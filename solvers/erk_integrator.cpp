@@ -11,8 +11,7 @@ class ErkIntegrator final : public sundials::ArkodeIntegrator {
  public:
   ErkIntegrator(const SolverSettings& settings, OdeProblem& problem, int size, int root_count,
                 const std::vector<int>& root_directions)
-      : ArkodeIntegrator(problem, size, root_count, root_directions,
-                         PZ_STEPPER_API(ERKStep)),
+      : ArkodeIntegrator(problem, size, root_count, root_directions, PZ_STEPPER_API(ERKStep)),
         mem_(ERKStepCreate(&sundials::rhs_all, 0.0, y_.get(), context_)) {
     sundials::check_created(mem_.get(), "ERKStepCreate", errors_);
     attach(mem_.get(), settings);
@@ -23,7 +22,8 @@ class ErkIntegrator final : public sundials::ArkodeIntegrator {
     check(ERKStepSetMaxStep(mem_.get(), settings.max_step), "ERKStepSetMaxStep",
           ERKStepGetReturnFlagName);
     description_ = std::string("ERKStep (SUNDIALS ") + sundials_compat::kVersion +
-                   "), Dormand-Prince 5(4) [ARKODE_DORMAND_PRINCE_7_4_5], rtol=" + sundials::format_number(settings.rtol) +
+                   "), Dormand-Prince 5(4) [ARKODE_DORMAND_PRINCE_7_4_5], rtol=" +
+                   sundials::format_number(settings.rtol) +
                    ", atol=" + sundials::format_number(settings.atol);
     if (settings.max_step > 0.0) {
       description_ += ", max_step=" + sundials::format_number(settings.max_step);
@@ -51,8 +51,8 @@ class ErkIntegrator final : public sundials::ArkodeIntegrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_erk_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_erk_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions) {
   return std::make_unique<ErkIntegrator>(settings, problem, size, root_count, root_directions);
 }

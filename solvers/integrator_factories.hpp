@@ -9,17 +9,17 @@
 
 namespace piezosim {
 
-std::unique_ptr<Integrator> make_erk_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_erk_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions);
-std::unique_ptr<Integrator> make_ark_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_ark_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions);
-std::unique_ptr<Integrator> make_mri_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_mri_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions);
-std::unique_ptr<Integrator> make_rk4_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_rk4_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions);
 
 }  // namespace piezosim

@@ -14,17 +14,16 @@ namespace {
 
 void validate(const SolverSettings& settings, int size, int root_count,
               const std::vector<int>& root_directions) {
-  if (size < 1) invalid(settings, "needs at least one continuous state (size = " +
-                                      std::to_string(size) + ")");
+  if (size < 1)
+    invalid(settings, "needs at least one continuous state (size = " + std::to_string(size) + ")");
   if (root_count < 0) invalid(settings, "negative zero-crossing count");
-  if (!root_directions.empty() &&
-      root_directions.size() != static_cast<std::size_t>(root_count)) {
+  if (!root_directions.empty() && root_directions.size() != static_cast<std::size_t>(root_count)) {
     invalid(settings, std::to_string(root_directions.size()) + " root directions for " +
                           std::to_string(root_count) + " zero-crossing functions");
   }
   for (int d : root_directions) {
-    if (d < -1 || d > 1) invalid(settings, "root direction " + std::to_string(d) +
-                                               " (expected -1, 0 or +1)");
+    if (d < -1 || d > 1)
+      invalid(settings, "root direction " + std::to_string(d) + " (expected -1, 0 or +1)");
   }
   if (!(std::isfinite(settings.rtol) && settings.rtol >= 0.0) ||
       !(std::isfinite(settings.atol) && settings.atol >= 0.0) ||

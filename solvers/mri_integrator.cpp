@@ -13,8 +13,8 @@ namespace {
 /// Owns the MRIStepInnerStepper wrapping the fast ARKStep memory.
 class InnerStepper {
  public:
-  explicit InnerStepper(void* arkstep_mem) : flag_(ARKStepCreateMRIStepInnerStepper(arkstep_mem,
-                                                                                   &stepper_)) {}
+  explicit InnerStepper(void* arkstep_mem)
+      : flag_(ARKStepCreateMRIStepInnerStepper(arkstep_mem, &stepper_)) {}
   ~InnerStepper() {
     if (stepper_ != nullptr) MRIStepInnerStepper_Free(&stepper_);
   }
@@ -40,14 +40,13 @@ class MriIntegrator final : public sundials::ArkodeIntegrator {
  public:
   MriIntegrator(const SolverSettings& settings, OdeProblem& problem, int size, int root_count,
                 const std::vector<int>& root_directions)
-      : ArkodeIntegrator(problem, size, root_count, root_directions,
-                         PZ_STEPPER_API(MRIStep)),
+      : ArkodeIntegrator(problem, size, root_count, root_directions, PZ_STEPPER_API(MRIStep)),
         fast_mask_(to_mask(settings.fast_mask)),
         inner_mem_(ARKStepCreate(&sundials::rhs_fast, nullptr, 0.0, y_.get(), context_)),
         inner_stepper_(inner_mem_.get()),
         mem_(inner_stepper_.get() != nullptr
-                 ? MRIStepCreate(&sundials::rhs_slow, nullptr, 0.0, y_.get(),
-                                 inner_stepper_.get(), context_)
+                 ? MRIStepCreate(&sundials::rhs_slow, nullptr, 0.0, y_.get(), inner_stepper_.get(),
+                                 context_)
                  : nullptr) {
     if (!fast_mask_.empty()) callbacks_.fast_mask = fast_mask_.data();
     sundials::check_created(inner_mem_.get(), "ARKStepCreate", errors_);
@@ -57,8 +56,8 @@ class MriIntegrator final : public sundials::ArkodeIntegrator {
 
     void* inner = inner_mem_.get();
     configure_common(inner, PZ_STEPPER_API(ARKStep), settings);
-    check(ARKStepSetTableNum(inner, ARKODE_DIRK_NONE, ARKODE_ZONNEVELD_5_3_4),
-          "ARKStepSetTableNum", ARKStepGetReturnFlagName);
+    check(ARKStepSetTableNum(inner, ARKODE_DIRK_NONE, ARKODE_ZONNEVELD_5_3_4), "ARKStepSetTableNum",
+          ARKStepGetReturnFlagName);
     if (settings.fast_step > 0.0) {
       check(ARKStepSetFixedStep(inner, settings.fast_step), "ARKStepSetFixedStep",
             ARKStepGetReturnFlagName);
@@ -94,8 +93,7 @@ class MriIntegrator final : public sundials::ArkodeIntegrator {
     const auto ark_name = ARKStepGetReturnFlagName;
     long steps = 0, slow_e = 0, slow_i = 0, fast_e = 0, fast_i = 0, fast_fails = 0;
     check(MRIStepGetNumSteps(mem_.get(), &steps), "MRIStepGetNumSteps", mri_name);
-    check(MRIStepGetNumRhsEvals(mem_.get(), &slow_e, &slow_i), "MRIStepGetNumRhsEvals",
-          mri_name);
+    check(MRIStepGetNumRhsEvals(mem_.get(), &slow_e, &slow_i), "MRIStepGetNumRhsEvals", mri_name);
     check(ARKStepGetNumRhsEvals(inner_mem_.get(), &fast_e, &fast_i), "ARKStepGetNumRhsEvals",
           ark_name);
     check(ARKStepGetNumErrTestFails(inner_mem_.get(), &fast_fails), "ARKStepGetNumErrTestFails",
@@ -116,8 +114,8 @@ class MriIntegrator final : public sundials::ArkodeIntegrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_mri_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_mri_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions) {
   return std::make_unique<MriIntegrator>(settings, problem, size, root_count, root_directions);
 }

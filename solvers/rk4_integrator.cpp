@@ -35,8 +35,18 @@ class Rk4Integrator final : public Integrator {
         size_(size),
         root_count_(root_count),
         directions_(root_directions.empty() ? std::vector<int>(root_count, 0) : root_directions),
-        x_(size), x_new_(size), x_mid_(size), k1_(size), k2_(size), k3_(size), k4_(size),
-        stage_(size), g_(root_count), g_lo_(root_count), g_hi_(root_count), g_mid_(root_count),
+        x_(size),
+        x_new_(size),
+        x_mid_(size),
+        k1_(size),
+        k2_(size),
+        k3_(size),
+        k4_(size),
+        stage_(size),
+        g_(root_count),
+        g_lo_(root_count),
+        g_hi_(root_count),
+        g_mid_(root_count),
         root_info_(root_count, 0) {}
 
   void initialize(double t0, const double* x0) override {
@@ -153,9 +163,9 @@ AdvanceOutcome Rk4Integrator::advance(double t_stop, bool one_step) {
     for (int i = 0; i < size_; ++i) {
       if (!std::isfinite(x_new_[i])) {
         throw SolverError(t_, "rk4 step", "NONFINITE_STATE",
-                          "state entry " + std::to_string(i) + " is " +
-                              std::to_string(x_new_[i]) + " after a step of h = " +
-                              std::to_string(h) + " s (diverging model or step too large)");
+                          "state entry " + std::to_string(i) + " is " + std::to_string(x_new_[i]) +
+                              " after a step of h = " + std::to_string(h) +
+                              " s (diverging model or step too large)");
       }
     }
     ++taken;
@@ -182,8 +192,7 @@ AdvanceOutcome Rk4Integrator::advance(double t_stop, bool one_step) {
 void Rk4Integrator::locate_root(double h, double t_end) {
   const double t0 = t_;
   // The same resolution ARKODE's root finder uses: a few hundred ulps of the time.
-  const double tol =
-      100.0 * std::numeric_limits<double>::epsilon() * (std::abs(t0) + std::abs(h));
+  const double tol = 100.0 * std::numeric_limits<double>::epsilon() * (std::abs(t0) + std::abs(h));
   g_lo_ = g_;  // sizes match: no allocation
   double s_lo = 0.0;
   double s_hi = h;
@@ -257,8 +266,8 @@ void Rk4Integrator::locate_root(double h, double t_end) {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_rk4_integrator(const SolverSettings& settings,
-                                                OdeProblem& problem, int size, int root_count,
+std::unique_ptr<Integrator> make_rk4_integrator(const SolverSettings& settings, OdeProblem& problem,
+                                                int size, int root_count,
                                                 const std::vector<int>& root_directions) {
   return std::make_unique<Rk4Integrator>(settings, problem, size, root_count, root_directions);
 }

@@ -6,15 +6,15 @@
 // after the SUNDIALS call returns, in preference to the failure flag that it caused.
 #pragma once
 
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
 #include <exception>
 #include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
-
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
 
 #include "solvers/integrator.hpp"
 #include "solvers/sundials_compat.hpp"
@@ -113,8 +113,8 @@ using FlagNameFn = char* (*)(long int);
 
 /// Throws SolverError for a negative SUNDIALS flag: the call, the flag's name and the message the
 /// solver reported (if any).
-[[noreturn]] void throw_solver_error(int flag, const char* call, double time,
-                                     const ErrorSink& sink, FlagNameFn flag_name);
+[[noreturn]] void throw_solver_error(int flag, const char* call, double time, const ErrorSink& sink,
+                                     FlagNameFn flag_name);
 
 /// Throws unless `flag` is a success (>= 0) return of `call`.
 inline void check_flag(int flag, const char* call, double time, const ErrorSink& sink,

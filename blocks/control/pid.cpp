@@ -57,6 +57,7 @@ void Pid::initialize(double* x0) {
   integral_ = 0.0;
   error_ = 0.0;
   derivative_ = 0.0;
+  if (double* u = out(0)) u[0] = 0.0;  // held before the first hit, also after an earlier run
 }
 
 Pid::Step Pid::compute() const {

@@ -19,7 +19,7 @@ namespace piezosim::blocks {
 /// defaults (no limits, no filter, backward Euler) this is exactly
 ///   u_k = kp·e_k + ki·I_k + kd·(e_k − e_{k−1})/T.
 /// output() computes u_k from the inputs and the stored (I, e, D) of hit k − 1; update()
-/// stores those of hit k.
+/// stores those of hit k. Before the first hit u is 0.
 class Pid final : public Block {
  public:
   static BlockDescription description();

@@ -164,6 +164,8 @@ void SampleHold::initialize(double* x0) {
   draw_noise();
   std::fill(line_.begin(), line_.end(), 0.0);
   head_ = 0;
+  // The held output before the first hit (offset > 0), also after an earlier run.
+  if (double* y = out(0)) std::fill_n(y, out_width(0), 0.0);
 }
 
 double SampleHold::convert(int j) const {

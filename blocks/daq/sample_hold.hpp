@@ -59,7 +59,7 @@ double portable_log(double x);
 ///                                     the top level hi − q, as an ADC's full-scale code)
 /// and y at hit k is v of hit k − delay (0 for the first `delay` hits), held until the next
 /// hit. u feeds y through only when delay = 0. The noise for a hit is drawn by the previous
-/// update() (or initialize()), so output() stays pure.
+/// update() (or initialize()), so output() stays pure. Before the first hit y is 0.
 class SampleHold final : public Block {
  public:
   static BlockDescription description();

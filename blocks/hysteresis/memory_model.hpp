@@ -279,8 +279,23 @@ class MemoryMachine {
       cached_x_ = family_.eval(state_.curve, v);
       return cached_x_;
     }
-    // The full step runs on the cache (allocation-free scratch), never on the memory.
     cached_fast_ = false;
+    // Second fast path: a reversal that is recorded (memory not full) and whose new target,
+    // the newest stored point, is not reached in the same step — REVERSAL appends c and
+    // heads for S[−2]; WIPE does nothing.
+    const auto n = static_cast<int>(points_.size());
+    if (state_.d_last != 0 && m != state_.d_last && n >= 1 &&
+        !(units_ && n >= *units_ + 2) &&
+        m * (v - points_[static_cast<std::size_t>(n - 1)].v) < 0) {
+      cached_reversal_ = true;
+      const TurningPoint c{state_.v_prev, state_.x_prev, -m, false};
+      cached_curve_ = family_.map(c, points_[static_cast<std::size_t>(n - 1)], n - 1);
+      cached_m_ = m;
+      cached_x_ = family_.eval(cached_curve_, v);
+      return cached_x_;
+    }
+    cached_reversal_ = false;
+    // The full step runs on the cache (allocation-free scratch), never on the memory.
     cached_overlay_.emplace(points_);
     cached_state_ = state_;
     step(*cached_overlay_, cached_state_, v);
@@ -295,6 +310,16 @@ class MemoryMachine {
       state_.v_prev = v;
       state_.x_prev = cached_x_;
       state_.d_last = cached_m_;
+    } else if (cached_reversal_) {
+      points_.push_back(cached_curve_.start);
+      state_.curve = cached_curve_;
+      state_.v_prev = v;
+      state_.x_prev = cached_x_;
+      state_.d_last = cached_m_;
+      const auto n = static_cast<int>(points_.size());
+      const int recorded =
+          n - (points_[0].threshold ? 1 : 0) - (n > 1 && points_[1].threshold ? 1 : 0);
+      peak_ = std::max(peak_, recorded);
     } else {
       cached_overlay_->apply(points_);
       state_ = cached_state_;
@@ -398,6 +423,8 @@ class MemoryMachine {
   // The last evaluation (allocation-free): commit() of the same input applies it.
   mutable bool cached_ = false;
   mutable bool cached_fast_ = false;
+  mutable bool cached_reversal_ = false;
+  mutable MemoryCurve cached_curve_;
   mutable int cached_m_ = 0;
   mutable double cached_v_ = 0.0;
   mutable double cached_x_ = 0.0;

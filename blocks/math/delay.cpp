@@ -36,6 +36,8 @@ void Delay::initialize(double* x0) {
   (void)x0;
   std::fill(line_.begin(), line_.end(), initial_);
   head_ = 0;
+  // The held output before the first hit (offset > 0), also after an earlier run.
+  if (double* y = out(0)) std::fill_n(y, out_width(0), initial_);
 }
 
 void Delay::output(const Context& ctx) {

@@ -10,7 +10,8 @@ namespace piezosim::blocks {
 
 /// At hit k (t = offset + k·period) the output is the input sampled `samples` hits earlier,
 /// `initial` before that. The output depends only on stored samples: no feedthrough, so a
-/// delay breaks an algebraic loop.
+/// delay breaks an algebraic loop. initialize() writes `initial` to y, the value held before the
+/// first hit.
 class Delay final : public Block {
  public:
   static BlockDescription description();

@@ -73,6 +73,7 @@ void TrackingError::initialize(double* x0) {
   (void)x0;
   done_ = Accumulator{};
   has_pending_ = false;
+  if (double* e = out(0); e != nullptr && discrete_) e[0] = 0.0;  // held before the first hit
 }
 
 void TrackingError::output(const Context& ctx) {

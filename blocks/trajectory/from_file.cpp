@@ -84,7 +84,7 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : Block(args) {
   std::ifstream in(path);
   if (!in) {
     throw ParameterError("file", "cannot open '" + path + "'",
-                         "check the path (relative paths are taken from the scenario's folder)");
+                         "check the path; it is opened as given (relative to the current directory)");
   }
   const auto fail = [&](std::size_t line, const std::string& what, const std::string& hint) {
     throw ParameterError("file", path + ":" + std::to_string(line) + ": " + what, hint);

@@ -36,8 +36,9 @@ TEST_CASE("math.delay: y_k = u_{k−samples}, initial before, no feedthrough") {
   h.eval(8e-3);
   CHECK(h.output("y") == V{4.0, -4.0});
 
-  h.initialize();
-  h.eval(0.0);
+  h.initialize();  // before the first hit (at the offset) the held output is `initial`
+  CHECK(h.output("y") == V{0.5, 0.5});
+  h.eval(2e-3);
   CHECK(h.output("y") == V{0.5, 0.5});
 }
 

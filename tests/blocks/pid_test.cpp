@@ -37,8 +37,9 @@ TEST_CASE("control.pid: the default recursion against a hand-computed sequence")
     CAPTURE(k);
     CHECK(std::abs(u[k] - expected[k]) <= 1e-15 * std::abs(expected[k]));
   }
-  // A new run starts from I = 0, e_{−1} = 0 again.
+  // A new run starts from I = 0, e_{−1} = 0 again, with u = 0 held until its first hit.
   h.initialize();
+  CHECK(h.out("u") == 0.0);
   CHECK(run(h, r, y, period) == u);
 }
 

@@ -81,6 +81,18 @@ TEST_CASE("memory_exponential_inverse: property tests") {
   check_memory_properties(m);
 }
 
+TEST_CASE("memory_exponential_inverse: agrees with a plain transcription of the definition") {
+  const double x_max = cubic_x_max();
+  check_against_reference(inverse_model(), [x_max](double x1, double v1, double dir, double,
+                                                   double x) {
+    const double a = dir > 0 ? kAAscInv : kADescInv;
+    const double tau = dir > 0 ? kTauAscInv : kTauDescInv;
+    const double dx_ref = dir > 0 ? x_max : -x_max;
+    const double k = (dir > 0 ? 100.0 : -100.0) / dx_ref / (1.0 + a * std::exp(-tau * dx_ref));
+    return k * (1.0 + a * std::exp(-tau * (x - x1))) * (x - x1) + v1;
+  });
+}
+
 TEST_CASE("memory_exponential_inverse: closed allocation is not band-bounded for every shape") {
   // The band proof holds for the linear mapping only: an exponential curve from a refused
   // turning point toward an older target is not an affine image of a reference curve.

@@ -44,6 +44,15 @@ const MemoryPolynomial& machine_of(BlockHarness& h) {
 
 TEST_CASE("memory_polynomial: property tests") { check_memory_properties(polynomial_model()); }
 
+TEST_CASE("memory_polynomial: agrees with a plain transcription of the definition") {
+  // U(v; P1, r) = x1 + f_r(v) − f_r(v1).
+  check_against_reference(polynomial_model(), [](double v1, double x1, double dir, double,
+                                                 double v) {
+    const auto f = dir > 0 ? cubic_fa : cubic_fd;
+    return x1 + f(v) - f(v1);
+  });
+}
+
 TEST_CASE("memory_polynomial: reference curves are f_a and f_d of the example cubics") {
   const MemoryModelUnderTest m = polynomial_model();
   BlockHarness h = m.make();

@@ -123,6 +123,132 @@ inline std::vector<double> random_input(const MemoryModelUnderTest& m, unsigned 
   return v;
 }
 
+/// A plain transcription of the memory machine's definition (docs/hysteresis.md, "The memory
+/// machine"): a growing vector, mutated in place, curves rebuilt from the mapping formula. It
+/// shares no code with the blocks; they must agree with it to rounding.
+class ReferenceMachine {
+ public:
+  ReferenceMachine(const MemoryModelUnderTest& m, std::optional<int> units, bool open,
+                   MappingFormula unit_curve)
+      : m_(m), units_(units), open_(open), unit_(std::move(unit_curve)) {
+    s_ = {{m.hi, m.x_hi, +1, true}, {m.lo, m.x_lo, -1, true}};
+    curve_ = {s_[1], s_[0], false, 0};
+    v_prev_ = m.lo;
+    x_prev_ = m.x_lo;
+  }
+  double step(double v) {
+    if (v == v_prev_) return x_prev_;
+    const int m = v > v_prev_ ? 1 : -1;
+    if (d_last_ != 0 && m != d_last_) reversal(m);
+    d_last_ = m;
+    wipe(v, m);
+    x_prev_ = eval(v);
+    v_prev_ = v;
+    return x_prev_;
+  }
+
+ private:
+  struct Pt {
+    double v, x;
+    int kind;
+    bool threshold;
+  };
+  struct Curve {
+    Pt a, b;
+    bool unit;  // U(·; a, dir)
+    int target;
+    int dir = 0;
+  };
+  double eval(double v) const {
+    if (curve_.unit) return unit_(curve_.a.v, curve_.a.x, curve_.dir, 0.0, v);
+    return m_.map(curve_.a.v, curve_.a.x, curve_.b.v, curve_.b.x, v);
+  }
+  void reversal(int m) {
+    const Pt c{v_prev_, x_prev_, -m, false};
+    const bool full = units_ && static_cast<int>(s_.size()) >= *units_ + 2;
+    if (full && !open_) {
+      int j = static_cast<int>(s_.size()) - 1;
+      while (s_[static_cast<std::size_t>(j)].kind != m) --j;
+      curve_ = {c, s_[static_cast<std::size_t>(j)], false, j};
+      return;
+    }
+    if (full) s_.erase(s_.begin());
+    s_.push_back(c);
+    const auto n = static_cast<int>(s_.size());
+    if (n >= 2) {
+      curve_ = {s_[static_cast<std::size_t>(n - 1)], s_[static_cast<std::size_t>(n - 2)], false,
+                n - 2};
+    } else {
+      curve_ = {c, c, true, -1, m};
+    }
+  }
+  void wipe(double v, int m) {
+    while (curve_.target >= 0) {
+      const Pt t = s_[static_cast<std::size_t>(curve_.target)];
+      if (m * (v - t.v) < 0) return;
+      if (t.threshold) {
+        std::vector<Pt> keep;
+        for (const Pt& p : s_) {
+          if (p.threshold && p.kind != t.kind) keep.push_back(p);
+        }
+        keep.push_back(t);
+        s_ = keep;
+        d_last_ = -m;
+        if (s_.size() == 2) {
+          curve_ = {s_[1], s_[0], false, 0};
+        } else {
+          curve_ = {t, t, true, -1, -m};
+        }
+        return;
+      }
+      const Pt a = curve_.a;
+      s_.resize(static_cast<std::size_t>(curve_.target));
+      const auto n = static_cast<int>(s_.size());
+      if (n >= 2) {
+        curve_ = {s_[static_cast<std::size_t>(n - 1)], s_[static_cast<std::size_t>(n - 2)],
+                  false, n - 2};
+        continue;
+      }
+      curve_ = {a, t, false, -1};
+      return;
+    }
+  }
+
+  const MemoryModelUnderTest& m_;
+  std::optional<int> units_;
+  bool open_;
+  MappingFormula unit_;  // (v1, x1, dir, unused, v) → U(v; P1, dir)
+  std::vector<Pt> s_;
+  Curve curve_;
+  double v_prev_, x_prev_;
+  int d_last_ = 0;
+};
+
+/// Compares the block with ReferenceMachine on random inputs, every allocation and size.
+inline void check_against_reference(const MemoryModelUnderTest& m, const MappingFormula& unit) {
+  for (std::optional<int> units :
+       {std::optional<int>{}, std::optional<int>{1}, std::optional<int>{2},
+        std::optional<int>{3}}) {
+    for (bool open : {false, true}) {
+      for (unsigned seed : {31u, 32u, 33u}) {
+        ReferenceMachine ref(m, units, open, unit);
+        BlockHarness h = units ? m.make(std::int64_t{*units}, open ? "open" : "closed")
+                               : m.make(std::nullopt, open ? "open" : "closed");
+        const std::vector<double> u = random_input(m, seed, 2000);
+        const std::vector<double> x = m.run(h, u);
+        double worst = 0.0;
+        for (std::size_t k = 0; k < u.size(); ++k) {
+          worst = std::max(worst, std::abs(x[k] - ref.step(u[k])));
+        }
+        CAPTURE(units.value_or(0));
+        CAPTURE(open);
+        CAPTURE(seed);
+        CHECK(worst < 1e-9);
+      }
+    }
+  }
+}
+
 /// Runs every property test on model `m` (inside the caller's TEST_CASE, as SUBCASEs).
 inline void check_memory_properties(const MemoryModelUnderTest& m) {
   SUBCASE("targeting and curve alignment along a Fig. 2.9-like input (independent formulas)") {

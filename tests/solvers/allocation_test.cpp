@@ -23,7 +23,8 @@ TEST_CASE("allocation: the sample loop (reset + advance) allocates nothing") {
     for (int k = 2; k <= 400; ++k) {
       integrator->reset(integrator->time(), integrator->state());
       AdvanceOutcome outcome;
-      while ((outcome = integrator->advance(k * 50e-6, k % 2 == 0)) != AdvanceOutcome::kReachedStop) {
+      while ((outcome = integrator->advance(k * 50e-6, k % 2 == 0)) !=
+             AdvanceOutcome::kReachedStop) {
         if (outcome == AdvanceOutcome::kRoot) ++roots;
       }
       (void)integrator->stats();

@@ -25,9 +25,7 @@ class StiffLinear : public OdeProblem {
     out = a_ * Eigen::Map<const Eigen::Vector2d>(x);
   }
   void roots(double, const double*, double*) override {}
-  Eigen::Vector2d exact(double t, const Eigen::Vector2d& x0) const {
-    return (a_ * t).exp() * x0;
-  }
+  Eigen::Vector2d exact(double t, const Eigen::Vector2d& x0) const { return (a_ * t).exp() * x0; }
 
  private:
   Eigen::Matrix2d a_;

@@ -60,8 +60,7 @@ TEST_CASE("erk: falling ball hits the floor at sqrt(2h/g)") {
     const double t_stop = integrator->time() + 1e-6;
     CHECK(integrator->advance(t_stop, false) == AdvanceOutcome::kReachedStop);
     CHECK(integrator->time() == t_stop);
-    CHECK(integrator->state()[1] ==
-          doctest::Approx(-FallingBall::kGravity * t_stop).epsilon(1e-9));
+    CHECK(integrator->state()[1] == doctest::Approx(-FallingBall::kGravity * t_stop).epsilon(1e-9));
   }
 }
 

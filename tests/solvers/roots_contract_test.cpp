@@ -82,7 +82,8 @@ TEST_CASE("roots: one_step mode reports the crossing, then continues stepping") 
     integrator->initialize(0.0, x0);
     AdvanceOutcome outcome;
     int guard = 0;
-    while ((outcome = integrator->advance(3.0, true)) == AdvanceOutcome::kStep && ++guard < 100000) {
+    while ((outcome = integrator->advance(3.0, true)) == AdvanceOutcome::kStep &&
+           ++guard < 100000) {
     }
     REQUIRE(outcome == AdvanceOutcome::kRoot);
     CHECK(std::abs(integrator->time() - kImpact) < 1e-9);

@@ -1,12 +1,12 @@
 // The ARKODE plumbing: error capture, flag checking and the exception-safe callbacks.
-#include <doctest/doctest.h>
+#include "solvers/sundials_common.hpp"
 
 #include <arkode/arkode_erkstep.h>
+#include <doctest/doctest.h>
 
 #include <stdexcept>
 
 #include "framework/error.hpp"
-#include "solvers/sundials_common.hpp"
 #include "test_problems.hpp"
 
 using namespace piezosim;
@@ -29,8 +29,7 @@ TEST_CASE("sundials: ErrorSink keeps errors, drops warnings") {
 TEST_CASE("sundials: check_flag throws SolverError with the flag's name and the message") {
   ErrorSink sink;
   CHECK_NOTHROW(check_flag(ARK_SUCCESS, "ERKStepEvolve", 0.0, sink, ERKStepGetReturnFlagName));
-  CHECK_NOTHROW(check_flag(ARK_TSTOP_RETURN, "ERKStepEvolve", 0.0, sink,
-                           ERKStepGetReturnFlagName));
+  CHECK_NOTHROW(check_flag(ARK_TSTOP_RETURN, "ERKStepEvolve", 0.0, sink, ERKStepGetReturnFlagName));
   char text[] = "mxstep steps taken";
   ErrorSink::handle(ARK_TOO_MUCH_WORK, "ARKODE", "arkEvolve", text, &sink);
   try {

@@ -17,7 +17,8 @@ class LambdaProblem : public OdeProblem {
   using Rhs = std::function<void(double, const double*, double*, Partition)>;
   using Roots = std::function<void(double, const double*, double*)>;
 
-  explicit LambdaProblem(Rhs rhs, Roots roots = {}) : rhs_(std::move(rhs)), roots_(std::move(roots)) {}
+  explicit LambdaProblem(Rhs rhs, Roots roots = {})
+      : rhs_(std::move(rhs)), roots_(std::move(roots)) {}
   void rhs(double t, const double* x, double* dxdt, Partition part) override {
     ++rhs_calls;
     rhs_(t, x, dxdt, part);
