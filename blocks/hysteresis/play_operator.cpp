@@ -27,6 +27,21 @@ PiInverseParameters pi_inverse_parameters(const std::vector<double>& thresholds,
   return inv;
 }
 
+std::vector<double> pi_inverse_descending_factors(const std::vector<double>& thresholds,
+                                                  const std::vector<double>& weights,
+                                                  const std::vector<double>& eta) {
+  const std::size_t n = thresholds.size();
+  const PiInverseParameters inv = pi_inverse_parameters(thresholds, weights);
+  std::vector<double> eta_prime(n, 1.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double d_i = (1.0 + eta[i]) * thresholds[i];
+    double big_d = 0.0;  // the output drop of the first descent at Δx = d_i
+    for (std::size_t j = 0; j <= i; ++j) big_d += weights[j] * (d_i - (1.0 + eta[j]) * thresholds[j]);
+    eta_prime[i] = big_d / inv.thresholds[i] - 1.0;
+  }
+  return eta_prime;
+}
+
 std::vector<double> pi_inverse_initial_states(const std::vector<double>& weights,
                                               const std::vector<double>& initial_states) {
   const std::size_t n = weights.size();

@@ -31,6 +31,16 @@ struct PiInverseParameters {
 PiInverseParameters pi_inverse_parameters(const std::vector<double>& thresholds,
                                           const std::vector<double>& weights);
 
+/// Descending factors of an inverse of the Eq. (2.5) form that matches the direct operator's
+/// descending branches as well (docs/hysteresis.md, "The inverse with non-uniform η"):
+///   η'_i = D_i / r'_i − 1,  D_i = Σ_{j≤i} w_j (d_i − d_j),  d_i = (1 + η_i) r_i,
+/// (η'_0 = 1, it has no effect). Exact for every input history when d_i increases with i;
+/// equal to η_i when η is uniform. Not used by the blocks (method "analytic" keeps the paper's
+/// η' = η); offered for comparisons.
+std::vector<double> pi_inverse_descending_factors(const std::vector<double>& thresholds,
+                                                  const std::vector<double>& weights,
+                                                  const std::vector<double>& eta);
+
 /// Initial states of the Eq. (2.5) inverse for direct initial states z0 (ERRATA 4):
 ///   z'_i = Σ_{j≤i} w_j z0_i + Σ_{j>i} w_j z0_j   (0 for a zero direct state).
 std::vector<double> pi_inverse_initial_states(const std::vector<double>& weights,

@@ -189,3 +189,50 @@ TEST_CASE("modified_pi_inverse: parameter errors") {
   CHECK_THROWS_AS(make({0, 2}, {1, -1.5}, "analytic"), ParameterError);    // W_1 < 0
   CHECK_NOTHROW(make({0, 2}, {1, -0.5}, "analytic"));
 }
+
+TEST_CASE("modified_pi_inverse: corrected descending factors eta'_i = D_i / r'_i - 1") {
+  // Exact for every history when d_i = (1 + η_i) r_i increases; η' = η for a uniform η.
+  const std::vector<double> r = {0, 1, 2, 4, 7, 11, 16, 22, 30, 40};
+  const std::vector<double> w = {0.08, 0.02, 0.01, 0.015, 0.01, 0.008, 0.006, 0.01, 0.004, 0.006};
+  const std::vector<double> eta = {0.35, 1.5, 1.1, 0.9, 0.8, 0.7, 0.65, 0.6, 0.5, 0.45};
+  const auto inv = piezosim::hysteresis::pi_inverse_parameters(r, w);
+  const auto run = [&](const std::vector<double>& eta_prime, const std::vector<double>& u) {
+    piezosim::hysteresis::PlayBank direct(r, eta, w, std::vector<double>(r.size(), 0.0));
+    piezosim::hysteresis::PlayBank inverse(inv.thresholds, eta_prime, inv.weights,
+                                           std::vector<double>(r.size(), 0.0));
+    double worst = 0.0;
+    for (double x : u) {
+      const double y = direct.output(x);
+      direct.commit(x);
+      worst = std::max(worst, std::abs(inverse.output(y) - x));
+      inverse.commit(y);
+    }
+    return worst;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> d(-5.0, 5.0);
+  std::vector<double> u{0.0};
+  for (int k = 0; k < 5000; ++k) u.push_back(std::clamp(u.back() + d(rng), 0.0, 60.0));
+  CHECK(run(piezosim::hysteresis::pi_inverse_descending_factors(r, w, eta), u) < 1e-10);
+  CHECK(run(eta, u) > 0.1);  // the paper's η' = η
+  const auto uniform = piezosim::hysteresis::pi_inverse_descending_factors(
+      r, w, std::vector<double>(r.size(), 0.7));
+  for (std::size_t i = 1; i < r.size(); ++i) CHECK(uniform[i] == doctest::Approx(0.7));
+  // Table 2.1 (d_i not monotone): not exact, but 0.0076 V instead of 0.269 V on the triangle.
+  const auto t21 = piezosim::hysteresis::pi_inverse_descending_factors(
+      kTable21Thresholds, kTable21Weights, kTable21Eta);
+  const auto inv21 = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds,
+                                                                 kTable21Weights);
+  piezosim::hysteresis::PlayBank direct(kTable21Thresholds, kTable21Eta, kTable21Weights,
+                                        std::vector<double>(26, 0.0));
+  piezosim::hysteresis::PlayBank inverse(inv21.thresholds, t21, inv21.weights,
+                                         std::vector<double>(26, 0.0));
+  double worst = 0.0;
+  for (double x : path({0, 60, 0}, 1.0)) {
+    const double y = direct.output(x);
+    direct.commit(x);
+    worst = std::max(worst, std::abs(inverse.output(y) - x));
+    inverse.commit(y);
+  }
+  CHECK(std::abs(worst - 0.0076) < 5e-4);
+}
