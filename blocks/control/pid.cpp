@@ -20,7 +20,9 @@ BlockDescription Pid::description() {
       .input("y", 1, "", "measurement")
       .output("u", 1, "", "control, held between hits")
       .param(Param::period("period", "sample period T").positive().required())
-      .param(Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1}))
+      .param(Param::period("offset", "time of the first hit")
+                 .non_negative()
+                 .defaults_to(Rational{0, 1}))
       .param(Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0))
       .param(Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0))
       .param(Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0))
@@ -49,7 +51,8 @@ Pid::Pid(const BlockArgs& args)
   if (!(u_min_ <= u_max_)) {
     throw ParameterError("u_min", "must be <= `u_max`", "swap `u_min` and `u_max`");
   }
-  set_sample_time(SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(
+      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
 }
 
 void Pid::initialize(double* x0) {

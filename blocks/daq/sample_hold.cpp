@@ -87,23 +87,28 @@ double NormalGenerator::next() {
 BlockDescription SampleHold::description() {
   BlockDescription d;
   d.type = "daq.sample_hold";
-  d.doc = "Samples u every `period` with optional noise, saturation, quantisation and delay; "
-          "holds between hits.";
+  d.doc =
+      "Samples u every `period` with optional noise, saturation, quantisation and delay; "
+      "holds between hits.";
   d.input("u", kInferredWidth, "", "the continuous signal (width inferred; channels in order)")
       .output("y", kInferredWidth, "", "the converted sample, held between hits")
       .param(Param::period("period", "sample period").positive().required())
-      .param(Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1}))
+      .param(Param::period("offset", "time of the first hit")
+                 .non_negative()
+                 .defaults_to(Rational{0, 1}))
       .param(Param::integer("bits", "1", "resolution: 2^bits levels over `range`; 0 = none")
                  .non_negative()
                  .at_most(52)
                  .defaults_to(std::int64_t{0}))
       .param(Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped")
                  .of_length(2))
-      .param(Param::number("noise_rms", "", "standard deviation of additive Gaussian noise, "
-                                            "added before saturation and quantisation")
+      .param(Param::number("noise_rms", "",
+                           "standard deviation of additive Gaussian noise, "
+                           "added before saturation and quantisation")
                  .non_negative()
                  .defaults_to(0.0))
-      .param(Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1}))
+      .param(
+          Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1}))
       .param(Param::integer("delay", "1", "transport delay in whole sample periods")
                  .non_negative()
                  .at_most(1e9)
@@ -121,8 +126,8 @@ SampleHold::SampleHold(const BlockArgs& args)
   if (args.params->has("range")) {
     const std::vector<double>& range = args.params->numbers("range");
     if (range.size() != 2) {
-      throw ParameterError("range", "must be [lo, hi], got " + std::to_string(range.size()) +
-                                        " values");
+      throw ParameterError("range",
+                           "must be [lo, hi], got " + std::to_string(range.size()) + " values");
     }
     lo_ = range[0];
     hi_ = range[1];
@@ -142,7 +147,8 @@ SampleHold::SampleHold(const BlockArgs& args)
     top_level_ = levels - 1.0;
   }
   mutable_inputs()[0].feedthrough = delay_ == 0;
-  set_sample_time(SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(
+      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
 }
 
 void SampleHold::finalize_widths() {
@@ -185,8 +191,8 @@ void SampleHold::output(const Context& ctx) {
   if (delay_ == 0) {
     for (int j = 0; j < w; ++j) y[j] = convert(j);
   } else {
-    std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * static_cast<std::size_t>(w)),
-                w, y);
+    std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * static_cast<std::size_t>(w)), w,
+                y);
   }
 }
 

@@ -14,9 +14,14 @@ BlockDescription Delay::description() {
           /*feedthrough=*/false)
       .output("y", kInferredWidth, "", "the delayed input, held between hits")
       .param(Param::period("period", "sample period").positive().required())
-      .param(Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1}))
-      .param(Param::integer("samples", "1", "delay in whole sample periods").at_least(1).defaults_to(std::int64_t{1}))
-      .param(Param::number("initial", "", "output before `samples` hits have passed").defaults_to(0.0));
+      .param(Param::period("offset", "time of the first hit")
+                 .non_negative()
+                 .defaults_to(Rational{0, 1}))
+      .param(Param::integer("samples", "1", "delay in whole sample periods")
+                 .at_least(1)
+                 .defaults_to(std::int64_t{1}))
+      .param(Param::number("initial", "", "output before `samples` hits have passed")
+                 .defaults_to(0.0));
   return d;
 }
 
@@ -24,7 +29,8 @@ Delay::Delay(const BlockArgs& args)
     : Block(args),
       samples_(static_cast<std::size_t>(args.params->integer("samples"))),
       initial_(args.params->number("initial")) {
-  set_sample_time(SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(
+      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
 }
 
 void Delay::finalize_widths() {

@@ -7,7 +7,8 @@ namespace piezosim::blocks {
 BlockDescription Gain::description() {
   BlockDescription d;
   d.type = "math.gain";
-  d.doc = "y = gain·u: a number scales elementwise, an m×n matrix multiplies (u width n, y width m).";
+  d.doc =
+      "y = gain·u: a number scales elementwise, an m×n matrix multiplies (u width n, y width m).";
   d.input("u", kInferredWidth, "", "input (width inferred; n for an m×n matrix gain)")
       .output("y", kInferredWidth, "", "output (width of u; m for an m×n matrix gain)")
       .param(Param::matrix("gain", "", "a number, or a matrix written as a list of rows")

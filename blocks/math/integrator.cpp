@@ -23,9 +23,9 @@ BlockDescription Integrator::description() {
 Integrator::Integrator(const BlockArgs& args) : Block(args) {
   const Eigen::MatrixXd& init = args.params->matrix("initial");
   if (init.rows() != 1 && init.cols() != 1) {
-    throw ParameterError("initial",
-                         "must be a number or a list, got a " + std::to_string(init.rows()) +
-                             "×" + std::to_string(init.cols()) + " matrix");
+    throw ParameterError("initial", "must be a number or a list, got a " +
+                                        std::to_string(init.rows()) + "×" +
+                                        std::to_string(init.cols()) + " matrix");
   }
   initial_.assign(init.data(), init.data() + init.size());
   broadcast_ = initial_.size() == 1;
@@ -49,9 +49,7 @@ void Integrator::finalize_widths() {
 
 void Integrator::initialize(double* x0) { std::copy(initial_.begin(), initial_.end(), x0); }
 
-void Integrator::output(const Context& ctx) {
-  std::copy_n(state(ctx), out_width(0), out(0));
-}
+void Integrator::output(const Context& ctx) { std::copy_n(state(ctx), out_width(0), out(0)); }
 
 void Integrator::derivatives(const Context& ctx, double* dxdt) const {
   (void)ctx;

@@ -29,8 +29,8 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
     if (w.empty()) throw ParameterError("widths", "must not be empty", "e.g. widths = [1, 2]");
     for (std::size_t i = 0; i < w.size(); ++i) {
       if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
-        throw ParameterError("widths", "element " + std::to_string(i) +
-                                           " must be a whole number >= 1");
+        throw ParameterError("widths",
+                             "element " + std::to_string(i) + " must be a whole number >= 1");
       }
       widths.push_back(static_cast<int>(w[i]));
     }

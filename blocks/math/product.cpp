@@ -39,9 +39,9 @@ void Product::finalize_widths() {
   for (int i = 1; i < static_cast<int>(divide_.size()); ++i) {
     if (in_width(i) != width) {
       throw ParameterError("ops",
-                           "inputs must have the same width, but u1 has " +
-                               std::to_string(width) + " and u" + std::to_string(i + 1) +
-                               " has " + std::to_string(in_width(i)),
+                           "inputs must have the same width, but u1 has " + std::to_string(width) +
+                               " and u" + std::to_string(i + 1) + " has " +
+                               std::to_string(in_width(i)),
                            "connect signals of equal width");
     }
   }

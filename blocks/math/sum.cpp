@@ -25,8 +25,8 @@ Sum::Sum(const BlockArgs& args) : Block(args) {
   for (std::size_t i = 0; i < signs.size(); ++i) {
     if (signs[i] != '+' && signs[i] != '-') {
       throw ParameterError("signs",
-                           std::string("character ") + std::to_string(i + 1) + " is '" +
-                               signs[i] + "'; only '+' and '-' are allowed",
+                           std::string("character ") + std::to_string(i + 1) + " is '" + signs[i] +
+                               "'; only '+' and '-' are allowed",
                            "write one '+' or '-' per input, e.g. \"+-\"");
     }
     signs_.push_back(signs[i] == '+' ? 1.0 : -1.0);
@@ -39,9 +39,9 @@ void Sum::finalize_widths() {
   for (int i = 1; i < static_cast<int>(signs_.size()); ++i) {
     if (in_width(i) != width) {
       throw ParameterError("signs",
-                           "inputs must have the same width, but u1 has " +
-                               std::to_string(width) + " and u" + std::to_string(i + 1) +
-                               " has " + std::to_string(in_width(i)),
+                           "inputs must have the same width, but u1 has " + std::to_string(width) +
+                               " and u" + std::to_string(i + 1) + " has " +
+                               std::to_string(in_width(i)),
                            "connect signals of equal width, or use math.mux/demux");
     }
   }

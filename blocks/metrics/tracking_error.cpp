@@ -16,8 +16,9 @@ BlockDescription TrackingError::description() {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   BlockDescription d;
   d.type = "metrics.tracking_error";
-  d.doc = "Tracking metrics of e = r − y over [t_from, t_to]: max |e|, RMS e, max |e| in % of "
-          "r's range.";
+  d.doc =
+      "Tracking metrics of e = r − y over [t_from, t_to]: max |e|, RMS e, max |e| in % of "
+      "r's range.";
   d.input("r", 1, "", "reference")
       .input("y", 1, "", "measured or plant output")
       .output("e", 1, "", "the error r − y")
@@ -25,8 +26,9 @@ BlockDescription TrackingError::description() {
       .param(Param::number("t_to", "s", "end of the window (default: end of the run)")
                  .non_negative()
                  .defaults_to(kInf))
-      .param(Param::period("period", "sample the error at these hits (default: every major "
-                                     "time step)")
+      .param(Param::period("period",
+                           "sample the error at these hits (default: every major "
+                           "time step)")
                  .positive())
       .param(Param::period("offset", "time of the first hit, with `period`")
                  .non_negative()
@@ -46,8 +48,8 @@ TrackingError::TrackingError(const BlockArgs& args)
   }
   discrete_ = args.params->has("period");
   if (discrete_) {
-    set_sample_time(SampleTime::discrete(args.params->period("period"),
-                                         args.params->period("offset")));
+    set_sample_time(
+        SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
   } else {
     set_sample_time(SampleTime::inherited());
     set_needs_commit();
@@ -105,8 +107,8 @@ void TrackingError::report(MetricSink& sink) const {
   const bool any = all.count > 0;
   const double span = all.r_max - all.r_min;
   sink.metric(name(), "max_abs_error", any ? all.max_abs : nan, unit_);
-  sink.metric(name(), "rms_error", any ? std::sqrt(all.sum_sq / static_cast<double>(all.count)) : nan,
-              unit_);
+  sink.metric(name(), "rms_error",
+              any ? std::sqrt(all.sum_sq / static_cast<double>(all.count)) : nan, unit_);
   sink.metric(name(), "max_error_percent", any && span > 0.0 ? 100.0 * all.max_abs / span : nan,
               "%");
   sink.metric(name(), "samples", static_cast<double>(all.count), "1");

@@ -44,8 +44,8 @@ class TrackingError final : public Block {
   double t_to_;
   std::string unit_;
   bool discrete_ = false;
-  Accumulator done_;           // samples before the pending instant
-  bool has_pending_ = false;   // the latest instant, which a repeated call may still replace
+  Accumulator done_;          // samples before the pending instant
+  bool has_pending_ = false;  // the latest instant, which a repeated call may still replace
   double pending_t_ = 0.0;
   double pending_e_ = 0.0;
   double pending_r_ = 0.0;

@@ -22,7 +22,7 @@ class SecondOrderPlant final : public Block {
   double gain_;
   double y0_;
   double dy0_;
-  double wn2_;        // ωn²
+  double wn2_;          // ωn²
   double two_zeta_wn_;  // 2ζωn
 };
 

@@ -22,10 +22,12 @@ BlockDescription StateSpacePlant::description() {
   d.doc = "Linear plant x' = A x + B u, y = C x + D u.";
   d.input("u", kInferredWidth, "", "input (width = columns of B); feeds y only when D ≠ 0")
       .output("y", kInferredWidth, "", "output (width = rows of C)")
-      .param(Param::matrix("A", "1/s", "state matrix, n×n, as a list of rows").required().non_empty())
-      .param(Param::matrix("B", "", "input matrix, n×m (a single row of n values is read as a column)")
-                 .required()
-                 .non_empty())
+      .param(
+          Param::matrix("A", "1/s", "state matrix, n×n, as a list of rows").required().non_empty())
+      .param(
+          Param::matrix("B", "", "input matrix, n×m (a single row of n values is read as a column)")
+              .required()
+              .non_empty())
       .param(Param::matrix("C", "", "output matrix, p×n").required().non_empty())
       .param(Param::matrix("D", "", "feedthrough matrix, p×m (default: zero)"))
       .param(Param::numbers("x0", "", "initial state, n values (default: zero)")
@@ -45,23 +47,24 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
   }
   if (b_.rows() == 1 && n > 1 && b_.cols() == n) b_.transposeInPlace();  // [b1, …, bn] → column
   if (b_.rows() != n) {
-    throw ParameterError("B", "must have " + std::to_string(n) + " rows (A is " + dims(a_) +
-                                  "), got " + dims(b_),
-                         "B is n×m: one row per state, one column per input");
+    throw ParameterError(
+        "B", "must have " + std::to_string(n) + " rows (A is " + dims(a_) + "), got " + dims(b_),
+        "B is n×m: one row per state, one column per input");
   }
   const Eigen::Index m = b_.cols();
   if (c_.cols() != n) {
-    throw ParameterError("C", "must have " + std::to_string(n) + " columns (A is " + dims(a_) +
-                                  "), got " + dims(c_),
-                         "C is p×n: one row per output, one column per state");
+    throw ParameterError(
+        "C", "must have " + std::to_string(n) + " columns (A is " + dims(a_) + "), got " + dims(c_),
+        "C is p×n: one row per output, one column per state");
   }
   const Eigen::Index p = c_.rows();
   if (args.params->has("D")) {
     d_ = args.params->matrix("D");
     if (d_.rows() == 1 && d_.cols() == 1 && d_(0, 0) == 0.0) d_ = Eigen::MatrixXd::Zero(p, m);
     if (d_.rows() != p || d_.cols() != m) {
-      throw ParameterError("D", "must be " + dims(p, m) + " (C is " + dims(c_) + ", B is " +
-                                    dims(b_) + "), got " + dims(d_),
+      throw ParameterError("D",
+                           "must be " + dims(p, m) + " (C is " + dims(c_) + ", B is " + dims(b_) +
+                               "), got " + dims(d_),
                            "D is p×m: one row per output, one column per input");
     }
   } else {

@@ -16,8 +16,9 @@ BlockDescription TransferFunctionPlant::description() {
       .param(Param::numbers("num", "", "numerator coefficients, highest power of s first")
                  .required()
                  .non_empty())
-      .param(Param::numbers("den", "", "denominator coefficients, highest power of s first "
-                                       "(den[0] ≠ 0)")
+      .param(Param::numbers("den", "",
+                            "denominator coefficients, highest power of s first "
+                            "(den[0] ≠ 0)")
                  .required()
                  .non_empty());
   return d;

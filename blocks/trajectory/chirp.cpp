@@ -10,13 +10,15 @@ namespace piezosim::blocks {
 BlockDescription ChirpTrajectory::description() {
   BlockDescription d;
   d.type = "trajectory.chirp";
-  d.doc = "A linear sweep from f0 to f1 over `duration` (a sine at f1 afterwards, phase "
-          "continuous).";
+  d.doc =
+      "A linear sweep from f0 to f1 over `duration` (a sine at f1 afterwards, phase "
+      "continuous).";
   d.output("y", 1, "", "the value")
       .output("dy", 1, "/s", "first time derivative (analytic)")
       .output("ddy", 1, "/s^2", "second time derivative (analytic; jumps at t = duration)")
       .param(Param::number("amplitude", "", "peak amplitude").defaults_to(1.0))
-      .param(Param::number("f0", "Hz", "instantaneous frequency at t = 0").non_negative().required())
+      .param(
+          Param::number("f0", "Hz", "instantaneous frequency at t = 0").non_negative().required())
       .param(Param::number("f1", "Hz", "instantaneous frequency at t = duration")
                  .non_negative()
                  .required())

@@ -26,8 +26,8 @@ class ChirpTrajectory final : public Block {
   double f1_;
   double duration_;  // s
   double offset_;
-  double sweep_rate_;   // (f1 − f0)/duration, Hz/s
-  double phase_end_;    // φ(duration), rad
+  double sweep_rate_;  // (f1 − f0)/duration, Hz/s
+  double phase_end_;   // φ(duration), rad
   bool sweeping_ = true;
 };
 

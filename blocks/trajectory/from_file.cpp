@@ -30,7 +30,8 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+    fields.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -66,8 +67,8 @@ BlockDescription FromFileTrajectory::description() {
   d.output("y", kInferredWidth, "", "the value (width = number of value columns)")
       .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
       .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
-      .param(Param::string("file", "path of the CSV file (time column first, then values)")
-                 .required())
+      .param(
+          Param::string("file", "path of the CSV file (time column first, then values)").required())
       .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
                  .one_of({"linear", "hold"})
                  .defaults_to(std::string("linear")));
@@ -83,8 +84,9 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : Block(args) {
   }
   std::ifstream in(path);
   if (!in) {
-    throw ParameterError("file", "cannot open '" + path + "'",
-                         "check the path; it is opened as given (relative to the current directory)");
+    throw ParameterError(
+        "file", "cannot open '" + path + "'",
+        "check the path; it is opened as given (relative to the current directory)");
   }
   const auto fail = [&](std::size_t line, const std::string& what, const std::string& hint) {
     throw ParameterError("file", path + ":" + std::to_string(line) + ": " + what, hint);

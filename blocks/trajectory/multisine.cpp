@@ -35,17 +35,17 @@ MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
   const std::vector<double>& f = args.params->numbers("frequencies");
   const std::size_t n = amplitudes_.size();
   if (f.size() != n) {
-    throw ParameterError("frequencies",
-                         "has " + std::to_string(f.size()) + " values but `amplitudes` has " +
-                             std::to_string(n),
-                         "give one frequency per amplitude");
+    throw ParameterError(
+        "frequencies",
+        "has " + std::to_string(f.size()) + " values but `amplitudes` has " + std::to_string(n),
+        "give one frequency per amplitude");
   }
   if (phases_.empty()) {
     phases_.assign(n, 0.0);
   } else if (phases_.size() != n) {
     throw ParameterError("phases",
-                         "has " + std::to_string(phases_.size()) +
-                             " values but `amplitudes` has " + std::to_string(n),
+                         "has " + std::to_string(phases_.size()) + " values but `amplitudes` has " +
+                             std::to_string(n),
                          "give one phase per amplitude, or leave `phases` out for all zero");
   }
   omegas_.reserve(n);

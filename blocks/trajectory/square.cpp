@@ -10,8 +10,9 @@ namespace piezosim::blocks {
 BlockDescription SquareTrajectory::description() {
   BlockDescription d;
   d.type = "trajectory.square";
-  d.doc = "A square wave: offset + amplitude for the first half of each period, offset − "
-          "amplitude for the second.";
+  d.doc =
+      "A square wave: offset + amplitude for the first half of each period, offset − "
+      "amplitude for the second.";
   d.output("y", 1, "", "the value (switches at every half period, a scheduled event)")
       .output("dy", 1, "/s", "first time derivative: zero on both sides of every switch")
       .output("ddy", 1, "/s^2", "second time derivative: zero")

@@ -23,10 +23,10 @@ class TriangleTrajectory final : public Block {
  private:
   double low_;
   double high_;
-  double rate_;          // units/s
-  Rational half_;        // (high − low)/rate exactly, s
-  double half_seconds_;  // half_ as a double
-  std::int64_t segment_ = 0;  // even: rising, odd: falling
+  double rate_;                 // units/s
+  Rational half_;               // (high − low)/rate exactly, s
+  double half_seconds_;         // half_ as a double
+  std::int64_t segment_ = 0;    // even: rising, odd: falling
   double segment_start_ = 0.0;  // t_segment, s
 };
 

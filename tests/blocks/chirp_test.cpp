@@ -46,15 +46,18 @@ TEST_CASE("trajectory.chirp: a linear sweep from f0 to f1, then a sine at f1") {
   CHECK(h.out("y") == doctest::Approx(y_before).epsilon(1e-12));
   CHECK(h.out("dy") == doctest::Approx(dy_before).epsilon(1e-12));
   const double phase_end = kPi * dur * (f0 + f1);
-  CHECK(h.out("ddy") == doctest::Approx(-a * std::pow(2 * kPi * f1, 2) * std::sin(phase_end)).epsilon(1e-9));
+  CHECK(h.out("ddy") ==
+        doctest::Approx(-a * std::pow(2 * kPi * f1, 2) * std::sin(phase_end)).epsilon(1e-9));
   CHECK(ddy_before - h.out("ddy") ==
         doctest::Approx(a * 2 * kPi * (f1 - f0) / dur * std::cos(phase_end)).epsilon(1e-9));
 
   for (double t : {2.3, 3.71, 9.05}) {
     h.advance(t);
-    CHECK(h.out("y") == doctest::Approx(off + a * std::sin(phase_end + 2 * kPi * f1 * (t - dur))).epsilon(1e-11));
+    CHECK(h.out("y") ==
+          doctest::Approx(off + a * std::sin(phase_end + 2 * kPi * f1 * (t - dur))).epsilon(1e-11));
     const double c = std::cos(phase_end + 2 * kPi * f1 * (t - dur));
-    if (std::abs(c) > 0.3) CHECK(instantaneous_frequency(h, a, off) == doctest::Approx(f1).epsilon(1e-9));
+    if (std::abs(c) > 0.3)
+      CHECK(instantaneous_frequency(h, a, off) == doctest::Approx(f1).epsilon(1e-9));
   }
 }
 
@@ -73,7 +76,7 @@ TEST_CASE("trajectory.chirp: dy and ddy agree with central differences") {
 }
 
 TEST_CASE("trajectory.chirp: duration must be positive") {
-  CHECK(parameter_error("trajectory.chirp", {{"f0", 1.0}, {"f1", 2.0}, {"duration", 0.0}}).parameter() ==
-        "duration");
+  CHECK(parameter_error("trajectory.chirp", {{"f0", 1.0}, {"f1", 2.0}, {"duration", 0.0}})
+            .parameter() == "duration");
   CHECK(parameter_error("trajectory.chirp", {{"f0", 1.0}, {"duration", 1.0}}).parameter() == "f1");
 }

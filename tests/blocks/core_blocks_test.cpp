@@ -20,13 +20,28 @@ using V = std::vector<double>;
 
 const std::set<std::string> kFamilies{"trajectory", "math", "plant", "daq", "control", "metrics"};
 
-const std::vector<std::string> kTypes{
-    "trajectory.constant", "trajectory.step",      "trajectory.sine",     "trajectory.multisine",
-    "trajectory.chirp",    "trajectory.triangle",  "trajectory.square",   "trajectory.from_file",
-    "math.gain",           "math.sum",             "math.product",        "math.saturation",
-    "math.integrator",     "math.delay",           "math.mux",            "math.demux",
-    "plant.second_order",  "plant.state_space",    "plant.transfer_function",
-    "daq.sample_hold",     "control.pid",          "metrics.tracking_error"};
+const std::vector<std::string> kTypes{"trajectory.constant",
+                                      "trajectory.step",
+                                      "trajectory.sine",
+                                      "trajectory.multisine",
+                                      "trajectory.chirp",
+                                      "trajectory.triangle",
+                                      "trajectory.square",
+                                      "trajectory.from_file",
+                                      "math.gain",
+                                      "math.sum",
+                                      "math.product",
+                                      "math.saturation",
+                                      "math.integrator",
+                                      "math.delay",
+                                      "math.mux",
+                                      "math.demux",
+                                      "plant.second_order",
+                                      "plant.state_space",
+                                      "plant.transfer_function",
+                                      "daq.sample_hold",
+                                      "control.pid",
+                                      "metrics.tracking_error"};
 
 std::string csv_path() {
   const auto path = std::filesystem::temp_directory_path() / "piezosim_core_blocks_test.csv";
@@ -100,7 +115,10 @@ TEST_CASE("core blocks: output, derivatives, update, commit and events do not al
       {"plant.state_space", {{"A", a}, {"B", V{0.0, 1.0}}, {"C", V{1.0, 0.0}}, {"D", 0.5}}},
       {"plant.transfer_function", {{"num", V{1.0, 2.0}}, {"den", V{1.0, 3.0, 2.0}}}},
       {"daq.sample_hold",
-       {{"period", 1e-3}, {"bits", std::int64_t{12}}, {"range", V{-1.0, 1.0}}, {"noise_rms", 0.01},
+       {{"period", 1e-3},
+        {"bits", std::int64_t{12}},
+        {"range", V{-1.0, 1.0}},
+        {"noise_rms", 0.01},
         {"delay", std::int64_t{2}}}},
       {"control.pid", {{"period", 1e-3}, {"kp", 1.0}, {"ki", 2.0}, {"kd", 0.1}, {"u_max", 1.0}}},
       {"metrics.tracking_error", {}},

@@ -11,9 +11,9 @@ using V = std::vector<double>;
 }  // namespace
 
 TEST_CASE("math.delay: y_k = u_{k−samples}, initial before, no feedthrough") {
-  BlockHarness h("math.delay",
-                 {{"period", 1e-3}, {"offset", 2e-3}, {"samples", std::int64_t{3}}, {"initial", 0.5}},
-                 {2});
+  BlockHarness h(
+      "math.delay",
+      {{"period", 1e-3}, {"offset", 2e-3}, {"samples", std::int64_t{3}}, {"initial", 0.5}}, {2});
   const SampleTime& st = h.block().sample_time();
   CHECK(st.kind == SampleTime::Kind::kDiscrete);
   CHECK(st.period == Rational{1, 1000});
@@ -44,6 +44,7 @@ TEST_CASE("math.delay: y_k = u_{k−samples}, initial before, no feedthrough") {
 
 TEST_CASE("math.delay: period is required and samples must be >= 1") {
   CHECK(parameter_error("math.delay", {}).parameter() == "period");
-  CHECK(parameter_error("math.delay", {{"period", 1.0}, {"samples", std::int64_t{0}}}).parameter() ==
-        "samples");
+  CHECK(
+      parameter_error("math.delay", {{"period", 1.0}, {"samples", std::int64_t{0}}}).parameter() ==
+      "samples");
 }

@@ -107,8 +107,7 @@ TEST_CASE("trajectory.from_file: malformed files are ParameterErrors naming the 
   e = parameter_error("trajectory.from_file", {{"file", std::string("data.h5:/ref/y")}});
   CHECK(e.parameter() == "file");
   CHECK(e.message().find("not yet supported") != std::string::npos);
-  e = parameter_error("trajectory.from_file",
-                      {{"file", write_file("ok.csv", "t,y\n0,1\n")},
-                       {"interpolation", std::string("cubic")}});
+  e = parameter_error("trajectory.from_file", {{"file", write_file("ok.csv", "t,y\n0,1\n")},
+                                               {"interpolation", std::string("cubic")}});
   CHECK(e.parameter() == "interpolation");
 }

@@ -34,7 +34,8 @@ TEST_CASE("trajectory.multisine: the sum of its components, with analytic deriva
 }
 
 TEST_CASE("trajectory.multisine: phases default to zero") {
-  BlockHarness h("trajectory.multisine", {{"amplitudes", V{2.0, 1.0}}, {"frequencies", V{5.0, 10.0}}});
+  BlockHarness h("trajectory.multisine",
+                 {{"amplitudes", V{2.0, 1.0}}, {"frequencies", V{5.0, 10.0}}});
   h.eval(0.0);
   CHECK(h.out("y") == 0.0);
   CHECK(h.out("dy") == doctest::Approx(2 * kPi * (2.0 * 5.0 + 1.0 * 10.0)).epsilon(1e-15));
@@ -46,8 +47,9 @@ TEST_CASE("trajectory.multisine: lists of different lengths name the offending l
   CHECK(parameter_error("trajectory.multisine",
                         {{"amplitudes", V{1.0, 2.0}}, {"frequencies", V{1.0}}})
             .parameter() == "frequencies");
-  CHECK(parameter_error("trajectory.multisine",
-                        {{"amplitudes", V{1.0, 2.0}}, {"frequencies", V{1.0, 2.0}}, {"phases", V{0.0}}})
+  CHECK(parameter_error(
+            "trajectory.multisine",
+            {{"amplitudes", V{1.0, 2.0}}, {"frequencies", V{1.0, 2.0}}, {"phases", V{0.0}}})
             .parameter() == "phases");
   CHECK(parameter_error("trajectory.multisine", {{"amplitudes", V{}}, {"frequencies", V{}}})
             .parameter() == "amplitudes");

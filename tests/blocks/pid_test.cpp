@@ -104,10 +104,12 @@ TEST_CASE("control.pid: trapezoidal integration I_k = I_{kâˆ’1} + T(e_k + e_{kâˆ
 
 TEST_CASE("control.pid: invalid parameters name themselves") {
   CHECK(parameter_error("control.pid", {{"kp", 1.0}}).parameter() == "period");
-  CHECK(parameter_error("control.pid", {{"period", 1e-3}, {"u_min", 1.0}, {"u_max", -1.0}}).parameter() ==
-        "u_min");
-  CHECK(parameter_error("control.pid", {{"period", 1e-3}, {"derivative_filter", -1.0}}).parameter() ==
-        "derivative_filter");
-  CHECK(parameter_error("control.pid", {{"period", 1e-3}, {"discretisation", std::string("tustin")}})
-            .parameter() == "discretisation");
+  CHECK(parameter_error("control.pid", {{"period", 1e-3}, {"u_min", 1.0}, {"u_max", -1.0}})
+            .parameter() == "u_min");
+  CHECK(
+      parameter_error("control.pid", {{"period", 1e-3}, {"derivative_filter", -1.0}}).parameter() ==
+      "derivative_filter");
+  CHECK(
+      parameter_error("control.pid", {{"period", 1e-3}, {"discretisation", std::string("tustin")}})
+          .parameter() == "discretisation");
 }

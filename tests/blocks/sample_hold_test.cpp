@@ -1,8 +1,9 @@
+#include "blocks/daq/sample_hold.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-#include "blocks/daq/sample_hold.hpp"
 #include "support/block_harness.hpp"
 
 namespace {
@@ -39,8 +40,11 @@ TEST_CASE("daq.sample_hold: plain sampling is a discrete feedthrough of u") {
 
 TEST_CASE("daq.sample_hold: quantisation to 2^bits mid-tread levels over range, saturation") {
   // range [0, 1], 3 bits: q = 1/8, levels 0, 1/8, …, 7/8.
-  BlockHarness h("daq.sample_hold", {{"period", 1e-3}, {"bits", std::int64_t{3}}, {"range", V{0.0, 1.0}}});
-  const struct { double u, y; } cases[] = {
+  BlockHarness h("daq.sample_hold",
+                 {{"period", 1e-3}, {"bits", std::int64_t{3}}, {"range", V{0.0, 1.0}}});
+  const struct {
+    double u, y;
+  } cases[] = {
       {0.3, 0.25},      // 2.4 q → level 2
       {0.3125, 0.375},  // exactly 2.5 q: halfway goes up
       {0.062, 0.0},     // just under half a step
@@ -56,7 +60,8 @@ TEST_CASE("daq.sample_hold: quantisation to 2^bits mid-tread levels over range, 
     CHECK(h.out("y") == c.y);
   }
   // A symmetric 16-bit span has a level at zero (mid-tread) and q = 20/65536.
-  BlockHarness adc("daq.sample_hold", {{"period", 1e-3}, {"bits", std::int64_t{16}}, {"range", V{-10.0, 10.0}}});
+  BlockHarness adc("daq.sample_hold",
+                   {{"period", 1e-3}, {"bits", std::int64_t{16}}, {"range", V{-10.0, 10.0}}});
   adc.set_input("u", 1e-4);
   adc.hit(0.0);
   CHECK(adc.out("y") == 0.0);
@@ -112,7 +117,8 @@ TEST_CASE("daq.sample_hold: noise is reproducible per seed and has the requested
   const double mean = sum / n;
   const double rms = std::sqrt(sum_sq / n);
   CHECK(std::abs(mean) < 4 * 0.5 / std::sqrt(double(n)));
-  CHECK(rms == doctest::Approx(0.5).epsilon(4 * 0.5 / std::sqrt(2.0 * n) / 0.5));  // ±4σ of the estimate
+  CHECK(rms ==
+        doctest::Approx(0.5).epsilon(4 * 0.5 / std::sqrt(2.0 * n) / 0.5));  // ±4σ of the estimate
 }
 
 TEST_CASE("daq.sample_hold: the generator's bits are pinned (independent reference)") {
@@ -123,22 +129,25 @@ TEST_CASE("daq.sample_hold: the generator's bits are pinned (independent referen
   CHECK(x.next() == 0x92f89756082a4514ULL);
   CHECK(x.next() == 0x642e1c7bc266a3a7ULL);
   internal::NormalGenerator g(1);
-  const double expected[] = {1.884396104787977,  0.18978089448693036, 1.302090250702661,
-                             -1.9094343319583578, 0.43832091511541,   -0.7923272422638171};
+  const double expected[] = {1.884396104787977,   0.18978089448693036, 1.302090250702661,
+                             -1.9094343319583578, 0.43832091511541,    -0.7923272422638171};
   for (double e : expected) CHECK(g.next() == doctest::Approx(e).epsilon(1e-14));
   // portable_log against the C library's log: the same to within an ulp or two.
   for (double v : {1e-300, 1e-10, 0.001, 0.3, 0.5, 0.7071, 0.99999, 1.0, 1.5, 2.0, 1e10}) {
     CAPTURE(v);
-    CHECK(std::abs(internal::portable_log(v) - std::log(v)) <= 4e-16 * std::max(1.0, std::abs(std::log(v))));
+    CHECK(std::abs(internal::portable_log(v) - std::log(v)) <=
+          4e-16 * std::max(1.0, std::abs(std::log(v))));
   }
 }
 
 TEST_CASE("daq.sample_hold: bits need a range; range needs lo < hi") {
-  CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"bits", std::int64_t{12}}}).parameter() ==
-        "bits");
-  CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"range", V{1.0, 1.0}}}).parameter() ==
+  CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"bits", std::int64_t{12}}})
+            .parameter() == "bits");
+  CHECK(
+      parameter_error("daq.sample_hold", {{"period", 1e-3}, {"range", V{1.0, 1.0}}}).parameter() ==
+      "range");
+  CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"range", V{1.0}}}).parameter() ==
         "range");
-  CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"range", V{1.0}}}).parameter() == "range");
   CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"noise_rms", -1.0}}).parameter() ==
         "noise_rms");
   CHECK(parameter_error("daq.sample_hold", {{"period", 0.0}}).parameter() == "period");

@@ -21,5 +21,6 @@ TEST_CASE("math.saturation: clips each entry to [lower, upper]") {
 }
 
 TEST_CASE("math.saturation: lower above upper names `upper`") {
-  CHECK(parameter_error("math.saturation", {{"lower", 1.0}, {"upper", 0.0}}).parameter() == "upper");
+  CHECK(parameter_error("math.saturation", {{"lower", 1.0}, {"upper", 0.0}}).parameter() ==
+        "upper");
 }

@@ -22,8 +22,9 @@ TEST_CASE("plant.second_order: derivatives of Eq. (3.4), outputs are the states"
   const V d = h.derivatives(0.0);
   CHECK(d[0] == -1e-3);
   // x'' = gain·ωn²·u − 2ζωn·x' − ωn²·x
-  CHECK(d[1] == doctest::Approx(k * wn * wn * 3.0 - 2 * zeta * wn * (-1e-3) - wn * wn * 2e-6)
-                    .epsilon(1e-14));
+  CHECK(
+      d[1] ==
+      doctest::Approx(k * wn * wn * 3.0 - 2 * zeta * wn * (-1e-3) - wn * wn * 2e-6).epsilon(1e-14));
   h.eval(0.0);
   CHECK(h.out("y") == 2e-6);
   CHECK(h.out("dy") == -1e-3);

@@ -22,7 +22,8 @@ TEST_CASE("plant.state_space: dx/dt = A x + B u and y = C x + D u") {
   const MatrixXd b = mat(2, 2, {1, 0, 2, 3});
   const MatrixXd c = mat(3, 2, {1, 0, 0, 1, 1, 1});
   const MatrixXd d = mat(3, 2, {0, 0, 0.5, 0, 0, -1});
-  BlockHarness h("plant.state_space", {{"A", a}, {"B", b}, {"C", c}, {"D", d}, {"x0", V{1.0, -2.0}}});
+  BlockHarness h("plant.state_space",
+                 {{"A", a}, {"B", b}, {"C", c}, {"D", d}, {"x0", V{1.0, -2.0}}});
   CHECK(h.block().inputs()[0].width == 2);
   CHECK(h.block().outputs()[0].width == 3);
   CHECK(h.block().inputs()[0].feedthrough);
@@ -38,8 +39,8 @@ TEST_CASE("plant.state_space: dx/dt = A x + B u and y = C x + D u") {
 }
 
 TEST_CASE("plant.state_space: without D there is no feedthrough; a row B is read as a column") {
-  BlockHarness h("plant.state_space", {{"A", mat(2, 2, {0, 1, -1, 0})}, {"B", V{0.0, 1.0}},
-                                       {"C", V{1.0, 0.0}}});
+  BlockHarness h("plant.state_space",
+                 {{"A", mat(2, 2, {0, 1, -1, 0})}, {"B", V{0.0, 1.0}}, {"C", V{1.0, 0.0}}});
   CHECK_FALSE(h.block().inputs()[0].feedthrough);
   CHECK(h.block().inputs()[0].width == 1);
   h.state() = V{2.0, 3.0};
@@ -54,10 +55,12 @@ TEST_CASE("plant.state_space: without D there is no feedthrough; a row B is read
 
 TEST_CASE("plant.state_space: wrong dimensions name the matrix and the sizes") {
   const MatrixXd a = mat(2, 2, {0, 1, -1, 0});
-  auto e = parameter_error("plant.state_space", {{"A", mat(2, 3, {1, 2, 3, 4, 5, 6})}, {"B", 1.0}, {"C", 1.0}});
+  auto e = parameter_error("plant.state_space",
+                           {{"A", mat(2, 3, {1, 2, 3, 4, 5, 6})}, {"B", 1.0}, {"C", 1.0}});
   CHECK(e.parameter() == "A");
   CHECK(e.message().find("2×3") != std::string::npos);
-  e = parameter_error("plant.state_space", {{"A", a}, {"B", mat(3, 1, {1, 2, 3})}, {"C", V{1.0, 0.0}}});
+  e = parameter_error("plant.state_space",
+                      {{"A", a}, {"B", mat(3, 1, {1, 2, 3})}, {"C", V{1.0, 0.0}}});
   CHECK(e.parameter() == "B");
   CHECK(e.message().find("3×1") != std::string::npos);
   e = parameter_error("plant.state_space", {{"A", a}, {"B", V{0.0, 1.0}}, {"C", V{1.0, 0.0, 0.0}}});

@@ -95,5 +95,6 @@ TEST_CASE("metrics.tracking_error: with a period it samples at its hits only") {
   CHECK(s["samples"] == 4.0);
   CHECK(s["max_abs_error"] == 1.5);
   CHECK(s["max_error_percent"] == doctest::Approx(50.0).epsilon(1e-15));
-  CHECK(parameter_error("metrics.tracking_error", {{"t_from", 2.0}, {"t_to", 1.0}}).parameter() == "t_to");
+  CHECK(parameter_error("metrics.tracking_error", {{"t_from", 2.0}, {"t_to", 1.0}}).parameter() ==
+        "t_to");
 }

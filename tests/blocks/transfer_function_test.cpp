@@ -81,8 +81,9 @@ TEST_CASE("plant.transfer_function: equal degrees give feedthrough D = num[0]/de
 }
 
 TEST_CASE("plant.transfer_function: improper or degenerate polynomials are errors") {
-  CHECK(parameter_error("plant.transfer_function", {{"num", V{1.0, 0.0, 0.0}}, {"den", V{1.0, 1.0}}})
-            .parameter() == "num");
+  CHECK(
+      parameter_error("plant.transfer_function", {{"num", V{1.0, 0.0, 0.0}}, {"den", V{1.0, 1.0}}})
+          .parameter() == "num");
   CHECK(parameter_error("plant.transfer_function", {{"num", V{1.0}}, {"den", V{0.0, 1.0}}})
             .parameter() == "den");
   CHECK(parameter_error("plant.transfer_function", {{"num", V{1.0}}, {"den", V{}}}).parameter() ==

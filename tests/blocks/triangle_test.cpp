@@ -15,8 +15,10 @@ TEST_CASE("trajectory.triangle: values and slopes at known times") {
   CHECK(h.block().time_events()[0].first == Rational{2, 1});
   CHECK(h.block().time_events()[0].period == Rational{2, 1});
 
-  const struct { double t, y, dy; } expected[] = {
-      {0.0, -1.0, 2.0}, {0.5, 0.0, 2.0},  {1.75, 2.5, 2.0}, {2.0, 3.0, -2.0}, {3.0, 1.0, -2.0},
+  const struct {
+    double t, y, dy;
+  } expected[] = {
+      {0.0, -1.0, 2.0}, {0.5, 0.0, 2.0},   {1.75, 2.5, 2.0},  {2.0, 3.0, -2.0},    {3.0, 1.0, -2.0},
       {4.5, 0.0, 2.0},  {6.25, 2.5, -2.0}, {101.0, 1.0, 2.0}, {1002.0, 3.0, -2.0},
   };
   for (const auto& e : expected) {
@@ -50,7 +52,8 @@ TEST_CASE("trajectory.triangle: the half period is the exact fraction of the dec
 }
 
 TEST_CASE("trajectory.triangle: high must exceed low, rate must be positive") {
-  CHECK(parameter_error("trajectory.triangle", {{"low", 1.0}, {"high", 1.0}, {"rate", 1.0}}).parameter() ==
-        "high");
-  CHECK(parameter_error("trajectory.triangle", {{"high", 1.0}, {"rate", 0.0}}).parameter() == "rate");
+  CHECK(parameter_error("trajectory.triangle", {{"low", 1.0}, {"high", 1.0}, {"rate", 1.0}})
+            .parameter() == "high");
+  CHECK(parameter_error("trajectory.triangle", {{"high", 1.0}, {"rate", 0.0}}).parameter() ==
+        "rate");
 }

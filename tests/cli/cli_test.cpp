@@ -164,3 +164,27 @@ TEST_CASE("cli: every scenario under scenarios/ runs") {
   }
   CHECK(count >= 1);
 }
+
+TEST_CASE("cli: Ctrl-C stops the run cleanly with a valid file") {
+  TempDir dir;
+  const std::string out = dir.file("long.h5");
+  // A quickstart that would take minutes; interrupted after half a second.
+  const std::string cmd = "sh -c '\"" + std::string(PZ_CLI_PATH) + "\" run " +
+                          source_path("scenarios/quickstart.toml") + " -q -o " + out +
+                          " --set simulation.t_end=1000 & pid=$!; sleep 0.7; kill -INT $pid; "
+                          "wait $pid; echo status=$?'";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) output += buf;
+  pclose(pipe);
+  CAPTURE(output);
+  CHECK(output.find("status=130") != std::string::npos);
+  CHECK(read_string_attribute(out, "/meta", "status") == "interrupted");
+  const auto y = read_dataset(out, "/signals/stage/y");
+  const auto t = read_dataset(out, "/time/log");
+  REQUIRE(y.ok);
+  CHECK(y.rows > 0);
+  CHECK(y.rows == t.rows);
+}

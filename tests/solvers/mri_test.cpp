@@ -72,3 +72,26 @@ TEST_CASE("mri: description names both levels") {
   CHECK(d.find("slow step 0.001 s") != std::string::npos);
   CHECK(d.find("rtol=1e-10") != std::string::npos);
 }
+
+TEST_CASE("mri: with fixed steps at both levels a NaN is still reported, not returned") {
+  // Nothing rejects a fixed step, so ARKODE itself would hand back the NaN as a success.
+  LambdaProblem problem([](double, const double* x, double* dxdt, Partition part) {
+    const double slope = x[0] < 0.75 ? std::nan("") : -x[0];
+    dxdt[0] = part == Partition::kSlow ? slope : 0.0;
+    dxdt[1] = part == Partition::kFast ? -x[1] : 0.0;
+  });
+  SolverSettings s = testing::accurate_settings("mri");
+  s.fast_step = 1e-4;
+  s.fast_mask = {false, true};
+  auto integrator = make_integrator(s, problem, 2, 0, {});
+  const double x0[] = {1.0, 1.0};
+  integrator->initialize(0.0, x0);
+  try {
+    for (int k = 1; k <= 100; ++k) integrator->advance(0.01 * k, false);
+    FAIL("expected a SolverError");
+  } catch (const SolverError& e) {
+    CHECK(e.flag_name() == "NONFINITE_STATE");
+    CHECK(e.call() == "MRIStepEvolve");
+    CHECK(e.time() == doctest::Approx(std::log(1.0 / 0.75)).epsilon(0.05));
+  }
+}
