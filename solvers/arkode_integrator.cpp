@@ -94,7 +94,9 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
     errors_.clear();
     double t_ret = t_;
     const int flag = api_.evolve(driven_mem_, t_stop, y_.get(), &t_ret, task);
-    t_ = t_ret;  // on failure ARKODE returns its last good point; the state matches it
+    // On failure ARKODE reports where it gave up (possibly a stage time of the failed step) and
+    // copies its last accepted state into y_.
+    t_ = t_ret;
     callbacks_.rethrow_pending();
     if (flag < 0) throw_solver_error(flag, api_.evolve_name, t_ret, errors_, api_.flag_name);
     check_finite(api_.evolve_name);
