@@ -15,6 +15,8 @@ find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(doctest REQUIRED)
+# MPI is optional: with it, `piezosim sweep` shares runs between ranks.
+find_package(MPI COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -41,6 +43,10 @@ target_link_libraries(piezosim_blocks PUBLIC piezosim_core)
 file(GLOB PZ_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/framework/cli/*.cpp)
 add_executable(piezosim ${PZ_CLI_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
 target_link_libraries(piezosim PRIVATE piezosim_core)
+if(MPI_C_FOUND)
+  target_link_libraries(piezosim PRIVATE MPI::MPI_C)
+  target_compile_definitions(piezosim PRIVATE PZ_HAVE_MPI=1)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -589,7 +589,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   }
 
   static const std::vector<std::string> sections = {"simulation", "solver", "block",
-                                                    "connections", "log"};
+                                                    "connections", "log", "sweep"};
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
     bool known = false;
@@ -616,6 +616,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   }
   if (const auto* t = root.get_as<toml::table>("connections")) read_connections(r, *t, sc);
   if (const auto* t = root.get_as<toml::table>("log")) read_log(r, *t, sc);
+  // [sweep] is read by framework/sweep.cpp; a single run ignores it.
+  sc.has_sweep = root.get("sweep") != nullptr;
   for (const auto& f : sc.solver.fast_blocks) {
     if (sc.find_block(f.block) == nullptr) {
       r.fail(f.where, "'fast' names unknown block '" + f.block + "'",

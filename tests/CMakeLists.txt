@@ -20,3 +20,13 @@ foreach(src ${PZ_BENCH_SOURCES})
   add_executable(${name} ${src} $<TARGET_OBJECTS:piezosim_blocks>)
   target_link_libraries(${name} PRIVATE piezosim_core)
 endforeach()
+
+# Python post-processing tests (output/python): each tests/python/test_*.py is one ctest test,
+# run with Debian's python3 (which has h5py and numpy), against the built CLI.
+file(GLOB PZ_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(py ${PZ_PY_TESTS})
+  get_filename_component(name ${py} NAME_WE)
+  add_test(NAME python:${name} COMMAND /usr/bin/python3 ${py})
+  set_tests_properties(python:${name} PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_SOURCE_DIR}/output/python;PIEZOSIM=$<TARGET_FILE:piezosim>;PZ_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+endforeach()

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "framework/block_docs.hpp"
+#include "framework/cli/commands.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/registry.hpp"
@@ -49,6 +50,10 @@ const char* kUsage =
     "  blocks               list every block type\n"
     "  describe TYPE        ports and parameters of a block type (or: describe solver)\n"
     "  docs                 print docs/blocks.md (the block reference)\n"
+    "  identify pi|memory_polynomial RUN.h5 …\n"
+    "                       fit hysteresis parameters to logged data (identify --help)\n"
+    "  sweep FILE [-o OUT] [--threads N]\n"
+    "                       run the [sweep] of a scenario on every core (sweep --help)\n"
     "  --help, --version\n"
     "\n"
     "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted\n";
@@ -263,6 +268,11 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
     std::cout << "piezosim " << PIEZOSIM_VERSION << "\n";
     return kExitOk;
+  }
+  if (argc >= 2 && (std::strcmp(argv[1], "identify") == 0 || std::strcmp(argv[1], "sweep") == 0)) {
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    return std::strcmp(argv[1], "identify") == 0 ? cli::command_identify(rest)
+                                                 : cli::command_sweep(rest);
   }
   const Args a = parse_args(argc, argv);
   if (a.command == "run") return command_run(a, false);

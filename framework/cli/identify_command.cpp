@@ -1,0 +1,13 @@
+// Placeholder until the identify command lands (being written now); replaced wholesale.
+#include <iostream>
+
+#include "framework/cli/commands.hpp"
+
+namespace piezosim::cli {
+
+int command_identify(const std::vector<std::string>&) {
+  std::cerr << "piezosim: error: 'identify' is not available in this build\n";
+  return 2;
+}
+
+}  // namespace piezosim::cli
