@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(piezosim VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,33 +21,74 @@ find_package(MPI COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# Core: framework (block API, registry, loader, graph, engine), solvers, output.
+# Usage requirements of the public headers: what a block (built in or a plugin) needs.
+add_library(piezosim_headers INTERFACE)
+target_include_directories(piezosim_headers INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/piezosim>)
+target_compile_definitions(piezosim_headers INTERFACE PIEZOSIM_VERSION="${PROJECT_VERSION}")
+target_compile_features(piezosim_headers INTERFACE cxx_std_20)
+target_link_libraries(piezosim_headers INTERFACE Eigen3::Eigen)
+
+set(PZ_PRIVATE_DEPS
+  SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus
+  ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES} ${CMAKE_DL_LIBS})
+
+# Blocks: objects linked into the library whole, so that every PZ_REGISTER_BLOCK survives.
+file(GLOB_RECURSE PZ_BLOCK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/blocks/*.cpp)
+add_library(piezosim_blocks OBJECT ${PZ_BLOCK_SOURCES})
+target_link_libraries(piezosim_blocks PUBLIC piezosim_headers PRIVATE ${PZ_PRIVATE_DEPS})
+target_include_directories(piezosim_blocks PRIVATE ${HDF5_INCLUDE_DIRS})
+set_target_properties(piezosim_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# libpiezosim.so: framework (block API, registry, loader, graph, engine), solvers, output and
+# the built-in blocks. Shared, so that plugins loaded at run time register their blocks in the
+# same registry.
 file(GLOB PZ_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/framework/*.cpp
      ${PROJECT_SOURCE_DIR}/solvers/*.cpp
      ${PROJECT_SOURCE_DIR}/output/*.cpp)
-add_library(piezosim_core STATIC ${PZ_CORE_SOURCES})
-target_include_directories(piezosim_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(piezosim_core PUBLIC PIEZOSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(piezosim_core PUBLIC
-  Eigen3::Eigen SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus
-  ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES})
-set_target_properties(piezosim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# Blocks: an OBJECT library, so that every PZ_REGISTER_BLOCK survives linking.
-file(GLOB_RECURSE PZ_BLOCK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/blocks/*.cpp)
-add_library(piezosim_blocks OBJECT ${PZ_BLOCK_SOURCES})
-target_link_libraries(piezosim_blocks PUBLIC piezosim_core)
+add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
+target_link_libraries(piezosim_core PUBLIC piezosim_headers PRIVATE ${PZ_PRIVATE_DEPS})
+target_include_directories(piezosim_core PRIVATE ${HDF5_INCLUDE_DIRS})
+# Calls inside the library need not go through the PLT.
+target_compile_options(piezosim_core PRIVATE -fno-semantic-interposition)
+set_target_properties(piezosim_core PROPERTIES OUTPUT_NAME piezosim EXPORT_NAME piezosim
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # The CLI.
 file(GLOB PZ_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/framework/cli/*.cpp)
-add_executable(piezosim ${PZ_CLI_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
-target_link_libraries(piezosim PRIVATE piezosim_core)
+add_executable(piezosim ${PZ_CLI_SOURCES})
+target_link_libraries(piezosim PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
+target_include_directories(piezosim PRIVATE ${HDF5_INCLUDE_DIRS})
+set_target_properties(piezosim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 if(MPI_C_FOUND)
   target_link_libraries(piezosim PRIVATE MPI::MPI_C)
   target_compile_definitions(piezosim PRIVATE PZ_HAVE_MPI=1)
 endif()
+
+# Installation: the CLI, the library, the headers and a CMake package for plugins
+# (find_package(piezosim) → piezosim::piezosim and piezosim_add_plugin()).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS piezosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS piezosim_core piezosim_headers EXPORT piezosimTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY framework solvers output blocks DESTINATION include/piezosim
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "python" EXCLUDE PATTERN "cli" EXCLUDE)
+# The Python post-processing package (output/python/piezosim), for Debian's python3.
+install(DIRECTORY output/python/piezosim DESTINATION lib/python3/dist-packages
+        PATTERN "__pycache__" EXCLUDE)
+install(EXPORT piezosimTargets NAMESPACE piezosim::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/piezosim)
+configure_package_config_file(cmake/piezosimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/piezosimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/piezosim)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/piezosimConfigVersion.cmake
+  COMPATIBILITY ExactVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/piezosimConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/piezosimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/piezosim)
 
 include(CTest)
 if(BUILD_TESTING)

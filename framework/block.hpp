@@ -152,6 +152,14 @@ class Block {
   }
   /// Reports metrics at the end of a run (or when it stops early).
   virtual void report(MetricSink& sink) const { (void)sink; }
+  /// Linear time-invariant blocks: writes A (n×n) and B (n×m) of dx/dt = A x + B u, u the
+  /// inputs concatenated in port order, and returns true. Where every input is held between
+  /// instants, the engine then advances the state exactly (Φ = e^{AT}, Γ = ∫₀ᵀ e^{Aτ}dτ B)
+  /// instead of integrating it. Call after finalize_widths().
+  virtual bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
+    (void)a; (void)b;
+    return false;
+  }
 
   // ---- Introspection used by the engine and the loader. ----
 

@@ -391,6 +391,9 @@ void Diagram::make_lists() {
     std::function<void(int)> need = [&](int v) {
       if (needed[static_cast<std::size_t>(v)]) return;
       needed[static_cast<std::size_t>(v)] = true;
+      // A held output (discrete, constant, several rates) does not change inside an interval:
+      // what it was computed from is not needed there either.
+      if (nodes_[static_cast<std::size_t>(v)].rate.kind != K::kContinuous) return;
       const Block& b = *nodes_[static_cast<std::size_t>(v)].block;
       for (std::size_t p = 0; p < b.inputs().size(); ++p) {
         if (b.inputs()[p].feedthrough) need(nodes_[static_cast<std::size_t>(v)].drivers[p]);

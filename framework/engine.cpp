@@ -264,6 +264,7 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     }
     axis->signals.push_back(LogAxis::Entry{v, p});
   }
+  select_exact_blocks();
   if (log.mode != LogSpec::Mode::kPeriod) {
     // Window edges are instants of their own, so that the first and last rows of a
     // continuous log fall exactly on t_from and t_to.
@@ -273,6 +274,46 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
 }
 
 Simulator::~Simulator() = default;
+
+void Simulator::select_exact_blocks() {
+  // A linear block is advanced exactly when every input is held between instants (no driver
+  // varies continuously) and nothing integrated or root-found reads its output inside an
+  // interval. When something needs the solver's own steps (a memory block fed continuously,
+  // logging every step), the exact blocks' values would be stale there: then exactness is
+  // kept only if no state is left to integrate, so that there are no solver steps at all.
+  const auto& nodes = diagram_.nodes();
+  const auto in_list = [](const std::vector<int>& list, int v) {
+    return std::find(list.begin(), list.end(), v) != list.end();
+  };
+  std::vector<int> exact, integrated;
+  for (int v : diagram_.state_blocks()) {
+    Block& b = diagram_.block(v);
+    bool ok = settings_.exact_linear && settings_.method != "mri" &&
+              b.zero_crossing_count() == 0 && !in_list(diagram_.rhs_outputs(), v) &&
+              !in_list(diagram_.root_outputs(), v);
+    for (std::size_t p = 0; ok && p < b.inputs().size(); ++p) {
+      const int driver = nodes[static_cast<std::size_t>(v)].drivers[p];
+      ok = nodes[static_cast<std::size_t>(driver)].rate.kind != SignalRate::Kind::kContinuous;
+    }
+    Eigen::MatrixXd a, bm;
+    (ok && b.linear_dynamics(&a, &bm) ? exact : integrated).push_back(v);
+  }
+  if (one_step_ && !integrated.empty()) {
+    integrated = diagram_.state_blocks();
+    exact.clear();
+  }
+  integrated_blocks_ = integrated;
+  exact_blocks_ = exact;
+  for (int v : exact_blocks_) {
+    exact_steps_.push_back(std::make_unique<ExactLinearStep>(diagram_.block(v)));
+  }
+}
+
+std::vector<std::string> Simulator::exact_block_names() const {
+  std::vector<std::string> names;
+  for (int v : exact_blocks_) names.push_back(diagram_.block(v).name());
+  return names;
+}
 
 void Simulator::evaluate(const std::vector<int>& list, const Context& ctx) {
   for (int v : list) diagram_.block(v).output(ctx);
@@ -295,7 +336,8 @@ void Simulator::rhs(double t, const double* x, double* dxdt, Partition part) {
   };
   switch (part) {
     case Partition::kAll:
-      derivs(diagram_.state_blocks());
+      derivs(integrated_blocks_);
+      zero(exact_blocks_);  // held constant by the solver, advanced exactly at the instant
       break;
     case Partition::kSlow:
       derivs(slow_blocks_);
@@ -527,13 +569,19 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   if (is_zero_crossing) integrator_->reset(t, x_.data());
 }
 
-void Simulator::advance_to(double t_stop) {
-  if (!integrator_) return;
-  while (integrator_->time() < t_stop) {
-    const AdvanceOutcome outcome = integrator_->advance(t_stop, one_step_);
-    if (outcome == AdvanceOutcome::kReachedStop) return;
-    after_step(integrator_->time(), outcome == AdvanceOutcome::kRoot);
+void Simulator::advance_to(double t_stop, std::int64_t interval_ticks) {
+  if (integrator_) {
+    while (integrator_->time() < t_stop) {
+      const AdvanceOutcome outcome = integrator_->advance(t_stop, one_step_);
+      if (outcome == AdvanceOutcome::kReachedStop) break;
+      after_step(integrator_->time(), outcome == AdvanceOutcome::kRoot);
+    }
   }
+  if (exact_steps_.empty()) return;
+  if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
+  const double seconds = time_base_.seconds(interval_ticks);
+  for (auto& step : exact_steps_) step->advance(x_.data(), interval_ticks, seconds);
+  if (integrator_) integrator_->reset(t_stop, x_.data());
 }
 
 RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
@@ -587,13 +635,19 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   root_fired_.assign(static_cast<std::size_t>(diagram_.root_count()), 0);
   auto last_progress = wall_start;
   try {
-    if (diagram_.state_size() > 0) {
+    if (!integrated_blocks_.empty()) {
       integrator_ = make_integrator(settings_, *this, diagram_.state_size(), diagram_.root_count(),
                                     diagram_.root_directions());
       integrator_->initialize(0.0, x_.data());
       solver_description_ = integrator_->description();
     } else {
-      solver_description_ = "none (no continuous states)";
+      solver_description_ = exact_steps_.empty() ? "none (no continuous states)"
+                                                 : "none (every state advanced exactly)";
+    }
+    if (!exact_steps_.empty()) {
+      std::string names;
+      for (const auto& n : exact_block_names()) names += (names.empty() ? "" : ", ") + n;
+      solver_description_ += "; exact discretisation: " + names;
     }
     std::int64_t tick = 0;
     process_instant(0);
@@ -611,7 +665,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
       for (std::int64_t s : extra_stops_) {
         if (s > tick) next = std::min(next, s);
       }
-      advance_to(time_base_.seconds(next));
+      advance_to(time_base_.seconds(next), next - tick);
       process_instant(next);
       tick = next;
       stats_.t_reached = time_base_.seconds(tick);

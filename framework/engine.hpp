@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "framework/diagram.hpp"
+#include "framework/exact_step.hpp"
 #include "framework/scenario.hpp"
 #include "framework/time_base.hpp"
 #include "output/hdf5_log.hpp"
@@ -90,6 +91,8 @@ class Simulator final : private OdeProblem {
   const SolverSettings& solver_settings() const { return settings_; }
   /// Human-readable solver name ("ERKStep …"), after run().
   const std::string& solver_description() const { return solver_description_; }
+  /// Names of the blocks advanced by exact discretisation instead of the solver.
+  std::vector<std::string> exact_block_names() const;
 
  private:
   struct RateGroup;
@@ -100,10 +103,9 @@ class Simulator final : private OdeProblem {
   void rhs(double t, const double* x, double* dxdt, Partition part) override;
   void roots(double t, const double* x, double* g) override;
 
-  void setup_schedule();
-  void setup_log_axes(Hdf5Log* log);
+  void select_exact_blocks();
   void process_instant(std::int64_t tick);
-  void advance_to(double t_stop);
+  void advance_to(double t_stop, std::int64_t interval_ticks);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step);
   void check_finite(double t) const;
@@ -130,6 +132,9 @@ class Simulator final : private OdeProblem {
   std::vector<int> group_of_block_;     ///< −1 when the block is not discrete
   std::vector<char> hitting_;           ///< per block, during one instant
   std::vector<int> commit_continuous_;  ///< needs_commit blocks with continuous rate
+  std::vector<int> integrated_blocks_;  ///< state blocks the solver integrates
+  std::vector<int> exact_blocks_;       ///< linear blocks with held inputs, advanced exactly
+  std::vector<std::unique_ptr<ExactLinearStep>> exact_steps_;
   std::vector<int> fast_blocks_;        ///< mri: state blocks in the fast partition
   std::vector<int> slow_blocks_;
   std::vector<std::int64_t> extra_stops_;  ///< log window edges

@@ -9,16 +9,41 @@ BlockRegistry& BlockRegistry::instance() {
   return registry;
 }
 
-void BlockRegistry::add(BlockDescription description, Factory factory) {
+void BlockRegistry::add(BlockDescription description, Factory factory, const char* version) {
   const std::string& type = description.type;
   const auto dot = type.find('.');
+  std::string problem;
   if (dot == std::string::npos || dot == 0 || dot + 1 == type.size()) {
-    throw Error("BlockRegistry::add: type name '" + type + "' is not '<family>.<name>'");
+    problem = "type name '" + type + "' is not '<family>.<name>'";
+  } else if (find(type) != nullptr) {
+    problem = "block type '" + type + "' is registered twice";
   }
-  if (find(type) != nullptr) {
-    throw Error("BlockRegistry::add: block type '" + type + "' is registered twice");
+  if (loading_plugin_) {
+    // Never throw out of a plugin's static initialisers: collect, and let load_plugin report.
+    if (std::string(version) != PIEZOSIM_VERSION) {
+      plugin_report_.version_mismatch = version;
+      return;
+    }
+    if (!problem.empty()) {
+      plugin_report_.error = problem;
+      return;
+    }
+    ++plugin_report_.registered;
+  } else if (!problem.empty()) {
+    throw Error("BlockRegistry::add: " + problem);
   }
   entries_.push_back(std::make_unique<Entry>(Entry{std::move(description), std::move(factory)}));
+}
+
+void BlockRegistry::begin_plugin(const std::string& path) {
+  loading_plugin_ = true;
+  plugin_path_ = path;
+  plugin_report_ = PluginReport{};
+}
+
+BlockRegistry::PluginReport BlockRegistry::end_plugin() {
+  loading_plugin_ = false;
+  return plugin_report_;
 }
 
 const BlockRegistry::Entry* BlockRegistry::find(const std::string& type) const {

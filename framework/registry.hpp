@@ -25,8 +25,18 @@ class BlockRegistry {
   /// The process-wide registry.
   static BlockRegistry& instance();
 
-  /// Adds a type. @throws Error if the type name is taken or malformed.
-  void add(BlockDescription description, Factory factory);
+  /// Adds a type compiled against piezosim `version`. @throws Error if the type name is taken
+  /// or malformed (built-in blocks); inside a plugin load, problems are collected instead.
+  void add(BlockDescription description, Factory factory, const char* version = PIEZOSIM_VERSION);
+
+  /// What happened while a plugin's registrations ran (framework/plugin.cpp).
+  struct PluginReport {
+    int registered = 0;
+    std::string version_mismatch;  ///< the other version, when a block was built against one
+    std::string error;             ///< a duplicate or malformed type name
+  };
+  void begin_plugin(const std::string& path);
+  PluginReport end_plugin();
   /// nullptr when unknown.
   const Entry* find(const std::string& type) const;
   /// All entries, sorted by type name.
@@ -36,6 +46,9 @@ class BlockRegistry {
 
  private:
   std::vector<std::unique_ptr<Entry>> entries_;
+  bool loading_plugin_ = false;
+  std::string plugin_path_;
+  PluginReport plugin_report_;
 };
 
 /// Edit distance used for "did you mean …" suggestions.
@@ -46,10 +59,13 @@ std::string nearest_name(const std::string& word, const std::vector<std::string>
 namespace internal {
 template <typename T>
 struct Registrar {
+  // The version is the one the registering code was compiled with: a plugin built against
+  // another release is refused by the registry instead of being run with a mismatched ABI.
   Registrar() {
-    BlockRegistry::instance().add(T::description(), [](const BlockArgs& args) {
-      return std::unique_ptr<Block>(new T(args));
-    });
+    BlockRegistry::instance().add(
+        T::description(),
+        [](const BlockArgs& args) { return std::unique_ptr<Block>(new T(args)); },
+        PIEZOSIM_VERSION);
   }
 };
 }  // namespace internal

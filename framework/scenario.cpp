@@ -3,11 +3,13 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim {
@@ -319,6 +321,14 @@ const std::vector<SolverKey>& solver_keys() {
        [](const Reader& r, const toml::node& n, SolverSpec& s) {
          s.settings.fast_step = read_positive(r, n, "fast_step");
        }},
+      {{"exact_linear", "boolean", "true",
+        "advance linear plants whose inputs are all held between instants exactly (e^{AT}) "
+        "instead of integrating them"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         const auto* b = n.as_boolean();
+         if (b == nullptr) r.fail(r.at(n), "'exact_linear' must be true or false");
+         s.settings.exact_linear = b->get();
+       }},
       {{"max_internal_steps", "integer", "1000000",
         "most internal steps between two events before the run fails"},
        [](const Reader& r, const toml::node& n, SolverSpec& s) {
@@ -588,7 +598,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
     sc.text_as_run = os.str();
   }
 
-  static const std::vector<std::string> sections = {"simulation", "solver", "block",
+  static const std::vector<std::string> sections = {"plugins", "simulation", "solver", "block",
                                                     "connections", "log", "sweep"};
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
@@ -599,8 +609,24 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
              unknown_key_hint(k, sections) +
                  " (a key written after a [[block]] header belongs to that block)");
     }
-    if (k != "block" && !node.is_table()) {
+    if (k != "block" && k != "plugins" && !node.is_table()) {
       r.fail(r.at(node), "'" + k + "' must be a table", "write it as [" + k + "]");
+    }
+  }
+  // Plugins first: their block types must be known when the blocks are read.
+  if (const toml::node* plugins = root.get("plugins")) {
+    const auto* list = plugins->as_array();
+    if (list == nullptr) {
+      r.fail(r.at(*plugins), "'plugins' must be a list of paths",
+             "write plugins = [\"build/libmyblocks.so\"] before the first table");
+    }
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    for (const auto& el : *list) {
+      const std::string p = read_string(r, el, "plugins");
+      const std::filesystem::path resolved =
+          std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : folder / p;
+      load_plugin(resolved.string(), r.at(el));
+      sc.plugins.push_back(resolved.string());
     }
   }
   const toml::table* sim = root.get_as<toml::table>("simulation");

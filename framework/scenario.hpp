@@ -70,6 +70,7 @@ struct Scenario {
   std::vector<BlockEntry> blocks;
   std::vector<Connection> connections;
   LogSpec log;
+  std::vector<std::string> plugins;  ///< loaded plugin paths, resolved
   bool has_sweep = false;  ///< the file has a [sweep] table (see framework/sweep.hpp)
 
   const BlockEntry* find_block(const std::string& name) const;

@@ -36,6 +36,7 @@ struct SolverSettings {
   double fast_step = 0.0;      ///< mri: fixed fast step; 0 = adaptive inner ERK
   std::vector<bool> fast_mask; ///< mri: which state entries belong to the fast partition
   long max_internal_steps = 1000000;  ///< per advance() call
+  bool exact_linear = true;    ///< engine: advance linear blocks with held inputs exactly
 };
 
 struct SolverStats {

@@ -2,12 +2,13 @@
 file(GLOB_RECURSE PZ_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/benchmarks/")
-add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
-target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest)
-target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES})
+target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest ${PZ_PRIVATE_DEPS})
+target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(piezosim_tests PRIVATE
   PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
+  PZ_CLI_PATH="$<TARGET_FILE:piezosim>"
+  PZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(piezosim_tests piezosim)
 
 include(doctest)
@@ -17,8 +18,9 @@ doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_D
 file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
 foreach(src ${PZ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} $<TARGET_OBJECTS:piezosim_blocks>)
-  target_link_libraries(${name} PRIVATE piezosim_core)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 endforeach()
 
 # Python post-processing tests (output/python): each tests/python/test_*.py is one ctest test,

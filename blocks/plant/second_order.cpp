@@ -52,6 +52,15 @@ void SecondOrderPlant::derivatives(const Context& ctx, double* dxdt) const {
   dxdt[1] = wn2_ * (gain_ * u - x[0]) - two_zeta_wn_ * x[1];
 }
 
+bool SecondOrderPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
+  // Eq. (3.4) in state form, x = (y, dy).
+  a->resize(2, 2);
+  *a << 0.0, 1.0, -wn2_, -two_zeta_wn_;
+  b->resize(2, 1);
+  *b << 0.0, wn2_ * gain_;
+  return true;
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::SecondOrderPlant);

@@ -15,6 +15,7 @@ class SecondOrderPlant final : public Block {
   void initialize(double* x0) override;
   void output(const Context& ctx) override;
   void derivatives(const Context& ctx, double* dxdt) const override;
+  bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
 
  private:
   double wn_;

@@ -101,6 +101,12 @@ void StateSpacePlant::derivatives(const Context& ctx, double* dxdt) const {
   dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(in(0), b_.cols());
 }
 
+bool StateSpacePlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
+  *a = a_;
+  *b = b_;
+  return true;
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::StateSpacePlant);

@@ -19,6 +19,7 @@ class StateSpacePlant final : public Block {
   void initialize(double* x0) override;
   void output(const Context& ctx) override;
   void derivatives(const Context& ctx, double* dxdt) const override;
+  bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
 
  private:
   Eigen::MatrixXd a_;

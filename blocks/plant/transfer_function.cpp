@@ -82,6 +82,18 @@ void TransferFunctionPlant::derivatives(const Context& ctx, double* dxdt) const 
   dxdt[n - 1] = last;
 }
 
+bool TransferFunctionPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
+  // The controllable canonical form that derivatives() evaluates.
+  const auto n = static_cast<Eigen::Index>(a_.size());
+  if (n == 0) return false;
+  *a = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) (*a)(i, i + 1) = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) (*a)(n - 1, i) = -a_[static_cast<std::size_t>(i)];
+  *b = Eigen::MatrixXd::Zero(n, 1);
+  (*b)(n - 1, 0) = 1.0;
+  return true;
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::TransferFunctionPlant);

@@ -22,6 +22,7 @@ class TransferFunctionPlant final : public Block {
   void initialize(double* x0) override;
   void output(const Context& ctx) override;
   void derivatives(const Context& ctx, double* dxdt) const override;
+  bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
 
  private:
   std::vector<double> a_;  // a_[i] multiplies x_{i+1} in xn': a(n−i)

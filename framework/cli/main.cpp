@@ -22,6 +22,7 @@
 #include "framework/cli/commands.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
+#include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
@@ -47,8 +48,10 @@ const char* kUsage =
     "                       run a scenario and write its HDF5 log\n"
     "  validate FILE [--set …] [--rates]\n"
     "                       check a scenario without running it; --rates prints each block's rate\n"
-    "  blocks               list every block type\n"
-    "  describe TYPE        ports and parameters of a block type (or: describe solver)\n"
+    "  blocks [--plugin LIB.so]...\n"
+    "                       list every block type (with those of the plugins)\n"
+    "  describe TYPE [--plugin LIB.so]...\n"
+    "                       ports and parameters of a block type (or: describe solver)\n"
     "  docs                 print docs/blocks.md (the block reference)\n"
     "  identify pi|memory_polynomial RUN.h5 …\n"
     "                       fit hysteresis parameters to logged data (identify --help)\n"
@@ -66,6 +69,7 @@ struct Args {
   bool quiet = false;
   bool rates = false;
   std::string type;
+  std::vector<std::string> plugins;
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
@@ -94,6 +98,8 @@ Args parse_args(int argc, char** argv) {
       a.overrides.push_back(arg.substr(6));
     } else if (arg == "--quiet" || arg == "-q") {
       a.quiet = true;
+    } else if (arg == "--plugin") {
+      a.plugins.push_back(value("--plugin"));
     } else if (arg == "--rates") {
       a.rates = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -275,6 +281,12 @@ int main(int argc, char** argv) {
                                                  : cli::command_sweep(rest);
   }
   const Args a = parse_args(argc, argv);
+  try {
+    for (const auto& p : a.plugins) load_plugin(p, SourceLocation{"--plugin " + p, 0, 0});
+  } catch (const UserError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUser;
+  }
   if (a.command == "run") return command_run(a, false);
   if (a.command == "validate") return command_run(a, true);
   if (a.command == "blocks") {

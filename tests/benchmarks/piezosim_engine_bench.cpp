@@ -40,6 +40,7 @@ t_end = 10.0
 method = "erk"
 rtol = 1e-8
 atol = 1e-12
+exact_linear = false        # the same integration as the hand-written loop
 [[block]]
 name = "ref"
 type = "trajectory.sine"

@@ -61,7 +61,8 @@ TEST_CASE("cli: run quickstart writes the documented HDF5 layout") {
   CHECK(read_string_attribute(out, "/signals/stage/y", "block_type") == "plant.second_order");
   CHECK(read_number_attribute(out, "/signals/stage/y", "sample_period") == 50e-6);
   CHECK(read_string_attribute(out, "/meta", "status") == "completed");
-  CHECK(read_number_attribute(out, "/meta", "steps") > 0);
+  CHECK(read_number_attribute(out, "/meta", "instants") == 4001);
+  CHECK(read_number_attribute(out, "/meta", "steps") == 0);  // the stage is advanced exactly
   const std::string scenario = read_string_dataset(out, "/scenario");
   CHECK(scenario.find("kp = 250000") != std::string::npos);
   const auto rms = read_dataset(out, "/metrics/err/rms_error");
@@ -112,6 +113,7 @@ t_end = 10.0
 [solver]
 method = "rk4"
 max_step = 1e-2
+exact_linear = false
 [[block]]
 name = "one"
 type = "trajectory.constant"
@@ -140,6 +142,12 @@ signals = ["unstable.y"]
   CHECK(y.rows > 100);
   CHECK(std::isfinite(y.data[y.rows - 1]));
   CHECK(read_string_attribute(out, "/meta", "status") == "failed");
+  // Advanced exactly instead, the state overflows at an instant: the engine's own check.
+  const auto exact = run_cli("run " + scen + " -o " + out + " --set solver.exact_linear=true");
+  CAPTURE(exact.output);
+  CHECK(exact.status == 3);
+  CHECK(exact.output.find("non-finite") != std::string::npos);
+  CHECK(exact.output.find("block 'unstable' (plant.state_space): state 0 = inf") != std::string::npos);
 }
 
 TEST_CASE("cli: validate --rates prints each block's rate") {

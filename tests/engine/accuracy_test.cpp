@@ -78,6 +78,7 @@ t_end = 2.0
 method = "ark"
 rtol = 1e-9
 atol = 1e-12
+exact_linear = false
 [[block]]
 name = "one"
 type = "trajectory.constant"
@@ -120,14 +121,17 @@ period = 0.25
 }
 
 TEST_CASE("sampled-data loop: state_space + sample_hold + gain equals the exact recursion") {
+ for (const char* exact : {"true", "false"}) {
+  CAPTURE(exact);
   const double T = 1e-3, K = 0.8;
-  const std::string text = R"(
+  const std::string text = std::string(R"(
 [simulation]
 t_end = 0.2
 [solver]
 method = "erk"
 rtol = 1e-12
 atol = 1e-15
+exact_linear = )") + exact + R"(
 [[block]]
 name = "plant"
 type = "plant.state_space"
@@ -176,4 +180,7 @@ p.u = "adc.y"
   }
   CAPTURE(worst);
   CHECK(worst < 1e-9);
+  // Exact discretisation replaces the solver entirely here; without it the solver runs.
+  CHECK((run->result.stats.solver.steps == 0) == (std::string(exact) == "true"));
+ }
 }

@@ -15,6 +15,7 @@ t_end = 0.01
 [solver]
 method = "erk"
 rtol = 1e-8
+exact_linear = false  # these tests are about the solver's own steps
 [[block]]
 name = "ref"
 type = "trajectory.sine"

@@ -216,7 +216,6 @@ TEST_CASE("contract: a NaN derivative raises SolverError, not a crash") {
       CHECK_FALSE(e.call().empty());
       CHECK(e.time() == doctest::Approx(std::log(1.0 / 0.75)).epsilon(0.02));
       CHECK(std::string(e.what()).find(e.flag_name()) != std::string::npos);
-      MESSAGE(std::string(e.what()));
     }
     CHECK(caught);
   }
@@ -242,7 +241,6 @@ TEST_CASE("contract: a solution that blows up in finite time raises SolverError"
       CHECK_FALSE(e.flag_name().empty());
       CHECK(e.time() > 0.9);
       CHECK(e.time() < 1.01);  // the fixed-step methods overshoot the singularity by a step or two
-      MESSAGE(std::string(e.what()));
     }
     CHECK(caught);
   }

@@ -1,0 +1,244 @@
+// Reading run files; see hdf5_reader.hpp.
+#include "output/hdf5_reader.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
+
+#include "framework/error.hpp"
+
+namespace piezosim {
+
+namespace {
+
+void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+/// The innermost entry of HDF5's error stack (what actually went wrong); clears the stack.
+std::string hdf5_error_detail() {
+  struct Walk {
+    std::string innermost;
+    std::string api_function;
+  } walk;
+  auto visit = [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
+    auto* w = static_cast<Walk*>(data);
+    if (n == 0 && e->desc != nullptr) w->innermost = e->desc;
+    if (e->func_name != nullptr) w->api_function = e->func_name;
+    return 0;
+  };
+  if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &walk) < 0) return "no HDF5 error description";
+  H5Eclear2(H5E_DEFAULT);
+  if (walk.innermost.empty()) return "no HDF5 error description";
+  if (walk.api_function.empty()) return walk.innermost;
+  return walk.api_function + ": " + walk.innermost;
+}
+
+[[noreturn]] void fail(const std::string& file, const std::string& object, const std::string& what,
+                       bool with_detail = true) {
+  std::string msg = "HDF5 file '" + file + "'";
+  if (!object.empty()) msg += ", '" + object + "'";
+  msg += ": " + what;
+  if (with_detail) msg += " (" + hdf5_error_detail() + ")";
+  throw Error(msg);
+}
+
+H5Id own(hid_t id, H5Id::CloseFn close, const std::string& file, const std::string& object,
+         const std::string& what) {
+  if (id < 0) fail(file, object, what);
+  return H5Id(id, close);
+}
+
+/// The components of an absolute path ("/a/b/c" → "/a", "/a/b", "/a/b/c").
+std::vector<std::string> prefixes(const std::string& path) {
+  std::vector<std::string> out;
+  std::size_t pos = 1;
+  while (pos <= path.size()) {
+    const std::size_t slash = path.find('/', pos);
+    const std::size_t end = slash == std::string::npos ? path.size() : slash;
+    if (end > pos) out.push_back(path.substr(0, end));
+    if (slash == std::string::npos) break;
+    pos = slash + 1;
+  }
+  return out;
+}
+
+/// Whether every component of `path` exists as a link in `file` (H5Lexists fails, rather than
+/// returning false, when an intermediate group is missing).
+bool path_exists(hid_t file, const std::string& file_name, const std::string& path) {
+  if (path.empty() || path.front() != '/') return false;
+  if (path == "/") return true;
+  for (const std::string& p : prefixes(path)) {
+    const htri_t e = H5Lexists(file, p.c_str(), H5P_DEFAULT);
+    if (e < 0) fail(file_name, p, "cannot look up the link");
+    if (e == 0) return false;
+  }
+  return true;
+}
+
+/// The type of the object at `path` (which must exist).
+H5I_type_t object_type(hid_t file, const std::string& file_name, const std::string& path) {
+  H5Id obj = own(H5Oopen(file, path.c_str(), H5P_DEFAULT), H5Oclose, file_name, path,
+                 "cannot open the object");
+  const H5I_type_t t = H5Iget_type(obj.get());
+  if (t == H5I_BADID) fail(file_name, path, "cannot get the object's type");
+  if (obj.reset() < 0) fail(file_name, path, "cannot close the object");
+  return t;
+}
+
+}  // namespace
+
+std::vector<double> Hdf5Matrix::column(std::size_t c) const {
+  if (c >= cols) {
+    throw Error("column " + std::to_string(c) + " requested of a dataset with " +
+                std::to_string(cols) + " column(s)");
+  }
+  std::vector<double> v(rows);
+  for (std::size_t r = 0; r < rows; ++r) v[r] = data[r * cols + c];
+  return v;
+}
+
+Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
+  silence_hdf5_errors();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail(path, "", "no such file", false);
+  if (std::filesystem::is_directory(path, ec)) fail(path, "", "is a directory", false);
+  const htri_t is_h5 = H5Fis_hdf5(path.c_str());
+  if (is_h5 < 0) fail(path, "", "cannot be read");
+  if (is_h5 == 0) fail(path, "", "is not an HDF5 file", false);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) {
+    // A run that was killed leaves the file marked as open for SWMR writing; such a file opens
+    // in SWMR-read mode (and is consistent up to its last flush).
+    H5Eclear2(H5E_DEFAULT);
+    f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  }
+  file_ = own(f, H5Fclose, path, "", "cannot open the file");
+}
+
+bool Hdf5Reader::has_dataset(const std::string& dataset) const {
+  silence_hdf5_errors();
+  if (!path_exists(file_.get(), path_, dataset)) return false;
+  return object_type(file_.get(), path_, dataset) == H5I_DATASET;
+}
+
+std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
+  silence_hdf5_errors();
+  std::vector<std::string> out;
+  if (!path_exists(file_.get(), path_, group) ||
+      object_type(file_.get(), path_, group) != H5I_GROUP) {
+    return out;
+  }
+  H5Id g = own(H5Gopen2(file_.get(), group.c_str(), H5P_DEFAULT), H5Gclose, path_, group,
+               "cannot open the group");
+  struct Visit {
+    std::string prefix;
+    std::vector<std::string>* out;
+    bool failed = false;
+  } visit{group == "/" ? std::string("/") : group + "/", &out};
+  auto op = [](hid_t gid, const char* name, const H5L_info_t* info, void* data) -> herr_t {
+    auto* v = static_cast<Visit*>(data);
+    if (info->type != H5L_TYPE_HARD) return 0;
+    const hid_t obj = H5Oopen(gid, name, H5P_DEFAULT);
+    if (obj < 0) {
+      v->failed = true;
+      return -1;
+    }
+    const H5I_type_t t = H5Iget_type(obj);
+    if (H5Oclose(obj) < 0) {
+      v->failed = true;
+      return -1;
+    }
+    if (t == H5I_DATASET) v->out->push_back(v->prefix + name);
+    return 0;
+  };
+  if (H5Lvisit(g.get(), H5_INDEX_NAME, H5_ITER_INC, op, &visit) < 0 || visit.failed) {
+    fail(path_, group, "cannot list the group's datasets");
+  }
+  if (g.reset() < 0) fail(path_, group, "cannot close the group");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
+  silence_hdf5_errors();
+  if (!path_exists(file_.get(), path_, dataset)) fail(path_, dataset, "no such dataset", false);
+  if (object_type(file_.get(), path_, dataset) != H5I_DATASET) {
+    fail(path_, dataset, "is not a dataset (a group?)", false);
+  }
+  H5Id ds = own(H5Dopen2(file_.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose, path_, dataset,
+                "cannot open the dataset");
+  H5Id type = own(H5Dget_type(ds.get()), H5Tclose, path_, dataset, "cannot get the datatype");
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls == H5T_NO_CLASS) fail(path_, dataset, "cannot get the datatype class");
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER) {
+    fail(path_, dataset, "is not numeric", false);
+  }
+  if (type.reset() < 0) fail(path_, dataset, "cannot close the datatype");
+  H5Id space = own(H5Dget_space(ds.get()), H5Sclose, path_, dataset, "cannot get the dataspace");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail(path_, dataset, "cannot get the rank");
+  if (rank > 2) {
+    fail(path_, dataset, "has rank " + std::to_string(rank) + "; expected 1 or 2", false);
+  }
+  hsize_t dims[2] = {1, 1};
+  if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
+    fail(path_, dataset, "cannot get the dimensions");
+  }
+  Hdf5Matrix m;
+  m.rows = rank == 0 ? 1 : static_cast<std::size_t>(dims[0]);
+  m.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
+  m.data.resize(m.rows * m.cols);
+  if (!m.data.empty() &&
+      H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()) < 0) {
+    fail(path_, dataset, "cannot read the data");
+  }
+  if (space.reset() < 0) fail(path_, dataset, "cannot close the dataspace");
+  if (ds.reset() < 0) fail(path_, dataset, "cannot close the dataset");
+  return m;
+}
+
+std::string Hdf5Reader::string_attribute(const std::string& object, const std::string& name) const {
+  silence_hdf5_errors();
+  if (!path_exists(file_.get(), path_, object)) fail(path_, object, "no such object", false);
+  const htri_t exists = H5Aexists_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT);
+  if (exists < 0) fail(path_, object, "cannot look up attribute '" + name + "'");
+  if (exists == 0) return {};
+  H5Id attr = own(H5Aopen_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT,
+                                  H5P_DEFAULT),
+                  H5Aclose, path_, object, "cannot open attribute '" + name + "'");
+  H5Id type = own(H5Aget_type(attr.get()), H5Tclose, path_, object,
+                  "cannot get the type of attribute '" + name + "'");
+  if (H5Tget_class(type.get()) != H5T_STRING) {
+    fail(path_, object, "attribute '" + name + "' is not a string", false);
+  }
+  const htri_t variable = H5Tis_variable_str(type.get());
+  if (variable < 0) fail(path_, object, "cannot inspect attribute '" + name + "'");
+  std::string out;
+  if (variable > 0) {
+    H5Id mem = own(H5Tcopy(H5T_C_S1), H5Tclose, path_, object, "cannot copy a string type");
+    if (H5Tset_size(mem.get(), H5T_VARIABLE) < 0 ||
+        H5Tset_cset(mem.get(), H5Tget_cset(type.get())) < 0) {
+      fail(path_, object, "cannot set up a string type");
+    }
+    char* s = nullptr;
+    if (H5Aread(attr.get(), mem.get(), &s) < 0) {
+      fail(path_, object, "cannot read attribute '" + name + "'");
+    }
+    if (s != nullptr) {
+      out = s;
+      if (H5free_memory(s) < 0) fail(path_, object, "cannot free a string");
+    }
+  } else {
+    const std::size_t n = H5Tget_size(type.get());
+    if (n == 0) fail(path_, object, "cannot get the size of attribute '" + name + "'");
+    std::string buf(n, '\0');
+    if (H5Aread(attr.get(), type.get(), buf.data()) < 0) {
+      fail(path_, object, "cannot read attribute '" + name + "'");
+    }
+    out = buf.c_str();
+  }
+  return out;
+}
+
+}  // namespace piezosim

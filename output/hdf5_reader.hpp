@@ -1,0 +1,54 @@
+// Reading run files back (serial HDF5 C API): the float64 signal datasets and the list of what
+// a file holds. Used by `piezosim identify`; independent of the writer (hdf5_log.hpp).
+//
+// Every HDF5 call is checked; a failure throws piezosim::Error naming the file and the dataset,
+// with the innermost message of HDF5's error stack. A file left by a killed run (still marked
+// as open for SWMR writing) is opened read-only in SWMR-read mode.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "output/hdf5_handle.hpp"
+
+namespace piezosim {
+
+/// A float64 dataset read as a row-major matrix (a 1-D dataset is one column, a scalar 1×1).
+struct Hdf5Matrix {
+  std::vector<double> data;
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+  double at(std::size_t r, std::size_t c) const { return data[r * cols + c]; }
+  /// Column `c` as a vector. @throws Error when c ≥ cols.
+  std::vector<double> column(std::size_t c) const;
+};
+
+class Hdf5Reader {
+ public:
+  /// Opens `path` read-only. @throws Error when the file does not exist or is not HDF5.
+  explicit Hdf5Reader(const std::string& path);
+
+  const std::string& path() const { return path_; }
+
+  /// Whether `dataset` (an absolute path such as "/signals/u/y") names a dataset.
+  bool has_dataset(const std::string& dataset) const;
+
+  /// The absolute paths of every dataset under `group` (recursively, in name order); empty
+  /// when the group does not exist.
+  std::vector<std::string> datasets(const std::string& group = "/") const;
+
+  /// Reads a numeric dataset of rank 0, 1 or 2, converted to double.
+  /// @throws Error (naming file and dataset) when it is absent, of higher rank, not numeric,
+  /// or cannot be read.
+  Hdf5Matrix read(const std::string& dataset) const;
+
+  /// A string attribute of an object ("" when the attribute is absent).
+  std::string string_attribute(const std::string& object, const std::string& name) const;
+
+ private:
+  std::string path_;
+  H5Id file_;
+};
+
+}  // namespace piezosim

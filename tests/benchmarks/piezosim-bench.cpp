@@ -1,0 +1,342 @@
+// piezosim-bench: the peer workloads of bench/peers (W1, W3; W2 = W1 × 1000 over kp) run as
+// TOML scenarios through the whole engine, logging to HDF5 as a user would, next to
+// hand-written loops of the same models compiled into this binary. One line per workload:
+//   W1 time_ms=… ratio_same=… ratio_exact=…
+// time per run (median), ratio to the hand-written loop with the same integration, ratio to the
+// hand-written exact loop. Not a test: machines are noisy; quote medians.
+//
+//   piezosim-bench [repetitions=15]
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <thread>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "framework/diagram.hpp"
+#include "framework/engine.hpp"
+#include "framework/scenario.hpp"
+#include "output/hdf5_log.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace piezosim;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double time_it(const std::function<void()>& f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string temp_file(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
+
+// ---------------------------------------------------------------------------------------------
+// W1: x'' + 2ζωn x' + ωn² x = ωn² a u, discrete PID at 50 µs with ZOH, r = 15 µm sin(2π·50 t),
+// 0..1 s, (x, u, e) logged at every sample: 20001 rows. RMS(e) = 5.434e-6 m (RESULTS.md).
+
+constexpr double kWn = 2700, kZeta = 0.3, kA = 1e-6, kTs = 5e-5, kAr = 15e-6, kFr = 50;
+constexpr double kKp = 2e5, kKi = 5e8, kKd = 20;
+constexpr int kN = 20001;
+
+std::string w1_scenario(const std::string& solver) {
+  return R"(
+[simulation]
+t_end = 1.0
+[solver]
+)" + solver + R"(
+[[block]]
+name = "ref"
+type = "trajectory.sine"
+amplitude = 15e-6
+frequency = 50.0
+[[block]]
+name = "pid"
+type = "control.pid"
+period = 50e-6
+kp = 2e5
+ki = 5e8
+kd = 20.0
+[[block]]
+name = "stage"
+type = "plant.second_order"
+wn = 2700.0
+zeta = 0.3
+gain = 1e-6
+[[block]]
+name = "e"
+type = "math.sum"
+signs = "+-"
+[connections]
+pid.r = "ref.y"
+pid.y = "stage.y"
+stage.u = "pid.u"
+e.u1 = "ref.y"
+e.u2 = "stage.y"
+[log]
+signals = ["stage.y", "pid.u", "e.y"]
+period = 50e-6
+)";
+}
+
+struct Disc {
+  double a11, a12, a21, a22, b1, b2;
+};
+
+Disc w1_discretise() {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  m(0, 1) = kTs;
+  m(1, 0) = -kWn * kWn * kTs;
+  m(1, 1) = -2 * kZeta * kWn * kTs;
+  m(1, 2) = kWn * kWn * kA * kTs;
+  const Eigen::Matrix3d e = m.exp();
+  return {e(0, 0), e(0, 1), e(1, 0), e(1, 1), e(0, 2), e(1, 2)};
+}
+
+/// The hand-written fused loop; returns RMS(e). log: 3 values per sample.
+template <bool kRk4>
+double w1_hand(const Disc& d, double kp, double* log) {
+  const double w = 2 * M_PI * kFr, w2 = kWn * kWn, c = 2 * kZeta * kWn, g = w2 * kA,
+               kdT = kKd / kTs, h = kTs / 10;
+  double x = 0, v = 0, integral = 0, ep = 0, se2 = 0;
+  for (int k = 0; k < kN; ++k) {
+    const double t = k * kTs;
+    const double r = kAr * std::sin(w * t);
+    const double e = r - x;
+    integral += kTs * e;
+    const double u = kp * e + kKi * integral + kdT * (e - ep);
+    ep = e;
+    se2 += e * e;
+    log[3 * k] = x;
+    log[3 * k + 1] = u;
+    log[3 * k + 2] = e;
+    if (!kRk4) {
+      const double xn = d.a11 * x + d.a12 * v + d.b1 * u;
+      v = d.a21 * x + d.a22 * v + d.b2 * u;
+      x = xn;
+    } else {
+      const double gu = g * u;
+      for (int s = 0; s < 10; ++s) {
+        const double k1x = v, k1v = gu - w2 * x - c * v;
+        const double x2 = x + 0.5 * h * k1x, v2 = v + 0.5 * h * k1v;
+        const double k2x = v2, k2v = gu - w2 * x2 - c * v2;
+        const double x3 = x + 0.5 * h * k2x, v3 = v + 0.5 * h * k2v;
+        const double k3x = v3, k3v = gu - w2 * x3 - c * v3;
+        const double x4 = x + h * k3x, v4 = v + h * k3v;
+        const double k4x = v4, k4v = gu - w2 * x4 - c * v4;
+        x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      }
+    }
+  }
+  return std::sqrt(se2 / kN);
+}
+
+struct EngineTiming {
+  double simulate = 0;  ///< Simulator::run with HDF5 logging, s
+  double whole = 0;     ///< parse + build + run + close, s
+  double rms = 0;
+};
+
+EngineTiming engine_run(const std::string& text, const std::string& out, int reps) {
+  std::vector<double> sim, whole;
+  EngineTiming t;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    const Scenario sc = parse_scenario(text, "bench.toml");
+    auto diagram = Diagram::build(sc);
+    Simulator simulator(*diagram, sc);
+    Hdf5Log log(out, sc.text_as_run);
+    const auto t1 = Clock::now();
+    const RunResult res = simulator.run(&log);
+    const auto t2 = Clock::now();
+    log.close({}, res.metrics);
+    whole.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    sim.push_back(std::chrono::duration<double>(t2 - t1).count());
+    if (res.status != RunResult::Status::kCompleted) {
+      std::fprintf(stderr, "engine run failed: %s\n", res.message.c_str());
+      std::exit(1);
+    }
+  }
+  t.simulate = median(sim);
+  t.whole = median(whole);
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// W3: 8-state modal plant (7.31, 24.09, 43.04, 62.79 kHz, ζ = 0.01, unit static gain per mode)
+// under F = sin(2π·1000 t), 0..10 ms, y logged every 1 µs: 10001 rows. Adaptive DP5(4) at
+// rtol 1e-6, atol 1e-9, steps landing on every output time.
+
+constexpr int kModes = 4;
+const double kModeHz[kModes] = {7.31e3, 24.09e3, 43.04e3, 62.79e3};
+
+std::string w3_scenario() {
+  std::string a = "[", b = "[", c = "[[";
+  for (int i = 0; i < kModes; ++i) {
+    const double w = 2 * M_PI * kModeHz[i];
+    for (int row = 0; row < 2; ++row) {
+      a += (a.size() > 1 ? ", [" : "[");
+      for (int col = 0; col < 2 * kModes; ++col) {
+        double v = 0;
+        if (col / 2 == i && row == 0 && col % 2 == 1) v = 1;
+        if (col / 2 == i && row == 1 && col % 2 == 0) v = -w * w;
+        if (col / 2 == i && row == 1 && col % 2 == 1) v = -2 * 0.01 * w;
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        a += (col ? ", " : "") + std::string(buf);
+      }
+      a += "]";
+      char bb[40];
+      std::snprintf(bb, sizeof bb, "%.17g", row == 0 ? 0.0 : w * w);
+      b += (b.size() > 1 ? ", [" : "[") + std::string(bb) + "]";
+      c += (i || row ? ", " : "") + std::string(row == 0 ? "1.0" : "0.0");
+    }
+  }
+  a += "]";
+  b += "]";
+  c += "]]";
+  return R"(
+[simulation]
+t_end = 0.01
+[solver]
+method = "erk"
+rtol = 1e-6
+atol = 1e-9
+[[block]]
+name = "force"
+type = "trajectory.sine"
+amplitude = 1.0
+frequency = 1000.0
+[[block]]
+name = "plant"
+type = "plant.state_space"
+A = )" + a + "\nB = " + b + "\nC = " + c + R"(
+[connections]
+plant.u = "force.y"
+[log]
+signals = ["plant.y"]
+period = 1e-6
+)";
+}
+
+/// Hand-written Dormand–Prince 5(4), steps clamped onto every 1 µs output (what the engine's
+/// log instants do), the controller of bench/peers/cpp/w3.cpp.
+double w3_hand_dp5(std::vector<double>& y_out) {
+  double w2[kModes], cc[kModes];
+  for (int i = 0; i < kModes; ++i) {
+    const double w = 2 * M_PI * kModeHz[i];
+    w2[i] = w * w;
+    cc[i] = 2 * 0.01 * w;
+  }
+  const auto f = [&](double t, const double* x, double* dx) {
+    const double force = std::sin(2 * M_PI * 1000 * t);
+    for (int i = 0; i < kModes; ++i) {
+      dx[2 * i] = x[2 * i + 1];
+      dx[2 * i + 1] = w2[i] * (force - x[2 * i]) - cc[i] * x[2 * i + 1];
+    }
+  };
+  static const double a21 = 1. / 5, a31 = 3. / 40, a32 = 9. / 40, a41 = 44. / 45,
+                      a42 = -56. / 15, a43 = 32. / 9, a51 = 19372. / 6561, a52 = -25360. / 2187,
+                      a53 = 64448. / 6561, a54 = -212. / 729, a61 = 9017. / 3168,
+                      a62 = -355. / 33, a63 = 46732. / 5247, a64 = 49. / 176,
+                      a65 = -5103. / 18656, b1 = 35. / 384, b3 = 500. / 1113, b4 = 125. / 192,
+                      b5 = -2187. / 6784, b6 = 11. / 84, e1 = 71. / 57600, e3 = -71. / 16695,
+                      e4 = 71. / 1920, e5 = -17253. / 339200, e6 = 22. / 525, e7 = -1. / 40;
+  constexpr int n = 2 * kModes;
+  double x[n] = {0}, k1[n], k2[n], k3[n], k4[n], k5[n], k6[n], k7[n], tmp[n], xn[n];
+  double t = 0, h = 1e-7;
+  y_out.assign(10001, 0.0);
+  f(t, x, k1);
+  for (int k = 1; k <= 10000; ++k) {
+    const double t_out = k * 1e-6;
+    while (t < t_out) {
+      const double hh = std::min(h, t_out - t);
+      for (int i = 0; i < n; ++i) tmp[i] = x[i] + hh * a21 * k1[i];
+      f(t + hh / 5, tmp, k2);
+      for (int i = 0; i < n; ++i) tmp[i] = x[i] + hh * (a31 * k1[i] + a32 * k2[i]);
+      f(t + 3 * hh / 10, tmp, k3);
+      for (int i = 0; i < n; ++i) tmp[i] = x[i] + hh * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+      f(t + 4 * hh / 5, tmp, k4);
+      for (int i = 0; i < n; ++i)
+        tmp[i] = x[i] + hh * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+      f(t + 8 * hh / 9, tmp, k5);
+      for (int i = 0; i < n; ++i)
+        tmp[i] = x[i] + hh * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+      f(t + hh, tmp, k6);
+      for (int i = 0; i < n; ++i)
+        xn[i] = x[i] + hh * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
+      f(t + hh, xn, k7);
+      double err = 0;
+      for (int i = 0; i < n; ++i) {
+        const double ei = hh * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] +
+                                e7 * k7[i]);
+        const double sc = 1e-9 + 1e-6 * std::max(std::abs(x[i]), std::abs(xn[i]));
+        err += (ei / sc) * (ei / sc);
+      }
+      err = std::sqrt(err / n);
+      if (err <= 1.0) {
+        t += hh;
+        std::copy(xn, xn + n, x);
+        std::copy(k7, k7 + n, k1);
+      }
+      h = hh * std::min(5.0, std::max(0.2, 0.9 * std::pow(std::max(err, 1e-10), -0.2)));
+    }
+    y_out[static_cast<std::size_t>(k)] = x[0] + x[2] + x[4] + x[6];
+  }
+  return y_out.back();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
+  std::vector<double> log(3 * kN);
+  const Disc d = w1_discretise();
+
+  // W1 -----------------------------------------------------------------------------------------
+  std::vector<double> hand_exact, hand_rk4;
+  double rms_hand = 0;
+  for (int r = 0; r < reps; ++r) {
+    hand_exact.push_back(time_it([&] { rms_hand = w1_hand<false>(d, kKp, log.data()); }));
+    hand_rk4.push_back(time_it([&] { w1_hand<true>(d, kKp, log.data()); }));
+  }
+  const std::string out = temp_file("piezosim_bench.h5");
+  const EngineTiming w1 = engine_run(w1_scenario("method = \"erk\""), out, reps);
+  const EngineTiming w1_rk4 =
+      engine_run(w1_scenario("method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"), out, reps);
+  const double he = median(hand_exact), hr = median(hand_rk4);
+  std::printf("W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
+              "(exact discretisation; hand exact %.3f ms, RMS(e) %.4e m)\n",
+              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, 1e3 * he,
+              rms_hand);
+  std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; hand RK4 %.3f ms)\n",
+              1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, 1e3 * hr);
+
+  // W3 -----------------------------------------------------------------------------------------
+  std::vector<double> y, hand_dp5;
+  for (int r = 0; r < reps; ++r) hand_dp5.push_back(time_it([&] { w3_hand_dp5(y); }));
+  const EngineTiming w3 = engine_run(w3_scenario(), out, reps);
+  const double hd = median(hand_dp5);
+  std::printf("W3 time_ms=%.3f ratio_same=%.2f whole_run_ms=%.2f  (ERKStep DP5(4), stops at every "
+              "1 µs log time; hand DP5 %.3f ms)\n",
+              1e3 * w3.simulate, w3.simulate / hd, 1e3 * w3.whole, 1e3 * hd);
+  std::filesystem::remove(out);
+  return 0;
+}

@@ -1,0 +1,132 @@
+"""Shared helpers of the Python post-processing tests (not a test itself: no test_ prefix).
+
+ctest runs each tests/python/test_*.py as `/usr/bin/python3 FILE` with PYTHONPATH=<repo>/output/
+python, PIEZOSIM=<built CLI>, PZ_SOURCE_DIR=<repo> and MPLBACKEND=Agg. Run by hand, the same
+defaults are derived from this file's location (the CLI from build/release)."""
+
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.environ.get("PZ_SOURCE_DIR") or os.path.dirname(os.path.dirname(HERE))
+PYDIR = os.path.join(SOURCE, "output", "python")
+if PYDIR not in sys.path:
+    sys.path.insert(0, PYDIR)
+os.environ.setdefault("MPLBACKEND", "Agg")
+CLI = os.environ.get("PIEZOSIM") or os.path.join(SOURCE, "build", "release", "piezosim")
+QUICKSTART = os.path.join(SOURCE, "scenarios", "quickstart.toml")
+PYTHON = sys.executable or "/usr/bin/python3"
+
+
+def env():
+    """The environment for a `python3 -m piezosim.…` subprocess."""
+    e = dict(os.environ)
+    e["PYTHONPATH"] = PYDIR + (os.pathsep + e["PYTHONPATH"] if e.get("PYTHONPATH") else "")
+    e["MPLBACKEND"] = "Agg"
+    return e
+
+
+def need_cli(test):
+    if not os.access(CLI, os.X_OK):
+        if "PIEZOSIM" in os.environ:          # under ctest the CLI must be there
+            test.fail(f"PIEZOSIM={CLI} is not an executable")
+        test.skipTest(f"no piezosim CLI at {CLI} (set PIEZOSIM)")
+
+
+def run_cli(test, scenario, out, *args, text=None, check=True):
+    """Run `piezosim run SCENARIO -o OUT ARGS --quiet`; with text= the scenario is written to
+    the path `scenario` first. Returns the CompletedProcess."""
+    need_cli(test)
+    if text is not None:
+        with open(scenario, "w") as f:
+            f.write(text)
+    p = subprocess.run([CLI, "run", scenario, "-o", out, "--quiet", *args],
+                       capture_output=True, text=True, cwd=os.path.dirname(out) or ".")
+    if check and p.returncode != 0:
+        test.fail(f"piezosim run {scenario} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def module(test, name, *args, check=True, cwd=None):
+    """Run `python3 -m NAME ARGS` (e.g. piezosim.plot) and return the CompletedProcess."""
+    p = subprocess.run([PYTHON, "-m", name, *args], capture_output=True, text=True, env=env(),
+                       cwd=cwd)
+    if check and p.returncode != 0:
+        test.fail(f"python3 -m {name} {' '.join(args)} failed ({p.returncode}):\n"
+                  f"{p.stdout}\n{p.stderr}")
+    return p
+
+
+def png_size(path_or_bytes):
+    """(width, height) from a PNG's IHDR chunk; fails on anything that is not a PNG."""
+    if isinstance(path_or_bytes, (bytes, bytearray)):
+        head = bytes(path_or_bytes[:24])
+    else:
+        with open(path_or_bytes, "rb") as f:
+            head = f.read(24)
+    if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        raise AssertionError(f"not a PNG: {head[:16]!r}")
+    return struct.unpack(">II", head[16:24])
+
+
+class TempDirTest(unittest.TestCase):
+    """A test case with a fresh temporary folder self.tmp (removed afterwards)."""
+
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory(prefix="pz-py-")
+        self.tmp = self._tmp.name
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+
+# ----------------------------------------------------------------------------------------------
+# writing run-file layout with h5py (for the sweep tests: the sweep command is written elsewhere)
+
+def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis="log"):
+    """Lay out a run in HDF5 group g as the CLI does: /time/<axis> (a dimension scale),
+    /signals/<block>/<port> [rows x width] with unit, block_type, sample_period and the scale
+    attached to dim 0; /metrics/<block>/<name> scalars with unit; /meta attributes; /scenario.
+
+    signals: {'block.port': (values, unit, block_type)}; metrics: {'block.name': (value, unit)}."""
+    import h5py
+    import numpy as np
+    tg = g.require_group("time")
+    ts = tg.create_dataset(axis, data=np.asarray(t, float), maxshape=(None,))
+    ts.attrs["unit"] = "s"
+    ts.make_scale(axis)
+    sg = g.require_group("signals")
+    for name, (values, unit, btype) in signals.items():
+        block, port = name.split(".")
+        v = np.asarray(values, float)
+        if v.ndim == 1:
+            v = v[:, None]
+        ds = sg.require_group(block).create_dataset(port, data=v, maxshape=(None, v.shape[1]))
+        ds.attrs["unit"] = unit
+        ds.attrs["block_type"] = btype
+        ds.attrs["sample_period"] = float(t[1] - t[0]) if len(t) > 1 else 0.0
+        ds.dims[0].attach_scale(ts)
+        ds.dims[0].label = "time"
+        ds.dims[1].label = "component"
+    mg = g.require_group("metrics")
+    for name, (value, unit) in (metrics or {}).items():
+        block, m = name.split(".")
+        ds = mg.require_group(block).create_dataset(m, data=float(value))
+        ds.attrs["unit"] = unit
+    mt = g.require_group("meta")
+    for k, v in (meta or {"status": "completed"}).items():
+        mt.attrs[k] = v
+    if scenario is not None:
+        g.create_dataset("scenario", data=scenario, dtype=h5py.string_dtype())
+    return g
+
+
+def main():
+    unittest.main(verbosity=2)
