@@ -30,17 +30,11 @@ namespace piezosim {
 // Values
 
 std::string exact_number_text(double v) {
-  if (v == 0.0) return std::signbit(v) ? "-0.0" : "0";
   char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
   std::string s(buf, res.ptr);
-  // An integer-looking text becomes a TOML integer; beyond 2^53 it might not fit in int64 (and
-  // would no longer be read as this double), so write those in scientific form.
-  const bool integer_like = s.find_first_of(".eEn") == std::string::npos;
-  if (integer_like && std::fabs(v) >= 9007199254740992.0) {
-    res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
-    s.assign(buf, res.ptr);
-  }
+  // A float stays a float in TOML ("300.0", not the integer "300"), as Python's repr writes it.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }
 

@@ -62,7 +62,8 @@ struct SweepValue {
   bool operator==(const SweepValue& o) const;
 };
 
-/// Shortest text that reads back to exactly `v` ("0.1", "200000", "1e-05"); "-0.0" for −0.
+/// Shortest text that reads back to exactly `v`, always a TOML float: "0.1", "2e+05", "300.0",
+/// "-0.0" (std::to_chars, plus ".0" where it would look like an integer).
 std::string exact_number_text(double v);
 
 struct SweepParameter {

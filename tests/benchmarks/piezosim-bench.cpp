@@ -150,6 +150,7 @@ double w1_hand(const Disc& d, double kp, double* log) {
 
 struct EngineTiming {
   double simulate = 0;  ///< Simulator::run with HDF5 logging, s
+  double no_log = 0;    ///< Simulator::run without a log file, s
   double whole = 0;     ///< parse + build + run + close, s
   double rms = 0;
 };
@@ -176,6 +177,12 @@ EngineTiming engine_run(const std::string& text, const std::string& out, int rep
   }
   t.simulate = median(sim);
   t.whole = median(whole);
+  std::vector<double> bare;
+  const Scenario sc = parse_scenario(text, "bench.toml");
+  auto diagram = Diagram::build(sc);
+  Simulator simulator(*diagram, sc);
+  for (int r = 0; r < reps; ++r) bare.push_back(time_it([&] { simulator.run(nullptr); }));
+  t.no_log = median(bare);
   return t;
 }
 
@@ -323,9 +330,10 @@ int main(int argc, char** argv) {
       engine_run(w1_scenario("method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"), out, reps);
   const double he = median(hand_exact), hr = median(hand_rk4);
   std::printf("W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
-              "(exact discretisation; hand exact %.3f ms, RMS(e) %.4e m)\n",
-              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, 1e3 * he,
-              rms_hand);
+              "(exact discretisation; without the HDF5 file %.3f ms = %.2f×; hand exact %.3f ms, "
+              "RMS(e) %.4e m)\n",
+              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole,
+              1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
   std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; hand RK4 %.3f ms)\n",
               1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, 1e3 * hr);
 
@@ -335,8 +343,8 @@ int main(int argc, char** argv) {
   const EngineTiming w3 = engine_run(w3_scenario(), out, reps);
   const double hd = median(hand_dp5);
   std::printf("W3 time_ms=%.3f ratio_same=%.2f whole_run_ms=%.2f  (ERKStep DP5(4), stops at every "
-              "1 µs log time; hand DP5 %.3f ms)\n",
-              1e3 * w3.simulate, w3.simulate / hd, 1e3 * w3.whole, 1e3 * hd);
+              "1 µs log time; without the HDF5 file %.3f ms; hand DP5 %.3f ms)\n",
+              1e3 * w3.simulate, w3.simulate / hd, 1e3 * w3.whole, 1e3 * w3.no_log, 1e3 * hd);
   std::filesystem::remove(out);
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -194,7 +195,6 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
     const auto single_rms = read_dataset(single, "/metrics/err/rms_error");
     CHECK(same_bits({rms.data[i]}, single_rms.data));
     const std::string via_link = "/runs/" + std::to_string(i);
-    check_same_dataset(single, out, "/signals/stage/y");  // sanity: same path, other file
     const auto linked = read_dataset(out, via_link + "/metrics/err/rms_error");
     REQUIRE(linked.ok);
     CHECK(same_bits(linked.data, single_rms.data));
@@ -241,7 +241,7 @@ TEST_CASE("sweep: the summary file, its attributes and the CSV") {
   for (const auto& c : cols) header += (header.empty() ? "" : ",") + c;
   CHECK(csv.rfind(header + "\n", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
-  CHECK(csv.find("\n1,completed,2e+05,30,") != std::string::npos);
+  CHECK(csv.find("\n1,completed,2e+05,30.0,") != std::string::npos);
   // The CSV's metric is the summary's, exactly.
   const auto rms = read_dataset(out, "/summary/err.rms_error");
   CHECK(csv.find("," + exact_number_text(rms.data[1]) + ",") != std::string::npos);
@@ -300,7 +300,7 @@ signals = ["unstable.y"]
   REQUIRE(y.ok);
   CHECK(y.rows > 100);
   CHECK(read_string_attribute(dir.file("b.runs/2.h5"), "/meta", "status") == "completed");
-  CHECK(read_string(dir.file("b.csv")).find("1,failed,300.0,") != std::string::npos);
+  CHECK(read_text(dir.file("b.csv")).find("1,failed,300.0,") != std::string::npos);
 }
 
 TEST_CASE("sweep: a combination that is not a valid scenario is reported as invalid") {

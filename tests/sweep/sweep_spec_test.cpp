@@ -189,10 +189,13 @@ TEST_CASE("sweep: value texts read back to the same double") {
     REQUIRE(node != nullptr);
     const double via_toml = node->is_integer() ? static_cast<double>(node->as_integer()->get())
                                                : node->as_floating_point()->get();
-    if (v != 0.0) CHECK(std::memcmp(&via_toml, &v, sizeof v) == 0);
+    CHECK(node->is_floating_point());
+    CHECK(std::memcmp(&via_toml, &v, sizeof v) == 0);
   }
   CHECK(exact_number_text(0.1) == "0.1");
   CHECK(exact_number_text(-0.0) == "-0.0");
+  CHECK(exact_number_text(300.0) == "300.0");
+  CHECK(exact_number_text(2e5) == "2e+05");
   std::uint64_t state = 12345;
   for (int i = 0; i < 20000; ++i) {  // random bit patterns
     state = sweep_random::mix(state + 0x9e3779b97f4a7c15ULL);
