@@ -185,6 +185,14 @@ int command_run(const Args& a, bool validate_only) {
   if (a.file.empty()) usage_error(a.command + " needs a scenario FILE");
   try {
     const Scenario sc = load_scenario(a.file, a.overrides);
+    if (sc.has_sweep && !validate_only) {
+      // `run` on a file with [sweep] runs the sweep.
+      std::vector<std::string> args{a.file};
+      if (!a.output.empty()) args.insert(args.end(), {"-o", a.output});
+      for (const auto& o : a.overrides) args.insert(args.end(), {"--set", o});
+      if (a.quiet) args.push_back("--quiet");
+      return cli::command_sweep(args);
+    }
     auto diagram = Diagram::build(sc);
     Simulator sim(*diagram, sc);
     if (validate_only) {
