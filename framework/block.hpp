@@ -50,6 +50,10 @@ struct PortSpec {
 
 /// The static description of a block type.
 struct BlockDescription {
+  BlockDescription() = default;
+  BlockDescription(std::string type_name, std::string one_line_doc)
+      : type(std::move(type_name)), doc(std::move(one_line_doc)) {}
+
   std::string type;  ///< "<family>.<name>", e.g. "plant.second_order"
   std::string doc;   ///< one line
   std::vector<PortSpec> inputs;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -654,9 +655,6 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
                  "[sweep] holds mode, runs, seed and \"block.param\" keys (quoted), e.g. "
                  "\"pid.kp\" = [1e5, 2e5]");
     }
-    if (!names.insert(p.name).second) {
-      r.fail(r.at(*p.key), "'" + p.name + "' is swept twice", "keep one entry per parameter");
-    }
     requests.push_back(read_request(r, p.name, *p.key, *p.value, spec.mode));
   }
   if (requests.empty()) {
@@ -667,6 +665,10 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
   std::stable_sort(requests.begin(), requests.end(),
                    [](const ParamRequest& a, const ParamRequest& b) { return a.order < b.order; });
   for (auto& q : requests) {
+    if (!names.insert(q.param.name).second) {
+      r.fail(q.param.where, "'" + q.param.name + "' is swept twice",
+             "keep one entry per parameter");
+    }
     if (base != nullptr) q.param.unit = check_target(r, q.param, *base);
     spec.parameters.push_back(q.param);
   }
@@ -800,6 +802,10 @@ std::mutex& hdf5_mutex() {
 
 bool hdf5_is_threadsafe() {
   static const bool safe = [] {
+    // For tests of the serialised path: behave as with a libhdf5 that is not thread-safe.
+    if (const char* v = std::getenv("PIEZOSIM_HDF5_ASSUME_UNSAFE"); v != nullptr && *v == '1') {
+      return false;
+    }
     hbool_t ts = 0;
     return H5is_library_threadsafe(&ts) >= 0 && ts != 0;
   }();
@@ -1423,16 +1429,27 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
   if (rank == 0) {
     try {
       if (!outcome.runs_dir.empty()) {
-        std::filesystem::create_directories(outcome.runs_dir);
+        // Only the folder itself: a missing parent is a mistake in -o, not something to create.
+        std::error_code ec;
+        std::filesystem::create_directory(outcome.runs_dir, ec);
+        if (!std::filesystem::is_directory(outcome.runs_dir)) {
+          throw Error("cannot create the folder '" + outcome.runs_dir + "'" +
+                      (ec ? ": " + ec.message() : std::string()));
+        }
         clear_old_runs(outcome.runs_dir);
       }
       std::ofstream probe(outcome.csv, std::ios::binary | std::ios::app);
       if (!probe) throw Error("cannot write '" + outcome.csv + "'");
       std::lock_guard<std::mutex> lock(hdf5_mutex());
       H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-      const hid_t f = H5Fcreate(outcome.output.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-      if (f < 0) throw Error("cannot create '" + outcome.output + "'");
-      H5Fclose(f);
+      // A placeholder until the summary replaces it: /sweep status = "running".
+      H5Id f = h5own(H5Fcreate(outcome.output.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Fclose, outcome.output, "cannot create the file");
+      H5Id g = h5own(H5Gcreate2(f.get(), "sweep", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Gclose, outcome.output, "cannot create /sweep");
+      attr_string(g.get(), "status", "running", outcome.output);
+      g.reset();
+      h5check(f.reset(), outcome.output, "cannot close the file");
     } catch (const std::exception& e) {
       prepare_error = e.what();
     }
@@ -1445,7 +1462,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
   }
   if (rank != 0 && !outcome.runs_dir.empty()) {
     std::error_code ec;  // without a shared file system each node makes its own folder
-    std::filesystem::create_directories(outcome.runs_dir, ec);
+    std::filesystem::create_directory(outcome.runs_dir, ec);
   }
 
   // This rank's runs, on its worker threads (dynamic: the next free worker takes the next run).
@@ -1456,6 +1473,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
                                                           static_cast<std::size_t>(threads),
                                                           mine.size())));
   outcome.threads = threads;
+  (void)hdf5_is_threadsafe();  // initialised here, before the workers read it
   std::vector<RunRecord> records(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex m;

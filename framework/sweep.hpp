@@ -18,7 +18,8 @@
 //                          its root group: sweep_index and every swept parameter's value
 //   OUT-stem.csv           the summary table
 //
-// Threads: every run parses, builds and simulates on its own (no shared mutable state). HDF5 is
+// Threads: every run parses, builds and simulates on its own (no shared mutable state; plugins
+// are loaded by plan_sweep on the calling thread, so workers only read the registry). HDF5 is
 // the one shared library: every HDF5 call made here holds hdf5_mutex(); the runs' own Hdf5Log
 // calls (made inside Simulator::run) rely on the library's thread safety when it has it (Debian's
 // serial libhdf5 is built with --enable-threadsafe) and otherwise hold hdf5_mutex() for the whole
@@ -170,7 +171,8 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
 
 /// Every HDF5 call the sweep makes itself holds this mutex (see the header comment).
 std::mutex& hdf5_mutex();
-/// Whether the HDF5 library in use was built thread-safe (H5is_library_threadsafe).
+/// Whether the HDF5 library in use was built thread-safe (H5is_library_threadsafe); false when
+/// the environment has PIEZOSIM_HDF5_ASSUME_UNSAFE=1 (to test the serialised path).
 bool hdf5_is_threadsafe();
 
 /// Runs combination `index` of `plan`: parse with its overrides, Diagram::build, Simulator::run,

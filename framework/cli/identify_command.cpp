@@ -71,8 +71,8 @@ struct IdentifyError {
   throw IdentifyError{std::move(what), std::move(hint)};
 }
 
-/// A number for the TOML block: 12 significant digits (the fit is not more accurate than that),
-/// always in a form TOML reads as a float ("2" becomes "2.0").
+/// A number for the TOML block: 12 significant digits (finer than any fit is accurate), always
+/// in a form TOML reads as a float ("2" becomes "2.0").
 std::string num(double v) {
   if (v == 0.0) return "0.0";
   char buf[64];
@@ -82,10 +82,27 @@ std::string num(double v) {
   return s;
 }
 
-std::string num_list(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + "]";
+/// `key = [v0, v1, …]` on lines of at most 95 characters, continuation lines aligned after
+/// the bracket (TOML allows newlines inside an array).
+std::string list_line(const std::string& key, const std::vector<double>& v) {
+  const std::string head = key + " = [";
+  const std::string indent(head.size(), ' ');
+  std::string out = head;
+  std::size_t column = head.size();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string item = num(v[i]) + (i + 1 < v.size() ? "," : "]");
+    if (i > 0 && column + 1 + item.size() > 95) {
+      out += "\n" + indent;
+      column = indent.size();
+    } else if (i > 0) {
+      out += " ";
+      ++column;
+    }
+    out += item;
+    column += item.size();
+  }
+  if (v.empty()) out += "]";
+  return out + "\n";
 }
 
 /// A number for the summary lines (6 significant digits).
@@ -111,6 +128,10 @@ double parse_number(const std::string& text, const std::string& what) {
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
+  if (!text.empty() && text.back() == ',') {
+    user_error(option + ": empty entry in '" + text + "'",
+               "give numbers separated by commas, e.g. " + option + " 0,1,2,5,10");
+  }
   std::string item;
   std::stringstream ss(text);
   while (std::getline(ss, item, ',')) {
@@ -369,9 +390,9 @@ int identify_pi(const Options& o, const std::vector<double>& u, const std::vecto
   summary += notes;
 
   std::string toml = "[[block]]\nname = \"" + o.block_name + "\"\ntype = \"" + type + "\"\n";
-  toml += "thresholds = " + num_list(fit.thresholds) + "\n";
-  toml += "weights = " + num_list(fit.weights) + "\n";
-  if (type == "hysteresis.modified_pi") toml += "eta = " + num_list(fit.eta) + "\n";
+  toml += list_line("thresholds", fit.thresholds);
+  toml += list_line("weights", fit.weights);
+  if (type == "hysteresis.modified_pi") toml += list_line("eta", fit.eta);
   if (o.offset) {
     const std::string& n = o.block_name;
     toml += "\n# The fitted offset is added to " + n + ".y by these two blocks; under\n"
@@ -471,9 +492,9 @@ int identify_memory_polynomial(const Options& o, const std::vector<double>& u,
   }
   std::string toml = "[[block]]\nname = \"" + o.block_name +
                      "\"\ntype = \"hysteresis.memory_polynomial\"\n";
-  toml += "ascending = " + num_list(fit.ascending) + "\n";
-  toml += "descending = " + num_list(fit.descending) + "\n";
-  toml += "range = " + num_list({v_min, v_max}) + "\n";
+  toml += list_line("ascending", fit.ascending);
+  toml += list_line("descending", fit.descending);
+  toml += list_line("range", {v_min, v_max});
   return emit(o, summary, toml);
 }
 

@@ -166,6 +166,8 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
   const std::string scen = dir.write(
       "s.toml", small_quickstart("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 3] }\n"
                                  "\"pid.ki\" = [1e8, 7.5e8]\n"));
+  // The same scenario without [sweep], for the single runs (`run` sweeps a file with [sweep]).
+  const std::string plain = dir.write("plain.toml", small_quickstart(""));
   const std::string out = dir.file("sweep.h5");
   const auto r = run_cli("sweep " + scen + " -o " + out + " --threads 2");
   CAPTURE(r.output);
@@ -183,7 +185,7 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
   for (std::size_t i = 0; i < 6; ++i) {
     CAPTURE(i);
     const std::string single = dir.file("single" + std::to_string(i) + ".h5");
-    const auto s = run_cli("run " + scen + " -q -o " + single + " --set pid.kp=" +
+    const auto s = run_cli("run " + plain + " -q -o " + single + " --set pid.kp=" +
                            exact_number_text(kp.data[i]) + " --set pid.ki=" +
                            exact_number_text(ki.data[i]));
     CAPTURE(s.output);
@@ -201,7 +203,8 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
     CHECK(read_number_attribute(out, via_link, "pid.kp") == kp.data[i]);
     CHECK(read_number_attribute(out, via_link, "sweep_index") == static_cast<double>(i));
     CHECK(read_string_attribute(run_file, "/meta", "status") == "completed");
-    CHECK(read_string_dataset(run_file, "/scenario") == read_string_dataset(single, "/scenario"));
+    CHECK(read_string_attribute(run_file, "/meta", "overrides") ==
+          read_string_attribute(single, "/meta", "overrides"));
   }
 }
 
@@ -286,7 +289,8 @@ signals = ["unstable.y"]
   const auto message = read_strings(out, "/summary/message");
   REQUIRE(message.size() == 3);
   CHECK(message[0].empty());
-  CHECK(message[1].find("is inf") != std::string::npos);
+  CHECK(message[1].find("non-finite") != std::string::npos);
+  CHECK(message[1].find("inf") != std::string::npos);
   const auto t = read_dataset(out, "/summary/t_reached");
   CHECK(t.data[0] == 10.0);
   CHECK(t.data[1] < 3.0);
@@ -341,10 +345,22 @@ TEST_CASE("sweep: 1 thread and 2 threads give identical results") {
   CHECK(read_number_attribute(two, "/sweep", "threads") == 2);
   CHECK(read_number_attribute(one, "/sweep", "seed") == 3);
   check_same_summary(one, two);
+  // The path taken with a libhdf5 that is not thread-safe (each logged run holds the HDF5 mutex).
+  const std::string serial = dir.file("serial.h5");
+  const auto help = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) +
+                              "\" sweep --help");
+  CHECK(help.output.find("HDF5 thread-safe: no") != std::string::npos);
+  const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) +
+                            "\" sweep " + scen + " -o " + serial + " -j 2 -q");
+  CAPTURE(r4.output);
+  REQUIRE(r4.status == 0);
+  check_same_summary(one, serial);
   for (int i = 0; i < 7; ++i) {
     for (const char* sig : kSignals) {
       check_same_dataset(dir.file("one.runs/" + std::to_string(i) + ".h5"),
                          dir.file("two.runs/" + std::to_string(i) + ".h5"), sig);
+      check_same_dataset(dir.file("one.runs/" + std::to_string(i) + ".h5"),
+                         dir.file("serial.runs/" + std::to_string(i) + ".h5"), sig);
     }
   }
 }

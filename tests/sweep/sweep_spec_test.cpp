@@ -45,8 +45,12 @@ pid.y = "stage.y"
 stage.u = "pid.u"
 )";
 
-// kBase has 23 lines (the last ends with a newline), so "[sweep]" is line 24.
-constexpr int kSweepLine = 24;
+/// The line of "[sweep]" when it is appended to kBase.
+const int kSweepLine = [] {
+  int lines = 1;
+  for (const char c : kBase) lines += c == '\n';
+  return lines;
+}();
 
 SweepSpec spec_of(const std::string& sweep) {
   const std::string text = kBase + sweep;
@@ -78,12 +82,6 @@ void sweep_should_fail(const std::string& sweep, const std::string& message, int
 }
 
 }  // namespace
-
-TEST_CASE("sweep: the line numbers of these tests are right") {
-  int lines = 0;
-  for (const char c : kBase) lines += c == '\n';
-  CHECK(lines + 1 == kSweepLine);
-}
 
 TEST_CASE("sweep: grid is every combination, the last key varying fastest") {
   const auto s = spec_of(R"([sweep]
@@ -142,7 +140,7 @@ mode = "zip"
   CHECK(num(s, 3, 0) == doctest::Approx(0.4).epsilon(1e-15));
   CHECK(num(s, 0, 1) == 1e5);
   CHECK(num(s, 6, 1) == 1e7);
-  CHECK(num(s, 2, 1) == doctest::Approx(1e6).epsilon(1e-14));  // values, not exponents
+  CHECK(num(s, 3, 1) == doctest::Approx(1e6).epsilon(1e-14));  // values, not exponents
   const auto one = spec_of("[sweep]\n\"pid.kp\" = { linspace = [2.5, 9.0, 1] }\n");
   REQUIRE(one.size() == 1);
   CHECK(num(one, 0, 0) == 2.5);
@@ -281,9 +279,10 @@ TEST_CASE("sweep: the portable logarithm agrees with std::log") {
 
 TEST_CASE("sweep: pinned draws (bit-reproducible across releases and platforms)") {
   // If this fails, the generator changed and every published monte_carlo sweep changes with it.
-  CHECK(sweep_random::stream_seed(1, "pid.kp", 0) == 0x0ULL);
-  CHECK(sweep_random::uniform(1, "pid.kp", 0, 0.0, 1.0) == 0.0);
-  CHECK(sweep_random::normal(1, "stage.wn", 5, 0.0, 1.0) == 0.0);
+  CHECK(sweep_random::stream_seed(1, "pid.kp", 0) == 0x4e8acd198ea367aaULL);
+  CHECK(sweep_random::uniform(1, "pid.kp", 0, 0.0, 1.0) == 0x1.16f28c0a12c54p-3);
+  CHECK(sweep_random::normal(1, "stage.wn", 5, 0.0, 1.0) == -0x1.40fb1e81b26b8p-1);
+  CHECK(sweep_random::normal(42, "stage.wn", 0, 2700.0, 50.0) == 0x1.4d362f4b90b76p+11);
 }
 
 TEST_CASE("sweep: errors name file:line:col and say how to fix them") {
