@@ -4,6 +4,8 @@
 #include <hdf5.h>
 #include <toml++/toml.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -1473,7 +1475,10 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
                                                           static_cast<std::size_t>(threads),
                                                           mine.size())));
   outcome.threads = threads;
-  (void)hdf5_is_threadsafe();  // initialised here, before the workers read it
+  // Lazily initialised statics, initialised here before the workers read them: ours, and
+  // Eigen's cache sizes (Eigen asks for initParallel() before threads call it).
+  (void)hdf5_is_threadsafe();
+  Eigen::initParallel();
   std::vector<RunRecord> records(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex m;
@@ -1497,8 +1502,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
         } else {
           ++failed;
         }
+        cv.notify_one();
       }
-      cv.notify_one();
     }
   };
   ProgressBar bar(opt.progress, mine.size(),

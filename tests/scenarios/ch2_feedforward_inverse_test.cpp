@@ -44,7 +44,7 @@ std::pair<double, double> line_fit(const std::vector<double>& x, const std::vect
 
 }  // namespace
 
-TEST_CASE("scenario ch2_feedforward_inverse: error falls with memory units; one unit loses to a line") {
+TEST_CASE("scenario ch2_feedforward_inverse: error falls with memory units, one unit loses to a line") {
   const ScenarioRun run("ch2_feedforward_inverse");
 
   SUBCASE("xa, the +-1 um/s profile: needs four units") {

@@ -100,7 +100,7 @@ std::string stdout_of(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("identify pi: the classical operator's weights from its own record; the block runs") {
+TEST_CASE("identify pi: the classical weights from their own record, and the printed block runs") {
   TempDir dir;
   const std::string h5 = run_scenario(
       dir, "classical",
