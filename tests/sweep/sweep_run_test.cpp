@@ -456,3 +456,33 @@ TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
     for (const char* met : kMetrics) check_same_dataset(threaded, mpi, path + met);
   }
 }
+
+TEST_CASE("sweep: Ctrl-C stops the sweep; the summary says which runs ran") {
+  TempDir dir;
+  const std::string out = dir.file("long.h5");
+  // Twelve runs that would take minutes each; interrupted after 0.7 s.
+  const std::string cmd = "sh -c '\"" + std::string(PZ_CLI_PATH) + "\" sweep " +
+                          source_path("scenarios/sweep_pid_gains.toml") + " -q -o " + out +
+                          " -j 2 --set simulation.t_end=1000 & pid=$!; sleep 0.7; "
+                          "kill -INT $pid; wait $pid; echo status=$?'";
+  const auto r = run_shell(cmd);
+  CAPTURE(r.output);
+  CHECK(r.output.find("status=130") != std::string::npos);
+  CHECK(read_string_attribute(out, "/sweep", "status") == "interrupted");
+  const auto status = read_strings(out, "/summary/status");
+  REQUIRE(status.size() == 12);
+  CHECK(std::count(status.begin(), status.end(), "interrupted") == 2);
+  CHECK(std::count(status.begin(), status.end(), "not run") == 10);
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    CAPTURE(i);
+    const std::string path = "/runs/" + std::to_string(i);
+    CHECK(link_exists(out, path) == (status[i] == "interrupted"));
+    if (status[i] != "interrupted") continue;
+    CHECK(read_string_attribute(out, path + "/meta", "status") == "interrupted");
+    const auto y = read_dataset(out, path + "/signals/stage/y");
+    const auto t = read_dataset(out, path + "/time/log");
+    REQUIRE(y.ok);
+    CHECK(y.rows > 0);
+    CHECK(y.rows == t.rows);
+  }
+}
