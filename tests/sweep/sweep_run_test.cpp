@@ -94,6 +94,36 @@ std::vector<std::string> read_string_array_attribute(const std::string& file,
   return out;
 }
 
+/// A string attribute read by opening the object first: through an external link, HDF5 1.10's
+/// H5Aopen_by_name cannot read a variable-length string (it looks for it in the wrong file), so
+/// h5_read.hpp's read_string_attribute does not work across /runs/<i>.
+std::string read_linked_string_attribute(const std::string& file, const std::string& object,
+                                         const std::string& name) {
+  std::string out;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return out;
+  const hid_t o = H5Oopen(f, object.c_str(), H5P_DEFAULT);
+  if (o >= 0) {
+    const hid_t a = H5Aopen(o, name.c_str(), H5P_DEFAULT);
+    if (a >= 0) {
+      char* p = nullptr;
+      const hid_t mem = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mem, H5T_VARIABLE);
+      H5Tset_cset(mem, H5T_CSET_UTF8);
+      if (H5Aread(a, mem, &p) >= 0 && p != nullptr) {
+        out = p;
+        H5free_memory(p);
+      }
+      H5Tclose(mem);
+      H5Aclose(a);
+    }
+    H5Oclose(o);
+  }
+  H5Fclose(f);
+  return out;
+}
+
 bool link_exists(const std::string& file, const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -478,7 +508,7 @@ TEST_CASE("sweep: Ctrl-C stops the sweep; the summary says which runs ran") {
     const std::string path = "/runs/" + std::to_string(i);
     CHECK(link_exists(out, path) == (status[i] == "interrupted"));
     if (status[i] != "interrupted") continue;
-    CHECK(read_string_attribute(out, path + "/meta", "status") == "interrupted");
+    CHECK(read_linked_string_attribute(out, path + "/meta", "status") == "interrupted");
     const auto y = read_dataset(out, path + "/signals/stage/y");
     const auto t = read_dataset(out, path + "/time/log");
     REQUIRE(y.ok);

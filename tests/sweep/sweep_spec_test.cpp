@@ -412,3 +412,25 @@ TEST_CASE("sweep: run records survive the trip through bytes bit for bit") {
   CHECK_THROWS_AS(deserialize_records(serialize_records(in).substr(0, 20)), Error);
   CHECK(deserialize_records(serialize_records({})).empty());
 }
+
+TEST_CASE("sweep: strings and lists are swept as TOML values; the summary keeps their text") {
+  const SweepPlan p = plan_sweep(kBase + "[sweep]\n\"pid.discretisation\" = "
+                                         "[\"backward_euler\", \"trapezoidal\"]\n",
+                                 "t.toml");
+  REQUIRE(p.size() == 2);
+  CHECK(p.spec.overrides(1) == std::vector<std::string>{"pid.discretisation=\"trapezoidal\""});
+  std::vector<RunRecord> runs(2);
+  runs[1].index = 1;
+  const SummaryTable t = summary_table(p, runs);
+  const auto& col = t.columns[2];
+  CHECK(col.name == "pid.discretisation");
+  CHECK_FALSE(col.numeric);
+  CHECK(col.texts == std::vector<std::string>{"backward_euler", "trapezoidal"});
+
+  // A list-valued parameter (here without checking it against a scenario).
+  const std::string text = kBase + "[sweep]\n\"adc.range\" = [[0.0, 6e-5], [0, 1e-4]]\n";
+  const SweepSpec s = parse_sweep(text, "t.toml");
+  REQUIRE(s.size() == 2);
+  CHECK(s.overrides(0) == std::vector<std::string>{"adc.range=[0.0, 6e-05]"});
+  CHECK(s.overrides(1) == std::vector<std::string>{"adc.range=[0, 1e-04]"});
+}
