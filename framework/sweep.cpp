@@ -932,7 +932,7 @@ void write_run_attributes(const std::string& file, std::size_t index, const Swee
 
 std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& sim,
                                           const RunResult& r) {
-  // The same keys and values as `piezosim run` (framework/cli/main.cpp).
+  // The /meta of every run file, `piezosim run`'s and each sweep run's alike.
   std::map<std::string, MetaValue> m;
   const auto& s = r.stats;
   const char* status = r.status == RunResult::Status::kCompleted   ? "completed"

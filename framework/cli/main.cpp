@@ -25,6 +25,7 @@
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 #include "framework/scenario.hpp"
+#include "framework/sweep.hpp"
 #include "output/hdf5_log.hpp"
 
 namespace {
@@ -125,41 +126,6 @@ std::string default_output(const Scenario& sc) {
   return stem + ".h5";
 }
 
-std::map<std::string, MetaValue> meta_of(const Scenario& sc, const Simulator& sim,
-                                         const RunResult& r) {
-  std::map<std::string, MetaValue> m;
-  const auto& s = r.stats;
-  const char* status = r.status == RunResult::Status::kCompleted   ? "completed"
-                       : r.status == RunResult::Status::kFailed    ? "failed"
-                                                                   : "interrupted";
-  m["version"] = MetaValue::of(std::string(PIEZOSIM_VERSION));
-  m["status"] = MetaValue::of(std::string(status));
-  m["message"] = MetaValue::of(r.message);
-  m["scenario_path"] = MetaValue::of(sc.path);
-  std::string overrides;
-  for (const auto& o : sc.overrides) overrides += (overrides.empty() ? "" : " ") + o;
-  m["overrides"] = MetaValue::of(overrides);
-  m["t_end"] = MetaValue::of(sc.t_end.to_double());
-  m["t_reached"] = MetaValue::of(s.t_reached);
-  m["ticks_per_second"] = MetaValue::of(static_cast<std::int64_t>(sim.time_base().ticks_per_second()));
-  m["solver_method"] = MetaValue::of(sim.solver_settings().method);
-  m["solver"] = MetaValue::of(sim.solver_description());
-  m["solver_rtol"] = MetaValue::of(sim.solver_settings().rtol);
-  m["solver_atol"] = MetaValue::of(sim.solver_settings().atol);
-  m["solver_max_step"] = MetaValue::of(sim.solver_settings().max_step);
-  m["steps"] = MetaValue::of(static_cast<std::int64_t>(s.solver.steps));
-  m["rhs_evals"] = MetaValue::of(static_cast<std::int64_t>(s.solver.rhs_evals));
-  m["failed_steps"] = MetaValue::of(static_cast<std::int64_t>(s.solver.failed_steps));
-  m["resets"] = MetaValue::of(static_cast<std::int64_t>(s.solver.resets));
-  m["zero_crossings"] = MetaValue::of(static_cast<std::int64_t>(s.zero_crossings));
-  m["time_events"] = MetaValue::of(static_cast<std::int64_t>(s.time_events));
-  m["sample_hits"] = MetaValue::of(static_cast<std::int64_t>(s.sample_hits));
-  m["instants"] = MetaValue::of(static_cast<std::int64_t>(s.instants));
-  m["logged_rows"] = MetaValue::of(static_cast<std::int64_t>(s.logged_rows));
-  m["wall_time"] = MetaValue::of(s.wall_time);
-  return m;
-}
-
 void print_summary(const Scenario& sc, const Simulator& sim, const RunResult& r,
                    const std::string& out) {
   const auto& s = r.stats;
@@ -229,7 +195,7 @@ int command_run(const Args& a, bool validate_only) {
     }
     const RunResult r = sim.run(log.get(), &g_interrupted);
     if (show_progress) std::fprintf(stderr, "\r%50s\r", "");
-    log->close(meta_of(sc, sim, r), r.metrics);
+    log->close(run_meta(sc, sim, r), r.metrics);
     if (!a.quiet) print_summary(sc, sim, r, out);
     if (r.status == RunResult::Status::kFailed) {
       std::cerr << "piezosim: run failed: " << r.message << "\n  the output file " << out
