@@ -11,10 +11,15 @@
 
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
+#include "framework/toml_reading.hpp"
 
 namespace piezosim {
 
 namespace {
+
+using internal::as_number;
+using internal::join;
+using internal::toml_type_name;
 
 // ---------------------------------------------------------------------------------------------
 // Locations and messages
@@ -43,37 +48,10 @@ struct Reader {
   }
 };
 
-const char* toml_type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
-  }
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
 std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {
   const std::string near = nearest_name(key, valid);
   std::string hint = near.empty() ? std::string() : "did you mean '" + near + "'? ";
   return hint + "valid keys: " + join(valid);
-}
-
-std::optional<double> as_number(const toml::node& n) {
-  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-  if (const auto* f = n.as_floating_point()) return f->get();
-  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "framework/diagram.hpp"
+#include "framework/toml_reading.hpp"
 #include "framework/engine.hpp"
 #include "framework/registry.hpp"
 #include "output/hdf5_handle.hpp"
@@ -42,6 +43,10 @@ std::string exact_number_text(double v) {
 }
 
 namespace {
+
+using internal::as_number;
+using internal::join;
+using internal::toml_type_name;
 
 std::string toml_quote(const std::string& s) {
   std::string out = "\"";
@@ -225,33 +230,6 @@ struct Reader {
     throw ScenarioError(where, what, hint.empty() ? "docs/sweeps.md describes [sweep]" : hint);
   }
 };
-
-const char* toml_type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
-  }
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-std::optional<double> as_number(const toml::node& n) {
-  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-  if (const auto* f = n.as_floating_point()) return f->get();
-  return std::nullopt;
-}
 
 const char* kRangeHint =
     "write a list of values, { linspace = [first, last, n] }, { logspace = [first, last, n] }, "
