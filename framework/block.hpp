@@ -183,6 +183,9 @@ class Block {
     int width;
     std::string unit;
     double* data = nullptr;  ///< set by the engine: a slice of the signal buffer
+    /// Set by the engine: false when nothing reads this port (no connection, not logged), so
+    /// that a block may skip computing it; its value is then unspecified.
+    bool needed = true;
   };
 
   const std::vector<InputPort>& inputs() const { return inputs_; }
@@ -222,6 +225,8 @@ class Block {
   double* out(int port) const { return outputs_[port].data; }
   int in_width(int port) const { return inputs_[port].width; }
   int out_width(int port) const { return outputs_[port].width; }
+  /// Whether anything reads output `port` (see OutputPort::needed).
+  bool output_needed(int port) const { return outputs_[port].needed; }
   /// This block's continuous state inside ctx.x.
   const double* state(const Context& ctx) const { return ctx.x + state_offset_; }
 

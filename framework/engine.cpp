@@ -57,6 +57,22 @@ std::string seconds_text(double s) {
   return buf;
 }
 
+/// v − v is 0 for every finite v and NaN for ±inf and NaN: four independent sums of it tell
+/// whether anything is not finite without a branch per value.
+bool all_finite(const double* v, std::size_t n) {
+  double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    p0 += v[k] - v[k];
+    p1 += v[k + 1] - v[k + 1];
+    p2 += v[k + 2] - v[k + 2];
+    p3 += v[k + 3] - v[k + 3];
+  }
+  for (; k < n; ++k) p0 += v[k] - v[k];
+  const double p = (p0 + p1) + (p2 + p3);
+  return p == p;
+}
+
 class CollectingSink final : public MetricSink {
  public:
   explicit CollectingSink(std::vector<MetricValue>& out) : out_(out) {}
@@ -136,7 +152,21 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
       time_events_.push_back(src);
     }
   }
-  hitting_.assign(static_cast<std::size_t>(n), 0);
+  // The group whose hits change a discrete-rate signal's value (its commit times); −1 when
+  // no block has that rate (a rate inherited from a source with an offset of its own).
+  rate_group_of_block_.assign(static_cast<std::size_t>(n), -1);
+  for (int v = 0; v < n; ++v) {
+    const SignalRate& rate = diagram_.nodes()[static_cast<std::size_t>(v)].rate;
+    if (rate.kind != SignalRate::Kind::kDiscrete) continue;
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+      if (groups_[k]->period == rate.period && groups_[k]->offset == rate.offset) {
+        rate_group_of_block_[static_cast<std::size_t>(v)] = static_cast<int>(k);
+      }
+    }
+  }
+  log_t_from_ = scenario_.log.t_from.to_double();
+  log_t_to_ = scenario_.log.t_to ? scenario_.log.t_to->to_double()
+                                 : std::numeric_limits<double>::infinity();
 
   for (int v : diagram_.order()) {
     const auto& node = diagram_.nodes()[static_cast<std::size_t>(v)];
@@ -264,6 +294,7 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     }
     axis->signals.push_back(LogAxis::Entry{v, p});
   }
+  mark_needed_outputs(selected);
   select_exact_blocks();
   if (log.mode != LogSpec::Mode::kPeriod) {
     // Window edges are instants of their own, so that the first and last rows of a
@@ -274,6 +305,22 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
 }
 
 Simulator::~Simulator() = default;
+
+void Simulator::mark_needed_outputs(const std::vector<std::pair<int, int>>& logged) {
+  const auto& nodes = diagram_.nodes();
+  for (const auto& node : nodes) {
+    for (auto& port : node.block->mutable_outputs()) port.needed = false;
+  }
+  for (const auto& node : nodes) {
+    for (std::size_t p = 0; p < node.drivers.size(); ++p) {
+      Block& driver = *nodes[static_cast<std::size_t>(node.drivers[p])].block;
+      driver.mutable_outputs()[static_cast<std::size_t>(node.driver_ports[p])].needed = true;
+    }
+  }
+  for (const auto& [v, p] : logged) {
+    diagram_.block(v).mutable_outputs()[static_cast<std::size_t>(p)].needed = true;
+  }
+}
 
 void Simulator::select_exact_blocks() {
   // A linear block is advanced exactly when every input is held between instants (no driver
@@ -420,22 +467,19 @@ std::string Simulator::failure_culprit() {
 }
 
 void Simulator::check_finite(double t) const {
+  // The culprit is searched only when something is not finite.
   const auto& sig = diagram_.signals();
-  bool finite = std::all_of(sig.begin(), sig.end(), [](double v) { return std::isfinite(v); });
   const double* x = integrator_ ? integrator_->state() : x_.data();
-  for (int k = 0; finite && k < diagram_.state_size(); ++k) finite = std::isfinite(x[k]);
-  if (!finite) {
+  if (!all_finite(sig.data(), sig.size()) ||
+      !all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) {
     throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
                           " s: " + non_finite_block(x));
   }
 }
 
-void Simulator::log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step) {
+void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
   if (log_ == nullptr) return;
-  const LogSpec& spec = scenario_.log;
-  const double t_from = spec.t_from.to_double();
-  const double t_to = spec.t_to ? spec.t_to->to_double() : std::numeric_limits<double>::infinity();
-  if (t < t_from || t > t_to) return;
+  if (t < log_t_from_ || t > log_t_to_) return;
   bool wrote = false;
   for (auto& a : axes_) {
     bool due = false;
@@ -467,16 +511,74 @@ void Simulator::log_axes_at(double t, std::int64_t tick, bool instant, bool solv
   if (wrote) log_->flush_if_full();
 }
 
+const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool changed) {
+  // The plans of the patterns seen so far (a handful in practice: one per combination of rates
+  // that hit together); the last one used is tried first.
+  const bool cacheable = !first_instant_ && groups_.size() <= 64;
+  if (cacheable) {
+    if (last_plan_ < plans_.size() && plans_[last_plan_].hit_mask == hit_mask &&
+        plans_[last_plan_].changed == changed) {
+      return plans_[last_plan_];
+    }
+    for (std::size_t k = 0; k < plans_.size(); ++k) {
+      if (plans_[k].hit_mask == hit_mask && plans_[k].changed == changed) {
+        last_plan_ = k;
+        return plans_[k];
+      }
+    }
+  }
+  InstantPlan plan;
+  plan.hit_mask = hit_mask;
+  plan.changed = changed;
+  const auto& nodes = diagram_.nodes();
+  for (int v : diagram_.order()) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
+    const int group = group_of_block_[static_cast<std::size_t>(v)];
+    const bool hits = group >= 0 && groups_[static_cast<std::size_t>(group)]->hit_now;
+    // A discrete block between hits holds its output; a constant one is computed once.
+    const bool held = (group >= 0 && !hits) ||
+                      (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
+    if (!held) plan.outputs.push_back(node.block.get());
+    bool commit = false;
+    if (node.block->needs_commit()) {
+      // Commit when this block's inputs may have changed: always for continuous ones, at a hit
+      // of their own rate for discrete ones, at any change for the rest.
+      switch (node.rate.kind) {
+        case SignalRate::Kind::kContinuous: commit = true; break;
+        case SignalRate::Kind::kConstant: commit = first_instant_; break;
+        case SignalRate::Kind::kMultiRate: commit = changed; break;
+        case SignalRate::Kind::kDiscrete: {
+          const int rate_group = rate_group_of_block_[static_cast<std::size_t>(v)];
+          commit = first_instant_ ||
+                   (rate_group >= 0 && groups_[static_cast<std::size_t>(rate_group)]->hit_now);
+          break;
+        }
+      }
+    }
+    if (hits || commit) plan.after_log.push_back({node.block.get(), hits, commit});
+    if (hits) ++plan.sample_hits;
+  }
+  if (!cacheable) {
+    scratch_plan_ = std::move(plan);
+    return scratch_plan_;
+  }
+  plans_.push_back(std::move(plan));
+  last_plan_ = plans_.size() - 1;
+  return plans_.back();
+}
+
 void Simulator::process_instant(std::int64_t tick) {
   const double t = time_base_.seconds(tick);
   const double* x = integrator_ ? integrator_->state() : x_.data();
   const Context ctx{t, x, true};
+  std::uint64_t hit_mask = 0;
   bool changed = first_instant_;
-  for (auto& g : groups_) {
-    g->hit_now = g->next == tick;
-    if (!g->hit_now) continue;
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    RateGroup& g = *groups_[k];
+    g.hit_now = g.next == tick;
+    if (!g.hit_now) continue;
     changed = true;
-    for (int v : g->blocks) hitting_[static_cast<std::size_t>(v)] = 1;
+    if (k < 64) hit_mask |= std::uint64_t{1} << k;
   }
   for (auto& te : time_events_) {
     if (te.next != tick) continue;
@@ -491,47 +593,17 @@ void Simulator::process_instant(std::int64_t tick) {
     a->due_now = a->trigger == LogAxis::Trigger::kPeriod && a->next == tick;
     if (a->due_now) a->next += a->period;
   }
-  const auto& nodes = diagram_.nodes();
-  for (int v : diagram_.order()) {
-    const auto& node = nodes[static_cast<std::size_t>(v)];
-    if (group_of_block_[static_cast<std::size_t>(v)] >= 0 && !hitting_[static_cast<std::size_t>(v)]) {
-      continue;  // a discrete block between hits holds its output
-    }
-    if (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_) continue;
-    node.block->output(ctx);
-  }
+  const InstantPlan& plan = plan_for(hit_mask, changed);
+  for (Block* b : plan.outputs) b->output(ctx);
   check_finite(t);
-  log_axes_at(t, tick, true, false);
-  for (int v : diagram_.order()) {
-    const auto& node = nodes[static_cast<std::size_t>(v)];
-    if (hitting_[static_cast<std::size_t>(v)]) {
-      node.block->update(ctx);
-      ++stats_.sample_hits;
-    }
-    if (!node.block->needs_commit()) continue;
-    // Commit when this block's inputs may have changed: always for continuous ones, at a hit
-    // of their own rate for discrete ones, at any change for the rest.
-    bool commit = false;
-    switch (node.rate.kind) {
-      case SignalRate::Kind::kContinuous: commit = true; break;
-      case SignalRate::Kind::kConstant: commit = first_instant_; break;
-      case SignalRate::Kind::kMultiRate: commit = changed; break;
-      case SignalRate::Kind::kDiscrete: {
-        commit = first_instant_;
-        for (const auto& g : groups_) {
-          if (g->hit_now && g->period == node.rate.period && g->offset == node.rate.offset) {
-            commit = true;
-          }
-        }
-        break;
-      }
-    }
-    if (commit) node.block->commit(ctx);
+  log_axes_at(t, true, false);
+  for (const InstantPlan::AfterLog& step : plan.after_log) {
+    if (step.update) step.block->update(ctx);
+    if (step.commit) step.block->commit(ctx);
   }
+  stats_.sample_hits += plan.sample_hits;
   for (auto& g : groups_) {
-    if (!g->hit_now) continue;
-    for (int v : g->blocks) hitting_[static_cast<std::size_t>(v)] = 0;
-    g->next += g->period_ticks;
+    if (g->hit_now) g->next += g->period_ticks;
   }
   if (changed && integrator_ && !first_instant_) {
     std::copy_n(integrator_->state(), x_.size(), x_.begin());
@@ -564,7 +636,7 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   const Context ctx{t, x, true};
   evaluate(diagram_.continuous_outputs(), ctx);
   check_finite(t);
-  log_axes_at(t, -1, false, true);
+  log_axes_at(t, false, true);
   for (int v : commit_continuous_) diagram_.block(v).commit(ctx);
   if (is_zero_crossing) integrator_->reset(t, x_.data());
 }
@@ -590,6 +662,8 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   stats_ = RunStatistics{};
   log_ = log;
   first_instant_ = true;
+  plans_.clear();  // they point at the blocks, which a caller may have replaced between runs
+  last_plan_ = 0;
   const int n = diagram_.size();
 
   x_.assign(static_cast<std::size_t>(diagram_.state_size()), 0.0);

@@ -98,16 +98,33 @@ class Simulator final : private OdeProblem {
   struct RateGroup;
   struct TimeEventSource;
   struct LogAxis;
+  /// What one instant does, for one pattern of rate groups hitting (and whether anything
+  /// changed): resolved once per pattern, so that an instant only walks three short lists.
+  struct InstantPlan {
+    struct AfterLog {
+      Block* block;
+      bool update;  ///< the block hits: update()
+      bool commit;  ///< the block has memory and its inputs may have changed: commit()
+    };
+    std::uint64_t hit_mask = 0;  ///< bit k: group k hits
+    bool changed = false;
+    std::vector<Block*> outputs;  ///< output() in the sorted order
+    std::vector<AfterLog> after_log;
+    long sample_hits = 0;
+  };
 
   // OdeProblem
   void rhs(double t, const double* x, double* dxdt, Partition part) override;
   void roots(double t, const double* x, double* g) override;
 
+  /// OutputPort::needed: connected to an input, or logged.
+  void mark_needed_outputs(const std::vector<std::pair<int, int>>& logged);
   void select_exact_blocks();
+  const InstantPlan& plan_for(std::uint64_t hit_mask, bool changed);
   void process_instant(std::int64_t tick);
   void advance_to(double t_stop, std::int64_t interval_ticks);
   void after_step(double t, bool is_zero_crossing);
-  void log_axes_at(double t, std::int64_t tick, bool instant, bool solver_step);
+  void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
   std::string non_finite_block(const double* x) const;
   /// After a failure: the block whose state or output is not finite, or else the one whose
@@ -130,7 +147,7 @@ class Simulator final : private OdeProblem {
   std::vector<TimeEventSource> time_events_;
   std::vector<std::unique_ptr<LogAxis>> axes_;
   std::vector<int> group_of_block_;     ///< −1 when the block is not discrete
-  std::vector<char> hitting_;           ///< per block, during one instant
+  std::vector<int> rate_group_of_block_;  ///< group hitting at the block's signal rate, or −1
   std::vector<int> commit_continuous_;  ///< needs_commit blocks with continuous rate
   std::vector<int> integrated_blocks_;  ///< state blocks the solver integrates
   std::vector<int> exact_blocks_;       ///< linear blocks with held inputs, advanced exactly
@@ -138,6 +155,11 @@ class Simulator final : private OdeProblem {
   std::vector<int> fast_blocks_;        ///< mri: state blocks in the fast partition
   std::vector<int> slow_blocks_;
   std::vector<std::int64_t> extra_stops_;  ///< log window edges
+  std::vector<InstantPlan> plans_;
+  std::size_t last_plan_ = 0;
+  InstantPlan scratch_plan_;  ///< the first instant's, and any when there are > 64 groups
+  double log_t_from_ = 0.0;   ///< s
+  double log_t_to_ = 0.0;     ///< s (infinity: to the end)
   bool one_step_ = false;
   bool first_instant_ = true;
   Hdf5Log* log_ = nullptr;

@@ -7,8 +7,13 @@
 //                whole layout (including /meta with status = "running") exists before it.
 //   flush()      H5Dset_extent + hyperslab H5Dwrite per dataset, then H5Fflush. SWMR orders the
 //                metadata writes so that the file on disk is consistent after every flush.
+//   flush_if_full()  the same for each full chunk, except that H5Fflush waits until the last
+//                one is kFlushInterval old.
 //   close()      flush, H5Fclose (clears the SWMR marks), reopen normally, /meta and /metrics.
 #include "output/hdf5_log.hpp"
+
+#include <chrono>
+#include <filesystem>
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -37,6 +42,11 @@ constexpr std::size_t kMaxChunkBytes = std::size_t{1} << 20;
 /// Turns off HDF5's printing of its error stack on stderr: errors become exceptions carrying the
 /// same information instead. The setting is per thread in a thread-safe HDF5 build, so every
 /// entry point calls this (it is cheap) rather than relying on the thread that built the log.
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 /// The description of the innermost (first detected) entry of the HDF5 error stack, e.g.
@@ -221,21 +231,34 @@ void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, st
 Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
     : path_(path), scenario_text_(scenario_text) {
   silence_hdf5_errors();
+  // Truncating a file of a few MB costs ext4 5 ms, a fifth of a short run; unlinking it costs
+  // 1 ms. Only a regular file is removed: through a symlink, TRUNC writes where it points.
+  std::error_code ignored;
+  if (std::filesystem::symlink_status(path_, ignored).type() ==
+      std::filesystem::file_type::regular) {
+    std::filesystem::remove(path_, ignored);  // on failure, H5Fcreate reports the problem
+  }
   H5Id fapl = make_fapl(path_);
   // A file creation list is also a group creation list (for the root group): no times there too.
   H5Id fcpl = make_untimed_plist(H5P_FILE_CREATE, path_);
   file_ = own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose, path_,
               "cannot create file");
 
-  H5Id type = make_utf8_string_type(path_);
+  // A fixed-length string (NUL-terminated): writing one variable-length string makes HDF5 set
+  // up a global heap collection, which cost 7 ms here, longer than a whole W1 simulation.
+  // Readers (h5py, piezosim.open) read both kinds alike.
+  H5Id type = own(H5Tcopy(H5T_C_S1), H5Tclose, path_, "cannot create a string type");
+  check(H5Tset_size(type.get(), scenario_text_.size() + 1), path_,
+        "cannot size the /scenario string type");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), path_, "cannot set the string padding");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), path_, "cannot make a UTF-8 string type");
   H5Id space = make_scalar_space(path_);
   H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path_);
   H5Id dataset = own(H5Dcreate2(file_.get(), "scenario", type.get(), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, path_, "cannot create /scenario");
-  const char* text = scenario_text_.c_str();
-  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), path_,
-        "cannot write /scenario");
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, scenario_text_.c_str()),
+        path_, "cannot write /scenario");
   check(dataset.reset(), path_, "cannot close /scenario");
 }
 
@@ -374,6 +397,7 @@ void Hdf5Log::create_layout() {
     signal.buffer.reserve(std::max(signal.buffer.size(), chunk_values));
   }
   begun_ = true;
+  last_flush_ = steady_seconds();  // H5Fstart_swmr_write flushed the layout
 }
 
 void Hdf5Log::drop_partial_instant() {
@@ -446,6 +470,20 @@ void Hdf5Log::flush() {
   silence_hdf5_errors();
   write_buffers();
   check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), path_, "cannot flush file");
+  last_flush_ = steady_seconds();
+}
+
+void Hdf5Log::write_full() {
+  if (!begun_) misuse(path_, "flush_if_full() before begin()");
+  if (closed_) misuse(path_, "flush_if_full() after close()");
+  // H5Fflush writes the metadata of every dataset; at one per chunk it cost a fast run more
+  // than its rows (a W1 run of 20 000 rows: 0.1 ms per flush).
+  if (steady_seconds() - last_flush_ >= kFlushInterval) {
+    flush();
+    return;
+  }
+  silence_hdf5_errors();
+  write_buffers();
 }
 
 void Hdf5Log::close(const std::map<std::string, MetaValue>& meta,

@@ -9,8 +9,9 @@
 //   /meta                     group; attributes: version, status, solver settings, statistics
 //   /metrics/<block>/<name>   float64 scalars with attribute unit
 //
-// Crash safety: datasets are created up front, then the file is switched to SWMR write mode and
-// flushed after every chunk, so a killed process leaves a file readable up to its last flush.
+// Crash safety: datasets are created up front, then the file is switched to SWMR write mode;
+// full chunks are written as they fill and the file is flushed at most kFlushInterval apart, so
+// a killed process leaves a file readable up to its last flush.
 // close() reopens the file normally to add /meta and /metrics.
 #pragma once
 
@@ -72,14 +73,20 @@ class Hdf5Log {
   void append_time(int axis, double t) { axes_[axis].buffer.push_back(t); }
   /// Appends one row (`width` values) to a signal.
   void append_row(int signal, const double* values) {
-    auto& b = signals_[signal].buffer;
-    b.insert(b.end(), values, values + signals_[signal].info.width);
+    Signal& s = signals_[signal];
+    if (s.info.width == 1) {
+      s.buffer.push_back(*values);  // the common case, without insert()'s range logic
+    } else {
+      s.buffer.insert(s.buffer.end(), values, values + s.info.width);
+    }
   }
 
-  /// Call after the rows of one instant are appended: flushes when a buffer holds a chunk.
+  /// Call after the rows of one instant are appended: when a buffer holds a chunk, writes the
+  /// buffers, and flushes the file if the last flush is kFlushInterval old (a fast run writes
+  /// many chunks per flush, a slow one flushes each chunk).
   void flush_if_full() {
     for (const auto& a : axes_) {
-      if (a.buffer.size() >= kChunkRows) { flush(); return; }
+      if (a.buffer.size() >= kChunkRows) { write_full(); return; }
     }
   }
   /// Writes buffered rows to the file and flushes it. @throws Error if a signal's row count
@@ -91,8 +98,11 @@ class Hdf5Log {
   void close(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics);
 
   const std::string& path() const { return path_; }
-  /// Rows per chunk and per flush.
+  /// Rows per chunk and per write.
   static constexpr std::size_t kChunkRows = 4096;
+  /// Longest wall time between flushes while rows are being written, s: what a SWMR reader
+  /// (or a killed run's file) may lag behind.
+  static constexpr double kFlushInterval = 0.25;
 
  private:
   struct Axis {
@@ -115,6 +125,8 @@ class Hdf5Log {
   void drop_partial_instant();
   /// Extends every dataset by its buffered rows and writes them (no H5Fflush).
   void write_buffers();
+  /// flush_if_full()'s slow path.
+  void write_full();
   /// Shared by close() and the destructor: flush, close, reopen, /meta and /metrics.
   void finish(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics,
               bool make_layout);
@@ -124,6 +136,7 @@ class Hdf5Log {
   H5Id file_;  // declared before axes_/signals_, so it is destroyed after their datasets
   bool begun_ = false;
   bool closed_ = false;
+  double last_flush_ = 0.0;  ///< steady-clock seconds
   std::vector<Axis> axes_;
   std::vector<Signal> signals_;
 };

@@ -60,6 +60,7 @@ void Pid::initialize(double* x0) {
   integral_ = 0.0;
   error_ = 0.0;
   derivative_ = 0.0;
+  has_pending_ = false;
   if (double* u = out(0)) u[0] = 0.0;  // held before the first hit, also after an earlier run
 }
 
@@ -81,13 +82,17 @@ Pid::Step Pid::compute() const {
 
 void Pid::output(const Context& ctx) {
   (void)ctx;
-  out(0)[0] = compute().u;
+  pending_ = compute();
+  has_pending_ = true;
+  out(0)[0] = pending_.u;
 }
 
 void Pid::update(const Context& ctx) {
   (void)ctx;
-  // The inputs are those output() saw at this hit (the engine updates after all outputs).
-  const Step s = compute();
+  // The engine updates after all outputs of the hit, with the inputs output() saw, so its step
+  // is the one to store; computed afresh only when update() comes without an output().
+  const Step s = has_pending_ ? pending_ : compute();
+  has_pending_ = false;
   integral_ = s.integral;
   error_ = s.error;
   derivative_ = s.derivative;

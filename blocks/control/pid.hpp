@@ -49,6 +49,8 @@ class Pid final : public Block {
   double integral_ = 0.0;    // I_{k−1}
   double error_ = 0.0;       // e_{k−1}
   double derivative_ = 0.0;  // D_{k−1}
+  Step pending_{};           // hit k as computed by output(), stored by update()
+  bool has_pending_ = false;
 };
 
 }  // namespace piezosim::blocks

@@ -30,12 +30,18 @@ SineTrajectory::SineTrajectory(const BlockArgs& args)
   set_sample_time(SampleTime::continuous());
 }
 
+namespace {
+// Out of line, so that the compiler does not fuse it with the sine into one sincos call that
+// every evaluation would pay for.
+[[gnu::noinline]] double cosine(double arg) { return std::cos(arg); }
+}  // namespace
+
 void SineTrajectory::output(const Context& ctx) {
   const double arg = omega_ * ctx.t + phase_;
   const double s = std::sin(arg);
-  const double c = std::cos(arg);
   out(0)[0] = offset_ + amplitude_ * s;
-  out(1)[0] = amplitude_ * omega_ * c;
+  // The cosine costs as much as the sine: only when dy is read.
+  if (output_needed(1)) out(1)[0] = amplitude_ * omega_ * cosine(arg);
   out(2)[0] = -amplitude_ * omega_ * omega_ * s;
 }
 
