@@ -64,29 +64,110 @@ int Diagram::find(const std::string& name) const {
   return -1;
 }
 
+namespace {
+
+/// make_block for one scenario entry, its ParameterError mapped back to the parameter's line.
+std::unique_ptr<Block> make_entry_block(const BlockEntry& e, Parameters& params) {
+  try {
+    return make_block(e.type, e.name, params);
+  } catch (const ParameterError& pe) {
+    SourceLocation where = e.params.location(pe.parameter());
+    if (where.line == 0 && where.file.empty()) where = e.where;
+    throw ScenarioError(where,
+                        "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
+                            "' " + pe.message(),
+                        pe.hint().empty() ? "`piezosim describe " + e.type +
+                                                "` documents its parameters"
+                                          : pe.hint());
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const Error& err) {
+    throw ScenarioError(e.where, "block '" + e.name + "' (" + e.type + "): " + err.what());
+  }
+}
+
+/// finalize_widths with build's message for a block whose inputs it rejects.
+void finalize_block_widths(Block& b, const BlockEntry& e) {
+  try {
+    b.finalize_widths();
+  } catch (const ParameterError& pe) {
+    throw ScenarioError(e.where, "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
+                        pe.hint().empty() ? "check the widths of the signals it is fed"
+                                          : pe.hint());
+  }
+}
+
+bool same_sample_time(const SampleTime& a, const SampleTime& b) {
+  return a.kind == b.kind && a.period == b.period && a.offset == b.offset;
+}
+
+}  // namespace
+
 void Diagram::create_blocks(const Scenario& sc) {
   for (const BlockEntry& e : sc.blocks) {
     Node node;
     node.entry = &e;
     node.params = std::make_unique<Parameters>(e.params);
-    try {
-      node.block = make_block(e.type, e.name, *node.params);
-    } catch (const ParameterError& pe) {
-      SourceLocation where = e.params.location(pe.parameter());
-      if (where.line == 0 && where.file.empty()) where = e.where;
-      throw ScenarioError(where,
-                          "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
-                              "' " + pe.message(),
-                          pe.hint().empty() ? "`piezosim describe " + e.type +
-                                                  "` documents its parameters"
-                                            : pe.hint());
-    } catch (const ScenarioError&) {
-      throw;
-    } catch (const Error& err) {
-      throw ScenarioError(e.where, "block '" + e.name + "' (" + e.type + "): " + err.what());
-    }
+    node.block = make_entry_block(e, *node.params);
     nodes_.push_back(std::move(node));
   }
+}
+
+bool Diagram::replace_block(int i, const BlockEntry& entry) {
+  Node& node = nodes_.at(static_cast<std::size_t>(i));
+  const Block& old = *node.block;
+  if (entry.name != old.name() || entry.type != old.type()) return false;
+  auto params = std::make_unique<Parameters>(entry.params);
+  std::unique_ptr<Block> block = make_entry_block(entry, *params);
+  Block& b = *block;
+  // What build() derived from the old block must hold for the new one: the wiring and order
+  // (ports, feedthrough), the widths, the rates (sample time, states, commit, time events), the
+  // evaluation lists and the state layout (state size, zero crossings). Anything else the
+  // engine reads from the block itself when the Simulator is made.
+  if (b.inputs().size() != old.inputs().size() || b.outputs().size() != old.outputs().size()) {
+    return false;
+  }
+  for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+    const auto& ni = b.inputs()[p];
+    const auto& oi = old.inputs()[p];
+    if (ni.name != oi.name || ni.feedthrough != oi.feedthrough || ni.unit != oi.unit ||
+        (ni.width != kInferredWidth && ni.width != oi.width)) {
+      return false;
+    }
+  }
+  for (std::size_t p = 0; p < b.outputs().size(); ++p) {
+    const auto& no = b.outputs()[p];
+    const auto& oo = old.outputs()[p];
+    if (no.name != oo.name || no.unit != oo.unit) return false;
+  }
+  if (!same_sample_time(b.sample_time(), old.sample_time()) ||
+      b.continuous_state_size() != old.continuous_state_size() ||
+      b.zero_crossing_count() != old.zero_crossing_count() ||
+      b.needs_commit() != old.needs_commit() ||
+      b.time_events().empty() != old.time_events().empty()) {
+    return false;
+  }
+  // Widths as infer_widths gives them: every driver's width is known by now.
+  for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+    auto& in = b.mutable_inputs()[p];
+    if (in.width == kInferredWidth) in.width = old.inputs()[p].width;
+  }
+  finalize_block_widths(b, entry);
+  for (std::size_t p = 0; p < b.outputs().size(); ++p) {
+    if (b.outputs()[p].width != old.outputs()[p].width) return false;
+  }
+  // The same slices of the signal buffer and of the state vector as the old block.
+  for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+    b.mutable_inputs()[p].data = old.inputs()[p].data;
+  }
+  for (std::size_t p = 0; p < b.outputs().size(); ++p) {
+    b.mutable_outputs()[p].data = old.outputs()[p].data;
+  }
+  b.set_state_offset(old.state_offset());
+  node.block = std::move(block);
+  node.params = std::move(params);
+  node.entry = &entry;
+  return true;
 }
 
 void Diagram::connect(const Scenario& sc) {
@@ -175,14 +256,7 @@ void Diagram::infer_widths(const Scenario&) {
       auto& in = b.mutable_inputs()[p];
       if (in.width == kInferredWidth) in.width = w;
     }
-    try {
-      b.finalize_widths();
-    } catch (const ParameterError& pe) {
-      throw ScenarioError(nodes_[i].entry->where,
-                          "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
-                          pe.hint().empty() ? "check the widths of the signals it is fed"
-                                            : pe.hint());
-    }
+    finalize_block_widths(b, *nodes_[i].entry);
     for (const auto& o : b.outputs()) {
       if (o.width <= 0) {
         throw ScenarioError(nodes_[i].entry->where,

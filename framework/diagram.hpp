@@ -38,6 +38,17 @@ class Diagram {
   /// Builds from a parsed scenario. @throws ScenarioError.
   static std::unique_ptr<Diagram> build(const Scenario& scenario);
 
+  /// Replaces block `i` by a new instance made from `entry` — the same block with other
+  /// parameter values, for runs of a sweep — keeping the wiring, the order, the rates, the
+  /// evaluation lists and the memory layout. The parameters are checked as build() checks them.
+  /// The new block must declare what those were derived from: the same ports (names,
+  /// feedthrough, units, widths after inference), sample time, continuous state size, number of
+  /// zero crossings, need of commit, and whether it has time events. If it does not, returns
+  /// false and leaves the diagram as it was (rebuild it instead). `entry` must outlive the
+  /// diagram, like the scenario given to build(); a Simulator made before is stale afterwards.
+  /// @throws ScenarioError for a bad value, with build()'s message and location.
+  bool replace_block(int i, const BlockEntry& entry);
+
   struct Node {
     std::unique_ptr<Parameters> params;
     std::unique_ptr<Block> block;

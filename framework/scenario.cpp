@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +48,17 @@ struct Reader {
                         hint.empty() ? "docs/user-guide.md describes the scenario format" : hint);
   }
 };
+
+toml::table parse_root(const std::string& text, const std::string& path) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
+                        "TOML syntax: " + std::string(e.description()),
+                        "see https://toml.io for the syntax; strings need double quotes");
+  }
+}
 
 std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {
   const std::string near = nearest_name(key, valid);
@@ -280,7 +292,7 @@ const std::vector<SolverKey>& solver_keys() {
        [](const Reader& r, const toml::node& n, SolverSpec& s) {
          s.settings.atol = read_positive(r, n, "atol");
        }},
-      {{"max_step", "number", "0 (unlimited)",
+      {{"max_step", "number", "0 (unlimited; t_end/50 with zero crossings)",
         "largest step in s; the fixed step of rk4 and the slow step of mri"},
        [](const Reader& r, const toml::node& n, SolverSpec& s) {
          s.settings.max_step = read_positive(r, n, "max_step");
@@ -306,6 +318,14 @@ const std::vector<SolverKey>& solver_keys() {
          const auto* b = n.as_boolean();
          if (b == nullptr) r.fail(r.at(n), "'exact_linear' must be true or false");
          s.settings.exact_linear = b->get();
+       }},
+      {{"dense_output", "boolean", "true",
+        "log times between hits and events are read from the solver's interpolant (erk, ark, "
+        "mri) instead of stopping the solver at each; false stops at every log time"},
+       [](const Reader& r, const toml::node& n, SolverSpec& s) {
+         const auto* b = n.as_boolean();
+         if (b == nullptr) r.fail(r.at(n), "'dense_output' must be true or false");
+         s.settings.dense_output = b->get();
        }},
       {{"max_internal_steps", "integer", "1000000",
         "most internal steps between two events before the run fails"},
@@ -489,6 +509,29 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
 // ---------------------------------------------------------------------------------------------
 // --set overrides
 
+/// The value of an override as the table { v = value }. The value is TOML (3e5, "1/3000",
+/// [1, 2], true); a bare word is taken as a string.
+toml::table parse_override_value(const std::string& value_text) {
+  try {
+    return toml::parse("v = " + value_text);
+  } catch (const toml::parse_error&) {
+    toml::table parsed;
+    parsed.insert("v", value_text);
+    return parsed;
+  }
+}
+
+/// text_as_run of a scenario whose table is `root`, overrides applied.
+std::string text_as_run_of(const std::string& text, const std::string& path,
+                           const std::vector<std::string>& overrides, const toml::table& root) {
+  if (overrides.empty()) return text;
+  std::ostringstream os;
+  os << "# " << path << " as run, with";
+  for (const auto& o : overrides) os << " --set " << o;
+  os << "\n" << toml::toml_formatter(root) << "\n";
+  return os.str();
+}
+
 void apply_override(Reader& r, toml::table& root, const std::string& text) {
   const SourceLocation where{"--set " + text, 0, 0};
   const auto eq = text.find('=');
@@ -500,15 +543,7 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
   }
   const std::string owner = path.substr(0, dot);
   const std::string key = path.substr(dot + 1);
-  const std::string value_text = text.substr(eq + 1);
-  // The value is TOML (3e5, "1/3000", [1, 2], true); a bare word is taken as a string.
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value_text);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{};
-    parsed.insert("v", value_text);
-  }
+  toml::table parsed = parse_override_value(text.substr(eq + 1));
   toml::node& value = *parsed.get("v");
 
   toml::table* target = nullptr;
@@ -553,28 +588,12 @@ const std::vector<SolverKeyDoc>& solver_key_docs() {
 Scenario parse_scenario(const std::string& text, const std::string& path,
                         const std::vector<std::string>& overrides) {
   Reader r{path, {}};
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
-                        "TOML syntax: " + std::string(e.description()),
-                        "see https://toml.io for the syntax; strings need double quotes");
-  }
+  toml::table root = parse_root(text, path);
   Scenario sc;
   sc.path = path;
   sc.overrides = overrides;
   for (const auto& o : overrides) apply_override(r, root, o);
-  if (overrides.empty()) {
-    sc.text_as_run = text;
-  } else {
-    std::ostringstream os;
-    os << "# " << path << " as run, with";
-    for (const auto& o : overrides) os << " --set " << o;
-    os << "\n" << toml::toml_formatter(root) << "\n";
-    sc.text_as_run = os.str();
-  }
+  sc.text_as_run = text_as_run_of(text, path, overrides, root);
 
   static const std::vector<std::string> sections = {"plugins", "simulation", "solver", "block",
                                                     "connections", "log", "sweep"};
@@ -629,6 +648,56 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
     }
   }
   return sc;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Many runs of one text (sweeps)
+
+struct ScenarioText::Impl {
+  std::string text;
+  std::string path;
+  toml::table root;  ///< as parsed, without overrides
+};
+
+ScenarioText::ScenarioText(const std::string& text, const std::string& path)
+    : impl_(std::make_unique<Impl>(Impl{text, path, parse_root(text, path)})) {}
+ScenarioText::~ScenarioText() = default;
+ScenarioText::ScenarioText(ScenarioText&&) noexcept = default;
+ScenarioText& ScenarioText::operator=(ScenarioText&&) noexcept = default;
+
+std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides) const {
+  if (overrides.empty()) return impl_->text;
+  // The copy costs a fraction of a parse: no lexing, no source regions to compute.
+  toml::table root = impl_->root;
+  Reader r{impl_->path, {}};
+  for (const auto& o : overrides) apply_override(r, root, o);
+  return text_as_run_of(impl_->text, impl_->path, overrides, root);
+}
+
+bool apply_parameter_override(BlockEntry& entry, const std::string& override_text) {
+  const auto eq = override_text.find('=');
+  const std::string path = override_text.substr(0, std::min(eq, override_text.size()));
+  const auto dot = path.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || path.substr(0, dot) != entry.name) {
+    return false;
+  }
+  const std::string key = path.substr(dot + 1);
+  if (key == "name" || key == "type") return false;
+  const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
+  const ParamSpec* spec = reg == nullptr ? nullptr : reg->description.find_param(key);
+  if (spec == nullptr) return false;
+  // What parse_scenario does with it: the value parsed as TOML, read by the block reader, and
+  // located at the override (read_blocks' r.at(value) for an overridden node).
+  // The copy matters: like apply_override's insert_or_assign, it drops the source regions of
+  // the value's elements, which messages about an element then (do not) show.
+  const toml::table parsed = parse_override_value(override_text.substr(eq + 1));
+  toml::table holder;
+  holder.insert_or_assign(key, *parsed.get("v"));
+  const toml::node& value = *holder.get(key);
+  Reader r{entry.where.file, {}};
+  r.override_of[&value] = override_text;
+  entry.params.set(key, read_param(r, *spec, value, entry.name), r.at(value));
+  return true;
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {

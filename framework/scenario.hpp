@@ -12,6 +12,7 @@
 // diagram builder calls; it maps a ParameterError back to the location recorded here.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,35 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
 
 /// Reads `path` and parses it. @throws ScenarioError (also when the file cannot be read).
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// A scenario text parsed once, for many runs of it that differ only in their overrides
+/// (sweeps, framework/sweep.cpp): text_as_run() gives what parse_scenario(text, path,
+/// overrides).text_as_run would be, byte for byte, from a copy of the parsed table instead of a
+/// new parse.
+class ScenarioText {
+ public:
+  /// @throws ScenarioError on a TOML syntax error, as parse_scenario.
+  ScenarioText(const std::string& text, const std::string& path);
+  ~ScenarioText();
+  ScenarioText(ScenarioText&&) noexcept;
+  ScenarioText& operator=(ScenarioText&&) noexcept;
+
+  /// The overrides must be valid (parse_scenario accepted them): they are applied, not checked.
+  std::string text_as_run(const std::vector<std::string>& overrides) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Sets the block parameter named by `override_text` ("block.param=value", `block` being
+/// entry.name) in entry.params, read exactly as parse_scenario reads that override: the value as
+/// TOML, converted to the parameter's kind, located at the override ("--set block.param=value").
+/// Returns false, changing nothing, when the text does not name a declared parameter of this
+/// block (`name` and `type` are not parameters) — parse_scenario is then the one to judge it.
+/// @throws ScenarioError for a value of the wrong kind, with parse_scenario's message.
+/// Ranges are checked later, by make_block (Diagram::build, Diagram::replace_block).
+bool apply_parameter_override(BlockEntry& entry, const std::string& override_text);
 
 /// The documented [solver] keys, for `piezosim describe solver` and docs.
 struct SolverKeyDoc {
