@@ -18,8 +18,10 @@
 //                          its root group: sweep_index and every swept parameter's value
 //   OUT-stem.csv           the summary table
 //
-// Threads: every run parses, builds and simulates on its own (no shared mutable state; plugins
-// are loaded by plan_sweep on the calling thread, so workers only read the registry). HDF5 is
+// Threads: every worker thread parses, builds and simulates on its own, keeping its built
+// diagram for its next runs when they differ only in block parameters (RunWorker); there is no
+// shared mutable state (plugins are loaded by plan_sweep on the calling thread, so workers only
+// read the registry and the plan). HDF5 is
 // the one shared library: every HDF5 call made here holds hdf5_mutex(); the runs' own Hdf5Log
 // calls (made inside Simulator::run) rely on the library's thread safety when it has it (Debian's
 // serial libhdf5 is built with --enable-threadsafe) and otherwise hold hdf5_mutex() for the whole
@@ -29,6 +31,7 @@
 #include <atomic>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -175,20 +178,52 @@ std::mutex& hdf5_mutex();
 /// the environment has PIEZOSIM_HDF5_ASSUME_UNSAFE=1 (to test the serialised path).
 bool hdf5_is_threadsafe();
 
-/// Runs combination `index` of `plan`: parse with its overrides, Diagram::build, Simulator::run,
-/// and — when `file` is not empty — writes `file` like `piezosim run` plus the sweep attributes.
-/// Never throws: every failure becomes the record's status and message.
+/// Runs combinations of `plan`, one at a time (one worker per thread): the combination as a
+/// scenario, built, Simulator::run, and — when `file` is not empty — `file` written like
+/// `piezosim run` writes it, plus the sweep attributes. Never throws: every failure becomes the
+/// record's status and message.
 ///
-/// This is the one place that turns a combination into a simulation; reusing one built diagram
-/// per thread (setting parameters instead of re-parsing) only changes RunWorker.
+/// Diagram reuse. Parsing the scenario and building the diagram cost as much as a short run, so
+/// a worker keeps the scenario and diagram of its last run. A run whose own overrides all name
+/// parameters of blocks re-creates only those blocks (and any an earlier run changed), through
+/// apply_parameter_override and Diagram::replace_block — the loader's readers and make_block,
+/// so values are checked as parse_scenario and Diagram::build check them — and makes a new
+/// Simulator (cheap: no parsing, no graph). It parses and builds from scratch when
+///   - an override names anything else (simulation.t_end, a solver or log key): structure;
+///   - a re-created block does not declare the same ports, widths, sample time, state size, …
+///     (Diagram::replace_block says no); that build is then kept for the next runs;
+///   - re-creating fails: the full path then reports the run (kInvalid, parse_scenario's or
+///     build's own message, file:line:col), and the next run starts from a fresh build.
+/// Every block is initialised at the start of every run and the signal buffer zeroed
+/// (Simulator::run), so a run starts as it would on a fresh build: the results are the same, bit
+/// for bit, as with `reuse` false (tests/sweep/sweep_reuse_test.cpp).
 class RunWorker {
  public:
-  explicit RunWorker(const SweepPlan& plan) : plan_(plan) {}
+  /// `reuse` false: parse and build every run from scratch.
+  explicit RunWorker(const SweepPlan& plan, bool reuse = true);
+  ~RunWorker();
+  RunWorker(const RunWorker&) = delete;
+  RunWorker& operator=(const RunWorker&) = delete;
+
   RunRecord run_one(std::size_t index, const std::string& file,
                     const std::atomic<bool>* interrupt = nullptr);
 
+  /// Runs that used the kept diagram, and runs that parsed and built (tests, benchmarks).
+  std::size_t reused_runs() const { return reused_; }
+  std::size_t built_runs() const { return built_; }
+
  private:
+  struct Kept;
+  /// Prepares run `index` on the kept diagram; false when it needs a full parse and build.
+  bool reuse_kept(std::size_t index, const std::vector<std::string>& overrides,
+                  const std::vector<int>& blocks);
+
   const SweepPlan& plan_;
+  bool reuse_;
+  std::unique_ptr<Kept> kept_;               ///< the last run's scenario and diagram
+  std::unique_ptr<ScenarioText> text_;       ///< for text_as_run, made when first needed
+  std::size_t reused_ = 0;
+  std::size_t built_ = 0;
 };
 
 /// How the runs are shared between processes. The default is one process; the CLI implements
@@ -217,6 +252,9 @@ struct SweepOptions {
   bool progress = false;       ///< draw a progress bar on stderr
   const std::atomic<bool>* interrupt = nullptr;
   SweepComm* comm = nullptr;   ///< nullptr = one process
+  /// Keep each worker's built diagram between runs (RunWorker); false parses and builds every
+  /// run from scratch — the same results, slower (for tests and measurements).
+  bool reuse_diagrams = true;
 };
 
 struct SweepOutcome {
@@ -228,6 +266,9 @@ struct SweepOutcome {
   int threads = 1;        ///< worker threads of this process
   int ranks = 1;
   double wall_time = 0.0; ///< s
+  /// This process's runs that reused a kept diagram / that parsed and built (RunWorker).
+  std::size_t reused_runs = 0;
+  std::size_t built_runs = 0;
   std::size_t count(RunStatus s) const;
   /// 0 all completed, 3 some failed or invalid, 130 interrupted (the same on every rank).
   int exit_status = 0;
