@@ -16,12 +16,15 @@ doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_D
 
 # Benchmarks are programs, not tests.
 file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
+# bench_w2.cpp is W2 of piezosim-bench, not a program of its own.
+list(REMOVE_ITEM PZ_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
 foreach(src ${PZ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 endforeach()
+target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
 
 # Python post-processing tests (output/python): each tests/python/test_*.py is one ctest test,
 # run with Debian's python3 (which has h5py and numpy), against the built CLI.
