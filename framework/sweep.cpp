@@ -977,7 +977,8 @@ struct RunWorker::Kept {
 RunWorker::RunWorker(const SweepPlan& plan, bool reuse) : plan_(plan), reuse_(reuse) {}
 RunWorker::~RunWorker() = default;
 
-bool RunWorker::reuse_kept(std::size_t index, const std::vector<std::string>& overrides,
+bool RunWorker::reuse_kept(const std::vector<std::string>& own,
+                           const std::vector<std::string>& overrides,
                            const std::vector<int>& blocks) {
   Kept& k = *kept_;
   const std::size_t n = plan_.base.blocks.size();
@@ -989,7 +990,6 @@ bool RunWorker::reuse_kept(std::size_t index, const std::vector<std::string>& ov
   for (std::size_t b = 0; b < n; ++b) {
     if (affected[b] || k.changed[b]) k.sc.blocks[b].params = plan_.base.blocks[b].params;
   }
-  const auto own = plan_.spec.overrides(index);
   for (std::size_t j = 0; j < own.size(); ++j) {
     if (!apply_parameter_override(k.sc.blocks[static_cast<std::size_t>(blocks[j])], own[j])) {
       return false;
@@ -1013,10 +1013,12 @@ RunRecord RunWorker::run_one(std::size_t index, const std::string& file,
 
   // 1. The combination as a scenario, built: on the kept diagram when only block parameters
   //    change, else parsed and built from scratch.
-  const std::vector<std::string> overrides = plan_.run_overrides(index);
+  const std::vector<std::string> own = plan_.spec.overrides(index);  // without plan_.sets
+  std::vector<std::string> overrides = plan_.sets;
+  overrides.insert(overrides.end(), own.begin(), own.end());
   std::vector<int> blocks;  // the block of each of the run's own overrides
   bool block_parameters_only = reuse_;
-  for (const auto& o : plan_.spec.overrides(index)) {
+  for (const auto& o : own) {
     blocks.push_back(overridden_block(plan_.base, o));
     block_parameters_only = block_parameters_only && blocks.back() >= 0;
   }
@@ -1025,7 +1027,7 @@ RunRecord RunWorker::run_one(std::size_t index, const std::string& file,
   std::unique_ptr<Simulator> sim;
   if (block_parameters_only && kept_ != nullptr) {
     try {
-      if (reuse_kept(index, overrides, blocks)) {
+      if (reuse_kept(own, overrides, blocks)) {
         sim = std::make_unique<Simulator>(*kept_->diagram, kept_->sc);
         use = kept_.get();
         ++reused_;

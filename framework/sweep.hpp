@@ -214,8 +214,9 @@ class RunWorker {
 
  private:
   struct Kept;
-  /// Prepares run `index` on the kept diagram; false when it needs a full parse and build.
-  bool reuse_kept(std::size_t index, const std::vector<std::string>& overrides,
+  /// Prepares a run on the kept diagram: `own` its overrides, `overrides` the plan's --set and
+  /// then `own`, `blocks` the block each of `own` sets. False when it needs a full build.
+  bool reuse_kept(const std::vector<std::string>& own, const std::vector<std::string>& overrides,
                   const std::vector<int>& blocks);
 
   const SweepPlan& plan_;
