@@ -175,6 +175,13 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     }
   }
   one_step_ = !commit_continuous_.empty() || log.mode == LogSpec::Mode::kEveryStep;
+  // Root finding sees only the signs at the ends of each step: a step that spans a rise and a
+  // fall of g (a bounce integrated exactly, with a step that grows without bound) hides the
+  // crossing. With zero crossings an unset max_step is therefore t_end/50, Simulink's "auto".
+  // (Log times used to bound the steps as a side effect; dense output no longer does.)
+  if (diagram_.root_count() > 0 && settings_.max_step <= 0.0 && settings_.method != "rk4") {
+    settings_.max_step = scenario_.t_end.to_double() / 50.0;
+  }
 
   // MRI partition.
   if (settings_.method == "mri") {
@@ -467,9 +474,12 @@ std::string Simulator::failure_culprit() {
 }
 
 void Simulator::check_finite(double t) const {
+  check_finite_at(t, integrator_ ? integrator_->state() : x_.data());
+}
+
+void Simulator::check_finite_at(double t, const double* x) const {
   // The culprit is searched only when something is not finite.
   const auto& sig = diagram_.signals();
-  const double* x = integrator_ ? integrator_->state() : x_.data();
   if (!all_finite(sig.data(), sig.size()) ||
       !all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) {
     throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
@@ -641,19 +651,59 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   if (is_zero_crossing) integrator_->reset(t, x_.data());
 }
 
-void Simulator::advance_to(double t_stop, std::int64_t interval_ticks) {
+void Simulator::advance_to(std::int64_t from_tick, std::int64_t stop_tick) {
+  const double t_stop = time_base_.seconds(stop_tick);
   if (integrator_) {
     while (integrator_->time() < t_stop) {
-      const AdvanceOutcome outcome = integrator_->advance(t_stop, one_step_);
+      // Dense logging asks for every step while a log time lies ahead in this interval, and
+      // reads the rows that step covered off the interpolant before anything else happens.
+      const bool steps = one_step_ || (dense_axis_ != nullptr && dense_log_pending(stop_tick));
+      const AdvanceOutcome outcome = integrator_->advance(t_stop, steps);
+      if (dense_axis_ != nullptr) log_dense(from_tick, stop_tick, integrator_->time());
       if (outcome == AdvanceOutcome::kReachedStop) break;
       after_step(integrator_->time(), outcome == AdvanceOutcome::kRoot);
     }
+    // Rows the interval held but no step returned for (a stop already covered by dense output).
+    if (dense_axis_ != nullptr) log_dense(from_tick, stop_tick, t_stop);
   }
   if (exact_steps_.empty()) return;
   if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
+  const std::int64_t interval_ticks = stop_tick - from_tick;
   const double seconds = time_base_.seconds(interval_ticks);
   for (auto& step : exact_steps_) step->advance(x_.data(), interval_ticks, seconds);
   if (integrator_) integrator_->reset(t_stop, x_.data());
+}
+
+bool Simulator::dense_log_pending(std::int64_t stop_tick) const {
+  return dense_axis_->next < stop_tick && dense_axis_->next <= log_to_tick_;
+}
+
+void Simulator::log_dense(std::int64_t from_tick, std::int64_t stop_tick, double t_reached) {
+  // Log times strictly inside the interval: the state from the interpolant of the step that
+  // covers them; linear blocks advanced exactly are constant in it (derivative zero), so they
+  // are advanced exactly to the log time here. A log time on the stop itself is logged by the
+  // instant, after its hits (a held output logged at a hit is the new value).
+  LogAxis& axis = *dense_axis_;
+  while (dense_log_pending(stop_tick)) {
+    const double t = time_base_.seconds(axis.next);
+    if (t > t_reached) return;
+    integrator_->interpolate(t, dense_x_.data());
+    const std::int64_t offset = axis.next - from_tick;
+    for (auto& step : exact_steps_) {
+      step->advance(dense_x_.data(), offset, time_base_.seconds(offset));
+    }
+    const Context ctx{t, dense_x_.data(), false};
+    evaluate(diagram_.continuous_outputs(), ctx);
+    check_finite_at(t, dense_x_.data());
+    if (log_ != nullptr) {
+      log_->append_time(axis.writer_index, t);
+      for (const auto& e : axis.signals) log_->append_row(e.writer_index, e.data);
+      ++stats_.logged_rows;
+      log_->flush_if_full();
+    }
+    ++stats_.dense_rows;
+    axis.next += axis.period;
+  }
 }
 
 RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
@@ -677,6 +727,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);
   const std::int64_t to_tick =
       scenario_.log.t_to ? time_base_.ticks(*scenario_.log.t_to) : end_tick_;
+  log_to_tick_ = to_tick;
   for (auto& a : axes_) {
     a->done = false;
     if (a->trigger == LogAxis::Trigger::kPeriod) {
@@ -706,6 +757,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   }
 
   integrator_.reset();
+  dense_axis_ = nullptr;
   root_fired_.assign(static_cast<std::size_t>(diagram_.root_count()), 0);
   auto last_progress = wall_start;
   try {
@@ -714,6 +766,17 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
                                     diagram_.root_directions());
       integrator_->initialize(0.0, x_.data());
       solver_description_ = integrator_->description();
+      // Dense logging needs an interpolant, and no block that must see every step (memory fed
+      // continuously commits at each one, and logging at each step is asked for otherwise).
+      if (settings_.dense_output && integrator_->has_dense_output() && !one_step_) {
+        for (auto& a : axes_) {
+          if (a->trigger == LogAxis::Trigger::kPeriod) dense_axis_ = a.get();
+        }
+      }
+      if (dense_axis_ != nullptr) {
+        dense_x_.assign(x_.size(), 0.0);
+        solver_description_ += "; log rows from its dense output";
+      }
     } else {
       solver_description_ = exact_steps_.empty() ? "none (no continuous states)"
                                                  : "none (every state advanced exactly)";
@@ -732,6 +795,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
         if (te.next > tick) next = std::min(next, te.next);
       }
       for (const auto& a : axes_) {
+        if (a.get() == dense_axis_) continue;  // read off the interpolant, not stopped at
         if (a->trigger == LogAxis::Trigger::kPeriod && a->next > tick && a->next <= to_tick) {
           next = std::min(next, a->next);
         }
@@ -739,7 +803,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
       for (std::int64_t s : extra_stops_) {
         if (s > tick) next = std::min(next, s);
       }
-      advance_to(time_base_.seconds(next), next - tick);
+      advance_to(tick, next);
       process_instant(next);
       tick = next;
       stats_.t_reached = time_base_.seconds(tick);

@@ -59,6 +59,7 @@ struct RunStatistics {
   long time_events = 0;     ///< scheduled block events
   long zero_crossings = 0;  ///< located state events
   long logged_rows = 0;     ///< rows appended over all time axes
+  long dense_rows = 0;      ///< of those, rows read off the solver's interpolant
   double wall_time = 0.0;   ///< s
   double t_reached = 0.0;   ///< s
 };
@@ -122,10 +123,16 @@ class Simulator final : private OdeProblem {
   void select_exact_blocks();
   const InstantPlan& plan_for(std::uint64_t hit_mask, bool changed);
   void process_instant(std::int64_t tick);
-  void advance_to(double t_stop, std::int64_t interval_ticks);
+  /// Advances the continuous state from the instant at from_tick to the one at stop_tick.
+  void advance_to(std::int64_t from_tick, std::int64_t stop_tick);
+  /// Dense logging: a log time of the axis lies before stop_tick (and in the window).
+  bool dense_log_pending(std::int64_t stop_tick) const;
+  /// Dense logging: logs the rows in (from_tick, stop_tick) up to t_reached from the interpolant.
+  void log_dense(std::int64_t from_tick, std::int64_t stop_tick, double t_reached);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
+  void check_finite_at(double t, const double* x) const;
   std::string non_finite_block(const double* x) const;
   /// After a failure: the block whose state or output is not finite, or else the one whose
   /// derivative is not finite, or else the one with the largest state.
@@ -160,6 +167,9 @@ class Simulator final : private OdeProblem {
   InstantPlan scratch_plan_;  ///< the first instant's, and any when there are > 64 groups
   double log_t_from_ = 0.0;   ///< s
   double log_t_to_ = 0.0;     ///< s (infinity: to the end)
+  std::int64_t log_to_tick_ = 0;
+  LogAxis* dense_axis_ = nullptr;  ///< the period axis when its rows come from dense output
+  std::vector<double> dense_x_;    ///< the interpolated state of one dense row
   bool one_step_ = false;
   bool first_instant_ = true;
   Hdf5Log* log_ = nullptr;

@@ -18,7 +18,8 @@ ArkodeIntegrator::ArkodeIntegrator(OdeProblem& problem, int size, int root_count
       root_info_(root_count, 0),
       slope_(size),
       g_before_(root_count),
-      g_after_(root_count) {
+      g_after_(root_count),
+      dense_(make_vector(size, context_)) {
   callbacks_.problem = &problem;
   callbacks_.size = size;
 }
@@ -52,6 +53,7 @@ void ArkodeIntegrator::attach(void* mem, const SolverSettings& settings) {
 void ArkodeIntegrator::reinit(double t, const double* x) {
   double* y = N_VGetArrayPointer(y_.get());
   if (x != y) std::copy(x, x + size_, y);
+  bridged_ = false;
   callbacks_.pending = nullptr;
   errors_.clear();
   t_ = t;
@@ -85,6 +87,7 @@ AdvanceOutcome ArkodeIntegrator::advance(double t_stop, bool one_step) {
   const double sliver = kSliverUlps * std::numeric_limits<double>::epsilon() *
                         std::max(std::abs(t_), std::abs(t_stop));
   if (!covered && t_stop - t_ <= sliver) return bridge(t_stop);
+  bridged_ = false;
   if (!covered) {
     check(api_.set_stop_time(driven_mem_, t_stop), api_.set_stop_time_name, api_.flag_name);
   }
@@ -147,6 +150,8 @@ AdvanceOutcome ArkodeIntegrator::bridge(double t_stop) {
   // Over a few hundred ulps of time the Euler error (dt² |x''| / 2) is far below any tolerance.
   const double dt = t_stop - t_;
   for (int i = 0; i < size_; ++i) y[i] += dt * slope_[i];
+  bridged_ = true;
+  bridge_from_ = t_;
   check_finite("explicit Euler bridge");
   errors_.clear();
   check(api_.reset(driven_mem_, t_stop, y_.get()), api_.reset_name, api_.flag_name);
@@ -163,6 +168,18 @@ AdvanceOutcome ArkodeIntegrator::bridge(double t_stop) {
   if (!fired) return AdvanceOutcome::kReachedStop;
   ++root_events_;
   return AdvanceOutcome::kRoot;
+}
+
+void ArkodeIntegrator::interpolate(double t, double* x) const {
+  const double* y = N_VGetArrayPointer(y_.get());
+  if (bridged_) {
+    // The Euler bridge is the dense output of its own sliver: linear in t.
+    for (int i = 0; i < size_; ++i) x[i] = y[i] - (t_ - t) * slope_[i];
+    return;
+  }
+  check(api_.get_dky(driven_mem_, t, 0, dense_.get()), api_.get_dky_name, api_.flag_name);
+  const double* d = N_VGetArrayPointer(dense_.get());
+  std::copy(d, d + size_, x);
 }
 
 void ArkodeIntegrator::root_info(int* fired) const {

@@ -55,6 +55,8 @@ struct StepperApi {
   int (*set_max_num_steps)(void*, long int);
   const char* ss_tolerances_name;
   int (*ss_tolerances)(void*, sunrealtype, sunrealtype);
+  const char* get_dky_name;
+  int (*get_dky)(void*, sunrealtype, int, N_Vector);
   FlagNameFn flag_name;
 };
 
@@ -75,6 +77,7 @@ struct StepperApi {
     #P "SetErrHandlerFn", P##SetErrHandlerFn,                        \
     #P "SetMaxNumSteps", P##SetMaxNumSteps,                          \
     #P "SStolerances", P##SStolerances,                              \
+    #P "GetDky", P##GetDky,                                          \
     P##GetReturnFlagName                                             \
   }
 // clang-format on
@@ -91,6 +94,8 @@ class ArkodeIntegrator : public Integrator {
   const double* state() const override { return N_VGetArrayPointer(y_.get()); }
   int size() const override { return size_; }
   void root_info(int* fired) const override;
+  bool has_dense_output() const override { return true; }
+  void interpolate(double t, double* x) const override;
   SolverStats stats() const override;
 
  protected:
@@ -136,6 +141,9 @@ class ArkodeIntegrator : public Integrator {
   std::vector<double> slope_;
   std::vector<double> g_before_;
   std::vector<double> g_after_;
+  Vector dense_;             ///< interpolate()'s output, allocated once
+  bool bridged_ = false;     ///< the last advance was bridge(): interpolate linearly across it
+  double bridge_from_ = 0.0;  ///< where that bridge started
   double t_ = 0.0;
   bool initialized_ = false;
   long root_events_ = 0;

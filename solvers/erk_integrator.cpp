@@ -18,6 +18,8 @@ class ErkIntegrator final : public sundials::ArkodeIntegrator {
     // Named explicitly: ERKStep's default 5th-order table is not guaranteed across versions.
     check(ERKStepSetTableNum(mem_.get(), ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum",
           ERKStepGetReturnFlagName);
+    check(ERKStepSetInterpolantDegree(mem_.get(), 3), "ERKStepSetInterpolantDegree",
+          ERKStepGetReturnFlagName);
     // 0 = unlimited, which is also how ERKStep reads a non-positive hmax.
     check(ERKStepSetMaxStep(mem_.get(), settings.max_step), "ERKStepSetMaxStep",
           ERKStepGetReturnFlagName);

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/error.hpp"
+
 namespace piezosim {
 
 /// Which derivatives an RHS call must produce (MRI splits the state into slow and fast parts).
@@ -37,6 +39,7 @@ struct SolverSettings {
   std::vector<bool> fast_mask; ///< mri: which state entries belong to the fast partition
   long max_internal_steps = 1000000;  ///< per advance() call
   bool exact_linear = true;    ///< engine: advance linear blocks with held inputs exactly
+  bool dense_output = true;    ///< engine: log between events from the interpolant, not stops
 };
 
 struct SolverStats {
@@ -71,6 +74,16 @@ class Integrator {
   virtual double time() const = 0;
   virtual const double* state() const = 0;
   virtual int size() const = 0;
+  /// Whether interpolate() works: the method keeps a dense output of its last step.
+  virtual bool has_dense_output() const { return false; }
+  /// The state at `t` from the dense output of the last accepted step, for t inside it
+  /// ([time() − h, time()]; after kRoot, up to ARKODE's internal time). Writes size() values.
+  /// @throws SolverError when t is outside the step or there is no dense output.
+  virtual void interpolate(double t, double* x) const {
+    (void)t;
+    (void)x;
+    throw Error("this integrator has no dense output");
+  }
   /// After kRoot: for each function +1 (rising), −1 (falling) or 0 (did not fire).
   virtual void root_info(int* fired) const = 0;
   virtual SolverStats stats() const = 0;

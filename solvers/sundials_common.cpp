@@ -21,6 +21,12 @@ Vector make_vector(int size, SUNContext ctx) {
   Vector v(N_VNew_Serial(static_cast<sunindextype>(size), ctx));
   if (!v) throw SolverError(0.0, "N_VNew_Serial", "NULL", "cannot allocate the state vector");
   N_VConst(0.0, v.get());
+  // Fused operations turn each stage's sum Σ aᵢⱼ kⱼ into one loop instead of a chain of
+  // N_VLinearSum calls; off by default in SUNDIALS, they halve ERKStep's vector work on small
+  // systems. Vectors cloned from this one (the stepper's stages) inherit the setting.
+  if (N_VEnableFusedOps_Serial(v.get(), SUNTRUE) != 0) {
+    throw SolverError(0.0, "N_VEnableFusedOps_Serial", "FAIL", "cannot enable fused vector operations");
+  }
   return v;
 }
 

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -26,6 +27,7 @@
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
+#include "output/hdf5_reader.hpp"
 
 namespace {
 
@@ -153,6 +155,7 @@ struct EngineTiming {
   double no_log = 0;    ///< Simulator::run without a log file, s
   double whole = 0;     ///< parse + build + run + close, s
   double rms = 0;
+  RunStatistics stats;  ///< of the last logged run
 };
 
 EngineTiming engine_run(const std::string& text, const std::string& out, int reps) {
@@ -170,6 +173,7 @@ EngineTiming engine_run(const std::string& text, const std::string& out, int rep
     log.close({}, res.metrics);
     whole.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     sim.push_back(std::chrono::duration<double>(t2 - t1).count());
+    t.stats = res.stats;
     if (res.status != RunResult::Status::kCompleted) {
       std::fprintf(stderr, "engine run failed: %s\n", res.message.c_str());
       std::exit(1);
@@ -194,7 +198,7 @@ EngineTiming engine_run(const std::string& text, const std::string& out, int rep
 constexpr int kModes = 4;
 const double kModeHz[kModes] = {7.31e3, 24.09e3, 43.04e3, 62.79e3};
 
-std::string w3_scenario() {
+std::string w3_scenario(const std::string& solver) {
   std::string a = "[", b = "[", c = "[[";
   for (int i = 0; i < kModes; ++i) {
     const double w = 2 * M_PI * kModeHz[i];
@@ -223,7 +227,7 @@ std::string w3_scenario() {
 [simulation]
 t_end = 0.01
 [solver]
-method = "erk"
+)" + solver + R"(
 rtol = 1e-6
 atol = 1e-9
 [[block]]
@@ -310,6 +314,62 @@ double w3_hand_dp5(std::vector<double>& y_out) {
   return y_out.back();
 }
 
+/// The exact W3 trace: plant and sine generator as one 10-state linear system, its 1 µs
+/// transition matrix computed once (velocities scaled by 1/ωᵢ before the exponential, which
+/// otherwise loses ~1e-6 to round-off on this badly scaled matrix). Returns the matrix.
+std::vector<double> w3_transition() {
+  Eigen::Matrix<double, 10, 10> m = Eigen::Matrix<double, 10, 10>::Zero();
+  const double wf = 2 * M_PI * 1000;
+  Eigen::Matrix<double, 10, 1> d = Eigen::Matrix<double, 10, 1>::Ones();
+  for (int i = 0; i < kModes; ++i) {
+    const double w = 2 * M_PI * kModeHz[i];
+    m(2 * i, 2 * i + 1) = 1;
+    m(2 * i + 1, 2 * i) = -w * w;
+    m(2 * i + 1, 2 * i + 1) = -2 * 0.01 * w;
+    m(2 * i + 1, 8) = w * w;  // force = sin state
+    d(2 * i + 1) = 1 / w;
+  }
+  m(8, 9) = wf;   // s' = ωf c
+  m(9, 8) = -wf;  // c' = −ωf s
+  const Eigen::Matrix<double, 10, 10> scaled = d.asDiagonal() * m * 1e-6 * d.cwiseInverse().asDiagonal();
+  const Eigen::Matrix<double, 10, 10> e =
+      d.cwiseInverse().asDiagonal() * Eigen::Matrix<double, 10, 10>(scaled.exp()) * d.asDiagonal();
+  std::vector<double> phi(100);
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) phi[static_cast<std::size_t>(i * 10 + j)] = e(i, j);
+  }
+  return phi;
+}
+
+/// The hand-written exact loop of bench/peers/cpp/w3.cpp: 10 001 mat-vecs.
+void w3_hand_exact(const std::vector<double>& phi, std::vector<double>& y_out) {
+  double z[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1}, zn[10];
+  y_out.assign(10001, 0.0);
+  for (int k = 1; k <= 10000; ++k) {
+    for (int i = 0; i < 10; ++i) {
+      double sum = 0;
+      for (int j = 0; j < 10; ++j) sum += phi[static_cast<std::size_t>(i * 10 + j)] * z[j];
+      zn[i] = sum;
+    }
+    std::copy(zn, zn + 10, z);
+    y_out[static_cast<std::size_t>(k)] = z[0] + z[2] + z[4] + z[6];
+  }
+}
+
+/// Largest |y − y_exact| relative to max |y_exact| (the "acc." of RESULTS.md).
+double relative_error(const std::vector<double>& y, const std::vector<double>& exact) {
+  double e = 0, peak = 0;
+  for (std::size_t k = 0; k < exact.size() && k < y.size(); ++k) {
+    e = std::max(e, std::abs(y[k] - exact[k]));
+    peak = std::max(peak, std::abs(exact[k]));
+  }
+  return y.size() == exact.size() ? e / peak : std::numeric_limits<double>::infinity();
+}
+
+std::vector<double> logged_column(const std::string& file, const std::string& dataset) {
+  return Hdf5Reader(file).read(dataset).column(0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -338,13 +398,32 @@ int main(int argc, char** argv) {
               1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, 1e3 * hr);
 
   // W3 -----------------------------------------------------------------------------------------
-  std::vector<double> y, hand_dp5;
-  for (int r = 0; r < reps; ++r) hand_dp5.push_back(time_it([&] { w3_hand_dp5(y); }));
-  const EngineTiming w3 = engine_run(w3_scenario(), out, reps);
-  const double hd = median(hand_dp5);
-  std::printf("W3 time_ms=%.3f ratio_same=%.2f whole_run_ms=%.2f  (ERKStep DP5(4), stops at every "
-              "1 µs log time; without the HDF5 file %.3f ms; hand DP5 %.3f ms)\n",
-              1e3 * w3.simulate, w3.simulate / hd, 1e3 * w3.whole, 1e3 * w3.no_log, 1e3 * hd);
+  const std::vector<double> phi = w3_transition();
+  std::vector<double> y, y_exact, hand_dp5, hand_w3_exact;
+  w3_hand_exact(phi, y_exact);
+  for (int r = 0; r < reps; ++r) {
+    hand_dp5.push_back(time_it([&] { w3_hand_dp5(y); }));
+    hand_w3_exact.push_back(time_it([&] { w3_hand_exact(phi, y); }));
+  }
+  w3_hand_dp5(y);
+  const double hand_dp5_error = relative_error(y, y_exact);
+  const double hd = median(hand_dp5), hx = median(hand_w3_exact);
+  const auto w3_line = [&](const char* label, const std::string& solver, const char* what) {
+    const EngineTiming w3 = engine_run(w3_scenario(solver), out, reps);
+    const double error = relative_error(logged_column(out, "/signals/plant/y"), y_exact);
+    std::printf("%s time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  (%s; "
+                "max error %.1e of the peak; %ld steps, %ld RHS evaluations, %ld of %ld rows "
+                "from dense output; without the HDF5 file %.3f ms)\n",
+                label, 1e3 * w3.simulate, w3.simulate / hd, w3.simulate / hx, 1e3 * w3.whole, what,
+                error, w3.stats.solver.steps, w3.stats.solver.rhs_evals, w3.stats.dense_rows,
+                w3.stats.logged_rows, 1e3 * w3.no_log);
+  };
+  w3_line("W3", "method = \"erk\"", "ERKStep DP5(4), rows from its dense output");
+  w3_line("W3-stops", "method = \"erk\"\ndense_output = false",
+          "ERKStep DP5(4), a solver stop at every 1 µs log time");
+  std::printf("   hand-written: DP5(4) with a stop at every log time %.3f ms (max error %.1e), "
+              "exact 10-state transition %.3f ms\n",
+              1e3 * hd, hand_dp5_error, 1e3 * hx);
   std::filesystem::remove(out);
   return 0;
 }

@@ -157,7 +157,7 @@ class KilledRun(TempDirTest):
         pzutil.need_cli(self)
         sc = self.path("long.toml")
         with open(QUICKSTART) as f:
-            text = f.read().replace("t_end = 0.2 ", "t_end = 60.0")
+            text = f.read().replace("t_end = 0.2 ", "t_end = 1e5")  # far longer than the test waits
         with open(sc, "w") as f:
             f.write(text)
         out = self.path("long.h5")
