@@ -129,18 +129,17 @@ double rms_of(const RunRecord& r) {
 }
 
 struct SweepTiming {
-  double total = 0;     ///< plan_sweep + run_sweep, s
-  double simulate = 0;  ///< the runs' own Simulator::run times, summed, s
+  double total = 0;  ///< plan_sweep + run_sweep, s
   double rms_first = 0, rms_last = 0;
   std::size_t reused = 0;
   bool ok = true;
 };
 
 SweepTiming engine_sweep(const std::string& text, const std::string& out, int threads,
-                         bool reuse) {
+                         bool reuse, const std::vector<std::string>& sets = {}) {
   SweepTiming t;
   const auto t0 = Clock::now();
-  const SweepPlan plan = plan_sweep(text, "w2.toml");
+  const SweepPlan plan = plan_sweep(text, "w2.toml", sets);
   SweepOptions opt;
   opt.output = out;
   opt.threads = threads;
@@ -148,10 +147,7 @@ SweepTiming engine_sweep(const std::string& text, const std::string& out, int th
   opt.reuse_diagrams = reuse;
   const SweepOutcome o = run_sweep(plan, opt);
   t.total = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (const auto& r : o.runs) {
-    t.simulate += r.wall_time;
-    t.ok = t.ok && r.status == RunStatus::kCompleted;
-  }
+  for (const auto& r : o.runs) t.ok = t.ok && r.status == RunStatus::kCompleted;
   t.rms_first = rms_of(o.runs.front());
   t.rms_last = rms_of(o.runs.back());
   t.reused = o.reused_runs;
@@ -175,6 +171,9 @@ void run_w2(int reps) {
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "w2.h5").string();
 
+  // The setup of a run — everything but simulating — measured as the time per run of the same
+  // sweep cut to one sample period (two instants), on one thread.
+  const std::vector<std::string> one_sample = {"simulation.t_end=5e-05"};
   std::vector<double> hand, one, two, rebuild, setup_kept, setup_built;
   double hand_first = 0, hand_last = 0;
   SweepTiming last;
@@ -188,12 +187,12 @@ void run_w2(int reps) {
     hand.push_back(std::chrono::duration<double>(Clock::now() - h0).count());
     last = engine_sweep(text, out, 1, true);
     one.push_back(last.total);
-    setup_kept.push_back((last.total - last.simulate) / kRuns);
     const SweepTiming t2 = engine_sweep(text, out, 2, true);
     two.push_back(t2.total);
     const SweepTiming tb = engine_sweep(text, out, 1, false);
     rebuild.push_back(tb.total);
-    setup_built.push_back((tb.total - tb.simulate) / kRuns);
+    setup_kept.push_back(engine_sweep(text, out, 1, true, one_sample).total / kRuns);
+    setup_built.push_back(engine_sweep(text, out, 1, false, one_sample).total / kRuns);
     if (!last.ok || !t2.ok || !tb.ok) std::fprintf(stderr, "W2: warning: some runs did not complete\n");
   }
   std::filesystem::remove_all(dir);
@@ -201,11 +200,12 @@ void run_w2(int reps) {
   const double t1 = median(one), t2 = median(two), th = median(hand), tb = median(rebuild);
   std::printf("W2 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f speedup_2threads=%.2f  "
               "(%d runs, metrics only: 1 thread %.3f s, 2 threads %.3f s, hand loop %.3f s = "
-              "%.3f ms per copy; setup per run %.1f us with the kept diagram (%zu of %d runs "
-              "reused it), %.1f us parsing and building every run (%.3f s on 1 thread); "
+              "%.3f ms per copy; without reuse 1 thread %.3f s; setup per run (the sweep cut "
+              "to one sample) %.1f us with the kept diagram (%zu of %d runs reused it), %.1f us "
+              "parsing and building every run; "
               "RMS(e) first %.6e, last %.6e m)\n",
               1e3 * t1 / kRuns, t1 / th, t1 / th, t1 / t2, kRuns, t1, t2, th, 1e3 * th / kRuns,
-              1e6 * median(setup_kept), last.reused, kRuns, 1e6 * median(setup_built), tb,
+              tb, 1e6 * median(setup_kept), last.reused, kRuns, 1e6 * median(setup_built),
               last.rms_first, last.rms_last);
   if (!close_to(last.rms_first, kRmsFirst) || !close_to(last.rms_last, kRmsLast)) {
     std::printf("W2: warning: RMS(e) of the engine (%.7e, %.7e) is not the reference (%.7e, "
