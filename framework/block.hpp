@@ -164,6 +164,16 @@ class Block {
     (void)a; (void)b;
     return false;
   }
+  /// Sources whose outputs solve a linear autonomous system (a sine, a ramp): writes S (k×k)
+  /// and H (outputs flattened in port order × k) with y(t) = H z(t), dz/dt = S z, and returns
+  /// true. A linear block fed by such a source is then still advanced exactly, together with
+  /// z (the generator's state joins the exponential), instead of being integrated.
+  virtual bool linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const {
+    (void)s; (void)h;
+    return false;
+  }
+  /// A linear generator's state z(t), k values, in closed form (no drift over a long run).
+  virtual void generator_state(double t, double* z) const { (void)t; (void)z; }
 
   // ---- Introspection used by the engine and the loader. ----
 

@@ -330,36 +330,54 @@ void Simulator::mark_needed_outputs(const std::vector<std::pair<int, int>>& logg
 }
 
 void Simulator::select_exact_blocks() {
-  // A linear block is advanced exactly when every input is held between instants (no driver
-  // varies continuously) and nothing integrated or root-found reads its output inside an
-  // interval. When something needs the solver's own steps (a memory block fed continuously,
-  // logging every step), the exact blocks' values would be stale there: then exactness is
-  // kept only if no state is left to integrate, so that there are no solver steps at all.
+  // A linear block is advanced exactly when every input is held between instants or comes
+  // straight from a linear generator (a sine source: its state joins the exponential), and
+  // nothing integrated or root-found reads its output inside an interval. When something needs
+  // the solver's own steps (a memory block fed continuously, logging every step), the exact
+  // blocks' values would be stale there: then exactness is kept only if no state is left to
+  // integrate, so that there are no solver steps at all.
   const auto& nodes = diagram_.nodes();
   const auto in_list = [](const std::vector<int>& list, int v) {
     return std::find(list.begin(), list.end(), v) != list.end();
   };
   std::vector<int> exact, integrated;
+  std::vector<std::vector<ExactLinearStep::InputSource>> sources;
   for (int v : diagram_.state_blocks()) {
     Block& b = diagram_.block(v);
+    const auto& node = nodes[static_cast<std::size_t>(v)];
     bool ok = settings_.exact_linear && settings_.method != "mri" &&
               b.zero_crossing_count() == 0 && !in_list(diagram_.rhs_outputs(), v) &&
               !in_list(diagram_.root_outputs(), v);
+    std::vector<ExactLinearStep::InputSource> src(b.inputs().size());
     for (std::size_t p = 0; ok && p < b.inputs().size(); ++p) {
-      const int driver = nodes[static_cast<std::size_t>(v)].drivers[p];
-      ok = nodes[static_cast<std::size_t>(driver)].rate.kind != SignalRate::Kind::kContinuous;
+      const auto& driver = nodes[static_cast<std::size_t>(node.drivers[p])];
+      if (driver.rate.kind != SignalRate::Kind::kContinuous) continue;
+      Eigen::MatrixXd s, h;
+      ok = driver.block->linear_generator(&s, &h);
+      if (!ok) break;
+      src[p].generator = driver.block.get();
+      for (int q = 0; q < node.driver_ports[p]; ++q) {
+        src[p].first_row += driver.block->outputs()[static_cast<std::size_t>(q)].width;
+      }
     }
     Eigen::MatrixXd a, bm;
-    (ok && b.linear_dynamics(&a, &bm) ? exact : integrated).push_back(v);
+    if (ok && b.linear_dynamics(&a, &bm)) {
+      exact.push_back(v);
+      sources.push_back(std::move(src));
+    } else {
+      integrated.push_back(v);
+    }
   }
   if (one_step_ && !integrated.empty()) {
     integrated = diagram_.state_blocks();
     exact.clear();
+    sources.clear();
   }
   integrated_blocks_ = integrated;
   exact_blocks_ = exact;
-  for (int v : exact_blocks_) {
-    exact_steps_.push_back(std::make_unique<ExactLinearStep>(diagram_.block(v)));
+  for (std::size_t k = 0; k < exact_blocks_.size(); ++k) {
+    exact_steps_.push_back(
+        std::make_unique<ExactLinearStep>(diagram_.block(exact_blocks_[k]), sources[k]));
   }
 }
 
@@ -670,7 +688,8 @@ void Simulator::advance_to(std::int64_t from_tick, std::int64_t stop_tick) {
   if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
   const std::int64_t interval_ticks = stop_tick - from_tick;
   const double seconds = time_base_.seconds(interval_ticks);
-  for (auto& step : exact_steps_) step->advance(x_.data(), interval_ticks, seconds);
+  const double t_start = time_base_.seconds(from_tick);
+  for (auto& step : exact_steps_) step->advance(x_.data(), interval_ticks, seconds, t_start);
   if (integrator_) integrator_->reset(t_stop, x_.data());
 }
 
@@ -690,7 +709,8 @@ void Simulator::log_dense(std::int64_t from_tick, std::int64_t stop_tick, double
     integrator_->interpolate(t, dense_x_.data());
     const std::int64_t offset = axis.next - from_tick;
     for (auto& step : exact_steps_) {
-      step->advance(dense_x_.data(), offset, time_base_.seconds(offset));
+      step->advance(dense_x_.data(), offset, time_base_.seconds(offset),
+                    time_base_.seconds(from_tick));
     }
     const Context ctx{t, dense_x_.data(), false};
     evaluate(diagram_.continuous_outputs(), ctx);

@@ -1,18 +1,114 @@
 #include "framework/exact_step.hpp"
 
+#include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
+
+#include "framework/error.hpp"
 
 namespace piezosim {
 
-ExactLinearStep::ExactLinearStep(Block& block) : block_(block) {
-  block_.linear_dynamics(&a_, &b_);
-  n_ = static_cast<int>(a_.rows());
-  m_ = static_cast<int>(b_.cols());
-  xu_.assign(static_cast<std::size_t>(n_ + m_), 0.0);
-  for (const auto& port : block_.inputs()) {
-    for (int i = 0; i < port.width; ++i) u_sources_.push_back(port.data + i);
+ExactLinearStep::ExactLinearStep(Block& block, const std::vector<InputSource>& sources)
+    : block_(block) {
+  Eigen::MatrixXd a, b;
+  block_.linear_dynamics(&a, &b);
+  n_ = static_cast<int>(a.rows());
+  const auto& inputs = block_.inputs();
+  const auto source = [&](std::size_t p) {
+    return p < sources.size() ? sources[p] : InputSource{};
+  };
+  // Layout of the augmented vector: x, then each generator's z, then the held entries.
+  int z_total = 0;
+  for (std::size_t p = 0; p < inputs.size(); ++p) {
+    const Block* g = source(p).generator;
+    if (g == nullptr) continue;
+    bool seen = false;
+    for (const auto& known : generators_) seen = seen || known.block == g;
+    if (seen) continue;
+    Eigen::MatrixXd s, h;
+    g->linear_generator(&s, &h);
+    generators_.push_back(Generator{g, n_ + z_total, static_cast<int>(s.rows())});
+    z_total += static_cast<int>(s.rows());
   }
+  int held = 0;
+  for (std::size_t p = 0; p < inputs.size(); ++p) {
+    if (source(p).generator == nullptr) held += inputs[p].width;
+  }
+  cols_ = n_ + z_total + held;
+  augmented_ = Eigen::MatrixXd::Zero(cols_, cols_);
+  augmented_.topLeftCorner(n_, n_) = a;
+  int column = 0;       // of B
+  int held_index = 0;   // among the held entries
+  for (std::size_t p = 0; p < inputs.size(); ++p) {
+    const int width = inputs[p].width;
+    const InputSource src = source(p);
+    if (src.generator == nullptr) {
+      for (int i = 0; i < width; ++i) {
+        augmented_.block(0, n_ + z_total + held_index, n_, 1) = b.col(column + i);
+        u_sources_.push_back(inputs[p].data + i);
+        ++held_index;
+      }
+    } else {
+      const Generator* gen = nullptr;
+      for (const auto& g : generators_) {
+        if (g.block == src.generator) gen = &g;
+      }
+      Eigen::MatrixXd s, h;
+      src.generator->linear_generator(&s, &h);
+      if (src.first_row + width > h.rows()) {
+        throw Error("ExactLinearStep: generator '" + src.generator->name() + "' has " +
+                    std::to_string(h.rows()) + " output rows, port needs " +
+                    std::to_string(src.first_row + width));
+      }
+      // u_p = H_p z enters as B_p H_p z; the generator's own block row is S.
+      augmented_.block(0, gen->offset, n_, gen->size) +=
+          b.middleCols(column, width) * h.middleRows(src.first_row, width);
+      augmented_.block(gen->offset, gen->offset, gen->size, gen->size) = s;
+    }
+    column += width;
+  }
+  xu_.assign(static_cast<std::size_t>(cols_), 0.0);
 }
+
+namespace {
+
+/// e^M through a diagonal similarity D M D⁻¹ with powers of two that equalise each row's and
+/// column's off-diagonal norms (Parlett–Reinsch balancing, as LAPACK's gebal). Plant matrices
+/// mix entries of 1 and ωn² ~ 1e7 — with a generator's coupling, ωn²·Aω² ~ 1e13 — and
+/// scaling-and-squaring on the raw matrix loses digits to that spread (a sine's ddy fed to a
+/// 2.7 krad/s stage: 6e-8 relative instead of 1e-13). Powers of two scale without rounding.
+Eigen::MatrixXd balanced_exp(Eigen::MatrixXd m) {
+  const Eigen::Index n = m.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0, r = 0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(m(j, i));
+        r += std::abs(m(i, j));
+      }
+      if (c == 0 || r == 0) continue;
+      double f = 1;
+      const double total = c + r;
+      while (c < r / 2) { c *= 2; r /= 2; f *= 2; }
+      while (c >= r * 2) { c /= 2; r *= 2; f /= 2; }
+      if ((c + r) < 0.95 * total) {
+        changed = true;
+        d(i) *= f;
+        m.row(i) /= f;
+        m.col(i) *= f;
+      }
+    }
+  }
+  Eigen::MatrixXd e = m.exp();  // e^{D⁻¹ M D} with the D accumulated above
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) e(i, j) *= d(i) / d(j);
+  }
+  return e;
+}
+
+}  // namespace
 
 const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t ticks,
                                                                double seconds) {
@@ -22,13 +118,10 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
       return cache_[k];
     }
   }
-  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n_ + m_, n_ + m_);
-  augmented.topLeftCorner(n_, n_) = a_ * seconds;
-  augmented.topRightCorner(n_, m_) = b_ * seconds;
-  const Eigen::MatrixXd e = augmented.exp();  // [Φ Γ; 0 I]
-  Transition tr{ticks, std::vector<double>(static_cast<std::size_t>(n_ * (n_ + m_)))};
+  const Eigen::MatrixXd e = balanced_exp(augmented_ * seconds);
+  Transition tr{ticks, std::vector<double>(static_cast<std::size_t>(n_ * cols_))};
   for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < n_ + m_; ++j) tr.phi_gamma[static_cast<std::size_t>(i * (n_ + m_) + j)] = e(i, j);
+    for (int j = 0; j < cols_; ++j) tr.rows[static_cast<std::size_t>(i * cols_ + j)] = e(i, j);
   }
   cache_.push_back(std::move(tr));
   last_ = cache_.size() - 1;
@@ -37,40 +130,44 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
 
 namespace {
 
-/// state = [Φ Γ]·xu for compile-time sizes: fully unrolled.
+/// state = rows·xu for compile-time sizes: fully unrolled.
 template <int N, int Cols>
-void multiply_fixed(const double* phi_gamma, const double* xu, double* state) {
+void multiply_fixed(const double* rows, const double* xu, double* state) {
   for (int i = 0; i < N; ++i) {
     double sum = 0.0;
-    for (int j = 0; j < Cols; ++j) sum += phi_gamma[i * Cols + j] * xu[j];
+    for (int j = 0; j < Cols; ++j) sum += rows[i * Cols + j] * xu[j];
     state[i] = sum;
   }
 }
 
-void multiply(int n, int cols, const double* phi_gamma, const double* xu, double* state) {
+void multiply(int n, int cols, const double* rows, const double* xu, double* state) {
   // The shapes of the plant blocks (1–4 states, 1–2 inputs) get unrolled kernels.
   switch (n < 16 && cols < 16 ? n * 16 + cols : -1) {
-    case 1 * 16 + 2: return multiply_fixed<1, 2>(phi_gamma, xu, state);
-    case 2 * 16 + 3: return multiply_fixed<2, 3>(phi_gamma, xu, state);
-    case 2 * 16 + 4: return multiply_fixed<2, 4>(phi_gamma, xu, state);
-    case 3 * 16 + 4: return multiply_fixed<3, 4>(phi_gamma, xu, state);
-    case 4 * 16 + 5: return multiply_fixed<4, 5>(phi_gamma, xu, state);
+    case 1 * 16 + 2: return multiply_fixed<1, 2>(rows, xu, state);
+    case 2 * 16 + 3: return multiply_fixed<2, 3>(rows, xu, state);
+    case 2 * 16 + 4: return multiply_fixed<2, 4>(rows, xu, state);
+    case 3 * 16 + 4: return multiply_fixed<3, 4>(rows, xu, state);
+    case 4 * 16 + 5: return multiply_fixed<4, 5>(rows, xu, state);
     default: break;
   }
   for (int i = 0; i < n; ++i) {
     double sum = 0.0;
-    for (int j = 0; j < cols; ++j) sum += phi_gamma[i * cols + j] * xu[j];
+    for (int j = 0; j < cols; ++j) sum += rows[i * cols + j] * xu[j];
     state[i] = sum;
   }
 }
 
 }  // namespace
 
-void ExactLinearStep::apply(const Transition& tr, double* state) {
+void ExactLinearStep::apply(const Transition& tr, double* state, double t_start) {
   double* xu = xu_.data();
   for (int i = 0; i < n_; ++i) xu[i] = state[i];
-  for (int i = 0; i < m_; ++i) xu[n_ + i] = *u_sources_[static_cast<std::size_t>(i)];
-  multiply(n_, n_ + m_, tr.phi_gamma.data(), xu, state);
+  for (const auto& g : generators_) g.block->generator_state(t_start, xu + g.offset);
+  const int held_from = cols_ - static_cast<int>(u_sources_.size());
+  for (std::size_t i = 0; i < u_sources_.size(); ++i) {
+    xu[held_from + static_cast<int>(i)] = *u_sources_[i];
+  }
+  multiply(n_, cols_, tr.rows.data(), xu, state);
 }
 
 }  // namespace piezosim

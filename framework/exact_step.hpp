@@ -3,11 +3,18 @@
 // Where every input u of a block with dx/dt = A x + B u is held between two instants, its state
 // after an interval T is exactly
 //     x(t + T) = Φ(T) x(t) + Γ(T) u,   Φ = e^{AT},  Γ = ∫₀ᵀ e^{Aτ} dτ B,
-// both read off one matrix exponential, exp([A B; 0 0]·T) = [Φ Γ; 0 I] (Van Loan). A run has
-// few distinct interval lengths (the sample period, the gaps between rates), so the pairs are
-// cached per interval length in ticks; advancing is then one small matrix-vector product with
-// [Φ Γ] on [x; u], written out as plain loops: at the sizes of plants (2–10 states) Eigen's
-// dynamic-size kernels cost more in dispatch than in arithmetic.
+// both read off one matrix exponential, exp([A B; 0 0]·T) = [Φ Γ; 0 I] (Van Loan).
+//
+// An input driven by a linear generator (Block::linear_generator: u = H z, dz/dt = S z — a sine
+// source) is not held but is just as exact: z joins the state,
+//     d/dt [x; z; u_h] = [A  B_g H  B_h; 0  S  0; 0  0  0] [x; z; u_h],
+// and the top block row of its exponential, [Φ Γ_z Γ_h], maps [x(t); z(t); u_h] to x(t + T),
+// with z(t) taken from the generator's closed form at the start of each interval.
+//
+// A run has few distinct interval lengths (the sample period, the gaps between rates), so the
+// rows are cached per interval length in ticks; advancing is then one small matrix-vector
+// product, written out as plain loops: at the sizes of plants (2–10 states) Eigen's dynamic-size
+// kernels cost more in dispatch than in arithmetic.
 #pragma once
 
 #include <Eigen/Dense>
@@ -20,17 +27,25 @@ namespace piezosim {
 
 class ExactLinearStep {
  public:
+  /// What drives one input port of the block.
+  struct InputSource {
+    const Block* generator = nullptr;  ///< null: the port is held between instants
+    int first_row = 0;                 ///< generator: the port's first row of its H
+  };
+
   /// `block` must return true from linear_dynamics(); its inputs' widths must be final.
-  explicit ExactLinearStep(Block& block);
+  /// `sources` (one per input port, or empty = all held) names the ports fed by generators.
+  explicit ExactLinearStep(Block& block, const std::vector<InputSource>& sources = {});
 
   Block& block() const { return block_; }
   int state_size() const { return n_; }
-  /// Advances the block's slice of `x` by `ticks` (= `seconds`) with the inputs it holds now.
-  void advance(double* x, std::int64_t ticks, double seconds) {
+  /// Advances the block's slice of `x` by `ticks` (= `seconds`) from time `t_start`, with the
+  /// inputs it holds now.
+  void advance(double* x, std::int64_t ticks, double seconds, double t_start) {
     const Transition& tr = last_ < cache_.size() && cache_[last_].ticks == ticks
                                ? cache_[last_]
                                : transition(ticks, seconds);
-    apply(tr, x + block_.state_offset());
+    apply(tr, x + block_.state_offset(), t_start);
   }
   /// Distinct interval lengths seen so far (each one matrix exponential).
   std::size_t cached_intervals() const { return cache_.size(); }
@@ -38,21 +53,26 @@ class ExactLinearStep {
  private:
   struct Transition {
     std::int64_t ticks;
-    std::vector<double> phi_gamma;  ///< n × (n + m), row-major: [Φ Γ]
+    std::vector<double> rows;  ///< n × cols_, row-major: [Φ Γ_z Γ_h]
   };
-  /// The cached pair for `ticks`, computed on first use.
+  struct Generator {
+    const Block* block;
+    int offset;  ///< of its z in the augmented vector
+    int size;    ///< k
+  };
+  /// The cached rows for `ticks`, computed on first use.
   const Transition& transition(std::int64_t ticks, double seconds);
-  void apply(const Transition& tr, double* state);
+  void apply(const Transition& tr, double* state, double t_start);
 
   Block& block_;
-  Eigen::MatrixXd a_;
-  Eigen::MatrixXd b_;
-  int n_ = 0;  ///< states
-  int m_ = 0;  ///< inputs, all ports flattened
+  Eigen::MatrixXd augmented_;  ///< the generator of the exponential, per second
+  int n_ = 0;                  ///< states
+  int cols_ = 0;               ///< n + Σ k + held inputs
+  std::vector<Generator> generators_;
   std::vector<Transition> cache_;
-  std::size_t last_ = 0;       ///< index of the transition used last
-  std::vector<double> xu_;     ///< [x; u] of the step being taken
-  std::vector<const double*> u_sources_;  ///< where each entry of u is read, port by port
+  std::size_t last_ = 0;                  ///< index of the transition used last
+  std::vector<double> xu_;                ///< [x; z; u_h] of the step being taken
+  std::vector<const double*> u_sources_;  ///< where each held input entry is read
 };
 
 }  // namespace piezosim

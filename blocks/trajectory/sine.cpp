@@ -45,6 +45,25 @@ void SineTrajectory::output(const Context& ctx) {
   out(2)[0] = -amplitude_ * omega_ * omega_ * s;
 }
 
+bool SineTrajectory::linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const {
+  *s = Eigen::MatrixXd::Zero(3, 3);
+  (*s)(0, 1) = omega_;
+  (*s)(1, 0) = -omega_;
+  *h = Eigen::MatrixXd::Zero(3, 3);
+  (*h)(0, 0) = amplitude_;
+  (*h)(0, 2) = offset_;
+  (*h)(1, 1) = amplitude_ * omega_;
+  (*h)(2, 0) = -amplitude_ * omega_ * omega_;
+  return true;
+}
+
+void SineTrajectory::generator_state(double t, double* z) const {
+  const double arg = omega_ * t + phase_;
+  z[0] = std::sin(arg);
+  z[1] = std::cos(arg);
+  z[2] = 1.0;
+}
+
 }  // namespace piezosim::blocks
 
 PZ_REGISTER_BLOCK(piezosim::blocks::SineTrajectory);

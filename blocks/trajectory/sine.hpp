@@ -11,6 +11,10 @@ class SineTrajectory final : public Block {
   explicit SineTrajectory(const BlockArgs& args);
 
   void output(const Context& ctx) override;
+  /// z = [sin θ, cos θ, 1], θ = ωt + φ: S = [[0, ω, 0], [−ω, 0, 0], [0, 0, 0]];
+  /// y = A z₀ + offset z₂, dy = Aω z₁, ddy = −Aω² z₀.
+  bool linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const override;
+  void generator_state(double t, double* z) const override;
 
  private:
   double amplitude_;

@@ -418,9 +418,12 @@ int main(int argc, char** argv) {
                 error, w3.stats.solver.steps, w3.stats.solver.rhs_evals, w3.stats.dense_rows,
                 w3.stats.logged_rows, 1e3 * w3.no_log);
   };
-  w3_line("W3", "method = \"erk\"", "ERKStep DP5(4), rows from its dense output");
-  w3_line("W3-stops", "method = \"erk\"\ndense_output = false",
+  w3_line("W3", "method = \"erk\"\nexact_linear = false",
+          "ERKStep DP5(4), rows from its dense output");
+  w3_line("W3-stops", "method = \"erk\"\nexact_linear = false\ndense_output = false",
           "ERKStep DP5(4), a solver stop at every 1 µs log time");
+  w3_line("W3-exact", "method = \"erk\"",
+          "exact discretisation of the plant with the sine's generator state");
   std::printf("   hand-written: DP5(4) with a stop at every log time %.3f ms (max error %.1e), "
               "exact 10-state transition %.3f ms\n",
               1e3 * hd, hand_dp5_error, 1e3 * hx);

@@ -16,8 +16,8 @@ namespace {
 
 constexpr double kWn = 2700.0, kZeta = 0.3, kF = 100.0;
 
-/// A sine force on a second-order stage: the stage's input varies continuously, so the solver
-/// integrates it.
+/// A sine force on a second-order stage, integrated by the solver (exact_linear = false: it
+/// would otherwise be advanced exactly together with the sine's generator state).
 std::string forced_stage(const std::string& solver, const std::string& method = "erk") {
   return R"(
 [simulation]
@@ -26,6 +26,7 @@ t_end = 0.01
 method = ")" + method + R"("
 rtol = 1e-9
 atol = 1e-13
+exact_linear = false
 )" + solver + R"(
 [[block]]
 name = "force"
@@ -116,9 +117,31 @@ TEST_CASE("dense output: rows between instants match the exact solution, in fewe
 }
 
 TEST_CASE("dense output: a linear block advanced exactly is advanced to each log time") {
-  // 'held' sees a 1 kHz sample-and-hold: exact discretisation; 'stage' a continuous force:
-  // integrated. Rows every 0.1 ms fall between the hold's hits.
-  const std::string text = forced_stage("") + R"(
+  // 'held' sees a 1 kHz sample-and-hold: exact discretisation; 'stage' the force through a gain
+  // (continuous, not a linear generator): integrated. Rows every 0.01 ms fall between the hits.
+  const auto scenario = [](const std::string& dense) {
+    return R"(
+[simulation]
+t_end = 0.01
+[solver]
+method = "erk"
+rtol = 1e-9
+atol = 1e-13
+)" + dense + R"(
+[[block]]
+name = "force"
+type = "trajectory.sine"
+amplitude = 1.0
+frequency = 100.0
+[[block]]
+name = "g"
+type = "math.gain"
+gain = 1.0
+[[block]]
+name = "stage"
+type = "plant.second_order"
+wn = 2700.0
+zeta = 0.3
 [[block]]
 name = "adc"
 type = "daq.sample_hold"
@@ -128,26 +151,27 @@ name = "held"
 type = "plant.second_order"
 wn = 2700.0
 zeta = 0.3
+[connections]
+g.u = "force.y"
+stage.u = "g.y"
+adc.u = "force.y"
+held.u = "adc.y"
+[log]
+signals = ["stage.y", "held.y"]
+period = 1e-5
 )";
-  const auto connect = [](std::string s, const std::string& dense) {
-    s.replace(s.find("[connections]\n"), 14,
-              "[connections]\nadc.u = \"force.y\"\nheld.u = \"adc.y\"\n");
-    s.replace(s.find("signals = [\"stage.y\"]"), 21, "signals = [\"stage.y\", \"held.y\"]");
-    s.replace(s.find("atol = 1e-13\n"), 13, "atol = 1e-13\n" + dense);
-    return s;
   };
   testing::TempDir dir;
-  const std::string dense_text = connect(text, "");
   {
-    auto run = testing::run_text(dense_text);
+    auto run = testing::run_text(scenario(""));
     REQUIRE(run->result.status == RunResult::Status::kCompleted);
     const auto exact = run->simulator->exact_block_names();
     REQUIRE(exact.size() == 1);
     CHECK(exact[0] == "held");
   }
-  const Logged dense = run_logged(dense_text, dir, "dense.h5", "/signals/held/y");
-  const Logged stops = run_logged(connect(text, "dense_output = false\n"), dir, "stops.h5",
-                                  "/signals/held/y");
+  const Logged dense = run_logged(scenario(""), dir, "dense.h5", "/signals/held/y");
+  const Logged stops =
+      run_logged(scenario("dense_output = false\n"), dir, "stops.h5", "/signals/held/y");
   REQUIRE(dense.y.rows == stops.y.rows);
   CHECK(dense.stats.dense_rows > 900);
   // Both are exact discretisations, over different interval splits: equal to round-off of
