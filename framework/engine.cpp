@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "framework/registry.hpp"
@@ -57,20 +58,17 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-/// v − v is 0 for every finite v and NaN for ±inf and NaN: four independent sums of it tell
-/// whether anything is not finite without a branch per value.
+/// Whether no value is ±inf or NaN: those have every exponent bit set. An OR over integer
+/// tests has no dependency chain of floating-point latency and no branch per value.
 bool all_finite(const double* v, std::size_t n) {
-  double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    p0 += v[k] - v[k];
-    p1 += v[k + 1] - v[k + 1];
-    p2 += v[k + 2] - v[k + 2];
-    p3 += v[k + 3] - v[k + 3];
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  std::uint64_t bad = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint64_t bits;
+    std::memcpy(&bits, v + k, sizeof bits);
+    bad |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
   }
-  for (; k < n; ++k) p0 += v[k] - v[k];
-  const double p = (p0 + p1) + (p2 + p3);
-  return p == p;
+  return bad == 0;
 }
 
 class CollectingSink final : public MetricSink {
@@ -595,8 +593,7 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
   return plans_.back();
 }
 
-void Simulator::process_instant(std::int64_t tick) {
-  const double t = time_base_.seconds(tick);
+void Simulator::process_instant(std::int64_t tick, double t) {
   const double* x = integrator_ ? integrator_->state() : x_.data();
   const Context ctx{t, x, true};
   std::uint64_t hit_mask = 0;
@@ -669,8 +666,8 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   if (is_zero_crossing) integrator_->reset(t, x_.data());
 }
 
-void Simulator::advance_to(std::int64_t from_tick, std::int64_t stop_tick) {
-  const double t_stop = time_base_.seconds(stop_tick);
+void Simulator::advance_to(std::int64_t from_tick, double t_from, std::int64_t stop_tick,
+                           double t_stop) {
   if (integrator_) {
     while (integrator_->time() < t_stop) {
       // Dense logging asks for every step while a log time lies ahead in this interval, and
@@ -686,10 +683,9 @@ void Simulator::advance_to(std::int64_t from_tick, std::int64_t stop_tick) {
   }
   if (exact_steps_.empty()) return;
   if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
-  const std::int64_t interval_ticks = stop_tick - from_tick;
-  const double seconds = time_base_.seconds(interval_ticks);
-  const double t_start = time_base_.seconds(from_tick);
-  for (auto& step : exact_steps_) step->advance(x_.data(), interval_ticks, seconds, t_start);
+  for (auto& step : exact_steps_) {
+    step->advance(x_.data(), stop_tick - from_tick, time_base_, t_from);
+  }
   if (integrator_) integrator_->reset(t_stop, x_.data());
 }
 
@@ -709,8 +705,7 @@ void Simulator::log_dense(std::int64_t from_tick, std::int64_t stop_tick, double
     integrator_->interpolate(t, dense_x_.data());
     const std::int64_t offset = axis.next - from_tick;
     for (auto& step : exact_steps_) {
-      step->advance(dense_x_.data(), offset, time_base_.seconds(offset),
-                    time_base_.seconds(from_tick));
+      step->advance(dense_x_.data(), offset, time_base_, time_base_.seconds(from_tick));
     }
     const Context ctx{t, dense_x_.data(), false};
     evaluate(diagram_.continuous_outputs(), ctx);
@@ -807,7 +802,8 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
       solver_description_ += "; exact discretisation: " + names;
     }
     std::int64_t tick = 0;
-    process_instant(0);
+    double t = 0.0;
+    process_instant(0, 0.0);
     while (tick < end_tick_) {
       std::int64_t next = end_tick_;
       for (const auto& g : groups_) next = std::min(next, g->next);
@@ -823,10 +819,13 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
       for (std::int64_t s : extra_stops_) {
         if (s > tick) next = std::min(next, s);
       }
-      advance_to(tick, next);
-      process_instant(next);
+      // One tick-to-seconds division per instant, passed on to everything that needs it.
+      const double t_next = time_base_.seconds(next);
+      advance_to(tick, t, next, t_next);
+      process_instant(next, t_next);
       tick = next;
-      stats_.t_reached = time_base_.seconds(tick);
+      t = t_next;
+      stats_.t_reached = t;
       if ((stats_.instants & 255) == 0) {
         if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
           result.status = RunResult::Status::kInterrupted;

@@ -120,8 +120,8 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
   }
   const Eigen::MatrixXd e = balanced_exp(augmented_ * seconds);
   Transition tr{ticks, std::vector<double>(static_cast<std::size_t>(n_ * cols_))};
-  for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j < cols_; ++j) tr.rows[static_cast<std::size_t>(i * cols_ + j)] = e(i, j);
+  for (int j = 0; j < cols_; ++j) {
+    for (int i = 0; i < n_; ++i) tr.rows[static_cast<std::size_t>(j * n_ + i)] = e(i, j);
   }
   cache_.push_back(std::move(tr));
   last_ = cache_.size() - 1;
@@ -130,30 +130,35 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
 
 namespace {
 
-/// state = rows·xu for compile-time sizes: fully unrolled.
+// The rows [Φ Γ_z Γ_h] are stored column by column, so that state = Σⱼ column_j·xu_j runs
+// down contiguous columns: the compiler vectorises over the states.
+
+/// Compile-time sizes: fully unrolled.
 template <int N, int Cols>
-void multiply_fixed(const double* rows, const double* xu, double* state) {
-  for (int i = 0; i < N; ++i) {
-    double sum = 0.0;
-    for (int j = 0; j < Cols; ++j) sum += rows[i * Cols + j] * xu[j];
-    state[i] = sum;
+void multiply_fixed(const double* columns, const double* xu, double* state) {
+  double sum[N] = {};
+  for (int j = 0; j < Cols; ++j) {
+    for (int i = 0; i < N; ++i) sum[i] += columns[j * N + i] * xu[j];
   }
+  for (int i = 0; i < N; ++i) state[i] = sum[i];
 }
 
-void multiply(int n, int cols, const double* rows, const double* xu, double* state) {
+void multiply(int n, int cols, const double* __restrict columns, const double* __restrict xu,
+              double* __restrict state) {
   // The shapes of the plant blocks (1–4 states, 1–2 inputs) get unrolled kernels.
   switch (n < 16 && cols < 16 ? n * 16 + cols : -1) {
-    case 1 * 16 + 2: return multiply_fixed<1, 2>(rows, xu, state);
-    case 2 * 16 + 3: return multiply_fixed<2, 3>(rows, xu, state);
-    case 2 * 16 + 4: return multiply_fixed<2, 4>(rows, xu, state);
-    case 3 * 16 + 4: return multiply_fixed<3, 4>(rows, xu, state);
-    case 4 * 16 + 5: return multiply_fixed<4, 5>(rows, xu, state);
+    case 1 * 16 + 2: return multiply_fixed<1, 2>(columns, xu, state);
+    case 2 * 16 + 3: return multiply_fixed<2, 3>(columns, xu, state);
+    case 2 * 16 + 4: return multiply_fixed<2, 4>(columns, xu, state);
+    case 3 * 16 + 4: return multiply_fixed<3, 4>(columns, xu, state);
+    case 4 * 16 + 5: return multiply_fixed<4, 5>(columns, xu, state);
     default: break;
   }
-  for (int i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (int j = 0; j < cols; ++j) sum += rows[i * cols + j] * xu[j];
-    state[i] = sum;
+  for (int i = 0; i < n; ++i) state[i] = 0.0;
+  for (int j = 0; j < cols; ++j) {
+    const double* column = columns + static_cast<std::ptrdiff_t>(j) * n;
+    const double u = xu[j];
+    for (int i = 0; i < n; ++i) state[i] += column[i] * u;
   }
 }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/time_base.hpp"
 
 namespace piezosim {
 
@@ -39,12 +40,12 @@ class ExactLinearStep {
 
   Block& block() const { return block_; }
   int state_size() const { return n_; }
-  /// Advances the block's slice of `x` by `ticks` (= `seconds`) from time `t_start`, with the
-  /// inputs it holds now.
-  void advance(double* x, std::int64_t ticks, double seconds, double t_start) {
+  /// Advances the block's slice of `x` by `ticks` of `time_base` from time `t_start` (s), with
+  /// the inputs it holds now.
+  void advance(double* x, std::int64_t ticks, const TimeBase& time_base, double t_start) {
     const Transition& tr = last_ < cache_.size() && cache_[last_].ticks == ticks
                                ? cache_[last_]
-                               : transition(ticks, seconds);
+                               : transition(ticks, time_base.seconds(ticks));
     apply(tr, x + block_.state_offset(), t_start);
   }
   /// Distinct interval lengths seen so far (each one matrix exponential).
@@ -53,7 +54,7 @@ class ExactLinearStep {
  private:
   struct Transition {
     std::int64_t ticks;
-    std::vector<double> rows;  ///< n × cols_, row-major: [Φ Γ_z Γ_h]
+    std::vector<double> rows;  ///< n × cols_, column-major: [Φ Γ_z Γ_h]
   };
   struct Generator {
     const Block* block;

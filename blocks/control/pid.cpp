@@ -48,6 +48,8 @@ Pid::Pid(const BlockArgs& args)
       u_min_(args.params->number("u_min")),
       u_max_(args.params->number("u_max")),
       trapezoidal_(args.params->string("discretisation") == "trapezoidal") {
+  inverse_period_ = 1.0 / period_;
+  inverse_tau_period_ = 1.0 / (tau_ + period_);
   if (!(u_min_ <= u_max_)) {
     throw ParameterError("u_min", "must be <= `u_max`", "swap `u_min` and `u_max`");
   }
@@ -68,8 +70,9 @@ Pid::Step Pid::compute() const {
   Step s{};
   s.error = in(kR)[0] - in(kY)[0];
   const double increment = trapezoidal_ ? period_ * (s.error + error_) * 0.5 : period_ * s.error;
-  s.derivative = tau_ > 0.0 ? (tau_ * derivative_ + s.error - error_) / (tau_ + period_)
-                            : (s.error - error_) / period_;
+  // Reciprocals precomputed: a division would sit on the path from e to u of every hit.
+  s.derivative = tau_ > 0.0 ? (tau_ * derivative_ + s.error - error_) * inverse_tau_period_
+                            : (s.error - error_) * inverse_period_;
   s.integral = integral_ + increment;
   const double u = kp_ * s.error + ki_ * s.integral + kd_ * s.derivative;
   // Clamping anti-windup: integrating would only drive a saturated output further, so the

@@ -53,6 +53,14 @@ void Sum::output(const Context& ctx) {
   double* y = out(0);
   const int width = out_width(0);
   const double* u0 = in(0);
+  if (width == 1) {
+    // Scalars, the common case: one register, no reload of y after each store (it may alias
+    // an input as far as the compiler knows). Same operations in the same order as below.
+    double sum = signs_[0] * u0[0];
+    for (std::size_t i = 1; i < signs_.size(); ++i) sum += signs_[i] * in(static_cast<int>(i))[0];
+    y[0] = sum;
+    return;
+  }
   for (int j = 0; j < width; ++j) y[j] = signs_[0] * u0[j];
   for (std::size_t i = 1; i < signs_.size(); ++i) {
     const double* u = in(static_cast<int>(i));
