@@ -5,7 +5,7 @@
 // time per run (median), ratio to the hand-written loop with the same integration, ratio to the
 // hand-written exact loop. Not a test: machines are noisy; quote medians.
 //
-//   piezosim-bench [repetitions=15]
+//   piezosim-bench [repetitions=15]   (W2, 1000 runs per repetition, uses a third of them)
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 
@@ -28,6 +28,7 @@
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/hdf5_reader.hpp"
+#include "tests/benchmarks/bench_w2.hpp"
 
 namespace {
 
@@ -396,6 +397,9 @@ int main(int argc, char** argv) {
               1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
   std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; hand RK4 %.3f ms)\n",
               1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, 1e3 * hr);
+
+  // W2 (bench_w2.cpp): W1 × 1000 over kp as a sweep, 1 and 2 threads ---------------------------
+  run_w2(std::max(3, reps / 3));
 
   // W3 -----------------------------------------------------------------------------------------
   const std::vector<double> phi = w3_transition();
