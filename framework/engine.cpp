@@ -299,8 +299,8 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     }
     axis->signals.push_back(LogAxis::Entry{v, p});
   }
-  mark_needed_outputs(selected);
   select_exact_blocks();
+  mark_needed_outputs(selected);
   if (log.mode != LogSpec::Mode::kPeriod) {
     // Window edges are instants of their own, so that the first and last rows of a
     // continuous log fall exactly on t_from and t_to.
@@ -316,9 +316,20 @@ void Simulator::mark_needed_outputs(const std::vector<std::pair<int, int>>& logg
   for (const auto& node : nodes) {
     for (auto& port : node.block->mutable_outputs()) port.needed = false;
   }
-  for (const auto& node : nodes) {
+  const auto exact = [&](int v) {
+    return std::find(exact_blocks_.begin(), exact_blocks_.end(), v) != exact_blocks_.end();
+  };
+  for (int v = 0; v < diagram_.size(); ++v) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
     for (std::size_t p = 0; p < node.drivers.size(); ++p) {
-      Block& driver = *nodes[static_cast<std::size_t>(node.drivers[p])].block;
+      const auto& driver_node = nodes[static_cast<std::size_t>(node.drivers[p])];
+      // An exact block takes a continuous input from its generator's state, not the port; it
+      // reads the port only if its output depends on the input directly.
+      if (exact(v) && driver_node.rate.kind == SignalRate::Kind::kContinuous &&
+          !node.block->inputs()[p].feedthrough) {
+        continue;
+      }
+      Block& driver = *driver_node.block;
       driver.mutable_outputs()[static_cast<std::size_t>(node.driver_ports[p])].needed = true;
     }
   }

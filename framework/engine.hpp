@@ -118,7 +118,8 @@ class Simulator final : private OdeProblem {
   void rhs(double t, const double* x, double* dxdt, Partition part) override;
   void roots(double t, const double* x, double* g) override;
 
-  /// OutputPort::needed: connected to an input, or logged.
+  /// OutputPort::needed: connected to an input that reads the port (not a generator input of
+  /// an exact block without feedthrough), or logged. After select_exact_blocks().
   void mark_needed_outputs(const std::vector<std::pair<int, int>>& logged);
   void select_exact_blocks();
   const InstantPlan& plan_for(std::uint64_t hit_mask, bool changed);

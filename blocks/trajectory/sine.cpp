@@ -37,6 +37,9 @@ namespace {
 }  // namespace
 
 void SineTrajectory::output(const Context& ctx) {
+  // Nothing reads the outputs when the only consumer is a plant advanced exactly with this
+  // sine's generator state: then the sine is not evaluated at all.
+  if (!output_needed(0) && !output_needed(1) && !output_needed(2)) return;
   const double arg = omega_ * ctx.t + phase_;
   const double s = std::sin(arg);
   out(0)[0] = offset_ + amplitude_ * s;

@@ -140,3 +140,25 @@ TEST_CASE("exact generator: through a gain the input is not a generator, and is 
   CHECK(tr.exact_blocks.empty());
   CHECK(tr.steps > 0);
 }
+
+TEST_CASE("exact generator: with feedthrough the plant still reads the sine's value") {
+  // plant.state_space of the same stage with D = 0.5: y = x + 0.5·u needs u at every instant,
+  // so the sine keeps being evaluated while its state drives the exponential.
+  std::string text = scenario("y", "method = \"erk\"");
+  const std::string stage = "type = \"plant.second_order\"\nwn = 2700.0\nzeta = 0.3";
+  text.replace(text.find(stage), stage.size(),
+               "type = \"plant.state_space\"\nA = [[0, 1], [-7290000.0, -1620.0]]\n"
+               "B = [[0], [7290000.0]]\nC = [[1, 0]]\nD = [[0.5]]");
+  const Trace tr = run_trace(text);
+  REQUIRE(tr.exact_blocks.size() == 1);
+  REQUIRE(tr.t.size() == 201);
+  double peak = 0, err = 0;
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    const double u = kAmp * std::sin(2 * M_PI * kF * tr.t[k] + kPhase) + kOffset;
+    const double exact = exact_y(tr.t[k], kAmp, 0, kOffset) + 0.5 * u;
+    peak = std::max(peak, std::abs(exact));
+    err = std::max(err, std::abs(tr.y[k] - exact));
+  }
+  CAPTURE(err / peak);
+  CHECK(err / peak < 1e-11);
+}
