@@ -386,17 +386,25 @@ int main(int argc, char** argv) {
     hand_rk4.push_back(time_it([&] { w1_hand<true>(d, kKp, log.data()); }));
   }
   const std::string out = temp_file("piezosim_bench.h5");
+  // The hand exact loop is the exact ZOH solution (golden.py's W1): the traces are compared to it.
+  std::vector<double> x_exact(kN);
+  w1_hand<false>(d, kKp, log.data());
+  for (int k = 0; k < kN; ++k) x_exact[static_cast<std::size_t>(k)] = log[static_cast<std::size_t>(3 * k)];
   const EngineTiming w1 = engine_run(w1_scenario("method = \"erk\""), out, reps);
+  const double w1_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const EngineTiming w1_rk4 =
       engine_run(w1_scenario("method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"), out, reps);
+  const double w1_rk4_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const double he = median(hand_exact), hr = median(hand_rk4);
   std::printf("W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
-              "(exact discretisation; without the HDF5 file %.3f ms = %.2f×; hand exact %.3f ms, "
-              "RMS(e) %.4e m)\n",
-              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole,
+              "(exact discretisation; max error %.1e of the peak; without the HDF5 file %.3f ms = "
+              "%.2f×; hand exact %.3f ms, RMS(e) %.4e m)\n",
+              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, w1_error,
               1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
-  std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; hand RK4 %.3f ms)\n",
-              1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, 1e3 * hr);
+  std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; max error %.1e; "
+              "hand RK4 %.3f ms)\n",
+              1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, w1_rk4_error,
+              1e3 * hr);
 
   // W2 (bench_w2.cpp): W1 × 1000 over kp as a sweep, 1 and 2 threads ---------------------------
   run_w2(std::max(3, reps / 3));
