@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <unistd.h>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
@@ -167,7 +168,9 @@ void run_w2(int reps) {
   for (std::size_t i = 0; i < plan.size(); ++i) kp.push_back(plan.spec.values[i][0].number);
   const Disc d = discretise();
   std::vector<double> log(3 * kN);
-  const auto dir = std::filesystem::temp_directory_path() / "piezosim_bench_w2";
+  // Per process: two benchmarks running at once must not share (and delete) one folder.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("piezosim_bench_w2_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "w2.h5").string();
 

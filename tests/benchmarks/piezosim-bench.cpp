@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <unistd.h>
 #include <functional>
 #include <limits>
 #include <string>
@@ -47,7 +48,9 @@ double time_it(const std::function<void()>& f) {
 }
 
 std::string temp_file(const char* name) {
-  return (std::filesystem::temp_directory_path() / name).string();
+  // Per process, so that two benchmarks running at once do not write one file.
+  return (std::filesystem::temp_directory_path() /
+          (std::to_string(::getpid()) + "_" + name)).string();
 }
 
 // ---------------------------------------------------------------------------------------------
