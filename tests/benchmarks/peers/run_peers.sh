@@ -73,7 +73,7 @@ pz_time() { # workload -> time_ms of the line starting with "<workload> ", or em
   awk -v w="$1" '$1 == w { for (i = 2; i <= NF; i++) if ($i ~ /^time_ms=/) { sub(/^time_ms=/, "", $i); print $i; exit } }' \
     "$OUT/piezosim-bench.txt"
 }
-PZ_W1="$(pz_time W1)" PZ_W2="$(pz_time W2)" PZ_W3="$(pz_time W3)"
+PZ_W1="$(pz_time W1)" PZ_W2="$(pz_time W2)" PZ_W3="$(pz_time W3)" PZ_W3X="$(pz_time W3-exact)"
 
 # ---- accuracy checker ----------------------------------------------------------------------
 CHECK=0
@@ -179,22 +179,23 @@ method_name() { # workload key -> description
 echo
 echo "== piezosim against the peers (medians; speed-up = peer time / piezosim time)"
 echo "   piezosim: W1 = simulate() of the engine with its HDF5 log, exact discretisation;"
-echo "   W3 = ERKStep DP5(4), rtol 1e-6, rows from dense output; W2 = time per run of the"
-echo "   1000-run sweep on 1 thread (so W2 rows are per copy)."
+echo "   W3 = ERKStep DP5(4), rtol 1e-6, rows from dense output (exact_linear = false);"
+echo "   W3-exact = the scenario's default: the plant advanced exactly with the sine's state;"
+echo "   W2 = time per run of the 1000-run sweep on 1 thread (so W2 rows are per copy)."
 row() { printf '%-8s %-42s %12s %13s %9s  %s\n' "$@"; }
 row workload "peer (method)" "peer ms" "piezosim ms" speed-up "peer accuracy"
 row -------- ------------------------------------------ ------------ ------------- --------- -------------
 rows=0
-for w in W1 W3 W2; do
-  case "$w" in W1) pz="$PZ_W1" ;; W2) pz="$PZ_W2" ;; W3) pz="$PZ_W3" ;; esac
+for w in W1 W3 W3-exact W2; do
+  case "$w" in W1) pz="$PZ_W1" ;; W2) pz="$PZ_W2" ;; W3) pz="$PZ_W3" ;; W3-exact) pz="$PZ_W3X" ;; esac
   while read -r _ rw key sec csv r1 r2; do
-    [[ "$rw" == "$w" ]] || continue
+    [[ "$rw" == "${w%-exact}" ]] || continue
     ms="$(awk -v s="$sec" 'BEGIN { printf "%.2f", s * 1e3 }')"
     if [[ -n "$pz" ]]; then
       sp="$(awk -v s="$sec" -v p="$pz" 'BEGIN { printf "%.1fx", s * 1e3 / p }')"
     else sp="n/a"; fi
     if [[ "$w" == W2 ]]; then w2_accuracy "${r1:-0}" "${r2:-0}"; label="$(method_name "$w" "$key"), per copy"
-    else accuracy "$w" "$csv"; label="$(method_name "$w" "$key")"; fi
+    else accuracy "${w%-exact}" "$csv"; label="$(method_name "${w%-exact}" "$key")"; fi
     row "$w" "$label" "$ms" "${pz:--}" "$sp" "$ACC"
     rows=$((rows + 1))
   done <"$RESULTS"
@@ -204,7 +205,7 @@ done
 [[ -n "$PZ_W3" ]] || echo "note: piezosim-bench printed no W3 line"
 [[ -n "$PZ_W2" ]] || echo "note: this piezosim-bench prints no W2 line, so W2 has no speed-up"
 [[ -z "$W2_NOTE" ]] || echo "note: $W2_NOTE"
-pz_acc="$(sed -n 's/^W1 .*RMS(e) \([^ )]*\).*/W1 RMS(e) = \1 m (golden 5.4342e-06 m)/p; s/^W3 .*max error \([^ ]*\) of the peak.*/W3 max error \1 of the peak/p' "$OUT/piezosim-bench.txt" | paste -sd ';' - | sed 's/;/; /g')"
+pz_acc="$(sed -n 's/^W1 .*RMS(e) \([^ )]*\).*/W1 RMS(e) = \1 m (golden 5.4342e-06 m)/p; s/^W3 .*max error \([^ ]*\) of the peak.*/W3 max error \1 of the peak/p; s/^W3-exact .*max error \([^ ]*\) of the peak.*/W3-exact max error \1 of the peak/p' "$OUT/piezosim-bench.txt" | paste -sd ';' - | sed 's/;/; /g')"
 [[ -z "$pz_acc" ]] || echo "piezosim accuracy (from piezosim-bench): $pz_acc"
 [[ -z "$KEEP" ]] || echo "traces and logs kept in $OUT"
 ((BENCH_RC == 0)) || { echo "run_peers: piezosim-bench failed (exit $BENCH_RC)"; exit 1; }
