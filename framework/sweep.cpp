@@ -939,6 +939,7 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
   m["sample_hits"] = MetaValue::of(static_cast<std::int64_t>(s.sample_hits));
   m["instants"] = MetaValue::of(static_cast<std::int64_t>(s.instants));
   m["logged_rows"] = MetaValue::of(static_cast<std::int64_t>(s.logged_rows));
+  m["dense_rows"] = MetaValue::of(static_cast<std::int64_t>(s.dense_rows));
   m["wall_time"] = MetaValue::of(s.wall_time);
   return m;
 }

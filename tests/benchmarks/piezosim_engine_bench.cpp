@@ -103,6 +103,8 @@ struct HandLoop {
     SUNContext ctx = nullptr;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     N_Vector y = N_VNew_Serial(2, ctx);
+    // The engine's vectors use fused operations (solvers/sundials_common.cpp): the same here.
+    check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
     double* x = N_VGetArrayPointer(y);
     x[0] = x[1] = 0.0;
     void* mem = ERKStepCreate(rhs, 0.0, y, ctx);

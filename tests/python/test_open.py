@@ -76,7 +76,7 @@ class OpenQuickstart(TempDirTest):
         self.assertEqual(self.run.scenario.connections["stage.u"], "pid.u")
         self.assertEqual(self.run.status, "completed")
         for k in ("steps", "rhs_evals", "failed_steps", "resets", "zero_crossings",
-                  "time_events", "sample_hits", "instants", "logged_rows", "wall_time"):
+                  "time_events", "sample_hits", "instants", "logged_rows", "dense_rows", "wall_time"):
             self.assertEqual(self.run.solver[k], meta[k], k)
         self.assertEqual(self.run.solver["solver_method"], "erk")
         self.assertEqual(self.run.t_end, 0.2)

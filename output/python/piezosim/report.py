@@ -22,7 +22,7 @@ STAT_LABELS = [("steps", "steps"), ("rhs_evals", "rhs evaluations"),
                ("failed_steps", "failed steps"), ("resets", "resets"),
                ("instants", "instants"), ("sample_hits", "sample hits"),
                ("time_events", "time events"), ("zero_crossings", "zero crossings"),
-               ("logged_rows", "logged rows")]
+               ("logged_rows", "logged rows"), ("dense_rows", "of them from dense output")]
 
 
 def _num(v):

@@ -32,7 +32,7 @@ from . import scenario as _scenario
 NOT_PARAMETERS = {"sweep_index", "index", "run", "status", "message", "file"}
 
 SOLVER_STATS = ("steps", "rhs_evals", "failed_steps", "resets", "zero_crossings", "time_events",
-                "sample_hits", "instants", "logged_rows", "wall_time")
+                "sample_hits", "instants", "logged_rows", "dense_rows", "wall_time")
 
 
 # ----------------------------------------------------------------------------------------------
