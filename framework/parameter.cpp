@@ -193,8 +193,24 @@ SourceLocation Parameters::location(const std::string& name) const {
 namespace piezosim {
 
 namespace {
+/// Whether `v` is the infinity that a "no limit" default stands for (u_max = inf, t_to = inf):
+/// writing it out means the default and is accepted; any other infinity or NaN is not.
+bool is_unlimited_default(const ParamSpec& spec, double v) {
+  if (!std::isinf(v) || !spec.default_value) return false;
+  const auto* d = std::get_if<double>(&*spec.default_value);
+  return d != nullptr && *d == v;
+}
+
 std::string check_number(const ParamSpec& spec, double v) {
-  if (!std::isfinite(v)) return "must be a finite number, got " + number_text(v);
+  if (is_unlimited_default(spec, v)) return {};
+  if (!std::isfinite(v)) {
+    if (spec.default_value && std::holds_alternative<double>(*spec.default_value) &&
+        std::isinf(std::get<double>(*spec.default_value))) {
+      return "must be a finite number or " + number_text(std::get<double>(*spec.default_value)) +
+             " (no limit, the default), got " + number_text(v);
+    }
+    return "must be a finite number, got " + number_text(v);
+  }
   const bool low = spec.min_exclusive ? v <= spec.min : v < spec.min;
   const bool high = spec.max_exclusive ? v >= spec.max : v > spec.max;
   if (low || high) return "must be " + spec.range_text() + ", got " + number_text(v);

@@ -95,6 +95,18 @@ TEST_CASE("user errors: unknown, missing and ill-typed parameters") {
   scenario_should_fail(replace(kValid, "wn = 2700.0", "wn = [2700.0]"), "must be a number", 22);
 }
 
+TEST_CASE("an infinity equal to a parameter's unlimited default is accepted") {
+  // control.pid's u_max defaults to +inf (no limit): writing it out means the same.
+  const std::string text = replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = inf\nu_min = -inf");
+  const Scenario sc = parse_scenario(text, "test.toml");
+  auto d = Diagram::build(sc);
+  Simulator sim(*d, sc);
+  CHECK(sim.run(nullptr).status == RunResult::Status::kCompleted);
+  // The other infinity is still refused, naming the one that is allowed.
+  scenario_should_fail(replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = -inf"), "or inf (no limit", 18);
+  scenario_should_fail(replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = nan"), "finite", 18);
+}
+
 TEST_CASE("user errors: out-of-range values") {
   scenario_should_fail(replace(kValid, "period = 50e-6", "period = -50e-6"), "period", 16);
   scenario_should_fail(replace(kValid, "period = 50e-6", "period = 0.0"), "period", 16);
