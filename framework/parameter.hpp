@@ -50,6 +50,7 @@ struct ParamSpec {
   std::vector<std::string> choices;  ///< allowed strings (kString, kStringList)
   int length = -1;                   ///< exact list length, -1 = any (kNumberList)
   bool allow_empty = true;           ///< whether a list may be empty
+  bool is_file_path = false;         ///< kString: a relative path is the scenario folder's
 
   // Fluent setters.
   ParamSpec& required() { is_required = true; return *this; }
@@ -61,6 +62,9 @@ struct ParamSpec {
   ParamSpec& one_of(std::vector<std::string> c) { choices = std::move(c); return *this; }
   ParamSpec& of_length(int n) { length = n; return *this; }
   ParamSpec& non_empty() { allow_empty = false; return *this; }
+  /// A file name: written relative in a scenario file, it is read from that file's folder
+  /// (as `plugins` are); given with --set, from the current directory.
+  ParamSpec& file_path() { is_file_path = true; return *this; }
   ParamSpec& defaults_to(ParamValue v) { default_value = std::move(v); return *this; }
 
   /// "> 0", "in [0, 1]", "one of: a, b" — empty when unconstrained.

@@ -173,7 +173,15 @@ ParamValue read_param(const Reader& r, const ParamSpec& spec, const toml::node& 
       if (const auto* b = n.as_boolean()) return b->get();
       return wrong_kind();
     case ParamKind::kString:
-      if (const auto* s = n.as_string()) return s->get();
+      if (const auto* s = n.as_string()) {
+        const std::filesystem::path value(s->get());
+        const std::filesystem::path folder = std::filesystem::path(r.path).parent_path();
+        if (spec.is_file_path && value.is_relative() && !value.empty() && !folder.empty() &&
+            r.override_of.count(&n) == 0) {
+          return (folder / value).lexically_normal().string();
+        }
+        return s->get();
+      }
       return wrong_kind();
     case ParamKind::kNumberList:
       if (const auto* a = n.as_array()) return number_list(*a);

@@ -68,7 +68,10 @@ BlockDescription FromFileTrajectory::description() {
       .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
       .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
       .param(
-          Param::string("file", "path of the CSV file (time column first, then values)").required())
+          Param::string("file", "path of the CSV file (time column first, then values); "
+                                "relative to the scenario's folder")
+              .file_path()
+              .required())
       .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
                  .one_of({"linear", "hold"})
                  .defaults_to(std::string("linear")));
@@ -86,7 +89,8 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : Block(args) {
   if (!in) {
     throw ParameterError(
         "file", "cannot open '" + path + "'",
-        "check the path; it is opened as given (relative to the current directory)");
+        "check the path; in a scenario file a relative path is read from the scenario's folder, "
+        "with --set from the current directory");
   }
   const auto fail = [&](std::size_t line, const std::string& what, const std::string& hint) {
     throw ParameterError("file", path + ":" + std::to_string(line) + ": " + what, hint);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "support/block_harness.hpp"
+#include "support/run_scenario.hpp"
 
 namespace {
 using piezosim::Rational;
@@ -110,4 +111,42 @@ TEST_CASE("trajectory.from_file: malformed files are ParameterErrors naming the 
   e = parameter_error("trajectory.from_file", {{"file", write_file("ok.csv", "t,y\n0,1\n")},
                                                {"interpolation", std::string("cubic")}});
   CHECK(e.parameter() == "interpolation");
+}
+
+TEST_CASE("trajectory.from_file: a relative path is read from the scenario's folder") {
+  // The scenario and its table side by side in a folder that is not the current directory;
+  // --set gives a path from the current directory instead.
+  const fs::path folder = fs::temp_directory_path() / "piezosim_from_file_test" / "scenario_dir";
+  fs::create_directories(folder);
+  std::ofstream(folder / "table.csv") << "t,u\n0,1\n1,3\n";
+  const std::string text = R"(
+[simulation]
+t_end = 0.5
+[[block]]
+name = "src"
+type = "trajectory.from_file"
+file = "table.csv"
+[log]
+period = 0.5
+)";
+  const std::string scenario_path = (folder / "s.toml").string();
+  const piezosim::Scenario sc = piezosim::parse_scenario(text, scenario_path);
+  auto d = piezosim::Diagram::build(sc);
+  piezosim::Simulator sim(*d, sc);
+  REQUIRE(sim.run(nullptr).status == piezosim::RunResult::Status::kCompleted);
+  CHECK(d->block(d->find("src")).outputs()[0].data[0] == doctest::Approx(2.0));  // at t = 0.5
+
+  // With --set the path is the shell's: relative to the current directory, so this one is
+  // not found, and the message says where relative paths are read from.
+  try {
+    const piezosim::Scenario bad =
+        piezosim::parse_scenario(text, scenario_path, {"src.file=\"no_such_table.csv\""});
+    piezosim::Diagram::build(bad);
+    FAIL("expected an error");
+  } catch (const piezosim::ScenarioError& e) {
+    const std::string what = e.what();
+    CAPTURE(what);
+    CHECK(what.find("cannot open 'no_such_table.csv'") != std::string::npos);
+    CHECK(what.find("scenario's folder") != std::string::npos);
+  }
 }
