@@ -89,31 +89,36 @@ Logged run_logged(const std::string& text, const testing::TempDir& dir, const st
 }  // namespace
 
 TEST_CASE("dense output: rows between instants match the exact solution, in fewer steps") {
-  testing::TempDir dir;
-  const Logged dense = run_logged(forced_stage(""), dir, "dense.h5", "/signals/stage/y");
-  const Logged stops =
-      run_logged(forced_stage("dense_output = false"), dir, "stops.h5", "/signals/stage/y");
-  REQUIRE(dense.t.rows == 1001);
-  REQUIRE(stops.t.rows == 1001);
-  // The rows are at the same (exact tick) times either way.
-  for (hsize_t k = 0; k < dense.t.rows; ++k) CHECK(dense.t.data[k] == stops.t.data[k]);
-  // Every row but those at the instants t = 0 and t_end comes from the interpolant.
-  CHECK(dense.stats.dense_rows == 999);
-  CHECK(stops.stats.dense_rows == 0);
-  double peak = 0, err_dense = 0, err_stops = 0;
-  for (hsize_t k = 0; k < dense.t.rows; ++k) {
-    const double exact = exact_forced_y(dense.t.data[k]);
-    peak = std::max(peak, std::abs(exact));
-    err_dense = std::max(err_dense, std::abs(dense.y.data[k] - exact));
-    err_stops = std::max(err_stops, std::abs(stops.y.data[k] - exact));
+  for (const std::string method : {"erk", "ark"}) {
+    CAPTURE(method);
+    testing::TempDir dir;
+    const Logged dense =
+        run_logged(forced_stage("", method), dir, "dense.h5", "/signals/stage/y");
+    const Logged stops = run_logged(forced_stage("dense_output = false", method), dir,
+                                    "stops.h5", "/signals/stage/y");
+    REQUIRE(dense.t.rows == 1001);
+    REQUIRE(stops.t.rows == 1001);
+    // The rows are at the same (exact tick) times either way.
+    for (hsize_t k = 0; k < dense.t.rows; ++k) CHECK(dense.t.data[k] == stops.t.data[k]);
+    // Every row but those at the instants t = 0 and t_end comes from the interpolant.
+    CHECK(dense.stats.dense_rows == 999);
+    CHECK(stops.stats.dense_rows == 0);
+    double peak = 0, err_dense = 0, err_stops = 0;
+    for (hsize_t k = 0; k < dense.t.rows; ++k) {
+      const double exact = exact_forced_y(dense.t.data[k]);
+      peak = std::max(peak, std::abs(exact));
+      err_dense = std::max(err_dense, std::abs(dense.y.data[k] - exact));
+      err_stops = std::max(err_stops, std::abs(stops.y.data[k] - exact));
+    }
+    CAPTURE(err_dense / peak);
+    CAPTURE(err_stops / peak);
+    CHECK(err_dense / peak < 1e-6);
+    CHECK(err_stops / peak < 1e-6);
+    // Stopping at every log time costs at least a step per row; the interpolant does not.
+    // (ERK's steps here are bounded by the stops, ARK's implicit ones mostly by accuracy.)
+    CHECK(stops.stats.solver.steps >= 1000);
+    CHECK(dense.stats.solver.steps < stops.stats.solver.steps / (method == "erk" ? 2 : 1));
   }
-  CAPTURE(err_dense / peak);
-  CAPTURE(err_stops / peak);
-  CHECK(err_dense / peak < 1e-6);
-  CHECK(err_stops / peak < 1e-6);
-  // Stopping at every log time costs at least a step per row; the interpolant does not.
-  CHECK(stops.stats.solver.steps >= 1000);
-  CHECK(dense.stats.solver.steps < stops.stats.solver.steps / 2);
 }
 
 TEST_CASE("dense output: a linear block advanced exactly is advanced to each log time") {
