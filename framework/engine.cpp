@@ -58,17 +58,21 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-/// Whether no value is ±inf or NaN: those have every exponent bit set. An OR over integer
-/// tests has no dependency chain of floating-point latency and no branch per value.
+/// Whether no value is ±inf or NaN. v − v is 0 for every finite v and NaN otherwise; summed two
+/// lanes at a time (GCC vector extension: one SSE2 subtract and add per pair), no branch per
+/// value and no serial chain of floating-point latency.
 bool all_finite(const double* v, std::size_t n) {
-  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
-  std::uint64_t bad = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint64_t bits;
-    std::memcpy(&bits, v + k, sizeof bits);
-    bad |= static_cast<std::uint64_t>((bits & kExponent) == kExponent);
+  using Pair = double __attribute__((vector_size(16)));
+  Pair sum = {0.0, 0.0};
+  std::size_t k = 0;
+  for (; k + 2 <= n; k += 2) {
+    Pair p;
+    std::memcpy(&p, v + k, sizeof p);
+    sum += p - p;
   }
-  return bad == 0;
+  double total = sum[0] + sum[1];
+  if (k < n) total += v[k] - v[k];
+  return total == total;
 }
 
 class CollectingSink final : public MetricSink {
@@ -550,13 +554,9 @@ void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
 
 const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool changed) {
   // The plans of the patterns seen so far (a handful in practice: one per combination of rates
-  // that hit together); the last one used is tried first.
+  // that hit together); process_instant tries the last one used first.
   const bool cacheable = !first_instant_ && groups_.size() <= 64;
   if (cacheable) {
-    if (last_plan_ < plans_.size() && plans_[last_plan_].hit_mask == hit_mask &&
-        plans_[last_plan_].changed == changed) {
-      return plans_[last_plan_];
-    }
     for (std::size_t k = 0; k < plans_.size(); ++k) {
       if (plans_[k].hit_mask == hit_mask && plans_[k].changed == changed) {
         last_plan_ = k;
@@ -629,7 +629,10 @@ void Simulator::process_instant(std::int64_t tick, double t) {
     a->due_now = a->trigger == LogAxis::Trigger::kPeriod && a->next == tick;
     if (a->due_now) a->next += a->period;
   }
-  const InstantPlan& plan = plan_for(hit_mask, changed);
+  const bool last_fits = !first_instant_ && last_plan_ < plans_.size() &&
+                         plans_[last_plan_].hit_mask == hit_mask &&
+                         plans_[last_plan_].changed == changed && groups_.size() <= 64;
+  const InstantPlan& plan = last_fits ? plans_[last_plan_] : plan_for(hit_mask, changed);
   for (Block* b : plan.outputs) b->output(ctx);
   check_finite(t);
   log_axes_at(t, true, false);
