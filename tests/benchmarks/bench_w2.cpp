@@ -11,115 +11,32 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include <unistd.h>
+
+#include "benchmarks/w1_workload.hpp"
 #include "framework/sweep.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace piezosim;
+using namespace piezosim::bench;
 
-constexpr double kWn = 2700, kZeta = 0.3, kA = 1e-6, kTs = 5e-5, kAr = 15e-6, kFr = 50;
-constexpr double kKi = 5e8, kKd = 20;
-constexpr int kN = 20001;       // samples per run, t = 0 … 1 s
 constexpr int kRuns = 1000;
 // RMS(e) of the first (kp = 1e5) and last (kp = 3e5) copy, RESULTS.md.
 constexpr double kRmsFirst = 5.611149e-6, kRmsLast = 5.259737e-6;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-/// W1's scenario (piezosim-bench.cpp, ERK, so the plant is advanced exactly) plus the metric
-/// and the sweep.
+/// W1's scenario (ERK, so the plant is advanced exactly) plus the metric and the sweep.
 std::string w2_scenario() {
-  return R"(
-[simulation]
-t_end = 1.0
-[solver]
-method = "erk"
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2e5
-ki = 5e8
-kd = 20.0
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-[[block]]
-name = "e"
-type = "math.sum"
-signs = "+-"
-[[block]]
-name = "err"
-type = "metrics.tracking_error"
-period = 50e-6
-[connections]
-pid.r = "ref.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-e.u1 = "ref.y"
-e.u2 = "stage.y"
-err.r = "ref.y"
-err.y = "stage.y"
-[log]
-signals = ["stage.y", "pid.u", "e.y"]
-period = 50e-6
-[sweep]
-"pid.kp" = { linspace = [1e5, 3e5, 1000] }
-)";
-}
-
-struct Disc {
-  double a11, a12, a21, a22, b1, b2;
-};
-
-/// Exact ZOH discretisation of the plant over one sample: exp([A B; 0 0]·Ts).
-Disc discretise() {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  m(0, 1) = kTs;
-  m(1, 0) = -kWn * kWn * kTs;
-  m(1, 1) = -2 * kZeta * kWn * kTs;
-  m(1, 2) = kWn * kWn * kA * kTs;
-  const Eigen::Matrix3d e = m.exp();
-  return {e(0, 0), e(0, 1), e(1, 0), e(1, 1), e(0, 2), e(1, 2)};
-}
-
-/// One copy, fused, exact ZOH; the trace (x, u, e) goes to `log`. Returns RMS(e).
-double hand_copy(const Disc& d, double kp, double* log) {
-  const double w = 2 * M_PI * kFr, kdT = kKd / kTs;
-  double x = 0, v = 0, integral = 0, ep = 0, se2 = 0;
-  for (int k = 0; k < kN; ++k) {
-    const double t = k * kTs;
-    const double r = kAr * std::sin(w * t);
-    const double e = r - x;
-    integral += kTs * e;
-    const double u = kp * e + kKi * integral + kdT * (e - ep);
-    ep = e;
-    se2 += e * e;
-    log[3 * k] = x;
-    log[3 * k + 1] = u;
-    log[3 * k + 2] = e;
-    const double xn = d.a11 * x + d.a12 * v + d.b1 * u;
-    v = d.a21 * x + d.a22 * v + d.b2 * u;
-    x = xn;
-  }
-  return std::sqrt(se2 / kN);
+  return w1_scenario("method = \"erk\"",
+                     "[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\n"
+                     "period = 50e-6\n",
+                     "err.r = \"ref.y\"\nerr.y = \"stage.y\"\n",
+                     "[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 1000] }\n");
 }
 
 double rms_of(const RunRecord& r) {
@@ -166,7 +83,7 @@ void run_w2(int reps) {
   const SweepPlan plan = plan_sweep(text, "w2.toml");
   std::vector<double> kp;
   for (std::size_t i = 0; i < plan.size(); ++i) kp.push_back(plan.spec.values[i][0].number);
-  const Disc d = discretise();
+  const Disc d = w1_discretise();
   std::vector<double> log(3 * kN);
   // Per process: two benchmarks running at once must not share (and delete) one folder.
   const auto dir = std::filesystem::temp_directory_path() /
@@ -183,7 +100,7 @@ void run_w2(int reps) {
   for (int r = 0; r < reps; ++r) {
     const auto h0 = Clock::now();
     for (int i = 0; i < kRuns; ++i) {
-      const double rms = hand_copy(d, kp[static_cast<std::size_t>(i)], log.data());
+      const double rms = w1_hand<false>(d, kp[static_cast<std::size_t>(i)], log.data());
       if (i == 0) hand_first = rms;
       if (i == kRuns - 1) hand_last = rms;
     }
