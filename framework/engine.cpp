@@ -18,7 +18,6 @@ struct Simulator::RateGroup {
   std::int64_t offset_ticks = 0;
   std::int64_t next = 0;
   bool hit_now = false;
-  std::vector<int> blocks;
 };
 
 struct Simulator::TimeEventSource {
@@ -142,7 +141,6 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
       groups_.push_back(std::move(grp));
       g = static_cast<int>(groups_.size()) - 1;
     }
-    groups_[static_cast<std::size_t>(g)]->blocks.push_back(v);
     group_of_block_[static_cast<std::size_t>(v)] = g;
   }
   for (int v = 0; v < n; ++v) {

@@ -118,14 +118,20 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
       return cache_[k];
     }
   }
+  if (uncached_.ticks == ticks) return uncached_;
   const Eigen::MatrixXd e = balanced_exp(augmented_ * seconds);
-  Transition tr{ticks, std::vector<double>(static_cast<std::size_t>(n_ * cols_))};
+  // Rates whose periods share no small multiple, or dense rows at many offsets into an
+  // interval, could ask for ever new lengths: past kMaxCached the rows are computed per use
+  // instead of kept (slower, still exact, memory bounded).
+  Transition& tr = cache_.size() < kMaxCached ? cache_.emplace_back() : uncached_;
+  tr.ticks = ticks;
+  tr.rows.resize(static_cast<std::size_t>(n_ * cols_));
   for (int j = 0; j < cols_; ++j) {
     for (int i = 0; i < n_; ++i) tr.rows[static_cast<std::size_t>(j * n_ + i)] = e(i, j);
   }
-  cache_.push_back(std::move(tr));
+  if (&tr == &uncached_) return uncached_;
   last_ = cache_.size() - 1;
-  return cache_.back();
+  return tr;
 }
 
 namespace {

@@ -48,12 +48,13 @@ class ExactLinearStep {
                                : transition(ticks, time_base.seconds(ticks));
     apply(tr, x + block_.state_offset(), t_start);
   }
-  /// Distinct interval lengths seen so far (each one matrix exponential).
+  /// Distinct interval lengths kept (each one matrix exponential), at most kMaxCached.
   std::size_t cached_intervals() const { return cache_.size(); }
+  static constexpr std::size_t kMaxCached = 256;
 
  private:
   struct Transition {
-    std::int64_t ticks;
+    std::int64_t ticks = -1;
     std::vector<double> rows;  ///< n × cols_, column-major: [Φ Γ_z Γ_h]
   };
   struct Generator {
@@ -71,6 +72,7 @@ class ExactLinearStep {
   int cols_ = 0;               ///< n + Σ k + held inputs
   std::vector<Generator> generators_;
   std::vector<Transition> cache_;
+  Transition uncached_;  ///< the rows of a length past the cache's bound
   std::size_t last_ = 0;                  ///< index of the transition used last
   std::vector<double> xu_;                ///< [x; z; u_h] of the step being taken
   std::vector<const double*> u_sources_;  ///< where each held input entry is read
