@@ -223,6 +223,8 @@ class Block {
   int declare_output(std::string name, int width, std::string unit = {});
   void set_input_width(int port, int width) { inputs_[port].width = width; }
   void set_output_width(int port, int width) { outputs_[port].width = width; }
+  /// A unit fixed by a parameter rather than by the description (trajectory sources' `unit`).
+  void set_output_unit(int port, std::string unit) { outputs_[port].unit = std::move(unit); }
   void declare_continuous_state(int size) { continuous_state_size_ = size; }
   /// `directions[i]`: +1 only rising, −1 only falling, 0 both.
   void declare_zero_crossings(int count, std::vector<int> directions = {});

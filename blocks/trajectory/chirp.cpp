@@ -24,11 +24,12 @@ BlockDescription ChirpTrajectory::description() {
                  .required())
       .param(Param::period("duration", "length of the sweep").positive().required())
       .param(Param::number("offset", "", "value added to the sweep").defaults_to(0.0));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 ChirpTrajectory::ChirpTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       amplitude_(args.params->number("amplitude")),
       f0_(args.params->number("f0")),
       f1_(args.params->number("f1")),

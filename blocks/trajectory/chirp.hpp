@@ -1,7 +1,7 @@
 // trajectory.chirp: a linear frequency sweep from f0 to f1 over `duration`, then a sine at f1.
 #pragma once
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
@@ -11,7 +11,7 @@ namespace piezosim::blocks {
 /// so the instantaneous frequency φ'/2π rises linearly from f0 to f1 and then stays at f1:
 /// y and dy are continuous at t = duration, ddy jumps (φ'' drops to 0). That instant is a
 /// scheduled event; the mode is switched by it, not by comparing t.
-class ChirpTrajectory final : public Block {
+class ChirpTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit ChirpTrajectory(const BlockArgs& args);

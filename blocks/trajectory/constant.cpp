@@ -23,10 +23,11 @@ BlockDescription ConstantTrajectory::description() {
       .param(Param::matrix("value", "", "the value: a number, or a list for a vector output")
                  .required()
                  .non_empty());
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
-ConstantTrajectory::ConstantTrajectory(const BlockArgs& args) : Block(args) {
+ConstantTrajectory::ConstantTrajectory(const BlockArgs& args) : TrajectorySource(args) {
   const Eigen::MatrixXd& v = args.params->matrix("value");
   if (v.rows() != 1 && v.cols() != 1) {
     throw ParameterError("value",

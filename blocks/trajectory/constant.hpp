@@ -3,12 +3,12 @@
 
 #include <vector>
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
 /// y = value, dy = ddy = 0. Its sample time is constant: the engine may evaluate it once.
-class ConstantTrajectory final : public Block {
+class ConstantTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit ConstantTrajectory(const BlockArgs& args);

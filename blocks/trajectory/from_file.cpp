@@ -75,10 +75,11 @@ BlockDescription FromFileTrajectory::description() {
       .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
                  .one_of({"linear", "hold"})
                  .defaults_to(std::string("linear")));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
-FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : Block(args) {
+FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource(args) {
   const std::string& path = args.params->string("file");
   linear_ = args.params->string("interpolation") == "linear";
   if (is_hdf5_path(path)) {

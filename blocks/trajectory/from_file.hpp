@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
@@ -20,7 +20,7 @@ namespace piezosim::blocks {
 /// (dy = 0).
 ///
 /// HDF5 input ("file.h5:/path/to/dataset") is not supported yet: it is a ParameterError.
-class FromFileTrajectory final : public Block {
+class FromFileTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit FromFileTrajectory(const BlockArgs& args);

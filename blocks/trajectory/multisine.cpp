@@ -24,11 +24,12 @@ BlockDescription MultisineTrajectory::description() {
       .param(Param::numbers("phases", "rad", "phase of each component; empty = all zero")
                  .defaults_to(std::vector<double>{}))
       .param(Param::number("offset", "", "value added to the sum").defaults_to(0.0));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       amplitudes_(args.params->numbers("amplitudes")),
       phases_(args.params->numbers("phases")),
       offset_(args.params->number("offset")) {

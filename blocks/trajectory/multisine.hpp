@@ -3,11 +3,11 @@
 
 #include <vector>
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
-class MultisineTrajectory final : public Block {
+class MultisineTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit MultisineTrajectory(const BlockArgs& args);

@@ -18,11 +18,12 @@ BlockDescription SineTrajectory::description() {
       .param(Param::number("frequency", "Hz", "frequency").non_negative().required())
       .param(Param::number("phase", "rad", "phase at t = 0").defaults_to(0.0))
       .param(Param::number("offset", "", "value added to the sine").defaults_to(0.0));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 SineTrajectory::SineTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       amplitude_(args.params->number("amplitude")),
       omega_(2.0 * std::numbers::pi * args.params->number("frequency")),
       phase_(args.params->number("phase")),

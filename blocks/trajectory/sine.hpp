@@ -1,11 +1,11 @@
 // trajectory.sine: y = offset + amplitude·sin(2π·frequency·t + phase).
 #pragma once
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
-class SineTrajectory final : public Block {
+class SineTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit SineTrajectory(const BlockArgs& args);

@@ -19,11 +19,12 @@ BlockDescription SquareTrajectory::description() {
       .param(Param::number("amplitude", "", "half the peak-to-peak swing").defaults_to(1.0))
       .param(Param::number("frequency", "Hz", "frequency").positive().required())
       .param(Param::number("offset", "", "mean value").defaults_to(0.0));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 SquareTrajectory::SquareTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       amplitude_(args.params->number("amplitude")),
       offset_(args.params->number("offset")) {
   const double f = args.params->number("frequency");

@@ -4,14 +4,14 @@
 
 #include <cstdint>
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
 /// y = offset + amplitude·sgn(sin 2πft), right-continuous: high on [k/f, k/f + 1/(2f)), low on
 /// [k/f + 1/(2f), (k+1)/f). Every half period is a scheduled event; the level comes from the
 /// stored half-period index.
-class SquareTrajectory final : public Block {
+class SquareTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit SquareTrajectory(const BlockArgs& args);

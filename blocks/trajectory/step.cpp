@@ -16,11 +16,12 @@ BlockDescription StepTrajectory::description() {
                  .defaults_to(Rational{0, 1}))
       .param(Param::number("initial", "", "value before the step").defaults_to(0.0))
       .param(Param::number("final", "", "value from the step on").defaults_to(1.0));
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 StepTrajectory::StepTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       time_(args.params->period("time")),
       initial_(args.params->number("initial")),
       final_(args.params->number("final")) {

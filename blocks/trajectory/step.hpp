@@ -1,13 +1,13 @@
 // trajectory.step: `initial` before `time`, `final` from `time` on.
 #pragma once
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
 /// A step whose switch is a scheduled time event: the output takes `final` at t = `time`
 /// exactly (right-continuous), and the solver never integrates across the jump.
-class StepTrajectory final : public Block {
+class StepTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit StepTrajectory(const BlockArgs& args);

@@ -19,11 +19,12 @@ BlockDescription TriangleTrajectory::description() {
       .param(Param::number("rate", "/s", "slope magnitude, units of y per second")
                  .positive()
                  .required());
+  d.param(TrajectorySource::unit_param());
   return d;
 }
 
 TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
-    : Block(args),
+    : TrajectorySource(args),
       low_(args.params->number("low")),
       high_(args.params->number("high")),
       rate_(args.params->number("rate")) {

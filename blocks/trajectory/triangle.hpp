@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "framework/block.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
 
 namespace piezosim::blocks {
 
@@ -11,7 +11,7 @@ namespace piezosim::blocks {
 /// k and k+1 the output is the ramp of segment k, taken from the stored segment index, so the
 /// solver stage at exactly t_{k+1} still sees segment k (it reaches the corner value) and the
 /// next output after the event starts the opposite ramp.
-class TriangleTrajectory final : public Block {
+class TriangleTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
   explicit TriangleTrajectory(const BlockArgs& args);
