@@ -3,11 +3,13 @@
 
 #include <string>
 
+#include "support/compare.hpp"
 #include "support/run_scenario.hpp"
 
 namespace {
 
 using namespace piezosim;
+using piezosim::testing::replace;
 
 // A valid scenario; each test breaks one thing in it.
 const std::string kValid = R"([simulation]
@@ -43,11 +45,6 @@ stage.u = "pid.u"
 signals = ["stage.y"]
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  REQUIRE_MESSAGE(pos != std::string::npos, "test bug: '" << from << "' not in the scenario");
-  return text.replace(pos, from.size(), to);
-}
 
 /// Builds `text` (parse + diagram + simulator) and checks it fails with `message` at `line`.
 void scenario_should_fail(const std::string& text, const std::string& message, int line) {

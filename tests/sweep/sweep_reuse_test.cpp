@@ -13,18 +13,13 @@
 #include "framework/engine.hpp"
 #include "framework/sweep.hpp"
 #include "support/cli.hpp"
+#include "support/compare.hpp"
 #include "support/h5_read.hpp"
 
 namespace {
 
 using namespace piezosim;
 using namespace piezosim::testing;
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  REQUIRE_MESSAGE(pos != std::string::npos, "test bug: '" << from << "' not in the text");
-  return text.replace(pos, from.size(), to);
-}
 
 /// scenarios/quickstart.toml over 0.02 s, with ADC noise (a generator that must be reseeded
 /// every run) and `sweep` appended.
@@ -34,13 +29,6 @@ std::string scenario(const std::string& sweep) {
   text = replace(text, "t_from = 0.1 ", "t_from = 0.01");
   text = replace(text, "bits = 16\n", "bits = 16\nnoise_rms = 5e-8\nseed = 11\n");
   return text + "\n" + sweep;
-}
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 /// Two records of the same run: the same outcome, metrics and statistics, bit for bit.

@@ -13,18 +13,13 @@
 
 #include "framework/sweep.hpp"
 #include "support/cli.hpp"
+#include "support/compare.hpp"
 #include "support/h5_read.hpp"
 
 namespace {
 
 using namespace piezosim;
 using namespace piezosim::testing;
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  REQUIRE_MESSAGE(pos != std::string::npos, "test bug: '" << from << "' not in the text");
-  return text.replace(pos, from.size(), to);
-}
 
 /// scenarios/quickstart.toml scaled down to 0.02 s, with `sweep` appended.
 std::string small_quickstart(const std::string& sweep) {
@@ -131,12 +126,6 @@ bool link_exists(const std::string& file, const std::string& path) {
   const bool yes = H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0;
   H5Fclose(f);
   return yes;
-}
-
-/// The same doubles, bit for bit (NaN equals NaN).
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 void check_same_dataset(const std::string& fa, const std::string& fb, const std::string& path) {
