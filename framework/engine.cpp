@@ -553,7 +553,7 @@ void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
 const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool changed) {
   // The plans of the patterns seen so far (a handful in practice: one per combination of rates
   // that hit together); process_instant tries the last one used first.
-  const bool cacheable = !first_instant_ && groups_.size() <= 64;
+  const bool cacheable = plans_cacheable();
   if (cacheable) {
     for (std::size_t k = 0; k < plans_.size(); ++k) {
       if (plans_[k].hit_mask == hit_mask && plans_[k].changed == changed) {
@@ -627,9 +627,9 @@ void Simulator::process_instant(std::int64_t tick, double t) {
     a->due_now = a->trigger == LogAxis::Trigger::kPeriod && a->next == tick;
     if (a->due_now) a->next += a->period;
   }
-  const bool last_fits = !first_instant_ && last_plan_ < plans_.size() &&
+  const bool last_fits = plans_cacheable() && last_plan_ < plans_.size() &&
                          plans_[last_plan_].hit_mask == hit_mask &&
-                         plans_[last_plan_].changed == changed && groups_.size() <= 64;
+                         plans_[last_plan_].changed == changed;
   const InstantPlan& plan = last_fits ? plans_[last_plan_] : plan_for(hit_mask, changed);
   for (Block* b : plan.outputs) b->output(ctx);
   check_finite(t);
@@ -686,12 +686,12 @@ void Simulator::advance_to(std::int64_t from_tick, double t_from, std::int64_t s
       // reads the rows that step covered off the interpolant before anything else happens.
       const bool steps = one_step_ || (dense_axis_ != nullptr && dense_log_pending(stop_tick));
       const AdvanceOutcome outcome = integrator_->advance(t_stop, steps);
-      if (dense_axis_ != nullptr) log_dense(from_tick, stop_tick, integrator_->time());
+      if (dense_axis_ != nullptr) log_dense(from_tick, t_from, stop_tick, integrator_->time());
       if (outcome == AdvanceOutcome::kReachedStop) break;
       after_step(integrator_->time(), outcome == AdvanceOutcome::kRoot);
     }
     // Rows the interval held but no step returned for (a stop already covered by dense output).
-    if (dense_axis_ != nullptr) log_dense(from_tick, stop_tick, t_stop);
+    if (dense_axis_ != nullptr) log_dense(from_tick, t_from, stop_tick, t_stop);
   }
   if (exact_steps_.empty()) return;
   if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
@@ -705,7 +705,8 @@ bool Simulator::dense_log_pending(std::int64_t stop_tick) const {
   return dense_axis_->next < stop_tick && dense_axis_->next <= log_to_tick_;
 }
 
-void Simulator::log_dense(std::int64_t from_tick, std::int64_t stop_tick, double t_reached) {
+void Simulator::log_dense(std::int64_t from_tick, double t_from, std::int64_t stop_tick,
+                          double t_reached) {
   // Log times strictly inside the interval: the state from the interpolant of the step that
   // covers them; linear blocks advanced exactly are constant in it (derivative zero), so they
   // are advanced exactly to the log time here. A log time on the stop itself is logged by the
@@ -717,7 +718,7 @@ void Simulator::log_dense(std::int64_t from_tick, std::int64_t stop_tick, double
     integrator_->interpolate(t, dense_x_.data());
     const std::int64_t offset = axis.next - from_tick;
     for (auto& step : exact_steps_) {
-      step->advance(dense_x_.data(), offset, time_base_, time_base_.seconds(from_tick));
+      step->advance(dense_x_.data(), offset, time_base_, t_from);
     }
     const Context ctx{t, dense_x_.data(), false};
     evaluate(diagram_.continuous_outputs(), ctx);

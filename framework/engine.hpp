@@ -123,14 +123,17 @@ class Simulator final : private OdeProblem {
   void mark_needed_outputs(const std::vector<std::pair<int, int>>& logged);
   void select_exact_blocks();
   const InstantPlan& plan_for(std::uint64_t hit_mask, bool changed);
+  /// Plans are kept from the second instant on, while a hit pattern fits the 64-bit mask.
+  bool plans_cacheable() const { return !first_instant_ && groups_.size() <= 64; }
   void process_instant(std::int64_t tick, double t);
   /// Advances the continuous state from the instant at from_tick (t_from s) to the one at
   /// stop_tick (t_stop s).
   void advance_to(std::int64_t from_tick, double t_from, std::int64_t stop_tick, double t_stop);
   /// Dense logging: a log time of the axis lies before stop_tick (and in the window).
   bool dense_log_pending(std::int64_t stop_tick) const;
-  /// Dense logging: logs the rows in (from_tick, stop_tick) up to t_reached from the interpolant.
-  void log_dense(std::int64_t from_tick, std::int64_t stop_tick, double t_reached);
+  /// Dense logging: logs the rows in (from_tick, stop_tick) up to t_reached from the interpolant;
+  /// t_from is from_tick in seconds.
+  void log_dense(std::int64_t from_tick, double t_from, std::int64_t stop_tick, double t_reached);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
