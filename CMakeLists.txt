@@ -31,8 +31,9 @@ target_link_libraries(piezosim_headers INTERFACE Eigen3::Eigen)
 
 set(PZ_PRIVATE_DEPS
   SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus
-  ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES} ${CMAKE_DL_LIBS})
+  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+# HDF5 is linked into the executables, not into libpiezosim.so (cmake/piezosim_hdf5.cmake).
+include(cmake/piezosim_hdf5.cmake)
 
 # Blocks: objects linked into the library whole, so that every PZ_REGISTER_BLOCK survives.
 file(GLOB_RECURSE PZ_BLOCK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/blocks/*.cpp)
@@ -51,6 +52,9 @@ file(GLOB PZ_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
 target_link_libraries(piezosim_core PUBLIC piezosim_headers PRIVATE ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim_core PRIVATE ${HDF5_INCLUDE_DIRS})
+# Every executable that links the library supplies its HDF5 (see cmake/piezosim_hdf5.cmake).
+target_link_libraries(piezosim_core INTERFACE
+  "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${PZ_HDF5_LINK}>")
 # Calls inside the library need not go through the PLT.
 target_compile_options(piezosim_core PRIVATE -fno-semantic-interposition)
 set_target_properties(piezosim_core PROPERTIES OUTPUT_NAME piezosim EXPORT_NAME piezosim
@@ -62,9 +66,18 @@ add_executable(piezosim ${PZ_CLI_SOURCES})
 target_link_libraries(piezosim PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim PRIVATE ${HDF5_INCLUDE_DIRS})
 set_target_properties(piezosim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_compile_definitions(piezosim PRIVATE PZ_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+# MPI: a module the CLI loads only under an MPI launcher (framework/cli/mpi/mpi_module.hpp), so
+# an ordinary start does not load OpenMPI. It lands beside the executable in the build tree.
 if(MPI_C_FOUND)
-  target_link_libraries(piezosim PRIVATE MPI::MPI_C)
+  add_library(piezosim_mpi MODULE ${PROJECT_SOURCE_DIR}/framework/cli/mpi/mpi_comm.cpp)
+  target_link_libraries(piezosim_mpi PRIVATE piezosim_headers MPI::MPI_C)
+  set_target_properties(piezosim_mpi PROPERTIES OUTPUT_NAME piezosim-mpi PREFIX "lib"
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   target_compile_definitions(piezosim PRIVATE PZ_HAVE_MPI=1)
+  target_link_libraries(piezosim PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(piezosim piezosim_mpi)
+  install(TARGETS piezosim_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/piezosim)
 endif()
 
 # Installation: the CLI, the library, the headers and a CMake package for plugins

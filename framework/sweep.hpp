@@ -38,6 +38,7 @@
 
 #include "framework/error.hpp"
 #include "framework/scenario.hpp"
+#include "framework/sweep_comm.hpp"
 #include "output/hdf5_log.hpp"
 
 namespace piezosim {
@@ -225,20 +226,6 @@ class RunWorker {
   std::unique_ptr<ScenarioText> text_;       ///< for text_as_run, made when first needed
   std::size_t reused_ = 0;
   std::size_t built_ = 0;
-};
-
-/// How the runs are shared between processes. The default is one process; the CLI implements
-/// it with MPI (framework/cli/sweep_command.cpp), so the core library does not depend on MPI.
-class SweepComm {
- public:
-  virtual ~SweepComm() = default;
-  virtual int rank() const { return 0; }
-  virtual int size() const { return 1; }
-  virtual void barrier() {}
-  /// Rank 0 gets every rank's `blob` in rank order; the others get an empty vector.
-  virtual std::vector<std::string> gather(const std::string& blob) { return {blob}; }
-  /// Every rank gets rank 0's `value`.
-  virtual int broadcast(int value) { return value; }
 };
 
 /// The records of some runs as bytes (doubles bit for bit), for SweepComm::gather.

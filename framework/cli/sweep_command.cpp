@@ -2,13 +2,15 @@
 //                 [--quiet]`
 //
 // Runs the [sweep] of a scenario (framework/sweep.hpp) on the machine's cores; under mpirun, on
-// every rank. MPI lives here and only here: the `piezosim` executable links MPI when CMake found
-// it (PZ_HAVE_MPI), the core library and the tests never do. MPI is initialised only when the
-// process was started by a launcher (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the
-// environment), so a plain `piezosim sweep` never touches it.
+// every rank. MPI lives in libpiezosim-mpi.so (framework/cli/mpi/), built when CMake found MPI
+// (PZ_HAVE_MPI) and loaded from here only when the process was started by a launcher
+// (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the environment), so a plain `piezosim`
+// neither loads nor initialises MPI.
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -21,13 +23,8 @@
 #include <vector>
 
 #include "framework/cli/commands.hpp"
+#include "framework/cli/mpi/mpi_module.hpp"
 #include "framework/sweep.hpp"
-
-#ifdef PZ_HAVE_MPI
-#define OMPI_SKIP_MPICXX 1  // the C API only: no deprecated C++ bindings to link
-#define MPICH_SKIP_MPICXX 1
-#include <mpi.h>
-#endif
 
 namespace piezosim::cli {
 
@@ -72,7 +69,7 @@ int launcher_world_size() {
   return 0;
 }
 
-[[maybe_unused]] int launcher_world_rank() {
+int launcher_world_rank() {
   for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
     if (const char* v = std::getenv(var)) return std::atoi(v);
   }
@@ -91,74 +88,63 @@ int launcher_local_size() {
 }
 
 #ifdef PZ_HAVE_MPI
-/// SweepComm over MPI_COMM_WORLD. Only the main thread calls MPI (MPI_THREAD_FUNNELED).
-class MpiComm final : public SweepComm {
+/// libpiezosim-mpi.so, looked for beside the executable (the build tree) and in the installed
+/// library folder. It stays loaded to the end of the process: MPI registers exit handlers.
+class MpiModule {
  public:
-  MpiComm() {
-    int provided = 0;
-    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MpiModule() {
+    const std::string exe_dir = executable_dir();
+    std::string tried;
+    for (const std::string& path : {exe_dir + "/libpiezosim-mpi.so",
+                                    exe_dir + "/../" PZ_INSTALL_LIBDIR "/piezosim/libpiezosim-mpi.so"}) {
+      handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (handle_ != nullptr) break;
+      const char* err = ::dlerror();
+      tried += "\n    " + (err != nullptr ? std::string(err) : path);
+    }
+    if (handle_ == nullptr) {
+      why_ = "cannot load libpiezosim-mpi.so:" + tried;
+      return;
+    }
+    const auto version = reinterpret_cast<PzMpiModuleVersionFn>(
+        ::dlsym(handle_, "piezosim_mpi_module_version"));
+    library_ = reinterpret_cast<PzMpiLibraryFn>(::dlsym(handle_, "piezosim_mpi_library"));
+    open_ = reinterpret_cast<PzMpiOpenFn>(::dlsym(handle_, "piezosim_mpi_open"));
+    if (version == nullptr || library_ == nullptr || open_ == nullptr) {
+      why_ = "libpiezosim-mpi.so lacks the piezosim_mpi_* functions";
+    } else if (version() != PZ_MPI_MODULE_VERSION) {
+      why_ = "libpiezosim-mpi.so is from another piezosim build (module version " +
+             std::to_string(version()) + ", expected " + std::to_string(PZ_MPI_MODULE_VERSION) +
+             ")";
+    }
+    if (!why_.empty()) open_ = nullptr;
   }
-  ~MpiComm() override { MPI_Finalize(); }
-  MpiComm(const MpiComm&) = delete;
-  MpiComm& operator=(const MpiComm&) = delete;
 
-  int rank() const override { return rank_; }
-  int size() const override { return size_; }
-  void barrier() override { MPI_Barrier(MPI_COMM_WORLD); }
-  std::vector<std::string> gather(const std::string& blob) override {
-    if (blob.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-      std::fprintf(stderr, "piezosim: error: rank %d has more than 2 GiB of run records\n", rank_);
-      MPI_Abort(MPI_COMM_WORLD, kExitRun);
-    }
-    const int mine = static_cast<int>(blob.size());
-    std::vector<int> sizes(static_cast<std::size_t>(size_));
-    MPI_Gather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::vector<int> offsets(static_cast<std::size_t>(size_), 0);
-    std::string all;
-    if (rank_ == 0) {
-      long long total = 0;
-      for (int r = 0; r < size_; ++r) {
-        offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
-        total += sizes[static_cast<std::size_t>(r)];
-      }
-      if (total > std::numeric_limits<int>::max()) {
-        std::fprintf(stderr, "piezosim: error: more than 2 GiB of run records\n");
-        MPI_Abort(MPI_COMM_WORLD, kExitRun);
-      }
-      all.resize(static_cast<std::size_t>(total));
-    }
-    MPI_Gatherv(blob.data(), mine, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR,
-                0, MPI_COMM_WORLD);
-    std::vector<std::string> out;
-    if (rank_ == 0) {
-      for (int r = 0; r < size_; ++r) {
-        out.push_back(all.substr(static_cast<std::size_t>(offsets[static_cast<std::size_t>(r)]),
-                                 static_cast<std::size_t>(sizes[static_cast<std::size_t>(r)])));
-      }
-    }
-    return out;
+  bool usable() const { return open_ != nullptr; }
+  /// Why the module cannot be used (empty when it can).
+  const std::string& why() const { return why_; }
+  std::string library() const {
+    std::array<char, 512> text{};
+    library_(text.data(), static_cast<int>(text.size()));
+    return text.data();
   }
-  int broadcast(int value) override {
-    MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    return value;
-  }
+  std::unique_ptr<SweepComm> open() const { return std::unique_ptr<SweepComm>(open_()); }
 
  private:
-  int rank_ = 0;
-  int size_ = 1;
-};
+  static std::string executable_dir() {
+    std::array<char, 4096> path{};
+    const ssize_t n = ::readlink("/proc/self/exe", path.data(), path.size() - 1);
+    if (n <= 0) return ".";
+    std::string p(path.data(), static_cast<std::size_t>(n));
+    const auto slash = p.rfind('/');
+    return slash == std::string::npos ? "." : p.substr(0, slash);
+  }
 
-std::string mpi_library() {
-  char version[MPI_MAX_LIBRARY_VERSION_STRING] = {0};
-  int len = 0;
-  MPI_Get_library_version(version, &len);  // allowed before MPI_Init
-  std::string v(version, static_cast<std::size_t>(std::max(0, len)));
-  const auto nl = v.find_first_of(",\n");
-  if (nl != std::string::npos) v = v.substr(0, nl);
-  return v;
-}
+  void* handle_ = nullptr;
+  PzMpiLibraryFn library_ = nullptr;
+  PzMpiOpenFn open_ = nullptr;
+  std::string why_;
+};
 #endif
 
 struct SweepArgs {
@@ -329,38 +315,43 @@ void report_failures(const SweepPlan& plan, const SweepOutcome& out) {
 int command_sweep(const std::vector<std::string>& args) {
   const SweepArgs a = parse(args);
   const int world = launcher_world_size();
-#ifdef PZ_HAVE_MPI
-  if (a.help) {
-    std::cout << kSweepUsage << "\nMPI: yes (" << mpi_library() << ")\n"
-              << "HDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
-    return kExitOk;
-  }
-  std::unique_ptr<MpiComm> mpi;
-  if (world > 0) mpi = std::make_unique<MpiComm>();
-  const int rank = mpi ? mpi->rank() : 0;
-  const int ranks = mpi ? mpi->size() : 1;
-#else
-  if (a.help) {
-    std::cout << kSweepUsage << "\nMPI: no (rebuild with OpenMPI to share runs between ranks)\n"
-              << "HDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
-    return kExitOk;
-  }
-  if (world > 1) {
+  const auto mpi_unavailable = [&](const std::string& why) {
     if (launcher_world_rank() == 0) {
-      std::cerr << "piezosim: error: this piezosim was built without MPI, so under mpirun every "
-                   "one of the "
-                << world
-                << " processes would run the whole sweep\n"
+      std::cerr << "piezosim: error: under mpirun, every one of the " << world
+                << " processes would run the whole sweep: " << why << "\n"
                    "  hint: install OpenMPI (apt-get install libopenmpi-dev openmpi-bin), then "
                    "reconfigure and rebuild (cmake --preset release && cmake --build --preset "
                    "release); `piezosim sweep --help` then says \"MPI: yes\". Without mpirun, "
                    "`piezosim sweep` already uses every core of this machine.\n";
     }
     return kExitUser;
+  };
+  std::unique_ptr<SweepComm> mpi;
+#ifdef PZ_HAVE_MPI
+  if (a.help || world > 0) {
+    const MpiModule module;
+    if (a.help) {
+      std::cout << kSweepUsage << "\nMPI: "
+                << (module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")")
+                << "\nHDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
+      return kExitOk;
+    }
+    if (module.usable()) {
+      mpi = module.open();
+    } else if (world > 1) {
+      return mpi_unavailable(module.why());
+    }
   }
-  const int rank = 0;
-  const int ranks = 1;
+#else
+  if (a.help) {
+    std::cout << kSweepUsage << "\nMPI: no (rebuild with OpenMPI to share runs between ranks)\n"
+              << "HDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
+    return kExitOk;
+  }
+  if (world > 1) return mpi_unavailable("this piezosim was built without MPI");
 #endif
+  const int rank = mpi ? mpi->rank() : 0;
+  const int ranks = mpi ? mpi->size() : 1;
   // Every rank parses the scenario (the same way, so a user error stops them all); rank 0 speaks.
   const bool speaker = rank == 0;
   if (a.file.empty()) {
@@ -379,9 +370,7 @@ int command_sweep(const std::vector<std::string>& args) {
     opt.write_runs = !a.metrics_only;
     opt.progress = speaker && !a.quiet && isatty(STDERR_FILENO);
     opt.interrupt = &g_sweep_interrupted;
-#ifdef PZ_HAVE_MPI
     opt.comm = mpi.get();
-#endif
     std::signal(SIGINT, on_sweep_sigint);
     const SweepOutcome out = run_sweep(plan, opt);
     if (speaker) {
