@@ -5,7 +5,8 @@
 //   begin()      every group, dataset, attribute and dimension scale, then H5Fstart_swmr_write.
 //                HDF5 1.10 forbids creating objects or attributes in SWMR mode, which is why the
 //                whole layout (including /meta with status = "running") exists before it.
-//   flush()      H5Dset_extent + hyperslab H5Dwrite per dataset, then H5Fflush. SWMR orders the
+//   flush()      H5Dset_extent, then H5Dwrite_chunk for whole chunks and a hyperslab H5Dwrite
+//                for the rest, per dataset; then H5Fflush. SWMR orders the
 //                metadata writes so that the file on disk is consistent after every flush.
 //   flush_if_full()  the same for each full chunk, except that H5Fflush waits until the last
 //                one is kFlushInterval old.
@@ -19,6 +20,7 @@
 #include <hdf5_hl.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <set>
 #include <type_traits>
@@ -207,23 +209,53 @@ H5Id make_append_dapl(std::size_t chunk_bytes, const std::string& path) {
   return dapl;
 }
 
-/// Appends `rows` rows of `width` doubles from `data` at row `first` of a 1-D (width 0) or 2-D
-/// dataset: extend, select the new rows in the file, write.
-void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
-                 const double* data, const std::string& where, const std::string& path) {
-  const hsize_t new_dims[2] = {first + rows, width};
-  check(H5Dset_extent(dataset, new_dims), path, "cannot extend " + where);
+/// Writes rows [first, first + count) of a 1-D (width 0) or 2-D dataset from `data` through a
+/// hyperslab selection (HDF5's ordinary path: the chunk cache, the fill value, conversion).
+void write_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t count,
+                const double* data, const std::string& where, const std::string& path) {
   H5Id file_space =
       own(H5Dget_space(dataset), H5Sclose, path, "cannot get the dataspace of " + where);
   const hsize_t start[2] = {first, 0};
-  const hsize_t count[2] = {rows, width};
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
+  const hsize_t counts[2] = {count, width};
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, counts, nullptr),
         path, "cannot select rows in " + where);
-  H5Id memory_space = own(H5Screate_simple(rank, count, nullptr), H5Sclose, path,
+  H5Id memory_space = own(H5Screate_simple(rank, counts, nullptr), H5Sclose, path,
                           "cannot create a memory dataspace for " + where);
   check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT,
                  data),
         path, "cannot write rows to " + where);
+}
+
+/// Appends `rows` rows of `width` doubles from `data` at row `first` of a 1-D (width 0) or 2-D
+/// dataset whose chunks hold `chunk_rows` rows, extending it first.
+///
+/// Whole chunks go straight to the file (H5Dwrite_chunk). Through H5Dwrite, HDF5 would first
+/// allocate each new chunk in its cache, fill it with the NaN fill value and copy the rows in: a
+/// fifth of W1's writing time. The bytes are the same, since the datasets are IEEE little-endian
+/// doubles, as doubles are in memory here. Rows before the first chunk boundary (after an
+/// explicit flush()) and after the last (a chunk still filling) take the ordinary path.
+void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
+                 hsize_t chunk_rows, const double* data, const std::string& where,
+                 const std::string& path) {
+  static_assert(std::endian::native == std::endian::little,
+                "direct chunk writes assume that doubles are IEEE little-endian in memory");
+  const hsize_t new_dims[2] = {first + rows, width};
+  check(H5Dset_extent(dataset, new_dims), path, "cannot extend " + where);
+  const std::size_t row_values = rank == 1 ? 1 : static_cast<std::size_t>(width);
+  const std::size_t head =
+      std::min<std::size_t>(rows, (chunk_rows - first % chunk_rows) % chunk_rows);
+  if (head > 0) write_rows(dataset, rank, width, first, head, data, where, path);
+  std::size_t done = head;
+  for (; rows - done >= chunk_rows; done += chunk_rows) {
+    const hsize_t offset[2] = {first + done, 0};
+    check(H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset,
+                         chunk_rows * row_values * sizeof(double), data + done * row_values),
+          path, "cannot write rows to " + where);
+  }
+  if (done < rows) {
+    write_rows(dataset, rank, width, first + done, rows - done, data + done * row_values, where,
+               path);
+  }
 }
 
 }  // namespace
@@ -449,7 +481,8 @@ void Hdf5Log::write_buffers() {
     if (signal.buffer.empty()) continue;
     const auto width = static_cast<std::size_t>(signal.info.width);
     const std::size_t rows = signal.buffer.size() / width;
-    append_rows(signal.dataset.get(), 2, width, signal.rows_written, rows, signal.buffer.data(),
+    append_rows(signal.dataset.get(), 2, width, signal.rows_written, rows,
+                chunk_rows_for(signal.info.width), signal.buffer.data(),
                 signal_where(signal.info), path_);
     signal.rows_written += rows;
     signal.buffer.clear();  // keeps the capacity
@@ -457,8 +490,8 @@ void Hdf5Log::write_buffers() {
   for (auto& axis : axes_) {
     if (axis.buffer.empty()) continue;
     const std::size_t rows = axis.buffer.size();
-    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, axis.buffer.data(),
-                "/time/" + axis.name, path_);
+    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, kChunkRows,
+                axis.buffer.data(), "/time/" + axis.name, path_);
     axis.rows_written += rows;
     axis.buffer.clear();
   }

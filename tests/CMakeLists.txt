@@ -23,6 +23,8 @@ foreach(src ${PZ_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
+  add_dependencies(${name} piezosim)
 endforeach()
 target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
 

@@ -23,6 +23,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "framework/diagram.hpp"
@@ -267,6 +269,44 @@ double relative_error(const std::vector<double>& y, const std::vector<double>& e
   return y.size() == exact.size() ? e / peak : std::numeric_limits<double>::infinity();
 }
 
+/// Median wall time (s) of `reps` processes of `args` (args[0] the program's path), each
+/// started with posix_spawn and waited for, as a shell starts a command.
+double process_time(std::vector<std::string> args, int reps) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<double> times;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+      std::fprintf(stderr, "cannot start %s\n", argv[0]);
+      std::exit(1);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::fprintf(stderr, "%s failed\n", argv[0]);
+      std::exit(1);
+    }
+    times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return median(times);
+}
+
+/// The whole `piezosim run FILE -o OUT --quiet` process of a scenario: start-up, TOML parsing,
+/// building, the run, the HDF5 file and exit.
+double run_process_time(const std::string& scenario_text, const std::string& out, int reps) {
+  const std::string file = temp_file("piezosim_bench.toml");
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (f == nullptr || std::fputs(scenario_text.c_str(), f) < 0 || std::fclose(f) != 0) {
+    std::fprintf(stderr, "cannot write %s\n", file.c_str());
+    std::exit(1);
+  }
+  const double t = process_time({PZ_CLI_PATH, "run", file, "-o", out, "--quiet"}, reps);
+  std::filesystem::remove(file);
+  return t;
+}
+
 std::vector<double> logged_column(const std::string& file, const std::string& dataset) {
   return Hdf5Reader(file).read(dataset).column(0);
 }
@@ -301,6 +341,14 @@ int main(int argc, char** argv) {
               "%.2f×; hand exact %.3f ms, RMS(e) %.4e m)\n",
               1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, w1_error,
               1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
+  // The same run as a process, and a process that does nothing for scale (what starting any
+  // program costs on this machine).
+  const double process = run_process_time(w1_scenario("method = \"erk\""), out, 2 * reps);
+  const double process_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
+  const double empty_process = process_time({"/bin/true"}, 2 * reps);
+  std::printf("W1-process time_ms=%.2f  (the whole `piezosim run` process with its HDF5 file; "
+              "target < 20 ms; max error %.1e; /bin/true takes %.2f ms)\n",
+              1e3 * process, process_error, 1e3 * empty_process);
   std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; max error %.1e; "
               "hand RK4 %.3f ms)\n",
               1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, w1_rk4_error,

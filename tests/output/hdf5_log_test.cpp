@@ -533,6 +533,40 @@ TEST_CASE("Hdf5Log: a process killed after flush() leaves exactly the flushed ro
   }
 }
 
+TEST_CASE("Hdf5Log: rows around unaligned flushes read back exactly") {
+  // Whole chunks go to the file directly (H5Dwrite_chunk), the rest through the chunk cache.
+  // Flushes at rows that are not chunk boundaries mix the two paths within one dataset and one
+  // chunk; a width-40 signal has chunks of half kChunkRows, so one write holds two of them.
+  TempDir dir;
+  const std::string path = dir.file("unaligned.h5");
+  constexpr std::size_t kRows = 4 * Hdf5Log::kChunkRows + 777;
+  {
+    Hdf5Log log(path, kScenario);
+    const int axis = log.add_time_axis("t");
+    log.add_signal({"a", "x", "A", "m", 1, 0.0, axis});
+    log.add_signal({"a", "wide", "A", "", 40, 0.0, axis});
+    log.begin();
+    std::size_t done = 0;
+    // The first write is aligned (two wide chunks in one call); the flushes then misalign it.
+    for (const std::size_t until : {Hdf5Log::kChunkRows + 1000, Hdf5Log::kChunkRows + 1001,
+                                    3 * Hdf5Log::kChunkRows + 5, kRows}) {
+      append_instants(log, axis, {{0, 1}, {1, 40}}, done, until - done);
+      done = until;
+      log.flush();
+    }
+    log.close({}, {});
+  }
+  H5Id file = open_file(path);
+  check_time_values(file.get(), "/time/t", 0, kRows);
+  check_signal_values(file.get(), "/signals/a/x", 0, 1, kRows);
+  check_signal_values(file.get(), "/signals/a/wide", 1, 40, kRows);
+  H5Id wide = open_dataset(file.get(), "/signals/a/wide");
+  H5Id dcpl(H5Dget_create_plist(wide.get()), H5Pclose);
+  hsize_t chunk[2] = {};
+  REQUIRE(H5Pget_chunk(dcpl.get(), 2, chunk) == 2);
+  CHECK(chunk[0] == Hdf5Log::kChunkRows / 2);
+}
+
 TEST_CASE("Hdf5Log: an unwritable path throws Error naming the path") {
   TempDir dir;
   const std::string path = dir.file("no_such_dir/run.h5");
