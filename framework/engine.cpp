@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <numeric>
 
 #include "framework/registry.hpp"
 
@@ -650,6 +651,139 @@ void Simulator::process_instant(std::int64_t tick, double t) {
   first_instant_ = false;
 }
 
+bool Simulator::build_cycle(std::int64_t tick) {
+  // Without a solver, time events or a log window, every instant comes from a rate group or a
+  // log period, so the instants after one that a rate or period hit repeat with the least
+  // common multiple of the periods. Each of them gets the plan and log rows the general path
+  // would work out, once, and the run then walks the cycle.
+  constexpr std::size_t kMaxCycleInstants = 1024;
+  cycle_.clear();
+  cycle_transitions_.clear();
+  if (!cycles_enabled_ || integrator_ || !time_events_.empty() || !extra_stops_.empty() ||
+      dense_axis_ != nullptr || log_t_from_ > 0.0 || log_to_tick_ < end_tick_ ||
+      groups_.size() > 64 || axes_.size() > 32) {
+    return false;
+  }
+  std::int64_t period = 0;  // the hyperperiod in ticks
+  const auto include = [&](std::int64_t p) {
+    if (p <= 0) return false;
+    if (period == 0) {
+      period = p;
+      return true;
+    }
+    const std::int64_t g = std::gcd(period, p);
+    if (period / g > end_tick_ / p) return false;  // longer than the run: no whole cycle
+    period = period / g * p;
+    return true;
+  };
+  for (const auto& g : groups_) {
+    if (!include(g->period_ticks)) return false;
+  }
+  for (const auto& a : axes_) {
+    if (a->trigger == LogAxis::Trigger::kConstant && !a->done) return false;
+    if (a->trigger == LogAxis::Trigger::kPeriod && !include(a->period)) return false;
+  }
+  if (period == 0 || tick + period > end_tick_) return false;
+
+  std::vector<std::int64_t> group_next, axis_next;
+  for (const auto& g : groups_) group_next.push_back(g->next);
+  for (const auto& a : axes_) axis_next.push_back(a->next);
+  cycle_sample_hits_ = 0;
+  for (std::int64_t at = tick; at < tick + period;) {
+    std::int64_t next = std::numeric_limits<std::int64_t>::max();
+    for (std::int64_t n : group_next) next = std::min(next, n);
+    for (std::size_t k = 0; k < axes_.size(); ++k) {
+      if (axes_[k]->trigger == LogAxis::Trigger::kPeriod) next = std::min(next, axis_next[k]);
+    }
+    CycleInstant c;
+    c.delta = next - at;
+    std::uint64_t hit_mask = 0;
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+      groups_[k]->hit_now = group_next[k] == next;
+      if (groups_[k]->hit_now) {
+        hit_mask |= std::uint64_t{1} << k;
+        group_next[k] += groups_[k]->period_ticks;
+      }
+    }
+    for (std::size_t k = 0; k < axes_.size(); ++k) {
+      const LogAxis& a = *axes_[k];
+      bool due = false;
+      switch (a.trigger) {
+        case LogAxis::Trigger::kPeriod:
+          due = axis_next[k] == next;
+          if (due) axis_next[k] += a.period;
+          break;
+        case LogAxis::Trigger::kGroup: due = groups_[static_cast<std::size_t>(a.group)]->hit_now; break;
+        case LogAxis::Trigger::kContinuous:
+        case LogAxis::Trigger::kStep:
+        case LogAxis::Trigger::kInstants: due = true; break;
+        case LogAxis::Trigger::kConstant: break;  // logged at the first instant
+      }
+      if (due) c.due_axes |= std::uint32_t{1} << k;
+    }
+    plan_for(hit_mask, hit_mask != 0);
+    c.plan = last_plan_;
+    cycle_sample_hits_ += plans_[c.plan].sample_hits;
+    for (auto& step : exact_steps_) {
+      const int index = step->cached_transition(c.delta, time_base_);
+      if (index < 0) return false;  // too many lengths to cache: the general path copes
+      cycle_transitions_.push_back(index);
+    }
+    cycle_.push_back(c);
+    if (cycle_.size() > kMaxCycleInstants) return false;
+    at = next;
+  }
+  cycle_ticks_ = period;
+  return true;
+}
+
+void Simulator::run_cycles(std::int64_t& tick, double& t) {
+  // The same operations in the same order as advance_to() and process_instant(), without
+  // working out which rates hit, which plan applies and which transition each step takes.
+  // Whole cycles, until about 256 instants are done (the run loop then checks for an
+  // interrupt) or the next would pass t_end.
+  const std::size_t steps = exact_steps_.size();
+  double* x = x_.data();
+  std::size_t done = 0;
+  while (done < 256 && tick + cycle_ticks_ <= end_tick_) {
+    const int* transition = cycle_transitions_.data();
+    for (const CycleInstant& c : cycle_) {
+      const std::int64_t next = tick + c.delta;
+      const double t_next = time_base_.seconds(next);
+      for (std::size_t s = 0; s < steps; ++s) exact_steps_[s]->advance_cached(transition[s], x, t);
+      transition += steps;
+      const InstantPlan& plan = plans_[c.plan];
+      const Context ctx{t_next, x, true};
+      for (Block* b : plan.outputs) b->output(ctx);
+      check_finite_at(t_next, x);
+      if (c.due_axes != 0 && log_ != nullptr && t_next >= log_t_from_ && t_next <= log_t_to_) {
+        for (std::size_t k = 0; k < axes_.size(); ++k) {
+          if ((c.due_axes >> k & 1U) == 0) continue;
+          const LogAxis& a = *axes_[k];
+          log_->append_time(a.writer_index, t_next);
+          for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
+          ++stats_.logged_rows;
+        }
+        log_->flush_if_full();
+      }
+      for (const InstantPlan::AfterLog& step : plan.after_log) {
+        if (step.update) step.block->update(ctx);
+        if (step.commit) step.block->commit(ctx);
+      }
+      tick = next;
+      t = t_next;
+    }
+    for (auto& g : groups_) g->next += cycle_ticks_;
+    for (auto& a : axes_) {
+      if (a->trigger == LogAxis::Trigger::kPeriod) a->next += cycle_ticks_;
+    }
+    stats_.instants += static_cast<long>(cycle_.size());
+    stats_.cycle_instants += static_cast<long>(cycle_.size());
+    stats_.sample_hits += cycle_sample_hits_;
+    done += cycle_.size();
+  }
+}
+
 void Simulator::after_step(double t, bool is_zero_crossing) {
   const double* x = integrator_->state();
   if (is_zero_crossing) {
@@ -816,30 +950,43 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
     }
     std::int64_t tick = 0;
     double t = 0.0;
+    bool cycle_tried = false;
+    bool cycle_ready = false;
     process_instant(0, 0.0);
+    long next_check = 256;  // interrupt and progress, about every 256 instants
     while (tick < end_tick_) {
-      std::int64_t next = end_tick_;
-      for (const auto& g : groups_) next = std::min(next, g->next);
-      for (const auto& te : time_events_) {
-        if (te.next > tick) next = std::min(next, te.next);
-      }
-      for (const auto& a : axes_) {
-        if (a.get() == dense_axis_) continue;  // read off the interpolant, not stopped at
-        if (a->trigger == LogAxis::Trigger::kPeriod && a->next > tick && a->next <= to_tick) {
-          next = std::min(next, a->next);
+      if (cycle_ready && tick + cycle_ticks_ <= end_tick_) {
+        run_cycles(tick, t);
+      } else {
+        std::int64_t next = end_tick_;
+        for (const auto& g : groups_) next = std::min(next, g->next);
+        for (const auto& te : time_events_) {
+          if (te.next > tick) next = std::min(next, te.next);
+        }
+        for (const auto& a : axes_) {
+          if (a.get() == dense_axis_) continue;  // read off the interpolant, not stopped at
+          if (a->trigger == LogAxis::Trigger::kPeriod && a->next > tick && a->next <= to_tick) {
+            next = std::min(next, a->next);
+          }
+        }
+        for (std::int64_t s : extra_stops_) {
+          if (s > tick) next = std::min(next, s);
+        }
+        // One tick-to-seconds division per instant, passed on to everything that needs it.
+        const double t_next = time_base_.seconds(next);
+        advance_to(tick, t, next, t_next);
+        process_instant(next, t_next);
+        tick = next;
+        t = t_next;
+        // After the first instant that a rate hit, a periodic schedule runs from its cycle.
+        if (!cycle_tried) {
+          cycle_tried = true;
+          cycle_ready = build_cycle(tick);
         }
       }
-      for (std::int64_t s : extra_stops_) {
-        if (s > tick) next = std::min(next, s);
-      }
-      // One tick-to-seconds division per instant, passed on to everything that needs it.
-      const double t_next = time_base_.seconds(next);
-      advance_to(tick, t, next, t_next);
-      process_instant(next, t_next);
-      tick = next;
-      t = t_next;
       stats_.t_reached = t;
-      if ((stats_.instants & 255) == 0) {
+      if (stats_.instants >= next_check) {
+        next_check = stats_.instants + 256;
         if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
           result.status = RunResult::Status::kInterrupted;
           result.message = "interrupted at t = " + seconds_text(stats_.t_reached) + " s";

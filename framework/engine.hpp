@@ -60,6 +60,7 @@ struct RunStatistics {
   long zero_crossings = 0;  ///< located state events
   long logged_rows = 0;     ///< rows appended over all time axes
   long dense_rows = 0;      ///< of those, rows read off the solver's interpolant
+  long cycle_instants = 0;  ///< of the instants, those run from a precomputed cycle
   double wall_time = 0.0;   ///< s
   double t_reached = 0.0;   ///< s
 };
@@ -84,6 +85,11 @@ class Simulator final : private OdeProblem {
   /// calls begin(), appends rows; the caller closes it). Solver failures and non-finite values
   /// are returned as kFailed, not thrown; `interrupt` (if set) is polled at every instant.
   RunResult run(Hdf5Log* log, const std::atomic<bool>* interrupt = nullptr);
+
+  /// A strictly periodic schedule (no solver, no time events, no log window) runs from a cycle
+  /// of instants worked out once (on by default). Off, every instant takes the general path,
+  /// which the cycle reproduces bit for bit (tests compare the two).
+  void set_cycles(bool on) { cycles_enabled_ = on; }
 
   /// Called about every 0.2 s of wall time with the fraction of t_end done.
   void set_progress_callback(std::function<void(double)> cb) { progress_ = std::move(cb); }
@@ -114,6 +120,13 @@ class Simulator final : private OdeProblem {
     long sample_hits = 0;
   };
 
+  /// One instant of a cycle: what the general path would work out for it from the rates.
+  struct CycleInstant {
+    std::int64_t delta = 0;       ///< ticks after the previous instant
+    std::size_t plan = 0;         ///< index in plans_
+    std::uint32_t due_axes = 0;   ///< bit k: axes_[k] logs a row
+  };
+
   // OdeProblem
   void rhs(double t, const double* x, double* dxdt, Partition part) override;
   void roots(double t, const double* x, double* g) override;
@@ -134,6 +147,12 @@ class Simulator final : private OdeProblem {
   /// Dense logging: logs the rows in (from_tick, stop_tick) up to t_reached from the interpolant;
   /// t_from is from_tick in seconds.
   void log_dense(std::int64_t from_tick, double t_from, std::int64_t stop_tick, double t_reached);
+  /// The instants of one hyperperiod of the rates after the instant at `tick` (cycle_), when
+  /// the schedule is strictly periodic and the cycle is short; false otherwise.
+  bool build_cycle(std::int64_t tick);
+  /// Runs whole cycles from the instant at `tick` (t s), about 256 instants' worth, while they
+  /// fit before t_end; both are left at the last instant run.
+  void run_cycles(std::int64_t& tick, double& t);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
@@ -175,6 +194,11 @@ class Simulator final : private OdeProblem {
   std::int64_t log_to_tick_ = 0;
   LogAxis* dense_axis_ = nullptr;  ///< the period axis when its rows come from dense output
   std::vector<double> dense_x_;    ///< the interpolated state of one dense row
+  std::vector<CycleInstant> cycle_;
+  std::vector<int> cycle_transitions_;  ///< per cycle instant, per exact step: its cache index
+  std::int64_t cycle_ticks_ = 0;        ///< the hyperperiod
+  long cycle_sample_hits_ = 0;
+  bool cycles_enabled_ = true;
   bool one_step_ = false;
   bool first_instant_ = true;
   Hdf5Log* log_ = nullptr;

@@ -67,6 +67,7 @@ ExactLinearStep::ExactLinearStep(Block& block, const std::vector<InputSource>& s
     column += width;
   }
   xu_.assign(static_cast<std::size_t>(cols_), 0.0);
+  if (generators_.empty() && n_ < 16 && held < 16) held_kernel_ = held_kernel_for(n_, held);
 }
 
 namespace {
@@ -168,9 +169,35 @@ void multiply(int n, int cols, const double* __restrict columns, const double* _
   }
 }
 
+/// [x; u] gathered into registers, then multiply_fixed: no loops, no copy through xu_.
+template <int N, int M>
+void apply_held(const double* columns, const double* const* u_sources, double* state) {
+  double xu[N + M];
+  for (int i = 0; i < N; ++i) xu[i] = state[i];
+  for (int j = 0; j < M; ++j) xu[N + j] = *u_sources[j];
+  multiply_fixed<N, N + M>(columns, xu, state);
+}
+
 }  // namespace
 
-void ExactLinearStep::apply(const Transition& tr, double* state, double t_start) {
+ExactLinearStep::HeldKernel ExactLinearStep::held_kernel_for(int n, int held) {
+  switch (n * 16 + held) {
+    case 1 * 16 + 1: return apply_held<1, 1>;
+    case 2 * 16 + 1: return apply_held<2, 1>;
+    case 2 * 16 + 2: return apply_held<2, 2>;
+    case 3 * 16 + 1: return apply_held<3, 1>;
+    case 4 * 16 + 1: return apply_held<4, 1>;
+    default: return nullptr;
+  }
+}
+
+int ExactLinearStep::cached_transition(std::int64_t ticks, const TimeBase& time_base) {
+  const Transition& tr = transition(ticks, time_base.seconds(ticks));
+  if (&tr == &uncached_) return -1;
+  return static_cast<int>(&tr - cache_.data());
+}
+
+void ExactLinearStep::apply_general(const Transition& tr, double* state, double t_start) {
   double* xu = xu_.data();
   for (int i = 0; i < n_; ++i) xu[i] = state[i];
   for (const auto& g : generators_) g.block->generator_state(t_start, xu + g.offset);

@@ -48,6 +48,13 @@ class ExactLinearStep {
                                : transition(ticks, time_base.seconds(ticks));
     apply(tr, x + block_.state_offset(), t_start);
   }
+  /// The index of the cached transition for `ticks` (computed now when new), or −1 when the
+  /// cache is full: for a schedule that repeats the same few interval lengths.
+  int cached_transition(std::int64_t ticks, const TimeBase& time_base);
+  /// advance() by the cached transition `index` from cached_transition().
+  void advance_cached(int index, double* x, double t_start) {
+    apply(cache_[static_cast<std::size_t>(index)], x + block_.state_offset(), t_start);
+  }
   /// Distinct interval lengths kept (each one matrix exponential), at most kMaxCached.
   std::size_t cached_intervals() const { return cache_.size(); }
   static constexpr std::size_t kMaxCached = 256;
@@ -64,7 +71,21 @@ class ExactLinearStep {
   };
   /// The cached rows for `ticks`, computed on first use.
   const Transition& transition(std::int64_t ticks, double seconds);
-  void apply(const Transition& tr, double* state, double t_start);
+  void apply(const Transition& tr, double* state, double t_start) {
+    if (held_kernel_ != nullptr) {
+      held_kernel_(tr.rows.data(), u_sources_.data(), state);
+    } else {
+      apply_general(tr, state, t_start);
+    }
+  }
+  /// Any shape, with generators.
+  void apply_general(const Transition& tr, double* state, double t_start);
+  /// x ← [Φ Γ] [x; u] for a plant of a common shape whose inputs are all held, unrolled at
+  /// compile time (null for other shapes): the step of every exactly advanced lumped stage.
+  using HeldKernel = void (*)(const double* columns, const double* const* u_sources,
+                              double* state);
+  static HeldKernel held_kernel_for(int n, int held);
+  HeldKernel held_kernel_ = nullptr;
 
   Block& block_;
   Eigen::MatrixXd augmented_;  ///< the generator of the exponential, per second

@@ -940,6 +940,7 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
   m["instants"] = MetaValue::of(static_cast<std::int64_t>(s.instants));
   m["logged_rows"] = MetaValue::of(static_cast<std::int64_t>(s.logged_rows));
   m["dense_rows"] = MetaValue::of(static_cast<std::int64_t>(s.dense_rows));
+  m["cycle_instants"] = MetaValue::of(static_cast<std::int64_t>(s.cycle_instants));
   m["wall_time"] = MetaValue::of(s.wall_time);
   return m;
 }
