@@ -58,19 +58,26 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-/// Whether no value is ±inf or NaN. v − v is 0 for every finite v and NaN otherwise; summed two
-/// lanes at a time (GCC vector extension: one SSE2 subtract and add per pair), no branch per
-/// value and no serial chain of floating-point latency.
-bool all_finite(const double* v, std::size_t n) {
-  using Pair = double __attribute__((vector_size(16)));
-  Pair sum = {0.0, 0.0};
+/// Whether no value is ±inf or NaN. v − v is 0 for every finite v and NaN otherwise: summed
+/// two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
+/// loads), in two independent sums, with no branch per value.
+inline bool all_finite(const double* v, std::size_t n) {
+  using Pair = double __attribute__((vector_size(16), aligned(8)));
+  Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
   std::size_t k = 0;
-  for (; k + 2 <= n; k += 2) {
-    Pair p;
-    std::memcpy(&p, v + k, sizeof p);
-    sum += p - p;
+  for (; k + 4 <= n; k += 4) {
+    const Pair a = *reinterpret_cast<const Pair*>(v + k);
+    const Pair b = *reinterpret_cast<const Pair*>(v + k + 2);
+    s0 += a - a;
+    s1 += b - b;
   }
-  double total = sum[0] + sum[1];
+  if (k + 2 <= n) {
+    const Pair a = *reinterpret_cast<const Pair*>(v + k);
+    s0 += a - a;
+    k += 2;
+  }
+  s0 += s1;
+  double total = s0[0] + s0[1];
   if (k < n) total += v[k] - v[k];
   return total == total;
 }
@@ -508,13 +515,18 @@ void Simulator::check_finite(double t) const {
 }
 
 void Simulator::check_finite_at(double t, const double* x) const {
-  // The culprit is searched only when something is not finite.
   const auto& sig = diagram_.signals();
-  if (!all_finite(sig.data(), sig.size()) ||
-      !all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) {
-    throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
-                          " s: " + non_finite_block(x));
+  if (all_finite(sig.data(), sig.size()) &&
+      all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) [[likely]] {
+    return;
   }
+  throw_non_finite(t, x);
+}
+
+void Simulator::throw_non_finite(double t, const double* x) const {
+  // The culprit is searched only when something is not finite.
+  throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
+                        " s: " + non_finite_block(x));
 }
 
 void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
@@ -744,44 +756,70 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
   // interrupt) or the next would pass t_end.
   const std::size_t steps = exact_steps_.size();
   double* x = x_.data();
-  std::size_t done = 0;
-  while (done < 256 && tick + cycle_ticks_ <= end_tick_) {
-    const int* transition = cycle_transitions_.data();
-    for (const CycleInstant& c : cycle_) {
-      const std::int64_t next = tick + c.delta;
-      const double t_next = time_base_.seconds(next);
-      for (std::size_t s = 0; s < steps; ++s) exact_steps_[s]->advance_cached(transition[s], x, t);
-      transition += steps;
-      const InstantPlan& plan = plans_[c.plan];
-      const Context ctx{t_next, x, true};
-      for (Block* b : plan.outputs) b->output(ctx);
-      check_finite_at(t_next, x);
-      if (c.due_axes != 0 && log_ != nullptr && t_next >= log_t_from_ && t_next <= log_t_to_) {
-        for (std::size_t k = 0; k < axes_.size(); ++k) {
-          if ((c.due_axes >> k & 1U) == 0) continue;
-          const LogAxis& a = *axes_[k];
-          log_->append_time(a.writer_index, t_next);
-          for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
-          ++stats_.logged_rows;
+  std::int64_t at = tick;
+  double t_at = t;
+  long cycles = 0;
+  std::size_t in_cycle = 0;  // instants of the present cycle done
+  // Nothing in a cycle reads the rates' next hits or the counts: they are brought up to date
+  // at the end, and when an instant throws (so that a failed run reports the same statistics).
+  const auto count = [&] {
+    const long instants =
+        cycles * static_cast<long>(cycle_.size()) + static_cast<long>(in_cycle);
+    stats_.instants += instants;
+    stats_.cycle_instants += instants;
+    stats_.sample_hits += cycles * cycle_sample_hits_;
+    for (std::size_t k = 0; k < in_cycle; ++k) {
+      stats_.sample_hits += plans_[cycle_[k].plan].sample_hits;
+    }
+  };
+  try {
+    for (std::size_t done = 0; done < 256 && at + cycle_ticks_ <= end_tick_;
+         done += cycle_.size()) {
+      const int* transition = cycle_transitions_.data();
+      for (in_cycle = 0; in_cycle < cycle_.size(); ++in_cycle) {
+        const CycleInstant& c = cycle_[in_cycle];
+        const std::int64_t next = at + c.delta;
+        const double t_next = time_base_.seconds(next);
+        for (std::size_t s = 0; s < steps; ++s) {
+          exact_steps_[s]->advance_cached(transition[s], x, t_at);
         }
-        log_->flush_if_full();
+        transition += steps;
+        const InstantPlan& plan = plans_[c.plan];
+        const Context ctx{t_next, x, true};
+        for (Block* b : plan.outputs) b->output(ctx);
+        check_finite_at(t_next, x);
+        if (c.due_axes != 0 && log_ != nullptr && t_next >= log_t_from_ && t_next <= log_t_to_) {
+          for (std::size_t k = 0; k < axes_.size(); ++k) {
+            if ((c.due_axes >> k & 1U) == 0) continue;
+            const LogAxis& a = *axes_[k];
+            log_->append_time(a.writer_index, t_next);
+            for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
+            ++stats_.logged_rows;
+          }
+          log_->flush_if_full();
+        }
+        for (const InstantPlan::AfterLog& step : plan.after_log) {
+          if (step.update) step.block->update(ctx);
+          if (step.commit) step.block->commit(ctx);
+        }
+        at = next;
+        t_at = t_next;
       }
-      for (const InstantPlan::AfterLog& step : plan.after_log) {
-        if (step.update) step.block->update(ctx);
-        if (step.commit) step.block->commit(ctx);
-      }
-      tick = next;
-      t = t_next;
+      in_cycle = 0;
+      ++cycles;
     }
-    for (auto& g : groups_) g->next += cycle_ticks_;
-    for (auto& a : axes_) {
-      if (a->trigger == LogAxis::Trigger::kPeriod) a->next += cycle_ticks_;
-    }
-    stats_.instants += static_cast<long>(cycle_.size());
-    stats_.cycle_instants += static_cast<long>(cycle_.size());
-    stats_.sample_hits += cycle_sample_hits_;
-    done += cycle_.size();
+  } catch (...) {
+    count();
+    throw;
   }
+  count();
+  const std::int64_t ticks = cycles * cycle_ticks_;
+  for (auto& g : groups_) g->next += ticks;
+  for (auto& a : axes_) {
+    if (a->trigger == LogAxis::Trigger::kPeriod) a->next += ticks;
+  }
+  tick = at;
+  t = t_at;
 }
 
 void Simulator::after_step(double t, bool is_zero_crossing) {

@@ -157,6 +157,9 @@ class Simulator final : private OdeProblem {
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
   void check_finite_at(double t, const double* x) const;
+  /// check_finite_at's failure, out of line so that the check itself stays small.
+  [[noreturn]] [[gnu::cold]] [[gnu::noinline]] void throw_non_finite(double t,
+                                                                     const double* x) const;
   std::string non_finite_block(const double* x) const;
   /// After a failure: the block whose state or output is not finite, or else the one whose
   /// derivative is not finite, or else the one with the largest state.

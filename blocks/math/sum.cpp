@@ -30,7 +30,9 @@ Sum::Sum(const BlockArgs& args) : Block(args) {
                            "write one '+' or '-' per input, e.g. \"+-\"");
     }
     signs_.push_back(signs[i] == '+' ? 1.0 : -1.0);
-    declare_input("u" + std::to_string(i + 1), kInferredWidth, "", true);
+    std::string port = "u";  // not "u" + to_string(): GCC 12 warns falsely (-Wrestrict, PR 105329)
+    port += std::to_string(i + 1);
+    declare_input(port, kInferredWidth, "", true);
   }
 }
 
@@ -50,17 +52,22 @@ void Sum::finalize_widths() {
 
 void Sum::output(const Context& ctx) {
   (void)ctx;
+  if (out_width(0) != 1) {
+    output_vector();
+    return;
+  }
+  // Scalars, the common case: one register, no reload of y after each store (it may alias
+  // an input as far as the compiler knows). Same operations in the same order as below.
+  const double* signs = signs_.data();
+  double sum = signs[0] * in(0)[0];
+  for (std::size_t i = 1; i < signs_.size(); ++i) sum += signs[i] * in(static_cast<int>(i))[0];
+  out(0)[0] = sum;
+}
+
+void Sum::output_vector() {
   double* y = out(0);
   const int width = out_width(0);
   const double* u0 = in(0);
-  if (width == 1) {
-    // Scalars, the common case: one register, no reload of y after each store (it may alias
-    // an input as far as the compiler knows). Same operations in the same order as below.
-    double sum = signs_[0] * u0[0];
-    for (std::size_t i = 1; i < signs_.size(); ++i) sum += signs_[i] * in(static_cast<int>(i))[0];
-    y[0] = sum;
-    return;
-  }
   for (int j = 0; j < width; ++j) y[j] = signs_[0] * u0[j];
   for (std::size_t i = 1; i < signs_.size(); ++i) {
     const double* u = in(static_cast<int>(i));

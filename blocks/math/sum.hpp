@@ -18,6 +18,9 @@ class Sum final : public Block {
   void output(const Context& ctx) override;
 
  private:
+  /// Inputs wider than one: out of line, so that the scalar case needs no saved registers.
+  [[gnu::noinline]] void output_vector();
+
   std::vector<double> signs_;  // +1 or −1 per input
 };
 
