@@ -150,15 +150,56 @@ void multiply_fixed(const double* columns, const double* xu, double* state) {
   for (int i = 0; i < N; ++i) state[i] = sum[i];
 }
 
+/// Compile-time rows, run-time columns: each column's update is N multiply-adds, two rows to an
+/// SSE2 register when N is even (GCC vector extension; the same products and sums, so the same
+/// bits as one row at a time). The plants of W3: 8 states, 11 columns with a sine's state.
+template <int N>
+void multiply_rows(int cols, const double* __restrict columns, const double* __restrict xu,
+                   double* __restrict state) {
+  if constexpr (N % 2 == 0) {
+    using Pair = double __attribute__((vector_size(16), aligned(8)));
+    Pair sum[N / 2] = {};
+    for (int j = 0; j < cols; ++j) {
+      const Pair u = {xu[j], xu[j]};
+      const double* column = columns + static_cast<std::ptrdiff_t>(j) * N;
+      for (int p = 0; p < N / 2; ++p) sum[p] += *reinterpret_cast<const Pair*>(column + 2 * p) * u;
+    }
+    for (int p = 0; p < N / 2; ++p) *reinterpret_cast<Pair*>(state + 2 * p) = sum[p];
+  } else {
+    double sum[N] = {};
+    for (int j = 0; j < cols; ++j) {
+      const double u = xu[j];
+      const double* column = columns + static_cast<std::ptrdiff_t>(j) * N;
+      for (int i = 0; i < N; ++i) sum[i] += column[i] * u;
+    }
+    for (int i = 0; i < N; ++i) state[i] = sum[i];
+  }
+}
+
 void multiply(int n, int cols, const double* __restrict columns, const double* __restrict xu,
               double* __restrict state) {
-  // The shapes of the plant blocks (1–4 states, 1–2 inputs) get unrolled kernels.
+  // The same sums in the same order on every path: Σⱼ column_j·xu_j from zero, j ascending.
   switch (n < 16 && cols < 16 ? n * 16 + cols : -1) {
     case 1 * 16 + 2: return multiply_fixed<1, 2>(columns, xu, state);
     case 2 * 16 + 3: return multiply_fixed<2, 3>(columns, xu, state);
     case 2 * 16 + 4: return multiply_fixed<2, 4>(columns, xu, state);
     case 3 * 16 + 4: return multiply_fixed<3, 4>(columns, xu, state);
     case 4 * 16 + 5: return multiply_fixed<4, 5>(columns, xu, state);
+    default: break;
+  }
+  switch (n) {
+    case 1: return multiply_rows<1>(cols, columns, xu, state);
+    case 2: return multiply_rows<2>(cols, columns, xu, state);
+    case 3: return multiply_rows<3>(cols, columns, xu, state);
+    case 4: return multiply_rows<4>(cols, columns, xu, state);
+    case 5: return multiply_rows<5>(cols, columns, xu, state);
+    case 6: return multiply_rows<6>(cols, columns, xu, state);
+    case 7: return multiply_rows<7>(cols, columns, xu, state);
+    case 8: return multiply_rows<8>(cols, columns, xu, state);
+    case 9: return multiply_rows<9>(cols, columns, xu, state);
+    case 10: return multiply_rows<10>(cols, columns, xu, state);
+    case 11: return multiply_rows<11>(cols, columns, xu, state);
+    case 12: return multiply_rows<12>(cols, columns, xu, state);
     default: break;
   }
   for (int i = 0; i < n; ++i) state[i] = 0.0;

@@ -89,10 +89,42 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
 void StateSpacePlant::initialize(double* x0) { std::copy(x0_.begin(), x0_.end(), x0); }
 
 void StateSpacePlant::output(const Context& ctx) {
-  Eigen::Map<Eigen::VectorXd> y(out(0), c_.rows());
-  y.noalias() = c_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), a_.rows());
+  // y = C x (+ D u) as plain loops over C's columns: at plant sizes Eigen's dynamic-size
+  // product costs more in dispatch than in arithmetic (W3: 1 × 8, evaluated at every row).
+  const int p = static_cast<int>(c_.rows());
+  const int n = static_cast<int>(c_.cols());
+  const double* x = state(ctx);
+  const double* c = c_.data();  // column-major
+  double* y = out(0);
+  if (p == 1) {
+    // One output, the usual case: a dot product, two columns to an SSE2 register.
+    using Pair = double __attribute__((vector_size(16), aligned(8)));
+    Pair pairs = {0.0, 0.0};
+    int j = 0;
+    for (; j + 2 <= n; j += 2) {
+      pairs += *reinterpret_cast<const Pair*>(c + j) * *reinterpret_cast<const Pair*>(x + j);
+    }
+    double sum = pairs[0] + pairs[1];
+    if (j < n) sum += c[j] * x[j];
+    y[0] = sum;
+  } else {
+    for (int i = 0; i < p; ++i) {
+      double sum = 0.0;
+      for (int j = 0; j < n; ++j) sum += c[static_cast<std::ptrdiff_t>(j) * p + i] * x[j];
+      y[i] = sum;
+    }
+  }
   // Read u only with feedthrough: without it the engine may evaluate y before u is computed.
-  if (has_feedthrough_) y.noalias() += d_ * Eigen::Map<const Eigen::VectorXd>(in(0), b_.cols());
+  if (has_feedthrough_) {
+    const int m = static_cast<int>(d_.cols());
+    const double* d = d_.data();
+    const double* u = in(0);
+    for (int i = 0; i < p; ++i) {
+      double sum = y[i];
+      for (int j = 0; j < m; ++j) sum += d[static_cast<std::ptrdiff_t>(j) * p + i] * u[j];
+      y[i] = sum;
+    }
+  }
 }
 
 void StateSpacePlant::derivatives(const Context& ctx, double* dxdt) const {
