@@ -781,7 +781,7 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
         const std::int64_t next = at + c.delta;
         const double t_next = time_base_.seconds(next);
         for (std::size_t s = 0; s < steps; ++s) {
-          exact_steps_[s]->advance_cached(transition[s], x, t_at);
+          exact_steps_[s]->advance_cached(transition[s], x, at, t_at);
         }
         transition += steps;
         const InstantPlan& plan = plans_[c.plan];
@@ -868,7 +868,7 @@ void Simulator::advance_to(std::int64_t from_tick, double t_from, std::int64_t s
   if (exact_steps_.empty()) return;
   if (integrator_) std::copy_n(integrator_->state(), x_.size(), x_.begin());
   for (auto& step : exact_steps_) {
-    step->advance(x_.data(), stop_tick - from_tick, time_base_, t_from);
+    step->advance(x_.data(), from_tick, stop_tick - from_tick, time_base_, t_from);
   }
   if (integrator_) integrator_->reset(t_stop, x_.data());
 }
@@ -890,7 +890,7 @@ void Simulator::log_dense(std::int64_t from_tick, double t_from, std::int64_t st
     integrator_->interpolate(t, dense_x_.data());
     const std::int64_t offset = axis.next - from_tick;
     for (auto& step : exact_steps_) {
-      step->advance(dense_x_.data(), offset, time_base_, t_from);
+      step->advance(dense_x_.data(), from_tick, offset, time_base_, t_from);
     }
     const Context ctx{t, dense_x_.data(), false};
     evaluate(diagram_.continuous_outputs(), ctx);
@@ -922,6 +922,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
     Block& b = diagram_.block(v);
     b.initialize(x_.data() + b.state_offset());
   }
+  for (auto& step : exact_steps_) step->reset();
   for (auto& g : groups_) g->next = g->offset_ticks;
   for (auto& te : time_events_) te.next = te.first;
   const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);

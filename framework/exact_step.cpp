@@ -67,6 +67,7 @@ ExactLinearStep::ExactLinearStep(Block& block, const std::vector<InputSource>& s
     column += width;
   }
   xu_.assign(static_cast<std::size_t>(cols_), 0.0);
+  z_.assign(static_cast<std::size_t>(z_total), 0.0);
   if (generators_.empty() && n_ < 16 && held < 16) held_kernel_ = held_kernel_for(n_, held);
 }
 
@@ -129,6 +130,14 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
   tr.rows.resize(static_cast<std::size_t>(n_ * cols_));
   for (int j = 0; j < cols_; ++j) {
     for (int i = 0; i < n_; ++i) tr.rows[static_cast<std::size_t>(j * n_ + i)] = e(i, j);
+  }
+  tr.generator_rows.clear();
+  for (const auto& g : generators_) {
+    for (int j = 0; j < g.size; ++j) {
+      for (int i = 0; i < g.size; ++i) {
+        tr.generator_rows.push_back(e(g.offset + i, g.offset + j));
+      }
+    }
   }
   if (&tr == &uncached_) return uncached_;
   last_ = cache_.size() - 1;
@@ -219,6 +228,23 @@ void apply_held(const double* columns, const double* const* u_sources, double* s
   multiply_fixed<N, N + M>(columns, xu, state);
 }
 
+/// z ← E z0 for a k × k column-major E (a generator's e^{ST}); k = 3 (a sine) unrolled.
+void propagate(int k, const double* __restrict e, const double* __restrict z0,
+               double* __restrict z) {
+  if (k == 3) {
+    const double a = z0[0], b = z0[1], c = z0[2];
+    z[0] = e[0] * a + e[3] * b + e[6] * c;
+    z[1] = e[1] * a + e[4] * b + e[7] * c;
+    z[2] = e[2] * a + e[5] * b + e[8] * c;
+    return;
+  }
+  for (int i = 0; i < k; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < k; ++j) sum += e[j * k + i] * z0[j];
+    z[i] = sum;
+  }
+}
+
 }  // namespace
 
 ExactLinearStep::HeldKernel ExactLinearStep::held_kernel_for(int n, int held) {
@@ -238,15 +264,37 @@ int ExactLinearStep::cached_transition(std::int64_t ticks, const TimeBase& time_
   return static_cast<int>(&tr - cache_.data());
 }
 
-void ExactLinearStep::apply_general(const Transition& tr, double* state, double t_start) {
+void ExactLinearStep::apply_general(const Transition& tr, double* state, std::int64_t from_tick,
+                                    double t_start) {
   double* xu = xu_.data();
   for (int i = 0; i < n_; ++i) xu[i] = state[i];
-  for (const auto& g : generators_) g.block->generator_state(t_start, xu + g.offset);
+  if (!generators_.empty()) {
+    const int z_from = generators_.front().offset;
+    const int z_size = static_cast<int>(z_.size());
+    if (from_tick == z_tick_ && z_intervals_ < kResyncIntervals) {
+      for (int i = 0; i < z_size; ++i) xu[z_from + i] = z_[static_cast<std::size_t>(i)];
+      ++z_intervals_;
+    } else {
+      for (const auto& g : generators_) g.block->generator_state(t_start, xu + g.offset);
+      z_intervals_ = 0;
+    }
+  }
   const int held_from = cols_ - static_cast<int>(u_sources_.size());
   for (std::size_t i = 0; i < u_sources_.size(); ++i) {
     xu[held_from + static_cast<int>(i)] = *u_sources_[i];
   }
   multiply(n_, cols_, tr.rows.data(), xu, state);
+  if (!generators_.empty()) {
+    // z at the end of the interval, for the next one: z ← e^{ST} z per generator.
+    const double* e = tr.generator_rows.data();
+    double* z = z_.data();
+    for (const auto& g : generators_) {
+      propagate(g.size, e, xu + g.offset, z);
+      e += g.size * g.size;
+      z += g.size;
+    }
+    z_tick_ = from_tick + tr.ticks;
+  }
 }
 
 }  // namespace piezosim

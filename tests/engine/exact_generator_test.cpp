@@ -8,6 +8,7 @@
 #include <complex>
 
 #include "support/cli.hpp"
+#include "support/compare.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"
 
@@ -161,4 +162,41 @@ TEST_CASE("exact generator: with feedthrough the plant still reads the sine's va
   }
   CAPTURE(err / peak);
   CHECK(err / peak < 1e-11);
+}
+
+TEST_CASE("exact generator: its state carried across 200 000 intervals stays on the closed form") {
+  // Between resyncs (ExactLinearStep::kResyncIntervals) the sine's state is rotated on by
+  // e^{ST} instead of read from sin and cos; rounding must not build up over a long run.
+  std::string text = scenario("y", "method = \"erk\"");
+  text = testing::replace(testing::replace(text, "t_end = 0.02", "t_end = 2.0"),
+                          "period = 1e-4", "period = 1e-5");
+  const Trace tr = run_trace(text);
+  REQUIRE(tr.exact_blocks.size() == 1);
+  REQUIRE(tr.t.size() == 200001);
+  double peak = 0, err = 0;
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    const double exact = exact_y(tr.t[k], kAmp, 0, kOffset);
+    peak = std::max(peak, std::abs(exact));
+    err = std::max(err, std::abs(tr.y[k] - exact));
+  }
+  CAPTURE(err / peak);
+  CHECK(err / peak < 1e-11);
+}
+
+TEST_CASE("exact generator: a second run of the same simulator gives the same bits") {
+  // The carried state belongs to one run: nothing of it leaks into the next.
+  const std::string text = scenario("y", "method = \"erk\"");
+  testing::TempDir dir;
+  auto run = testing::run_text(text);
+  std::vector<double> first, second;
+  for (std::vector<double>* y : {&first, &second}) {
+    const std::string out = dir.file(y == &first ? "a.h5" : "b.h5");
+    {
+      Hdf5Log log(out, text);
+      REQUIRE(run->simulator->run(&log).status == RunResult::Status::kCompleted);
+      log.close({}, {});
+    }
+    *y = testing::read_dataset(out, "/signals/stage/y").data;
+  }
+  CHECK(testing::same_bits(first, second));
 }
