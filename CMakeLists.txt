@@ -57,6 +57,7 @@ target_link_libraries(piezosim_core INTERFACE
   "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${PZ_HDF5_LINK}>")
 # Calls inside the library need not go through the PLT.
 target_compile_options(piezosim_core PRIVATE -fno-semantic-interposition)
+target_compile_options(piezosim_blocks PRIVATE -fno-semantic-interposition)
 set_target_properties(piezosim_core PROPERTIES OUTPUT_NAME piezosim EXPORT_NAME piezosim
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

@@ -102,4 +102,12 @@ bool Block::has_feedthrough() const {
                      [](const InputPort& p) { return p.feedthrough; });
 }
 
+std::string Block::numbered_port(const char* stem, std::size_t number) {
+  // Out of line: GCC 12 warns falsely (-Wrestrict, PR 105329) on "u" + std::to_string(i)
+  // inlined into a constructor.
+  std::string name = stem;
+  name += std::to_string(number);
+  return name;
+}
+
 }  // namespace piezosim

@@ -220,6 +220,8 @@ class Block {
  protected:
   // ---- Declarations, for constructors. ----
   int declare_input(std::string name, int width, std::string unit = {}, bool feedthrough = true);
+  /// "u1", "y2", …: the name of the `number`-th of a block's numbered ports.
+  static std::string numbered_port(const char* stem, std::size_t number);
   int declare_output(std::string name, int width, std::string unit = {});
   void set_input_width(int port, int width) { inputs_[port].width = width; }
   void set_output_width(int port, int width) { outputs_[port].width = width; }

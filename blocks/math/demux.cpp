@@ -30,7 +30,7 @@ Demux::Demux(const BlockArgs& args) : Block(args) {
                            "element " + std::to_string(i) + " must be a whole number >= 1");
     }
     const int width = static_cast<int>(w[i]);
-    declare_output("y" + std::to_string(i + 1), width, "");
+    declare_output(numbered_port("y", i + 1), width, "");
     total += width;
   }
   set_input_width(0, total);

@@ -38,7 +38,7 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
     widths.assign(static_cast<std::size_t>(args.params->integer("inputs")), kInferredWidth);
   }
   for (std::size_t i = 0; i < widths.size(); ++i) {
-    declare_input("u" + std::to_string(i + 1), widths[i], "", true);
+    declare_input(numbered_port("u", i + 1), widths[i], "", true);
   }
 }
 

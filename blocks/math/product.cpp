@@ -30,7 +30,7 @@ Product::Product(const BlockArgs& args) : Block(args) {
                            "write one '*' or '/' per input, e.g. \"*/\"");
     }
     divide_.push_back(ops[i] == '/');
-    declare_input("u" + std::to_string(i + 1), kInferredWidth, "", true);
+    declare_input(numbered_port("u", i + 1), kInferredWidth, "", true);
   }
 }
 

@@ -30,9 +30,7 @@ Sum::Sum(const BlockArgs& args) : Block(args) {
                            "write one '+' or '-' per input, e.g. \"+-\"");
     }
     signs_.push_back(signs[i] == '+' ? 1.0 : -1.0);
-    std::string port = "u";  // not "u" + to_string(): GCC 12 warns falsely (-Wrestrict, PR 105329)
-    port += std::to_string(i + 1);
-    declare_input(port, kInferredWidth, "", true);
+    declare_input(numbered_port("u", i + 1), kInferredWidth, "", true);
   }
 }
 
