@@ -514,7 +514,7 @@ void Simulator::check_finite(double t) const {
   check_finite_at(t, integrator_ ? integrator_->state() : x_.data());
 }
 
-void Simulator::check_finite_at(double t, const double* x) const {
+inline void Simulator::check_finite_at(double t, const double* x) const {
   const auto& sig = diagram_.signals();
   if (all_finite(sig.data(), sig.size()) &&
       all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) [[likely]] {
