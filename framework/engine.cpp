@@ -745,6 +745,8 @@ bool Simulator::build_cycle(std::int64_t tick) {
     if (cycle_.size() > kMaxCycleInstants) return false;
     at = next;
   }
+  cycle_steps_.clear();
+  for (auto& step : exact_steps_) cycle_steps_.push_back(step.get());
   cycle_ticks_ = period;
   return true;
 }
@@ -753,9 +755,27 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
   // The same operations in the same order as advance_to() and process_instant(), without
   // working out which rates hit, which plan applies and which transition each step takes.
   // Whole cycles, until about 256 instants are done (the run loop then checks for an
-  // interrupt) or the next would pass t_end.
+  // interrupt) or the next would pass t_end. Everything the loop reads is in locals: a
+  // block's virtual call could change any member as far as the compiler knows, so members
+  // would be read again after every call.
+  for (CycleInstant& c : cycle_) {
+    const InstantPlan& plan = plans_[c.plan];
+    c.outputs = plan.outputs.data();
+    c.outputs_end = c.outputs + plan.outputs.size();
+    c.after_log = plan.after_log.data();
+    c.after_log_end = c.after_log + plan.after_log.size();
+  }
+  const CycleInstant* const cycle = cycle_.data();
+  const std::size_t cycle_size = cycle_.size();
+  const std::int64_t cycle_ticks = cycle_ticks_;
+  const std::int64_t end_tick = end_tick_;
+  const TimeBase time_base = time_base_;
   const std::size_t steps = exact_steps_.size();
-  double* x = x_.data();
+  ExactLinearStep* const* const step_of = cycle_steps_.data();
+  const double* const signals = diagram_.signals().data();
+  const std::size_t signal_count = diagram_.signals().size();
+  const std::size_t state_count = x_.size();
+  double* const x = x_.data();
   std::int64_t at = tick;
   double t_at = t;
   long cycles = 0;
@@ -763,44 +783,34 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
   // Nothing in a cycle reads the rates' next hits or the counts: they are brought up to date
   // at the end, and when an instant throws (so that a failed run reports the same statistics).
   const auto count = [&] {
-    const long instants =
-        cycles * static_cast<long>(cycle_.size()) + static_cast<long>(in_cycle);
+    const long instants = cycles * static_cast<long>(cycle_size) + static_cast<long>(in_cycle);
     stats_.instants += instants;
     stats_.cycle_instants += instants;
     stats_.sample_hits += cycles * cycle_sample_hits_;
     for (std::size_t k = 0; k < in_cycle; ++k) {
-      stats_.sample_hits += plans_[cycle_[k].plan].sample_hits;
+      stats_.sample_hits += plans_[cycle[k].plan].sample_hits;
     }
   };
   try {
-    for (std::size_t done = 0; done < 256 && at + cycle_ticks_ <= end_tick_;
-         done += cycle_.size()) {
+    for (std::size_t done = 0; done < 256 && at + cycle_ticks <= end_tick; done += cycle_size) {
       const int* transition = cycle_transitions_.data();
-      for (in_cycle = 0; in_cycle < cycle_.size(); ++in_cycle) {
-        const CycleInstant& c = cycle_[in_cycle];
+      for (in_cycle = 0; in_cycle < cycle_size; ++in_cycle) {
+        const CycleInstant& c = cycle[in_cycle];
         const std::int64_t next = at + c.delta;
-        const double t_next = time_base_.seconds(next);
+        const double t_next = time_base.seconds(next);
         for (std::size_t s = 0; s < steps; ++s) {
-          exact_steps_[s]->advance_cached(transition[s], x, at, t_at);
+          step_of[s]->advance_cached(transition[s], x, at, t_at);
         }
         transition += steps;
-        const InstantPlan& plan = plans_[c.plan];
         const Context ctx{t_next, x, true};
-        for (Block* b : plan.outputs) b->output(ctx);
-        check_finite_at(t_next, x);
-        if (c.due_axes != 0 && log_ != nullptr && t_next >= log_t_from_ && t_next <= log_t_to_) {
-          for (std::size_t k = 0; k < axes_.size(); ++k) {
-            if ((c.due_axes >> k & 1U) == 0) continue;
-            const LogAxis& a = *axes_[k];
-            log_->append_time(a.writer_index, t_next);
-            for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
-            ++stats_.logged_rows;
-          }
-          log_->flush_if_full();
+        for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
+        if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
+          throw_non_finite(t_next, x);
         }
-        for (const InstantPlan::AfterLog& step : plan.after_log) {
-          if (step.update) step.block->update(ctx);
-          if (step.commit) step.block->commit(ctx);
+        if (c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
+        for (const InstantPlan::AfterLog* step = c.after_log; step != c.after_log_end; ++step) {
+          if (step->update) step->block->update(ctx);
+          if (step->commit) step->block->commit(ctx);
         }
         at = next;
         t_at = t_next;
@@ -813,13 +823,25 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
     throw;
   }
   count();
-  const std::int64_t ticks = cycles * cycle_ticks_;
+  const std::int64_t ticks = cycles * cycle_ticks;
   for (auto& g : groups_) g->next += ticks;
   for (auto& a : axes_) {
     if (a->trigger == LogAxis::Trigger::kPeriod) a->next += ticks;
   }
   tick = at;
   t = t_at;
+}
+
+void Simulator::log_cycle_rows(std::uint32_t due_axes, double t) {
+  if (log_ == nullptr || t < log_t_from_ || t > log_t_to_) return;
+  for (std::size_t k = 0; k < axes_.size(); ++k) {
+    if ((due_axes >> k & 1U) == 0) continue;
+    const LogAxis& a = *axes_[k];
+    log_->append_time(a.writer_index, t);
+    for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
+    ++stats_.logged_rows;
+  }
+  log_->flush_if_full();
 }
 
 void Simulator::after_step(double t, bool is_zero_crossing) {

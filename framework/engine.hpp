@@ -125,6 +125,11 @@ class Simulator final : private OdeProblem {
     std::int64_t delta = 0;       ///< ticks after the previous instant
     std::size_t plan = 0;         ///< index in plans_
     std::uint32_t due_axes = 0;   ///< bit k: axes_[k] logs a row
+    // The plan's lists, resolved by run_cycles (plans_ may grow between calls).
+    Block* const* outputs = nullptr;
+    Block* const* outputs_end = nullptr;
+    const InstantPlan::AfterLog* after_log = nullptr;
+    const InstantPlan::AfterLog* after_log_end = nullptr;
   };
 
   // OdeProblem
@@ -153,6 +158,8 @@ class Simulator final : private OdeProblem {
   /// Runs whole cycles from the instant at `tick` (t s), about 256 instants' worth, while they
   /// fit before t_end; both are left at the last instant run.
   void run_cycles(std::int64_t& tick, double& t);
+  /// A cycle instant's log rows (bit k of due_axes: axes_[k]).
+  void log_cycle_rows(std::uint32_t due_axes, double t);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
@@ -199,6 +206,7 @@ class Simulator final : private OdeProblem {
   std::vector<double> dense_x_;    ///< the interpolated state of one dense row
   std::vector<CycleInstant> cycle_;
   std::vector<int> cycle_transitions_;  ///< per cycle instant, per exact step: its cache index
+  std::vector<ExactLinearStep*> cycle_steps_;  ///< exact_steps_, as plain pointers
   std::int64_t cycle_ticks_ = 0;        ///< the hyperperiod
   long cycle_sample_hits_ = 0;
   bool cycles_enabled_ = true;
