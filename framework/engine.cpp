@@ -60,9 +60,10 @@ std::string seconds_text(double s) {
 
 /// Whether no value is ±inf or NaN. v − v is 0 for every finite v and NaN otherwise: summed
 /// two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
-/// loads), in two independent sums, with no branch per value.
+/// loads; may_alias, since the values are doubles), in two independent sums, with no branch
+/// per value.
 inline bool all_finite(const double* v, std::size_t n) {
-  using Pair = double __attribute__((vector_size(16), aligned(8)));
+  using Pair = double __attribute__((vector_size(16), aligned(8), may_alias));
   Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {

@@ -160,13 +160,13 @@ void multiply_fixed(const double* columns, const double* xu, double* state) {
 }
 
 /// Compile-time rows, run-time columns: each column's update is N multiply-adds, two rows to an
-/// SSE2 register when N is even (GCC vector extension; the same products and sums, so the same
-/// bits as one row at a time). The plants of W3: 8 states, 11 columns with a sine's state.
+/// SSE2 register when N is even (GCC vector extension, may_alias over the doubles; the same
+/// products and sums, so the same bits as one row at a time). The plants of W3: 8 states, 11 columns with a sine's state.
 template <int N>
 void multiply_rows(int cols, const double* __restrict columns, const double* __restrict xu,
                    double* __restrict state) {
   if constexpr (N % 2 == 0) {
-    using Pair = double __attribute__((vector_size(16), aligned(8)));
+    using Pair = double __attribute__((vector_size(16), aligned(8), may_alias));
     Pair sum[N / 2] = {};
     for (int j = 0; j < cols; ++j) {
       const Pair u = {xu[j], xu[j]};

@@ -98,7 +98,7 @@ void StateSpacePlant::output(const Context& ctx) {
   double* y = out(0);
   if (p == 1) {
     // One output, the usual case: a dot product, two columns to an SSE2 register.
-    using Pair = double __attribute__((vector_size(16), aligned(8)));
+    using Pair = double __attribute__((vector_size(16), aligned(8), may_alias));
     Pair pairs = {0.0, 0.0};
     int j = 0;
     for (; j + 2 <= n; j += 2) {
