@@ -726,7 +726,9 @@ bool Simulator::build_cycle(std::int64_t tick) {
           due = axis_next[k] == next;
           if (due) axis_next[k] += a.period;
           break;
-        case LogAxis::Trigger::kGroup: due = groups_[static_cast<std::size_t>(a.group)]->hit_now; break;
+        case LogAxis::Trigger::kGroup:
+          due = groups_[static_cast<std::size_t>(a.group)]->hit_now;
+          break;
         case LogAxis::Trigger::kContinuous:
         case LogAxis::Trigger::kStep:
         case LogAxis::Trigger::kInstants: due = true; break;

@@ -161,7 +161,8 @@ void multiply_fixed(const double* columns, const double* xu, double* state) {
 
 /// Compile-time rows, run-time columns: each column's update is N multiply-adds, two rows to an
 /// SSE2 register when N is even (GCC vector extension, may_alias over the doubles; the same
-/// products and sums, so the same bits as one row at a time). The plants of W3: 8 states, 11 columns with a sine's state.
+/// products and sums, so the same bits as one row at a time). The plants of W3: 8 states, 11
+/// columns with a sine's state.
 template <int N>
 void multiply_rows(int cols, const double* __restrict columns, const double* __restrict xu,
                    double* __restrict state) {

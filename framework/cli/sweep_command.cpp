@@ -95,8 +95,8 @@ class MpiModule {
   MpiModule() {
     const std::string exe_dir = executable_dir();
     std::string tried;
-    for (const std::string& path : {exe_dir + "/libpiezosim-mpi.so",
-                                    exe_dir + "/../" PZ_INSTALL_LIBDIR "/piezosim/libpiezosim-mpi.so"}) {
+    const std::string installed = exe_dir + "/../" PZ_INSTALL_LIBDIR "/piezosim/libpiezosim-mpi.so";
+    for (const std::string& path : {exe_dir + "/libpiezosim-mpi.so", installed}) {
       handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (handle_ != nullptr) break;
       const char* err = ::dlerror();
@@ -331,8 +331,9 @@ int command_sweep(const std::vector<std::string>& args) {
   if (a.help || world > 0) {
     const MpiModule module;
     if (a.help) {
-      std::cout << kSweepUsage << "\nMPI: "
-                << (module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")")
+      const std::string mpi =
+          module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")";
+      std::cout << kSweepUsage << "\nMPI: " << mpi
                 << "\nHDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
       return kExitOk;
     }

@@ -172,7 +172,8 @@ TEST_CASE("cycles: one rate logged at its rate gives the general path's file, bi
 
 TEST_CASE("cycles: a log period between the hits gives the general path's file") {
   // Rows every 30 µs against hits every 50 µs: instants every 10 µs of five lengths.
-  const Outcome o = check_same(replace(kSingleRate, "\"e.y\"]\nperiod = 50e-6", "\"e.y\"]\nperiod = 30e-6"));
+  const Outcome o =
+      check_same(replace(kSingleRate, "\"e.y\"]\nperiod = 50e-6", "\"e.y\"]\nperiod = 30e-6"));
   CHECK(o.result.stats.cycle_instants > 0);
 }
 
