@@ -6,9 +6,14 @@ namespace piezosim {
 
 std::string SourceLocation::str() const {
   std::string s = file.empty() ? std::string("<scenario>") : file;
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, PR 105329) on ":" + to_string().
   if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
+    s += ':';
+    s += std::to_string(line);
+    if (column > 0) {
+      s += ':';
+      s += std::to_string(column);
+    }
   }
   return s;
 }

@@ -1,6 +1,8 @@
 // hysteresis.memory_exponential_inverse: the inverse memory model, Eq. (2.25)–(2.28).
 #include <doctest/doctest.h>
 
+#include <utility>
+
 #include "blocks/hysteresis/memory_exponential.hpp"
 #include "blocks/hysteresis/memory_exponential_inverse.hpp"
 #include "framework/error.hpp"
@@ -34,8 +36,7 @@ MemoryModelUnderTest inverse_model() {
               {"tau_descending", kTauDescInv},
               {"range", std::vector<double>{0.0, cubic_x_max()}},
               {"output_range", std::vector<double>{0.0, 100.0}}};
-  m.in = "y";
-  m.out = "u";
+  std::swap(m.in, m.out);  // the inverse reads y and gives u
   m.lo = 0.0;
   m.hi = cubic_x_max();
   m.x_lo = 0.0;

@@ -146,7 +146,10 @@ TEST_CASE("identify pi --eta: the modified operator of Table 2.1 with its eta fi
                           toml_list(kW) + "\neta = " + toml_list(kEta) + "\n",
                       "stage.u = \"u.y\"\n"));
   std::string eta;
-  for (std::size_t i = 0; i < kEta.size(); ++i) eta += (i ? "," : "") + std::to_string(kEta[i]);
+  for (std::size_t i = 0; i < kEta.size(); ++i) {
+    if (i > 0) eta += ',';
+    eta += std::to_string(kEta[i]);
+  }
   const std::string out = stdout_of("identify pi " + h5 +
                                     " --input /signals/u/y --output /signals/stage/y --thresholds " +
                                     kThresholds + " --eta " + eta);
