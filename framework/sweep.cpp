@@ -114,7 +114,19 @@ std::vector<std::string> SweepSpec::overrides(std::size_t i) const {
   std::vector<std::string> out;
   out.reserve(parameters.size());
   for (std::size_t j = 0; j < parameters.size(); ++j) {
-    out.push_back(parameters[j].name + "=" + values[i][j].toml());
+    const SweepParameter& p = parameters[j];
+    const SweepValue& v = values[i][j];
+    // Overrides are read like --set (from the current directory); a path written in the
+    // scenario's [sweep] is the scenario's, like one written in the block.
+    if (!p.file_folder.empty() && v.kind == SweepValue::Kind::kString && !v.text.empty() &&
+        std::filesystem::path(v.text).is_relative()) {
+      SweepValue resolved = v;
+      resolved.text =
+          (std::filesystem::path(p.file_folder) / v.text).lexically_normal().string();
+      out.push_back(p.name + "=" + resolved.toml());
+      continue;
+    }
+    out.push_back(p.name + "=" + v.toml());
   }
   return out;
 }
@@ -473,8 +485,9 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
              kRangeHint);
 }
 
-/// Checks "block.param" against the scenario; returns the parameter's unit.
-std::string check_target(const Reader& r, const SweepParameter& p, const Scenario& base) {
+/// Checks "block.param" against the scenario; returns the parameter's unit and sets
+/// p.file_folder for a file-path parameter.
+std::string check_target(const Reader& r, SweepParameter& p, const Scenario& base) {
   const auto dot = p.name.find('.');
   const std::string owner = p.name.substr(0, dot);
   const std::string key = p.name.substr(dot + 1);
@@ -510,6 +523,7 @@ std::string check_target(const Reader& r, const SweepParameter& p, const Scenari
                               : "parameters: " + join(valid)) +
                "; `piezosim describe " + block->type + "` documents them");
   }
+  if (spec->is_file_path) p.file_folder = std::filesystem::path(r.path).parent_path().string();
   return spec->unit == "1" ? std::string() : spec->unit;
 }
 

@@ -76,6 +76,9 @@ struct SweepParameter {
   std::string unit;      ///< from the block type's parameter, "" when not known
   std::string how;       ///< as written, for messages: "linspace [1e5, 3e5, 8]", "list of 2"
   SourceLocation where;  ///< its key in [sweep]
+  /// A file-path parameter (ParamSpec::file_path): the scenario's folder, from which a relative
+  /// value written in [sweep] is read, as it would be written in the block; "" otherwise.
+  std::string file_folder;
 };
 
 struct SweepSpec {
@@ -88,7 +91,8 @@ struct SweepSpec {
   SourceLocation where;  ///< the [sweep] header
 
   std::size_t size() const { return values.size(); }
-  /// "block.param=value" of run `i`, in parameter order.
+  /// "block.param=value" of run `i`, in parameter order; a relative value of a file-path
+  /// parameter resolved against its file_folder.
   std::vector<std::string> overrides(std::size_t i) const;
 };
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "framework/sweep.hpp"
 #include "support/block_harness.hpp"
 #include "support/run_scenario.hpp"
 
@@ -149,4 +150,38 @@ period = 0.5
     CHECK(what.find("cannot open 'no_such_table.csv'") != std::string::npos);
     CHECK(what.find("scenario's folder") != std::string::npos);
   }
+}
+
+TEST_CASE("trajectory.from_file: a path swept in [sweep] is read from the scenario's folder") {
+  // Values written in the scenario's [sweep] are the scenario's, like the block's own value;
+  // only --set is the shell's. The folder is not the current directory.
+  const fs::path folder = fs::temp_directory_path() / "piezosim_from_file_test" / "sweep_dir";
+  fs::create_directories(folder);
+  std::ofstream(folder / "one.csv") << "t,u\n0,1\n1,1\n";
+  std::ofstream(folder / "three.csv") << "t,u\n0,3\n1,3\n";
+  const std::string text = R"(
+[simulation]
+t_end = 0.5
+[[block]]
+name = "src"
+type = "trajectory.from_file"
+file = "one.csv"
+[log]
+period = 0.5
+[sweep]
+"src.file" = ["one.csv", "three.csv"]
+)";
+  const std::string scenario_path = (folder / "s.toml").string();
+  const piezosim::SweepPlan plan = piezosim::plan_sweep(text, scenario_path);
+  for (std::size_t i = 0; i < 2; ++i) {
+    CAPTURE(i);
+    const piezosim::Scenario sc = piezosim::parse_scenario(text, scenario_path,
+                                                           plan.run_overrides(i));
+    auto d = piezosim::Diagram::build(sc);
+    piezosim::Simulator sim(*d, sc);
+    REQUIRE(sim.run(nullptr).status == piezosim::RunResult::Status::kCompleted);
+    CHECK(d->block(d->find("src")).outputs()[0].data[0] == (i == 0 ? 1.0 : 3.0));
+  }
+  // The summary keeps the value as written.
+  CHECK(plan.spec.values[1][0].display() == "three.csv");
 }
