@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/w1_workload.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
@@ -68,42 +69,10 @@ Outcome check_same(const std::string& text) {
   return cycle;
 }
 
-// W1 of the benchmarks: one rate, the log at that rate, the stage advanced exactly.
-const std::string kSingleRate = R"(
-[simulation]
-t_end = 0.2
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2e5
-ki = 5e8
-kd = 20.0
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-[[block]]
-name = "e"
-type = "math.sum"
-signs = "+-"
-[connections]
-pid.r = "ref.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-e.u1 = "ref.y"
-e.u2 = "stage.y"
-[log]
-signals = ["stage.y", "pid.u", "e.y"]
-period = 50e-6
-)";
+// W1 of the benchmarks (one rate, the log at that rate, the stage advanced exactly), 0.2 s.
+std::string single_rate() {
+  return replace(bench::w1_scenario("method = \"erk\""), "t_end = 1.0", "t_end = 0.2");
+}
 
 // Three rates (one with an offset) and a memory block between them; every signal at its own
 // rate, so axes hit at rates, at every instant and once. The hyperperiod of 50, 150 and 40 µs
@@ -164,7 +133,7 @@ e.u2 = "probe.y"
 }  // namespace
 
 TEST_CASE("cycles: one rate logged at its rate gives the general path's file, bit for bit") {
-  const Outcome o = check_same(kSingleRate);
+  const Outcome o = check_same(single_rate());
   CHECK(o.result.status == RunResult::Status::kCompleted);
   CHECK(o.result.stats.instants == 4001);
   CHECK(o.result.stats.cycle_instants >= 3999);  // all but the first two
@@ -173,7 +142,7 @@ TEST_CASE("cycles: one rate logged at its rate gives the general path's file, bi
 TEST_CASE("cycles: a log period between the hits gives the general path's file") {
   // Rows every 30 µs against hits every 50 µs: instants every 10 µs of five lengths.
   const Outcome o =
-      check_same(replace(kSingleRate, "\"e.y\"]\nperiod = 50e-6", "\"e.y\"]\nperiod = 30e-6"));
+      check_same(replace(single_rate(), "\"e.y\"]\nperiod = 50e-6", "\"e.y\"]\nperiod = 30e-6"));
   CHECK(o.result.stats.cycle_instants > 0);
 }
 
@@ -215,7 +184,7 @@ period = 1e-6
 TEST_CASE("cycles: a run that diverges fails at the same instant with the same message") {
   // Positive feedback: the stage grows without bound until a value overflows.
   const std::string text =
-      replace(replace(kSingleRate, "kp = 2e5", "kp = -2e12"), "t_end = 0.2", "t_end = 5.0");
+      replace(replace(single_rate(), "kp = 2e5", "kp = -2e12"), "t_end = 0.2", "t_end = 5.0");
   const Outcome o = check_same(text);
   REQUIRE(o.result.status == RunResult::Status::kFailed);
   CHECK(o.result.message.find("non-finite") != std::string::npos);
