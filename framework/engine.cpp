@@ -515,7 +515,7 @@ void Simulator::check_finite(double t) const {
   check_finite_at(t, integrator_ ? integrator_->state() : x_.data());
 }
 
-inline void Simulator::check_finite_at(double t, const double* x) const {
+void Simulator::check_finite_at(double t, const double* x) const {
   const auto& sig = diagram_.signals();
   if (all_finite(sig.data(), sig.size()) &&
       all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) [[likely]] {
@@ -807,6 +807,7 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
         transition += steps;
         const Context ctx{t_next, x, true};
         for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
+        // check_finite_at(), on the spans read once above.
         if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
           throw_non_finite(t_next, x);
         }

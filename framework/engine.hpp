@@ -163,7 +163,7 @@ class Simulator final : private OdeProblem {
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
   void check_finite(double t) const;
-  [[gnu::always_inline]] inline void check_finite_at(double t, const double* x) const;
+  void check_finite_at(double t, const double* x) const;
   /// check_finite_at's failure, out of line so that the check itself stays small.
   [[noreturn]] [[gnu::cold]] [[gnu::noinline]] void throw_non_finite(double t,
                                                                      const double* x) const;
