@@ -1,6 +1,5 @@
 #include "blocks/hysteresis/memory_exponential.hpp"
 
-#include "framework/error.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -29,7 +28,8 @@ BlockDescription MemoryExponential::description() {
   return d;
 }
 
-MemoryExponential::MemoryExponential(const BlockArgs& args) : Block(args) {
+MemoryExponential::MemoryExponential(const BlockArgs& args)
+    : MemoryModelBlock(args, "u", "V") {
   const Parameters& params = *args.params;
   const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, true);
   const double a_asc = params.number("a_ascending");
@@ -39,34 +39,9 @@ MemoryExponential::MemoryExponential(const BlockArgs& args) : Block(args) {
   const double width = p.v_max - p.v_min;
   hysteresis::check_exponential_shape("a_ascending", a_asc, tau_asc, width, +1, "V");
   hysteresis::check_exponential_shape("a_descending", a_desc, tau_desc, width, -1, "V");
-  v_min_ = p.v_min;
-  v_max_ = p.v_max;
-  machine_ = Machine(hysteresis::ExponentialMappingFamily(a_asc, tau_asc, a_desc, tau_desc),
-                     p.v_min, p.x_min, p.v_max, p.x_max, p.units, p.allocation);
-  set_needs_commit();
-}
-
-void MemoryExponential::initialize(double* x0) {
-  (void)x0;
-  machine_.reset();
-}
-
-double MemoryExponential::checked_input(const Context& ctx) const {
-  const double v = in(0)[0];
-  if (!(v >= v_min_ && v <= v_max_)) {
-    throw RunError(ctx.t, hysteresis::outside_range_message(name(), "u", v, "V", v_min_, v_max_));
-  }
-  return v;
-}
-
-void MemoryExponential::output(const Context& ctx) {
-  out(0)[0] = machine_.evaluate(checked_input(ctx));
-}
-
-void MemoryExponential::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
-
-void MemoryExponential::report(MetricSink& sink) const {
-  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+  set_machine(Machine(hysteresis::ExponentialMappingFamily(a_asc, tau_asc, a_desc, tau_desc),
+                      p.v_min, p.x_min, p.v_max, p.x_max, p.units, p.allocation),
+              p.v_min, p.v_max);
 }
 
 }  // namespace piezosim::blocks

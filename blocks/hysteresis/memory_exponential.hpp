@@ -2,8 +2,7 @@
 // Eq. (2.6)–(2.10), with memory allocation (§2.3.4).
 #pragma once
 
-#include "blocks/hysteresis/memory_model.hpp"
-#include "framework/block.hpp"
+#include "blocks/hysteresis/memory_block.hpp"
 
 namespace piezosim::blocks {
 
@@ -14,27 +13,10 @@ namespace piezosim::blocks {
 /// the path continues on the stored broken curve, as Eq. (2.8)/(2.10) do — for the exponential
 /// mapping a curve restarted at the passed point would not coincide with it (no Theorem 2.16).
 /// An input outside `range` is a RunError. Static, rate independent, direct feedthrough.
-class MemoryExponential final : public Block {
+class MemoryExponential final : public MemoryModelBlock<hysteresis::ExponentialMappingFamily> {
  public:
-  using Machine = hysteresis::MemoryMachine<hysteresis::ExponentialMappingFamily>;
-
   static BlockDescription description();
   explicit MemoryExponential(const BlockArgs& args);
-
-  void initialize(double* x0) override;
-  void output(const Context& ctx) override;
-  void commit(const Context& ctx) override;
-  /// Metric `peak_turning_points`: the most turning points stored at once (the memory_units
-  /// an unlimited model needed on this run; with a limit, at most memory_units).
-  void report(MetricSink& sink) const override;
-
-  const Machine& machine() const { return machine_; }
-
- private:
-  double checked_input(const Context& ctx) const;
-
-  double v_min_, v_max_;
-  Machine machine_;
 };
 
 }  // namespace piezosim::blocks

@@ -1,6 +1,5 @@
 #include "blocks/hysteresis/memory_exponential_inverse.hpp"
 
-#include "framework/error.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -32,7 +31,8 @@ BlockDescription MemoryExponentialInverse::description() {
   return d;
 }
 
-MemoryExponentialInverse::MemoryExponentialInverse(const BlockArgs& args) : Block(args) {
+MemoryExponentialInverse::MemoryExponentialInverse(const BlockArgs& args)
+    : MemoryModelBlock(args, "y", "(range unit)") {
   const Parameters& params = *args.params;
   const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, true);
   const double a_asc = params.number("a_ascending");
@@ -43,36 +43,10 @@ MemoryExponentialInverse::MemoryExponentialInverse(const BlockArgs& args) : Bloc
   hysteresis::check_exponential_shape("a_ascending", a_asc, tau_asc, width, +1, "(range unit)");
   hysteresis::check_exponential_shape("a_descending", a_desc, tau_desc, width, -1,
                                       "(range unit)");
-  x_min_ = p.v_min;
-  x_max_ = p.v_max;
   // The machine's "input" is the displacement and its "output" the voltage (Eq. (2.25)–(2.26)).
-  machine_ = Machine(hysteresis::ExponentialMappingFamily(a_asc, tau_asc, a_desc, tau_desc),
-                     p.v_min, p.x_min, p.v_max, p.x_max, p.units, p.allocation);
-  set_needs_commit();
-}
-
-void MemoryExponentialInverse::initialize(double* x0) {
-  (void)x0;
-  machine_.reset();
-}
-
-double MemoryExponentialInverse::checked_input(const Context& ctx) const {
-  const double x = in(0)[0];
-  if (!(x >= x_min_ && x <= x_max_)) {
-    throw RunError(ctx.t,
-                   hysteresis::outside_range_message(name(), "y", x, "(range unit)", x_min_, x_max_));
-  }
-  return x;
-}
-
-void MemoryExponentialInverse::output(const Context& ctx) {
-  out(0)[0] = machine_.evaluate(checked_input(ctx));
-}
-
-void MemoryExponentialInverse::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
-
-void MemoryExponentialInverse::report(MetricSink& sink) const {
-  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+  set_machine(Machine(hysteresis::ExponentialMappingFamily(a_asc, tau_asc, a_desc, tau_desc),
+                      p.v_min, p.x_min, p.v_max, p.x_max, p.units, p.allocation),
+              p.v_min, p.v_max);
 }
 
 }  // namespace piezosim::blocks

@@ -1,6 +1,5 @@
 #include "blocks/hysteresis/memory_polynomial.hpp"
 
-#include "framework/error.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -28,45 +27,21 @@ BlockDescription MemoryPolynomial::description() {
   return d;
 }
 
-MemoryPolynomial::MemoryPolynomial(const BlockArgs& args) : Block(args) {
+MemoryPolynomial::MemoryPolynomial(const BlockArgs& args)
+    : MemoryModelBlock(args, "u", "V") {
   const Parameters& params = *args.params;
   const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, false);
   const std::vector<double>& asc = params.numbers("ascending");
   const std::vector<double>& desc = params.numbers("descending");
   hysteresis::check_increasing_polynomial("ascending", asc, p.v_min, p.v_max);
   hysteresis::check_increasing_polynomial("descending", desc, p.v_min, p.v_max);
-  v_min_ = p.v_min;
-  v_max_ = p.v_max;
   hysteresis::LinearMappingFamily family(asc, desc);
   // Threshold points on the ascending reference curve (its evaluated values, e.g.
   // f_a(100) = 14.000000000000002 for the reference cubic).
   const double x_min = family.f(+1, p.v_min);
   const double x_max = family.f(+1, p.v_max);
-  machine_ = Machine(std::move(family), p.v_min, x_min, p.v_max, x_max, p.units, p.allocation);
-  set_needs_commit();
-}
-
-void MemoryPolynomial::initialize(double* x0) {
-  (void)x0;
-  machine_.reset();
-}
-
-double MemoryPolynomial::checked_input(const Context& ctx) const {
-  const double v = in(0)[0];
-  if (!(v >= v_min_ && v <= v_max_)) {
-    throw RunError(ctx.t, hysteresis::outside_range_message(name(), "u", v, "V", v_min_, v_max_));
-  }
-  return v;
-}
-
-void MemoryPolynomial::output(const Context& ctx) {
-  out(0)[0] = machine_.evaluate(checked_input(ctx));
-}
-
-void MemoryPolynomial::commit(const Context& ctx) { machine_.commit(checked_input(ctx)); }
-
-void MemoryPolynomial::report(MetricSink& sink) const {
-  sink.metric(name(), "peak_turning_points", machine_.peak_turning_points(), "1");
+  set_machine(Machine(std::move(family), p.v_min, x_min, p.v_max, x_max, p.units, p.allocation),
+              p.v_min, p.v_max);
 }
 
 }  // namespace piezosim::blocks
