@@ -244,8 +244,8 @@ int main(int argc, char** argv) {
   // Memory freed is kept for reuse instead of being returned to the kernel at once. A run frees
   // and re-allocates the same large blocks (HDF5 allocates ~0.5 MB of metadata cache per file
   // open, and the log reopens its file to write /meta), and each fresh page costs a fault:
-  // 1.5-2 ms of a 20 ms W1 process (docs/performance.md). The process is short-lived, so the
-  // memory kept is bounded by what it once used.
+  // 1.5-2 ms of a 20 ms W1 process (docs/performance.md). What is kept is bounded by the most
+  // the process (or a sweep's thread) once used.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
