@@ -530,6 +530,12 @@ void Simulator::throw_non_finite(double t, const double* x) const {
                         " s: " + non_finite_block(x));
 }
 
+void Simulator::append_row(const LogAxis& axis, double t) {
+  log_->append_time(axis.writer_index, t);
+  for (const auto& e : axis.signals) log_->append_row(e.writer_index, e.data);
+  ++stats_.logged_rows;
+}
+
 void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
   if (log_ == nullptr) return;
   if (t < log_t_from_ || t > log_t_to_) return;
@@ -556,9 +562,7 @@ void Simulator::log_axes_at(double t, bool instant, bool solver_step) {
         break;
     }
     if (!due) continue;
-    log_->append_time(a->writer_index, t);
-    for (const auto& e : a->signals) log_->append_row(e.writer_index, e.data);
-    ++stats_.logged_rows;
+    append_row(*a, t);
     wrote = true;
   }
   if (wrote) log_->flush_if_full();
@@ -840,10 +844,7 @@ void Simulator::log_cycle_rows(std::uint32_t due_axes, double t) {
   if (log_ == nullptr || t < log_t_from_ || t > log_t_to_) return;
   for (std::size_t k = 0; k < axes_.size(); ++k) {
     if ((due_axes >> k & 1U) == 0) continue;
-    const LogAxis& a = *axes_[k];
-    log_->append_time(a.writer_index, t);
-    for (const auto& e : a.signals) log_->append_row(e.writer_index, e.data);
-    ++stats_.logged_rows;
+    append_row(*axes_[k], t);
   }
   log_->flush_if_full();
 }
@@ -922,9 +923,7 @@ void Simulator::log_dense(std::int64_t from_tick, double t_from, std::int64_t st
     evaluate(diagram_.continuous_outputs(), ctx);
     check_finite_at(t, dense_x_.data());
     if (log_ != nullptr) {
-      log_->append_time(axis.writer_index, t);
-      for (const auto& e : axis.signals) log_->append_row(e.writer_index, e.data);
-      ++stats_.logged_rows;
+      append_row(axis, t);
       log_->flush_if_full();
     }
     ++stats_.dense_rows;

@@ -162,6 +162,8 @@ class Simulator final : private OdeProblem {
   void log_cycle_rows(std::uint32_t due_axes, double t);
   void after_step(double t, bool is_zero_crossing);
   void log_axes_at(double t, bool instant, bool solver_step);
+  /// One row of `axis` at t: its time and every signal on it (log_ set).
+  void append_row(const LogAxis& axis, double t);
   void check_finite(double t) const;
   void check_finite_at(double t, const double* x) const;
   /// check_finite_at's failure, out of line so that the check itself stays small.
