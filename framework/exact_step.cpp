@@ -4,6 +4,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "framework/error.hpp"
+#include "framework/small_matvec.hpp"
 
 namespace piezosim {
 
@@ -146,79 +147,6 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
 
 namespace {
 
-// The rows [Φ Γ_z Γ_h] are stored column by column, so that state = Σⱼ column_j·xu_j runs
-// down contiguous columns: the compiler vectorises over the states.
-
-/// Compile-time sizes: fully unrolled.
-template <int N, int Cols>
-void multiply_fixed(const double* columns, const double* xu, double* state) {
-  double sum[N] = {};
-  for (int j = 0; j < Cols; ++j) {
-    for (int i = 0; i < N; ++i) sum[i] += columns[j * N + i] * xu[j];
-  }
-  for (int i = 0; i < N; ++i) state[i] = sum[i];
-}
-
-/// Compile-time rows, run-time columns: each column's update is N multiply-adds, two rows to an
-/// SSE2 register when N is even (GCC vector extension, may_alias over the doubles; the same
-/// products and sums, so the same bits as one row at a time). The plants of W3: 8 states, 11
-/// columns with a sine's state.
-template <int N>
-void multiply_rows(int cols, const double* __restrict columns, const double* __restrict xu,
-                   double* __restrict state) {
-  if constexpr (N % 2 == 0) {
-    using Pair = double __attribute__((vector_size(16), aligned(8), may_alias));
-    Pair sum[N / 2] = {};
-    for (int j = 0; j < cols; ++j) {
-      const Pair u = {xu[j], xu[j]};
-      const double* column = columns + static_cast<std::ptrdiff_t>(j) * N;
-      for (int p = 0; p < N / 2; ++p) sum[p] += *reinterpret_cast<const Pair*>(column + 2 * p) * u;
-    }
-    for (int p = 0; p < N / 2; ++p) *reinterpret_cast<Pair*>(state + 2 * p) = sum[p];
-  } else {
-    double sum[N] = {};
-    for (int j = 0; j < cols; ++j) {
-      const double u = xu[j];
-      const double* column = columns + static_cast<std::ptrdiff_t>(j) * N;
-      for (int i = 0; i < N; ++i) sum[i] += column[i] * u;
-    }
-    for (int i = 0; i < N; ++i) state[i] = sum[i];
-  }
-}
-
-void multiply(int n, int cols, const double* __restrict columns, const double* __restrict xu,
-              double* __restrict state) {
-  // The same sums in the same order on every path: Σⱼ column_j·xu_j from zero, j ascending.
-  switch (n < 16 && cols < 16 ? n * 16 + cols : -1) {
-    case 1 * 16 + 2: return multiply_fixed<1, 2>(columns, xu, state);
-    case 2 * 16 + 3: return multiply_fixed<2, 3>(columns, xu, state);
-    case 2 * 16 + 4: return multiply_fixed<2, 4>(columns, xu, state);
-    case 3 * 16 + 4: return multiply_fixed<3, 4>(columns, xu, state);
-    case 4 * 16 + 5: return multiply_fixed<4, 5>(columns, xu, state);
-    default: break;
-  }
-  switch (n) {
-    case 1: return multiply_rows<1>(cols, columns, xu, state);
-    case 2: return multiply_rows<2>(cols, columns, xu, state);
-    case 3: return multiply_rows<3>(cols, columns, xu, state);
-    case 4: return multiply_rows<4>(cols, columns, xu, state);
-    case 5: return multiply_rows<5>(cols, columns, xu, state);
-    case 6: return multiply_rows<6>(cols, columns, xu, state);
-    case 7: return multiply_rows<7>(cols, columns, xu, state);
-    case 8: return multiply_rows<8>(cols, columns, xu, state);
-    case 9: return multiply_rows<9>(cols, columns, xu, state);
-    case 10: return multiply_rows<10>(cols, columns, xu, state);
-    case 11: return multiply_rows<11>(cols, columns, xu, state);
-    case 12: return multiply_rows<12>(cols, columns, xu, state);
-    default: break;
-  }
-  for (int i = 0; i < n; ++i) state[i] = 0.0;
-  for (int j = 0; j < cols; ++j) {
-    const double* column = columns + static_cast<std::ptrdiff_t>(j) * n;
-    const double u = xu[j];
-    for (int i = 0; i < n; ++i) state[i] += column[i] * u;
-  }
-}
 
 /// [x; u] gathered into registers, then multiply_fixed: no loops, no copy through xu_.
 template <int N, int M>
@@ -226,7 +154,7 @@ void apply_held(const double* columns, const double* const* u_sources, double* s
   double xu[N + M];
   for (int i = 0; i < N; ++i) xu[i] = state[i];
   for (int j = 0; j < M; ++j) xu[N + j] = *u_sources[j];
-  multiply_fixed<N, N + M>(columns, xu, state);
+  small_matvec::multiply_fixed<N, N + M>(columns, xu, state);
 }
 
 /// z ← E z0 for a k × k column-major E (a generator's e^{ST}); k = 3 (a sine) unrolled.
@@ -284,7 +212,7 @@ void ExactLinearStep::apply_general(const Transition& tr, double* state, std::in
   for (std::size_t i = 0; i < u_sources_.size(); ++i) {
     xu[held_from + static_cast<int>(i)] = *u_sources_[i];
   }
-  multiply(n_, cols_, tr.rows.data(), xu, state);
+  small_matvec::multiply(n_, cols_, tr.rows.data(), xu, state);
   if (!generators_.empty()) {
     // z at the end of the interval, for the next one: z ← e^{ST} z per generator.
     const double* e = tr.generator_rows.data();

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "framework/error.hpp"
+#include "solvers/serial_vector_kernels.hpp"
 
 namespace piezosim::sundials {
 
@@ -27,6 +28,7 @@ Vector make_vector(int size, SUNContext ctx) {
   if (N_VEnableFusedOps_Serial(v.get(), SUNTRUE) != 0) {
     throw SolverError(0.0, "N_VEnableFusedOps_Serial", "FAIL", "cannot enable fused vector operations");
   }
+  install_serial_vector_kernels(v.get());
   return v;
 }
 
@@ -61,8 +63,9 @@ int call_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data, Partitio
   auto& data = *static_cast<CallbackData*>(user_data);
   if (data.pending) return -1;
   try {
-    double* dxdt = N_VGetArrayPointer(ydot);
-    data.problem->rhs(t, N_VGetArrayPointer(y), dxdt, part);
+    // NV_DATA_S: these are serial vectors (make_vector), read without a call through the table.
+    double* dxdt = NV_DATA_S(ydot);
+    data.problem->rhs(t, NV_DATA_S(y), dxdt, part);
     if (data.fast_mask != nullptr && part != Partition::kAll) {
       const unsigned char keep = part == Partition::kFast ? 1 : 0;
       for (int i = 0; i < data.size; ++i) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "framework/registry.hpp"
+#include "framework/small_matvec.hpp"
 
 namespace piezosim::blocks {
 
@@ -79,6 +80,9 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
                                    "), got " + std::to_string(x0_.size()));
   }
 
+  ab_.resize(n, n + m);
+  ab_ << a_, b_;
+
   set_input_width(0, static_cast<int>(m));
   set_output_width(0, static_cast<int>(p));
   mutable_inputs()[0].feedthrough = has_feedthrough_;
@@ -128,9 +132,20 @@ void StateSpacePlant::output(const Context& ctx) {
 }
 
 void StateSpacePlant::derivatives(const Context& ctx, double* dxdt) const {
-  Eigen::Map<Eigen::VectorXd> dx(dxdt, a_.rows());
-  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), a_.rows());
-  dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(in(0), b_.cols());
+  const int n = static_cast<int>(a_.rows());
+  const int m = static_cast<int>(b_.cols());
+  if (n + m <= kMaxGathered) {
+    // dx/dt = [A B] [x; u], one small product (an integrator calls this at every stage: W3's
+    // ERKStep 49 000 times, where Eigen's dynamic-size product took 520 instructions, this 270).
+    double xu[kMaxGathered];
+    std::copy_n(state(ctx), n, xu);
+    std::copy_n(in(0), m, xu + n);
+    small_matvec::multiply(n, n + m, ab_.data(), xu, dxdt);
+    return;
+  }
+  Eigen::Map<Eigen::VectorXd> dx(dxdt, n);
+  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), n);
+  dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(in(0), m);
 }
 
 bool StateSpacePlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {

@@ -22,8 +22,12 @@ class StateSpacePlant final : public Block {
   bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
 
  private:
+  /// Up to this many states plus inputs, the derivative is one small product on the stack.
+  static constexpr int kMaxGathered = 32;
+
   Eigen::MatrixXd a_;
   Eigen::MatrixXd b_;
+  Eigen::MatrixXd ab_;  ///< [A B] (column-major, as Eigen stores it), for derivatives()
   Eigen::MatrixXd c_;
   Eigen::MatrixXd d_;
   std::vector<double> x0_;
