@@ -32,6 +32,7 @@
 
 #include "framework/parameter.hpp"
 #include "framework/rational.hpp"
+#include "framework/time_base.hpp"
 
 namespace piezosim {
 
@@ -97,6 +98,12 @@ struct Context {
   double t = 0.0;            ///< s
   const double* x = nullptr;  ///< the whole continuous state vector being evaluated
   bool major = true;         ///< false inside solver trial stages: do not change memory
+  /// At an instant of the schedule (a rate's hit, a log period, a time event): t as an exact
+  /// integer tick of `time_base`, t = time_base->seconds(tick). −1 (and no time base) at solver
+  /// stages, solver steps and dense log rows. Lets a source step exactly from instant to
+  /// instant (trajectory.sine); blocks that only need t ignore it.
+  std::int64_t tick = -1;
+  const TimeBase* time_base = nullptr;
 };
 
 /// Where metric blocks put what they computed (/metrics/<block>/<name> in the output file).

@@ -622,7 +622,7 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
 
 void Simulator::process_instant(std::int64_t tick, double t) {
   const double* x = integrator_ ? integrator_->state() : x_.data();
-  const Context ctx{t, x, true};
+  const Context ctx{t, x, true, tick, &time_base_};
   std::uint64_t hit_mask = 0;
   bool changed = first_instant_;
   for (std::size_t k = 0; k < groups_.size(); ++k) {
@@ -798,33 +798,41 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
       stats_.sample_hits += plans_[cycle[k].plan].sample_hits;
     }
   };
+  // Whole cycles: as many as make about 256 instants, no more than fit before t_end. One flat
+  // loop over their instants, so that a one-instant cycle (a single rate) pays no loop per
+  // cycle.
+  const long cycles_fitting = static_cast<long>((end_tick - at) / cycle_ticks);
+  const long cycles_wanted = static_cast<long>((256 + cycle_size - 1) / cycle_size);
+  const long instants = std::min(cycles_fitting, cycles_wanted) * static_cast<long>(cycle_size);
+  const int* const first_transition = cycle_transitions_.data();
   try {
-    for (std::size_t done = 0; done < 256 && at + cycle_ticks <= end_tick; done += cycle_size) {
-      const int* transition = cycle_transitions_.data();
-      for (in_cycle = 0; in_cycle < cycle_size; ++in_cycle) {
-        const CycleInstant& c = cycle[in_cycle];
-        const std::int64_t next = at + c.delta;
-        const double t_next = time_base.seconds(next);
-        for (std::size_t s = 0; s < steps; ++s) {
-          step_of[s]->advance_cached(transition[s], x, at, t_at);
-        }
-        transition += steps;
-        const Context ctx{t_next, x, true};
-        for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
-        // check_finite_at(), on the spans read once above.
-        if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
-          throw_non_finite(t_next, x);
-        }
-        if (c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
-        for (const InstantPlan::AfterLog* step = c.after_log; step != c.after_log_end; ++step) {
-          if (step->update) step->block->update(ctx);
-          if (step->commit) step->block->commit(ctx);
-        }
-        at = next;
-        t_at = t_next;
+    const int* transition = first_transition;
+    for (long n = 0; n < instants; ++n) {
+      const CycleInstant& c = cycle[in_cycle];
+      const std::int64_t next = at + c.delta;
+      const double t_next = time_base.seconds(next);
+      for (std::size_t s = 0; s < steps; ++s) {
+        step_of[s]->advance_cached(transition[s], x, at, t_at);
       }
-      in_cycle = 0;
-      ++cycles;
+      const Context ctx{t_next, x, true, next, &time_base_};
+      for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
+      // check_finite_at(), on the spans read once above.
+      if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
+        throw_non_finite(t_next, x);
+      }
+      if (c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
+      for (const InstantPlan::AfterLog* step = c.after_log; step != c.after_log_end; ++step) {
+        if (step->update) step->block->update(ctx);
+        if (step->commit) step->block->commit(ctx);
+      }
+      at = next;
+      t_at = t_next;
+      transition += steps;
+      if (++in_cycle == cycle_size) {
+        in_cycle = 0;
+        ++cycles;
+        transition = first_transition;
+      }
     }
   } catch (...) {
     count();

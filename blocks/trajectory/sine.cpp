@@ -27,7 +27,10 @@ SineTrajectory::SineTrajectory(const BlockArgs& args)
       amplitude_(args.params->number("amplitude")),
       omega_(2.0 * std::numbers::pi * args.params->number("frequency")),
       phase_(args.params->number("phase")),
-      offset_(args.params->number("offset")) {
+      offset_(args.params->number("offset")),
+      // As −A·ω·ω·s and A·ω·c group from the left: the same bits, two products fewer.
+      amplitude_omega_(amplitude_ * omega_),
+      minus_amplitude_omega2_(-amplitude_ * omega_ * omega_) {
   set_sample_time(SampleTime::continuous());
 }
 
@@ -37,16 +40,93 @@ namespace {
 [[gnu::noinline]] double cosine(double arg) { return std::cos(arg); }
 }  // namespace
 
+void SineTrajectory::initialize(double* /*x0*/) {
+  // A run starts afresh: nothing carries over from the last one, so a kept diagram gives the
+  // bits of a new one.
+  last_tick_ = -1;
+  rotations_ = 0;
+  rotation_ticks_ = -1;
+  candidate_ticks_ = -1;
+}
+
+void SineTrajectory::rotation_for(std::int64_t ticks, const TimeBase& time_base) {
+  const double angle = omega_ * time_base.seconds(ticks);
+  rotation_cos_ = std::cos(angle);
+  rotation_sin_ = std::sin(angle);
+  rotation_ticks_ = ticks;
+}
+
+void SineTrajectory::phase_at_instant(const Context& ctx) {
+  // At instants Δ ticks after the last, θ has grown by exactly ωΔ/ticks_per_second, so
+  //   sin(θ + ωΔ) = sin θ cos ωΔ + cos θ sin ωΔ,  cos(θ + ωΔ) = cos θ cos ωΔ − sin θ sin ωΔ:
+  // four products instead of a sine (W1: 20 000 instants, one Δ). Each rotation rounds by an
+  // ulp or so; reading θ's closed form again every kResyncInstants instants bounds what they
+  // add up to (< 1e-14 of the amplitude). A Δ is cached once it has come twice in a row, so a
+  // schedule whose gaps alternate keeps the closed form and never pays for the rotations.
+  const std::int64_t delta = ctx.tick - last_tick_;
+  if (last_tick_ >= 0 && delta == 0) return;  // the same instant again
+  if (last_tick_ >= 0 && delta > 0) {
+    if (delta != rotation_ticks_) {
+      if (delta == candidate_ticks_) {
+        rotation_for(delta, *ctx.time_base);
+      } else {
+        candidate_ticks_ = delta;
+      }
+    }
+    if (delta == rotation_ticks_ && rotations_ < kResyncInstants) {
+      if (!cos_known_) cos_ = cosine(arg_);
+      const double s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
+      cos_ = cos_ * rotation_cos_ - sin_ * rotation_sin_;
+      sin_ = s;
+      cos_known_ = true;
+      ++rotations_;
+      last_tick_ = ctx.tick;
+      return;
+    }
+  }
+  arg_ = omega_ * ctx.t + phase_;
+  sin_ = std::sin(arg_);
+  cos_known_ = false;
+  rotations_ = 0;
+  last_tick_ = ctx.tick;
+}
+
 void SineTrajectory::output(const Context& ctx) {
   // Nothing reads the outputs when the only consumer is a plant advanced exactly with this
   // sine's generator state: then the sine is not evaluated at all.
   if (!output_needed(0) && !output_needed(1) && !output_needed(2)) return;
-  const double arg = omega_ * ctx.t + phase_;
-  const double s = std::sin(arg);
+  double s;
+  double c = 0.0;
+  const bool need_cos = output_needed(1);
+  if (ctx.tick >= 0 && ctx.tick - last_tick_ == rotation_ticks_ && rotations_ < kResyncInstants &&
+      cos_known_) {
+    // The usual instant: one more rotation by the cached Δ (phase_at_instant() explains it).
+    s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
+    c = cos_ * rotation_cos_ - sin_ * rotation_sin_;
+    sin_ = s;
+    cos_ = c;
+    ++rotations_;
+    last_tick_ = ctx.tick;
+  } else if (ctx.tick >= 0 && ctx.time_base != nullptr) {
+    phase_at_instant(ctx);
+    s = sin_;
+    if (need_cos) {
+      if (!cos_known_) {
+        cos_ = cosine(arg_);
+        cos_known_ = true;
+      }
+      c = cos_;
+    }
+  } else {
+    // Solver stages and dense rows: the closed form, leaving the instants' state alone.
+    const double arg = omega_ * ctx.t + phase_;
+    s = std::sin(arg);
+    // The cosine costs as much as the sine: only when dy is read.
+    if (need_cos) c = cosine(arg);
+  }
   out(0)[0] = offset_ + amplitude_ * s;
-  // The cosine costs as much as the sine: only when dy is read.
-  if (output_needed(1)) out(1)[0] = amplitude_ * omega_ * cosine(arg);
-  out(2)[0] = -amplitude_ * omega_ * omega_ * s;
+  if (need_cos) out(1)[0] = amplitude_omega_ * c;
+  out(2)[0] = minus_amplitude_omega2_ * s;
 }
 
 bool SineTrajectory::linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const {

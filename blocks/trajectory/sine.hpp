@@ -10,6 +10,7 @@ class SineTrajectory final : public TrajectorySource {
   static BlockDescription description();
   explicit SineTrajectory(const BlockArgs& args);
 
+  void initialize(double* x0) override;
   void output(const Context& ctx) override;
   /// z = [sin θ, cos θ, 1], θ = ωt + φ: S = [[0, ω, 0], [−ω, 0, 0], [0, 0, 0]];
   /// y = A z₀ + offset z₂, dy = Aω z₁, ddy = −Aω² z₀.
@@ -17,10 +18,30 @@ class SineTrajectory final : public TrajectorySource {
   void generator_state(double t, double* z) const override;
 
  private:
+  /// sin_ (and cos_ when cos_known_) at the instant `ctx`, θ = ωt + φ.
+  void phase_at_instant(const Context& ctx);
+  void rotation_for(std::int64_t ticks, const TimeBase& time_base);
+
   double amplitude_;
   double omega_;  // rad/s
   double phase_;
   double offset_;
+  double amplitude_omega_;
+  double minus_amplitude_omega2_;
+
+  // Sample-based evaluation (as Simulink's sample-based Sine Wave): instants a constant Δ
+  // ticks apart are a rotation of (sin θ, cos θ) by ωΔ; see phase_at_instant().
+  static constexpr int kResyncInstants = 64;
+  std::int64_t last_tick_ = -1;  ///< the instant sin_ (and cos_) belong to; −1: none
+  double arg_ = 0.0;             ///< θ there, when read from the closed form
+  double sin_ = 0.0;
+  double cos_ = 1.0;
+  bool cos_known_ = false;       ///< cos_ is only computed once a rotation needs it
+  int rotations_ = 0;            ///< since the closed form was last read
+  std::int64_t rotation_ticks_ = -1;   ///< Δ of the cached rotation (−1: none)
+  std::int64_t candidate_ticks_ = -1;  ///< a Δ seen once: cached when it comes again
+  double rotation_cos_ = 1.0;
+  double rotation_sin_ = 0.0;
 };
 
 }  // namespace piezosim::blocks

@@ -207,8 +207,10 @@ class Hysteresis(PlotTestCase):
         self.assertEqual(fig.axes[0].get_ylabel(), "output pi.y [µm]")
         # a loop: on the way down the output is above the way up at the same input
         x, v = ln.get_xdata(), ln.get_ydata()
-        up = (np.arange(len(x)) < np.argmax(x)) & (np.abs(x - 30) < 0.5)
-        down = (np.arange(len(x)) > np.argmax(x)) & (np.abs(x - 30) < 0.5)
+        # the first peak (the input has two, equal to rounding: either may be the larger)
+        peak = np.flatnonzero(x >= x.max() - 1e-9)[0]
+        up = (np.arange(len(x)) < peak) & (np.abs(x - 30) < 0.5)
+        down = (np.arange(len(x)) > peak) & (np.abs(x - 30) < 0.5)
         self.assertGreater(v[down].min(), v[up].max())
 
 

@@ -74,6 +74,10 @@ class BlockHarness {
   Context context(double t, bool major = true) const { return Context{t, x_.data(), major}; }
   /// output() at t.
   void eval(double t, bool major = true) { block_->output(context(t, major)); }
+  /// output() at an instant of the schedule, tick `tick` of `time_base` (as the engine calls it).
+  void eval_at_tick(std::int64_t tick, const TimeBase& time_base) {
+    block_->output(Context{time_base.seconds(tick), x_.data(), true, tick, &time_base});
+  }
   /// output() then update() and commit(), as the engine does at a sample hit.
   void hit(double t) {
     eval(t);
