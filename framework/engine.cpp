@@ -805,6 +805,7 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
   const long cycles_wanted = static_cast<long>((256 + cycle_size - 1) / cycle_size);
   const long instants = std::min(cycles_fitting, cycles_wanted) * static_cast<long>(cycle_size);
   const int* const first_transition = cycle_transitions_.data();
+  const bool logging = log_ != nullptr;  // a run without a file (a sweep's metrics-only runs)
   try {
     const int* transition = first_transition;
     for (long n = 0; n < instants; ++n) {
@@ -820,7 +821,7 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
       if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
         throw_non_finite(t_next, x);
       }
-      if (c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
+      if (logging && c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
       for (const InstantPlan::AfterLog* step = c.after_log; step != c.after_log_end; ++step) {
         if (step->update) step->block->update(ctx);
         if (step->commit) step->block->commit(ctx);
