@@ -58,6 +58,9 @@ target_link_libraries(piezosim_core INTERFACE
 # Calls inside the library need not go through the PLT.
 target_compile_options(piezosim_core PRIVATE -fno-semantic-interposition)
 target_compile_options(piezosim_blocks PRIVATE -fno-semantic-interposition)
+# The same for the dynamic loader: the library's calls of its own functions (vtables, the
+# registry's factories) are bound when it is linked, not looked up by name at every start.
+target_link_options(piezosim_core PRIVATE -Wl,-Bsymbolic-functions)
 set_target_properties(piezosim_core PROPERTIES OUTPUT_NAME piezosim EXPORT_NAME piezosim
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
