@@ -58,28 +58,27 @@ std::string seconds_text(double s) {
   return buf;
 }
 
-/// Whether no value is ±inf or NaN. v − v is 0 for every finite v and NaN otherwise: summed
-/// two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
-/// loads; may_alias, since the values are doubles), in two independent sums, with no branch
-/// per value.
-inline bool all_finite(const double* v, std::size_t n) {
-  using Pair = double __attribute__((vector_size(16), aligned(8), may_alias));
-  Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
+/// Adds v − v over n values into two lanes of `sums`: 0 for every finite v, NaN otherwise.
+/// Two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
+/// loads; may_alias, since the values are doubles), with no branch per value.
+using FinitePair = double __attribute__((vector_size(16), aligned(8), may_alias));
+inline void add_finiteness(const double* v, std::size_t n, FinitePair& sums, double& tail) {
   std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    const Pair a = *reinterpret_cast<const Pair*>(v + k);
-    const Pair b = *reinterpret_cast<const Pair*>(v + k + 2);
-    s0 += a - a;
-    s1 += b - b;
+  for (; k + 2 <= n; k += 2) {
+    const FinitePair a = *reinterpret_cast<const FinitePair*>(v + k);
+    sums += a - a;
   }
-  if (k + 2 <= n) {
-    const Pair a = *reinterpret_cast<const Pair*>(v + k);
-    s0 += a - a;
-    k += 2;
-  }
-  s0 += s1;
-  double total = s0[0] + s0[1];
-  if (k < n) total += v[k] - v[k];
+  if (k < n) tail += v[k] - v[k];
+}
+
+/// Whether no value of either span is ±inf or NaN: one reduction and one test for both (the
+/// signals and the states of an instant).
+inline bool all_finite(const double* a, std::size_t na, const double* b, std::size_t nb) {
+  FinitePair sums = {0.0, 0.0};
+  double tail = 0.0;
+  add_finiteness(a, na, sums, tail);
+  add_finiteness(b, nb, sums, tail);
+  const double total = sums[0] + sums[1] + tail;
   return total == total;
 }
 
@@ -517,8 +516,8 @@ void Simulator::check_finite(double t) const {
 
 void Simulator::check_finite_at(double t, const double* x) const {
   const auto& sig = diagram_.signals();
-  if (all_finite(sig.data(), sig.size()) &&
-      all_finite(x, static_cast<std::size_t>(diagram_.state_size()))) [[likely]] {
+  if (all_finite(sig.data(), sig.size(), x, static_cast<std::size_t>(diagram_.state_size())))
+      [[likely]] {
     return;
   }
   throw_non_finite(t, x);
@@ -818,7 +817,7 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
       const Context ctx{t_next, x, true, next, &time_base_};
       for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
       // check_finite_at(), on the spans read once above.
-      if (!all_finite(signals, signal_count) || !all_finite(x, state_count)) [[unlikely]] {
+      if (!all_finite(signals, signal_count, x, state_count)) [[unlikely]] {
         throw_non_finite(t_next, x);
       }
       if (logging && c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);

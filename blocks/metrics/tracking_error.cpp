@@ -57,16 +57,10 @@ TrackingError::TrackingError(const BlockArgs& args)
 }
 
 void TrackingError::Accumulator::add(double e, double r) {
-  const double a = std::abs(e);
-  if (count == 0) {
-    max_abs = a;
-    r_min = r;
-    r_max = r;
-  } else {
-    max_abs = std::max(max_abs, a);
-    r_min = std::min(r_min, r);
-    r_max = std::max(r_max, r);
-  }
+  // No first-sample branch: r_min and r_max start at +inf and −inf (the header), max_abs at 0.
+  max_abs = std::max(max_abs, std::abs(e));
+  r_min = std::min(r_min, r);
+  r_max = std::max(r_max, r);
   sum_sq += e * e;
   ++count;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "framework/block.hpp"
@@ -33,8 +34,8 @@ class TrackingError final : public Block {
   struct Accumulator {
     double max_abs = 0.0;
     double sum_sq = 0.0;
-    double r_min = 0.0;
-    double r_max = 0.0;
+    double r_min = std::numeric_limits<double>::infinity();
+    double r_max = -std::numeric_limits<double>::infinity();
     std::int64_t count = 0;
     void add(double e, double r);
   };

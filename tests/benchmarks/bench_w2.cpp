@@ -118,13 +118,21 @@ void run_w2(int reps) {
   std::filesystem::remove_all(dir);
 
   const double t1 = median(one), t2 = median(two), th = median(hand), tb = median(rebuild);
+  // The ratios are medians of each repetition's own ratio: a repetition times the hand loop and
+  // the sweeps within seconds of each other, and the machine's speed drifts over minutes.
+  std::vector<double> per_rep_ratio, per_rep_speedup;
+  for (std::size_t r = 0; r < one.size(); ++r) {
+    per_rep_ratio.push_back(one[r] / hand[r]);
+    per_rep_speedup.push_back(one[r] / two[r]);
+  }
+  const double ratio = median(per_rep_ratio), speedup = median(per_rep_speedup);
   std::printf("W2 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f speedup_2threads=%.2f  "
               "(%d runs, metrics only: 1 thread %.3f s, 2 threads %.3f s, hand loop %.3f s = "
               "%.3f ms per copy; without reuse 1 thread %.3f s; setup per run (the sweep cut "
               "to one sample) %.1f us with the kept diagram (%zu of %d runs reused it), %.1f us "
               "parsing and building every run; "
               "RMS(e) first %.6e, last %.6e m)\n",
-              1e3 * t1 / kRuns, t1 / th, t1 / th, t1 / t2, kRuns, t1, t2, th, 1e3 * th / kRuns,
+              1e3 * t1 / kRuns, ratio, ratio, speedup, kRuns, t1, t2, th, 1e3 * th / kRuns,
               tb, 1e6 * median(setup_kept), last.reused, kRuns, 1e6 * median(setup_built),
               last.rms_first, last.rms_last);
   if (!close_to(last.rms_first, kRmsFirst) || !close_to(last.rms_last, kRmsLast)) {

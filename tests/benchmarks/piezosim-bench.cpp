@@ -61,7 +61,10 @@ struct EngineTiming {
   RunStatistics stats;  ///< of the last logged run
 };
 
-EngineTiming engine_run(const std::string& text, const std::string& out, int reps) {
+/// `between` runs after every repetition (both loops): the hand-written loop timed there is
+/// sampled in the same minutes as the engine, which a machine whose speed drifts needs.
+EngineTiming engine_run(const std::string& text, const std::string& out, int reps,
+                        const std::function<void()>& between = {}) {
   std::vector<double> sim, whole;
   EngineTiming t;
   for (int r = 0; r < reps; ++r) {
@@ -81,6 +84,7 @@ EngineTiming engine_run(const std::string& text, const std::string& out, int rep
       std::fprintf(stderr, "engine run failed: %s\n", res.message.c_str());
       std::exit(1);
     }
+    if (between) between();
   }
   t.simulate = median(sim);
   t.whole = median(whole);
@@ -88,7 +92,10 @@ EngineTiming engine_run(const std::string& text, const std::string& out, int rep
   const Scenario sc = parse_scenario(text, "bench.toml");
   auto diagram = Diagram::build(sc);
   Simulator simulator(*diagram, sc);
-  for (int r = 0; r < reps; ++r) bare.push_back(time_it([&] { simulator.run(nullptr); }));
+  for (int r = 0; r < reps; ++r) {
+    bare.push_back(time_it([&] { simulator.run(nullptr); }));
+    if (between) between();
+  }
   t.no_log = median(bare);
   return t;
 }
@@ -330,10 +337,15 @@ int main(int argc, char** argv) {
   std::vector<double> x_exact(kN);
   w1_hand<false>(d, kKp, log.data());
   for (int k = 0; k < kN; ++k) x_exact[static_cast<std::size_t>(k)] = log[static_cast<std::size_t>(3 * k)];
-  const EngineTiming w1 = engine_run(w1_scenario("method = \"erk\""), out, reps);
+  // The hand loops are timed again between the engine's repetitions, so that both medians cover
+  // the same minutes.
+  const EngineTiming w1 = engine_run(w1_scenario("method = \"erk\""), out, reps, [&] {
+    hand_exact.push_back(time_it([&] { w1_hand<false>(d, kKp, log.data()); }));
+  });
   const double w1_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const EngineTiming w1_rk4 =
-      engine_run(w1_scenario("method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"), out, reps);
+      engine_run(w1_scenario("method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"), out, reps,
+                 [&] { hand_rk4.push_back(time_it([&] { w1_hand<true>(d, kKp, log.data()); })); });
   const double w1_rk4_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const double he = median(hand_exact), hr = median(hand_rk4);
   std::printf("W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
@@ -365,11 +377,13 @@ int main(int argc, char** argv) {
     hand_dp5.push_back(time_it([&] { w3_hand_dp5(y); }));
     hand_w3_exact.push_back(time_it([&] { w3_hand_exact(phi, y); }));
   }
-  w3_hand_dp5(y);
-  const double hand_dp5_error = relative_error(y, y_exact);
-  const double hd = median(hand_dp5), hx = median(hand_w3_exact);
   const auto w3_line = [&](const char* label, const std::string& solver, const char* what) {
-    const EngineTiming w3 = engine_run(w3_scenario(solver), out, reps);
+    std::vector<double> dp5 = hand_dp5, exact = hand_w3_exact;
+    const EngineTiming w3 = engine_run(w3_scenario(solver), out, reps, [&] {
+      dp5.push_back(time_it([&] { w3_hand_dp5(y); }));
+      exact.push_back(time_it([&] { w3_hand_exact(phi, y); }));
+    });
+    const double hd = median(dp5), hx = median(exact);
     const double error = relative_error(logged_column(out, "/signals/plant/y"), y_exact);
     std::printf("%s time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  (%s; "
                 "max error %.1e of the peak; %ld steps, %ld RHS evaluations, %ld of %ld rows "
@@ -384,9 +398,10 @@ int main(int argc, char** argv) {
           "ERKStep DP5(4), a solver stop at every 1 µs log time");
   w3_line("W3-exact", "method = \"erk\"",
           "exact discretisation of the plant with the sine's generator state");
+  w3_hand_dp5(y);  // the timed calls overwrote y with the exact loop's
   std::printf("   hand-written: DP5(4) with a stop at every log time %.3f ms (max error %.1e), "
               "exact 10-state transition %.3f ms\n",
-              1e3 * hd, hand_dp5_error, 1e3 * hx);
+              1e3 * median(hand_dp5), relative_error(y, y_exact), 1e3 * median(hand_w3_exact));
   std::filesystem::remove(out);
   return 0;
 }
