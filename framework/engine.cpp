@@ -805,6 +805,8 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
   const long instants = std::min(cycles_fitting, cycles_wanted) * static_cast<long>(cycle_size);
   const int* const first_transition = cycle_transitions_.data();
   const bool logging = log_ != nullptr;  // a run without a file (a sweep's metrics-only runs)
+  // One context for the loop: an instant changes only its time.
+  Context ctx{t_at, x, true, at, &time_base_};
   try {
     const int* transition = first_transition;
     for (long n = 0; n < instants; ++n) {
@@ -814,7 +816,8 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
       for (std::size_t s = 0; s < steps; ++s) {
         step_of[s]->advance_cached(transition[s], x, at, t_at);
       }
-      const Context ctx{t_next, x, true, next, &time_base_};
+      ctx.t = t_next;
+      ctx.tick = next;
       for (Block* const* b = c.outputs; b != c.outputs_end; ++b) (*b)->output(ctx);
       // check_finite_at(), on the spans read once above.
       if (!all_finite(signals, signal_count, x, state_count)) [[unlikely]] {

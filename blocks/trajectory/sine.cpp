@@ -92,41 +92,39 @@ void SineTrajectory::phase_at_instant(const Context& ctx) {
 }
 
 void SineTrajectory::output(const Context& ctx) {
-  // Nothing reads the outputs when the only consumer is a plant advanced exactly with this
-  // sine's generator state: then the sine is not evaluated at all.
-  if (!output_needed(0) && !output_needed(1) && !output_needed(2)) return;
-  double s;
-  double c = 0.0;
-  const bool need_cos = output_needed(1);
   if (ctx.tick >= 0 && ctx.tick - last_tick_ == rotation_ticks_ && rotations_ < kResyncInstants &&
       cos_known_) {
     // The usual instant: one more rotation by the cached Δ (phase_at_instant() explains it).
-    s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
-    c = cos_ * rotation_cos_ - sin_ * rotation_sin_;
+    // Kept free of calls, so that it needs no stack frame.
+    const double s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
+    cos_ = cos_ * rotation_cos_ - sin_ * rotation_sin_;
     sin_ = s;
-    cos_ = c;
     ++rotations_;
     last_tick_ = ctx.tick;
-  } else if (ctx.tick >= 0 && ctx.time_base != nullptr) {
-    phase_at_instant(ctx);
-    s = sin_;
-    if (need_cos) {
-      if (!cos_known_) {
-        cos_ = cosine(arg_);
-        cos_known_ = true;
-      }
-      c = cos_;
-    }
-  } else {
-    // Solver stages and dense rows: the closed form, leaving the instants' state alone.
-    const double arg = omega_ * ctx.t + phase_;
-    s = std::sin(arg);
-    // The cosine costs as much as the sine: only when dy is read.
-    if (need_cos) c = cosine(arg);
+    write_outputs(s, cos_);
+    return;
   }
-  out(0)[0] = offset_ + amplitude_ * s;
-  if (need_cos) out(1)[0] = amplitude_omega_ * c;
-  out(2)[0] = minus_amplitude_omega2_ * s;
+  output_otherwise(ctx);
+}
+
+void SineTrajectory::output_otherwise(const Context& ctx) {
+  // Nothing reads the outputs when the only consumer is a plant advanced exactly with this
+  // sine's generator state: then the sine is not evaluated at all.
+  if (!output_needed(0) && !output_needed(1) && !output_needed(2)) return;
+  const bool need_cos = output_needed(1);
+  if (ctx.tick >= 0 && ctx.time_base != nullptr) {
+    phase_at_instant(ctx);
+    if (need_cos && !cos_known_) {
+      cos_ = cosine(arg_);
+      cos_known_ = true;
+    }
+    write_outputs(sin_, cos_);
+    return;
+  }
+  // Solver stages and dense rows: the closed form, leaving the instants' state alone.
+  const double arg = omega_ * ctx.t + phase_;
+  // The cosine costs as much as the sine: only when dy is read.
+  write_outputs(std::sin(arg), need_cos ? cosine(arg) : 0.0);
 }
 
 bool SineTrajectory::linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const {

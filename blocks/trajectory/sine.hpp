@@ -18,6 +18,14 @@ class SineTrajectory final : public TrajectorySource {
   void generator_state(double t, double* z) const override;
 
  private:
+  /// output() off its fast path (the first instants, resyncs, solver stages), out of line.
+  [[gnu::noinline]] void output_otherwise(const Context& ctx);
+  /// y, dy (when read) and ddy from sin θ and cos θ.
+  void write_outputs(double s, double c) {
+    out(0)[0] = offset_ + amplitude_ * s;
+    if (output_needed(1)) out(1)[0] = amplitude_omega_ * c;
+    out(2)[0] = minus_amplitude_omega2_ * s;
+  }
   /// sin_ (and cos_ when cos_known_) at the instant `ctx`, θ = ωt + φ.
   void phase_at_instant(const Context& ctx);
   void rotation_for(std::int64_t ticks, const TimeBase& time_base);
