@@ -824,9 +824,11 @@ void h5check(herr_t status, const std::string& file, const std::string& what) {
   if (status < 0) h5fail(file, what);
 }
 
-H5Id utf8_type(const std::string& file) {
+/// A UTF-8 string type: variable-length (size 0), or fixed-length of `size` bytes.
+H5Id utf8_type(const std::string& file, std::size_t size = 0) {
   H5Id t = h5own(H5Tcopy(H5T_C_S1), H5Tclose, file, "cannot create a string type");
-  h5check(H5Tset_size(t.get(), H5T_VARIABLE), file, "cannot size a string type");
+  h5check(H5Tset_size(t.get(), size == 0 ? H5T_VARIABLE : size), file,
+          "cannot size a string type");
   h5check(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "cannot set a string type's encoding");
   return t;
 }
@@ -1353,15 +1355,16 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
                     "cannot create the sweep file");
   const hid_t f = file.get();
   H5Id dcpl = untimed(H5P_DATASET_CREATE, out);
-  H5Id str_type = utf8_type(out);
   {
+    // Fixed-length, as in a run file: a variable-length string would set up the global heap.
+    const std::string& text = plan.base.text_as_run;
+    H5Id text_type = utf8_type(out, text.size() + 1);
     H5Id space = h5own(H5Screate(H5S_SCALAR), H5Sclose, out, "cannot create a dataspace");
-    H5Id ds = h5own(H5Dcreate2(f, "scenario", str_type.get(), space.get(), H5P_DEFAULT,
+    H5Id ds = h5own(H5Dcreate2(f, "scenario", text_type.get(), space.get(), H5P_DEFAULT,
                                dcpl.get(), H5P_DEFAULT),
                     H5Dclose, out, "cannot create /scenario");
-    const char* p = plan.base.text_as_run.c_str();
-    h5check(H5Dwrite(ds.get(), str_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), out,
-            "cannot write /scenario");
+    h5check(H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()),
+            out, "cannot write /scenario");
   }
   H5Id gcpl = ordered_gcpl(out);
   {
@@ -1388,7 +1391,13 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
     H5Id space = h5own(H5Screate_simple(1, n, nullptr), H5Sclose, out, "cannot create a dataspace");
     for (const auto& c : table.columns) {
       const std::string where = "/summary/" + c.name;
-      const hid_t file_type = !c.numeric ? str_type.get()
+      // Text columns (status, message, non-numeric parameters) are fixed-length strings as
+      // wide as their longest entry: a variable-length string is an object in HDF5's global
+      // heap, ~17 000 instructions each (W2's 1000 runs: 2000 of them, 4 % of its time).
+      std::size_t width = 1;
+      for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
+      H5Id fixed_type = c.numeric ? H5Id() : utf8_type(out, width);
+      const hid_t file_type = !c.numeric ? fixed_type.get()
                               : c.integer ? H5T_STD_I64LE
                                           : H5T_IEEE_F64LE;
       H5Id ds = h5own(H5Dcreate2(g.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
@@ -1397,9 +1406,11 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
       if (table.rows > 0) {
         herr_t st = 0;
         if (!c.numeric) {
-          std::vector<const char*> p;
-          for (const auto& s : c.texts) p.push_back(s.c_str());
-          st = H5Dwrite(ds.get(), str_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
+          std::vector<char> cells(width * table.rows, '\0');  // null-terminated, padded
+          for (std::size_t i = 0; i < table.rows; ++i) {
+            std::copy(c.texts[i].begin(), c.texts[i].end(), cells.begin() + i * width);
+          }
+          st = H5Dwrite(ds.get(), fixed_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
         } else if (c.integer) {
           st = H5Dwrite(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                         c.integers.data());

@@ -87,7 +87,11 @@ void TrackingError::take_sample(double t) {
 }
 
 void TrackingError::update(const Context& ctx) {
-  if (discrete_) take_sample(ctx.t);
+  // At its hits, once per instant (the engine never updates a block twice at one instant): the
+  // sample goes straight into the sums, without commit()'s replaceable pending sample.
+  if (!discrete_ || ctx.t < t_from_ || ctx.t > t_to_) return;
+  const double r = in(kR)[0];
+  done_.add(r - in(kY)[0], r);
 }
 
 void TrackingError::commit(const Context& ctx) {

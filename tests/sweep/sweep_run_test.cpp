@@ -40,17 +40,30 @@ std::vector<std::string> read_strings(const std::string& file, const std::string
     const hid_t sp = H5Dget_space(ds);
     hsize_t n = 0;
     H5Sget_simple_extent_dims(sp, &n, nullptr);
-    std::vector<char*> p(n, nullptr);
-    const hid_t mem = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mem, H5T_VARIABLE);
-    H5Tset_cset(mem, H5T_CSET_UTF8);
-    if (n > 0 && H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) >= 0) {
-      for (char* s : p) {
-        out.emplace_back(s != nullptr ? s : "");
-        H5free_memory(s);
+    const hid_t type = H5Dget_type(ds);
+    if (H5Tis_variable_str(type) > 0) {
+      std::vector<char*> p(n, nullptr);
+      const hid_t mem = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mem, H5T_VARIABLE);
+      H5Tset_cset(mem, H5T_CSET_UTF8);
+      if (n > 0 && H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) >= 0) {
+        for (char* s : p) {
+          out.emplace_back(s != nullptr ? s : "");
+          H5free_memory(s);
+        }
+      }
+      H5Tclose(mem);
+    } else {  // fixed-length: n cells of the type's size, null-terminated or padded
+      const std::size_t width = H5Tget_size(type);
+      std::vector<char> cells(n * width + 1, '\0');
+      if (n > 0 && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data()) >= 0) {
+        for (hsize_t i = 0; i < n; ++i) {
+          const char* cell = cells.data() + i * width;
+          out.emplace_back(cell, strnlen(cell, width));
+        }
       }
     }
-    H5Tclose(mem);
+    H5Tclose(type);
     H5Sclose(sp);
     H5Dclose(ds);
   }
