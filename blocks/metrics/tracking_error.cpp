@@ -74,7 +74,7 @@ void TrackingError::initialize(double* x0) {
 
 void TrackingError::output(const Context& ctx) {
   (void)ctx;
-  out(0)[0] = in(kR)[0] - in(kY)[0];
+  if (output_needed(0)) out(0)[0] = in(kR)[0] - in(kY)[0];  // the metrics need no e signal
 }
 
 void TrackingError::take_sample(double t) {
