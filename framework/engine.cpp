@@ -590,7 +590,14 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
     // A discrete block between hits holds its output; a constant one is computed once.
     const bool held = (group >= 0 && !hits) ||
                       (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
-    if (!held) plan.outputs.push_back(node.block.get());
+    // output() changes nothing but the outputs (the block contract): when nothing reads or
+    // logs any of them (a metric's error signal) it is not called. A block without outputs
+    // (a sink) keeps its calls.
+    const auto& outputs = node.block->outputs();
+    const bool unread = !outputs.empty() &&
+                        std::none_of(outputs.begin(), outputs.end(),
+                                     [](const Block::OutputPort& port) { return port.needed; });
+    if (!held && !unread) plan.outputs.push_back(node.block.get());
     bool commit = false;
     if (node.block->needs_commit()) {
       // Commit when this block's inputs may have changed: always for continuous ones, at a hit
