@@ -46,6 +46,7 @@ struct Simulator::LogAxis {
     const double* data = nullptr;
   };
   std::vector<Entry> signals;
+  std::vector<const double*> sources;  ///< each entry's data, for Hdf5Log::append_axis_row
 };
 
 namespace {
@@ -530,8 +531,7 @@ void Simulator::throw_non_finite(double t, const double* x) const {
 }
 
 void Simulator::append_row(const LogAxis& axis, double t) {
-  log_->append_time(axis.writer_index, t);
-  for (const auto& e : axis.signals) log_->append_row(e.writer_index, e.data);
+  log_->append_axis_row(axis.writer_index, t, axis.sources.data());
   ++stats_.logged_rows;
 }
 
@@ -995,6 +995,14 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
         s.time_axis = a->writer_index;
         e.writer_index = log_->add_signal(s);
         e.data = port.data;
+      }
+      // append_axis_row() reads the rows in the log's order of the axis' signals: the order
+      // they were added in, the entries' order.
+      a->sources.clear();
+      for (int id : log_->axis_signals(a->writer_index)) {
+        const auto match = std::find_if(a->signals.begin(), a->signals.end(),
+                                        [id](const LogAxis::Entry& e) { return e.writer_index == id; });
+        a->sources.push_back(match->data);
       }
     }
     log_->begin();

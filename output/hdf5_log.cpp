@@ -338,7 +338,9 @@ int Hdf5Log::add_signal(const LoggedSignal& signal) {
   Signal s;
   s.info = signal;
   signals_.push_back(std::move(s));
-  return static_cast<int>(signals_.size() - 1);
+  const int index = static_cast<int>(signals_.size() - 1);
+  axes_[static_cast<std::size_t>(signal.time_axis)].signal_ids.push_back(index);
+  return index;
 }
 
 void Hdf5Log::begin() {
@@ -427,6 +429,10 @@ void Hdf5Log::create_layout() {
   for (auto& signal : signals_) {
     const std::size_t chunk_values = kChunkRows * static_cast<std::size_t>(signal.info.width);
     signal.buffer.reserve(std::max(signal.buffer.size(), chunk_values));
+  }
+  for (auto& axis : axes_) {
+    axis.members.clear();
+    for (int id : axis.signal_ids) axis.members.push_back(&signals_[static_cast<std::size_t>(id)]);
   }
   begun_ = true;
   last_flush_ = steady_seconds();  // H5Fstart_swmr_write flushed the layout

@@ -72,14 +72,19 @@ class Hdf5Log {
   /// time value.
   void append_time(int axis, double t) { axes_[axis].buffer.push_back(t); }
   /// Appends one row (`width` values) to a signal.
-  void append_row(int signal, const double* values) {
-    Signal& s = signals_[signal];
-    if (s.info.width == 1) {
-      s.buffer.push_back(*values);  // the common case, without insert()'s range logic
-    } else {
-      s.buffer.insert(s.buffer.end(), values, values + s.info.width);
-    }
+  void append_row(int signal, const double* values) { append_to(signals_[signal], values); }
+  /// After begin(): one row of axis `axis` and of each of its signals, as append_time() and an
+  /// append_row() per signal do, without looking anything up: `values[k]` is the row of the
+  /// axis' k-th signal in the order add_signal() declared them (axis_signals()).
+  void append_axis_row(int axis, double t, const double* const* values) {
+    Axis& a = axes_[axis];
+    a.buffer.push_back(t);
+    Signal* const* members = a.members.data();
+    const std::size_t count = a.members.size();
+    for (std::size_t k = 0; k < count; ++k) append_to(*members[k], values[k]);
   }
+  /// The signals of axis `axis` (add_signal()'s indices), in declaration order.
+  const std::vector<int>& axis_signals(int axis) const { return axes_[axis].signal_ids; }
 
   /// Call after the rows of one instant are appended: when a buffer holds a chunk, writes the
   /// buffers, and flushes the file if the last flush is kFlushInterval old (a fast run writes
@@ -105,18 +110,28 @@ class Hdf5Log {
   static constexpr double kFlushInterval = 0.25;
 
  private:
-  struct Axis {
-    std::string name;
-    H5Id dataset;  ///< /time/<name>; open from begin() until close
-    std::uint64_t rows_written = 0;
-    std::vector<double> buffer;
-  };
   struct Signal {
     LoggedSignal info;
     H5Id dataset;  ///< /signals/<block>/<port>; open from begin() until close
     std::uint64_t rows_written = 0;
     std::vector<double> buffer;
   };
+  struct Axis {
+    std::string name;
+    H5Id dataset;  ///< /time/<name>; open from begin() until close
+    std::uint64_t rows_written = 0;
+    std::vector<double> buffer;
+    std::vector<int> signal_ids;   ///< its signals, in declaration order
+    std::vector<Signal*> members;  ///< the same, from begin() (signals_ no longer grows)
+  };
+
+  static void append_to(Signal& s, const double* values) {
+    if (s.info.width == 1) {
+      s.buffer.push_back(*values);  // the common case, without insert()'s range logic
+    } else {
+      s.buffer.insert(s.buffer.end(), values, values + s.info.width);
+    }
+  }
 
   /// begin() without its state checks (close() uses it for a log that was never begun).
   void create_layout();

@@ -567,6 +567,46 @@ TEST_CASE("Hdf5Log: rows around unaligned flushes read back exactly") {
   CHECK(chunk[0] == Hdf5Log::kChunkRows / 2);
 }
 
+TEST_CASE("Hdf5Log: append_axis_row writes what append_time and append_row write") {
+  // Two axes whose signals are declared interleaved (axis order ≠ declaration order), widths 1
+  // and 3, across chunk boundaries: the rows land in the right datasets, and axis_signals()
+  // gives each axis' signals in the order the rows are read.
+  TempDir dir;
+  const std::string path = dir.file("axis_rows.h5");
+  constexpr std::size_t kRows = 2 * Hdf5Log::kChunkRows + 321;
+  {
+    Hdf5Log log(path, kScenario);
+    const int fast = log.add_time_axis("fast");
+    const int slow = log.add_time_axis("slow");
+    log.add_signal({"a", "x", "A", "m", 1, 0.0, fast});    // 0
+    log.add_signal({"b", "y", "B", "", 1, 1e-3, slow});    // 1
+    log.add_signal({"a", "v", "A", "m/s", 3, 0.0, fast});  // 2
+    CHECK(log.axis_signals(fast) == std::vector<int>{0, 2});
+    CHECK(log.axis_signals(slow) == std::vector<int>{1});
+    log.begin();
+    double x = 0, v[3] = {}, y = 0;
+    const double* fast_rows[] = {&x, v};
+    const double* slow_rows[] = {&y};
+    for (std::size_t r = 0; r < kRows; ++r) {
+      x = signal_value(0, r, 0);
+      for (int c = 0; c < 3; ++c) v[c] = signal_value(2, r, c);
+      log.append_axis_row(fast, time_value(fast, r), fast_rows);
+      if (r % 2 == 0) {
+        y = signal_value(1, r / 2, 0);
+        log.append_axis_row(slow, time_value(slow, r / 2), slow_rows);
+      }
+      log.flush_if_full();
+    }
+    log.close({}, {});
+  }
+  H5Id file = open_file(path);
+  check_time_values(file.get(), "/time/fast", 0, kRows);
+  check_time_values(file.get(), "/time/slow", 1, (kRows + 1) / 2);
+  check_signal_values(file.get(), "/signals/a/x", 0, 1, kRows);
+  check_signal_values(file.get(), "/signals/a/v", 2, 3, kRows);
+  check_signal_values(file.get(), "/signals/b/y", 1, 1, (kRows + 1) / 2);
+}
+
 TEST_CASE("Hdf5Log: an unwritable path throws Error naming the path") {
   TempDir dir;
   const std::string path = dir.file("no_such_dir/run.h5");
