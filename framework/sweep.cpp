@@ -1393,7 +1393,7 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
       const std::string where = "/summary/" + c.name;
       // Text columns (status, message, non-numeric parameters) are fixed-length strings as
       // wide as their longest entry: a variable-length string is an object in HDF5's global
-      // heap, ~17 000 instructions each (W2's 1000 runs: 2000 of them, 4 % of its time).
+      // heap (the 201 strings of a 100-run summary took 6.7 M instructions to write).
       std::size_t width = 1;
       for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
       H5Id fixed_type = c.numeric ? H5Id() : utf8_type(out, width);
