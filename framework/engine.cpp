@@ -982,6 +982,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   if (log_ != nullptr) {
     for (auto& a : axes_) {
       a->writer_index = log_->add_time_axis(a->name);
+      a->sources.clear();
       for (auto& e : a->signals) {
         const Block& b = diagram_.block(e.block);
         const auto& port = b.outputs()[static_cast<std::size_t>(e.port)];
@@ -995,14 +996,8 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
         s.time_axis = a->writer_index;
         e.writer_index = log_->add_signal(s);
         e.data = port.data;
-      }
-      // append_axis_row() reads the rows in the log's order of the axis' signals: the order
-      // they were added in, the entries' order.
-      a->sources.clear();
-      for (int id : log_->axis_signals(a->writer_index)) {
-        const auto match = std::find_if(a->signals.begin(), a->signals.end(),
-                                        [id](const LogAxis::Entry& e) { return e.writer_index == id; });
-        a->sources.push_back(match->data);
+        // append_axis_row() reads an axis' rows in the order add_signal() declared them.
+        a->sources.push_back(port.data);
       }
     }
     log_->begin();

@@ -78,7 +78,7 @@ void TrackingError::output(const Context& ctx) {
 }
 
 void TrackingError::take_sample(double t) {
-  if (t < t_from_ || t > t_to_) return;
+  if (!in_window(t)) return;
   if (has_pending_ && t != pending_t_) done_.add(pending_e_, pending_r_);
   has_pending_ = true;
   pending_t_ = t;
@@ -89,7 +89,7 @@ void TrackingError::take_sample(double t) {
 void TrackingError::update(const Context& ctx) {
   // At its hits, once per instant (the engine never updates a block twice at one instant): the
   // sample goes straight into the sums, without commit()'s replaceable pending sample.
-  if (!discrete_ || ctx.t < t_from_ || ctx.t > t_to_) return;
+  if (!discrete_ || !in_window(ctx.t)) return;
   const double r = in(kR)[0];
   done_.add(r - in(kY)[0], r);
 }

@@ -40,6 +40,7 @@ class TrackingError final : public Block {
     void add(double e, double r);
   };
   void take_sample(double t);
+  bool in_window(double t) const { return t >= t_from_ && t <= t_to_; }
 
   double t_from_;
   double t_to_;

@@ -75,12 +75,8 @@ void SineTrajectory::phase_at_instant(const Context& ctx) {
     }
     if (delta == rotation_ticks_ && rotations_ < kResyncInstants) {
       if (!cos_known_) cos_ = cosine(arg_);
-      const double s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
-      cos_ = cos_ * rotation_cos_ - sin_ * rotation_sin_;
-      sin_ = s;
       cos_known_ = true;
-      ++rotations_;
-      last_tick_ = ctx.tick;
+      rotate(ctx.tick);
       return;
     }
   }
@@ -96,12 +92,8 @@ void SineTrajectory::output(const Context& ctx) {
       cos_known_) {
     // The usual instant: one more rotation by the cached Δ (phase_at_instant() explains it).
     // Kept free of calls, so that it needs no stack frame.
-    const double s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
-    cos_ = cos_ * rotation_cos_ - sin_ * rotation_sin_;
-    sin_ = s;
-    ++rotations_;
-    last_tick_ = ctx.tick;
-    write_outputs(s, cos_);
+    rotate(ctx.tick);
+    write_outputs(sin_, cos_);
     return;
   }
   output_otherwise(ctx);

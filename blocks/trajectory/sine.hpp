@@ -26,6 +26,14 @@ class SineTrajectory final : public TrajectorySource {
     if (output_needed(1)) out(1)[0] = amplitude_omega_ * c;
     out(2)[0] = minus_amplitude_omega2_ * s;
   }
+  /// (sin_, cos_) one cached rotation on, now at instant `tick`.
+  void rotate(std::int64_t tick) {
+    const double s = sin_ * rotation_cos_ + cos_ * rotation_sin_;
+    cos_ = cos_ * rotation_cos_ - sin_ * rotation_sin_;
+    sin_ = s;
+    ++rotations_;
+    last_tick_ = tick;
+  }
   /// sin_ (and cos_ when cos_known_) at the instant `ctx`, θ = ωt + φ.
   void phase_at_instant(const Context& ctx);
   void rotation_for(std::int64_t ticks, const TimeBase& time_base);
