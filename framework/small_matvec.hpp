@@ -2,7 +2,8 @@
 //
 // M is stored column by column, so y = Σⱼ column_j·v_j runs down contiguous columns and two
 // rows share an SSE2 register. At these sizes Eigen's dynamic-size product costs more in
-// dispatch than in arithmetic (W3: 520 instructions for an 8 × 8 product; these loops ~70).
+// dispatch than in arithmetic (W3's 8 × 9 derivative: ~520 instructions through Eigen, ~216
+// here).
 // Every path forms the same sums in the same order, Σⱼ column_j·v_j from zero with j
 // ascending, so the result does not depend on which path a size takes.
 #pragma once
