@@ -311,7 +311,8 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     axis->signals.push_back(LogAxis::Entry{v, p});
   }
   select_exact_blocks();
-  mark_needed_outputs(selected);
+  logged_ = selected;
+  mark_needed_outputs(logged_);
   if (log.mode != LogSpec::Mode::kPeriod) {
     // Window edges are instants of their own, so that the first and last rows of a
     // continuous log fall exactly on t_from and t_to.
@@ -957,6 +958,10 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
   first_instant_ = true;
   plans_.clear();  // they point at the blocks, which a caller may have replaced between runs
   last_plan_ = 0;
+  // Without a file the logged signals are read by nobody but a caller inspecting them after
+  // the run; unless it says it will not (set_log_only_outputs), they are computed all the same.
+  mark_needed_outputs(log != nullptr || log_only_outputs_ ? logged_
+                                                          : std::vector<std::pair<int, int>>{});
   const int n = diagram_.size();
 
   x_.assign(static_cast<std::size_t>(diagram_.state_size()), 0.0);

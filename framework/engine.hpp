@@ -91,6 +91,11 @@ class Simulator final : private OdeProblem {
   /// which the cycle reproduces bit for bit (tests compare the two).
   void set_cycles(bool on) { cycles_enabled_ = on; }
 
+  /// Whether a run without a file still computes the outputs that only the log reads (on by
+  /// default, so that the signals hold their final values for a caller that inspects them). A
+  /// metrics-only sweep turns it off: its runs only report metrics and statistics.
+  void set_log_only_outputs(bool on) { log_only_outputs_ = on; }
+
   /// Called about every 0.2 s of wall time with the fraction of t_end done.
   void set_progress_callback(std::function<void(double)> cb) { progress_ = std::move(cb); }
 
@@ -189,6 +194,8 @@ class Simulator final : private OdeProblem {
   std::vector<std::unique_ptr<RateGroup>> groups_;
   std::vector<TimeEventSource> time_events_;
   std::vector<std::unique_ptr<LogAxis>> axes_;
+  std::vector<std::pair<int, int>> logged_;  ///< (block, output port) of every logged signal
+  bool log_only_outputs_ = true;
   std::vector<int> group_of_block_;     ///< −1 when the block is not discrete
   std::vector<int> rate_group_of_block_;  ///< group hitting at the block's signal rate, or −1
   std::vector<int> commit_continuous_;  ///< needs_commit blocks with continuous rate

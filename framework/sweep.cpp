@@ -1104,6 +1104,7 @@ RunRecord RunWorker::run_one(std::size_t index, const std::string& file,
   };
   try {
     if (file.empty()) {
+      sim->set_log_only_outputs(false);  // a metrics-only run: nothing looks at its signals
       apply(sim->run(nullptr, interrupt));
       return rec;
     }

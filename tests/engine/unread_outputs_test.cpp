@@ -5,7 +5,10 @@
 
 #include <string>
 
+#include "framework/diagram.hpp"
+#include "framework/engine.hpp"
 #include "framework/registry.hpp"
+#include "framework/scenario.hpp"
 #include "support/run_scenario.hpp"
 
 namespace {
@@ -92,6 +95,20 @@ type = "trajectory.step"
 time = 2.5e-3
 )"),
                 11);
+  }
+  SUBCASE("without a file, logged outputs are still computed unless the caller declines") {
+    const std::string text = scenario("[log]\nsignals = [\"unread.y\"]\n");
+    const Scenario sc = parse_scenario(text, "unread_outputs.toml");
+    auto diagram = Diagram::build(sc);
+    Simulator sim(*diagram, sc);
+    REQUIRE(sim.run(nullptr).status == RunResult::Status::kCompleted);
+    auto& unread = dynamic_cast<CallCounter&>(diagram->block(diagram->find("unread")));
+    CHECK(unread.outputs_called == 11);
+    CHECK(diagram->block(diagram->find("unread")).outputs()[0].data[0] == 1.0);
+    sim.set_log_only_outputs(false);  // what a metrics-only sweep does
+    REQUIRE(sim.run(nullptr).status == RunResult::Status::kCompleted);
+    CHECK(unread.outputs_called == 0);
+    CHECK(unread.updates == 11);
   }
   SUBCASE("a logged output is read, and without [log] every output is") {
     CHECK(counter(*testing::run_text(scenario("")), "unread").outputs_called == 11);
