@@ -79,6 +79,15 @@ int scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector*
   return 0;
 }
 
+// z_j = f(x_j) for every entry; z may be x.
+template <class F>
+inline void map_entries(N_Vector x, N_Vector z, F f) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  const std::ptrdiff_t n = length(z);
+  for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = f(xd[j]);
+}
+
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
   const double* xd = data(x);
   const double* yd = data(y);
@@ -88,16 +97,11 @@ void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z
 }
 
 void scale(sunrealtype c, N_Vector x, N_Vector z) {
-  const double* xd = data(x);
-  double* zd = data(z);
-  const std::ptrdiff_t n = length(z);
   if (c == 1.0) {
-    if (xd != zd) {
-      for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = xd[j];
-    }
+    if (data(x) != data(z)) map_entries(x, z, [](double v) { return v; });
     return;
   }
-  for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = c * xd[j];
+  map_entries(x, z, [c](double v) { return c * v; });
 }
 
 void constant(sunrealtype c, N_Vector z) {
@@ -107,24 +111,15 @@ void constant(sunrealtype c, N_Vector z) {
 }
 
 void absolute(N_Vector x, N_Vector z) {
-  const double* xd = data(x);
-  double* zd = data(z);
-  const std::ptrdiff_t n = length(z);
-  for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = std::fabs(xd[j]);
+  map_entries(x, z, [](double v) { return std::fabs(v); });
 }
 
 void inverse(N_Vector x, N_Vector z) {
-  const double* xd = data(x);
-  double* zd = data(z);
-  const std::ptrdiff_t n = length(z);
-  for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = 1.0 / xd[j];
+  map_entries(x, z, [](double v) { return 1.0 / v; });
 }
 
 void add_constant(N_Vector x, sunrealtype b, N_Vector z) {
-  const double* xd = data(x);
-  double* zd = data(z);
-  const std::ptrdiff_t n = length(z);
-  for (std::ptrdiff_t j = 0; j < n; ++j) zd[j] = xd[j] + b;
+  map_entries(x, z, [b](double v) { return v + b; });
 }
 
 void product(N_Vector x, N_Vector y, N_Vector z) {
