@@ -42,11 +42,10 @@ struct Simulator::LogAxis {
   struct Entry {
     int block;
     int port;
-    int writer_index = -1;
-    const double* data = nullptr;
   };
   std::vector<Entry> signals;
-  std::vector<const double*> sources;  ///< each entry's data, for Hdf5Log::append_axis_row
+  /// Each entry's output values, in the order the log declares them (for append_axis_row).
+  std::vector<const double*> sources;
 };
 
 namespace {
@@ -988,7 +987,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
     for (auto& a : axes_) {
       a->writer_index = log_->add_time_axis(a->name);
       a->sources.clear();
-      for (auto& e : a->signals) {
+      for (const auto& e : a->signals) {
         const Block& b = diagram_.block(e.block);
         const auto& port = b.outputs()[static_cast<std::size_t>(e.port)];
         LoggedSignal s;
@@ -999,8 +998,7 @@ RunResult Simulator::run(Hdf5Log* log, const std::atomic<bool>* interrupt) {
         s.width = port.width;
         s.sample_period = a->sample_period;
         s.time_axis = a->writer_index;
-        e.writer_index = log_->add_signal(s);
-        e.data = port.data;
+        log_->add_signal(s);
         // append_axis_row() reads an axis' rows in the order add_signal() declared them.
         a->sources.push_back(port.data);
       }

@@ -1396,7 +1396,9 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
       // wide as their longest entry: a variable-length string is an object in HDF5's global
       // heap (the 201 strings of a 100-run summary took 6.7 M instructions to write).
       std::size_t width = 1;
-      for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
+      if (!c.numeric) {
+        for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
+      }
       H5Id fixed_type = c.numeric ? H5Id() : utf8_type(out, width);
       const hid_t file_type = !c.numeric ? fixed_type.get()
                               : c.integer ? H5T_STD_I64LE
