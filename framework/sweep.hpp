@@ -5,7 +5,8 @@
 //   mode = "grid"                              # "grid" (default) | "zip" | "monte_carlo"
 //   "pid.kp" = { linspace = [1e5, 3e5, 8] }    # or logspace = [a, b, n] (a, b are values)
 //   "pid.ki" = [1e8, 5e8]                      # or any list of values
-//   # monte_carlo: runs = 100, seed = 7, "stage.wn" = { normal = [2700, 50] } | { uniform = [lo, hi] }
+//   # monte_carlo: runs = 100, seed = 7, "stage.wn" = { normal = [2700, 50] } | { uniform = [lo,
+//   hi] }
 //
 // Each run is the scenario with "block.param=value" overrides (parse_scenario's --set mechanism),
 // so a run of the sweep is bit-identical to `piezosim run FILE --set block.param=value` with the
@@ -53,9 +54,9 @@ struct RunResult;
 struct SweepValue {
   enum class Kind { kNumber, kInteger, kBool, kString, kOther };
   Kind kind = Kind::kNumber;
-  double number = 0.0;      ///< kNumber; kInteger and kBool as a double too
-  std::int64_t integer = 0; ///< kInteger, kBool (0/1)
-  std::string text;         ///< kString: the string; kOther: its TOML text (an array, a table)
+  double number = 0.0;       ///< kNumber; kInteger and kBool as a double too
+  std::int64_t integer = 0;  ///< kInteger, kBool (0/1)
+  std::string text;          ///< kString: the string; kOther: its TOML text (an array, a table)
 
   static SweepValue of(double v);
   static SweepValue of_integer(std::int64_t v);
@@ -84,7 +85,7 @@ struct SweepParameter {
 struct SweepSpec {
   enum class Mode { kGrid, kZip, kMonteCarlo };
   Mode mode = Mode::kGrid;
-  std::uint64_t seed = 0;  ///< monte_carlo (default 0)
+  std::uint64_t seed = 0;                  ///< monte_carlo (default 0)
   std::vector<SweepParameter> parameters;  ///< in the order written
   /// values[i][j]: parameter j in run i. Grid order: the last parameter varies fastest.
   std::vector<std::vector<SweepValue>> values;
@@ -167,10 +168,10 @@ struct RunRecord {
   RunStatus status = RunStatus::kNotRun;
   std::string message;  ///< the failure (kFailed, kInvalid, kInterrupted)
   std::vector<MetricValue> metrics;
-  double t_reached = 0.0;   ///< s
-  double wall_time = 0.0;   ///< s
-  std::int64_t steps = 0;   ///< solver steps
-  bool has_file = false;    ///< a run file was written
+  double t_reached = 0.0;  ///< s
+  double wall_time = 0.0;  ///< s
+  std::int64_t steps = 0;  ///< solver steps
+  bool has_file = false;   ///< a run file was written
 };
 
 /// The /meta attributes `piezosim run` writes for a run (the same keys and values).
@@ -201,7 +202,7 @@ bool hdf5_is_threadsafe();
 ///     build's own message, file:line:col), and the next run starts from a fresh build.
 /// Every block is initialised at the start of every run and the signal buffer zeroed
 /// (Simulator::run), so a run starts as it would on a fresh build: the results are the same, bit
-/// for bit, as with `reuse` false (tests/sweep/sweep_reuse_test.cpp).
+/// for bit, as with `reuse` false (tests/framework/sweep/sweep_reuse_test.cpp).
 class RunWorker {
  public:
   /// `reuse` false: parse and build every run from scratch.
@@ -226,8 +227,8 @@ class RunWorker {
 
   const SweepPlan& plan_;
   bool reuse_;
-  std::unique_ptr<Kept> kept_;               ///< the last run's scenario and diagram
-  std::unique_ptr<ScenarioText> text_;       ///< for text_as_run, made when first needed
+  std::unique_ptr<Kept> kept_;          ///< the last run's scenario and diagram
+  std::unique_ptr<ScenarioText> text_;  ///< for text_as_run, made when first needed
   std::size_t reused_ = 0;
   std::size_t built_ = 0;
 };
@@ -238,12 +239,12 @@ std::string serialize_records(const std::vector<RunRecord>& records);
 std::vector<RunRecord> deserialize_records(const std::string& blob);
 
 struct SweepOptions {
-  std::string output;          ///< the sweep file; "" = what `run` would write
-  int threads = 0;             ///< per process; 0 = std::thread::hardware_concurrency()
-  bool write_runs = true;      ///< false (--metrics-only): no run files, only the summary
-  bool progress = false;       ///< draw a progress bar on stderr
+  std::string output;      ///< the sweep file; "" = what `run` would write
+  int threads = 0;         ///< per process; 0 = std::thread::hardware_concurrency()
+  bool write_runs = true;  ///< false (--metrics-only): no run files, only the summary
+  bool progress = false;   ///< draw a progress bar on stderr
   const std::atomic<bool>* interrupt = nullptr;
-  SweepComm* comm = nullptr;   ///< nullptr = one process
+  SweepComm* comm = nullptr;  ///< nullptr = one process
   /// Keep each worker's built diagram between runs (RunWorker); false parses and builds every
   /// run from scratch — the same results, slower (for tests and measurements).
   bool reuse_diagrams = true;
@@ -252,12 +253,12 @@ struct SweepOptions {
 struct SweepOutcome {
   /// Rank 0: every run in index order. Other ranks: their own runs.
   std::vector<RunRecord> runs;
-  std::string output;     ///< the sweep file (written by rank 0)
-  std::string csv;        ///< the summary table
-  std::string runs_dir;   ///< the folder of the run files ("" with write_runs false)
-  int threads = 1;        ///< worker threads of this process
+  std::string output;    ///< the sweep file (written by rank 0)
+  std::string csv;       ///< the summary table
+  std::string runs_dir;  ///< the folder of the run files ("" with write_runs false)
+  int threads = 1;       ///< worker threads of this process
   int ranks = 1;
-  double wall_time = 0.0; ///< s
+  double wall_time = 0.0;  ///< s
   /// This process's runs that reused a kept diagram / that parsed and built (RunWorker).
   std::size_t reused_runs = 0;
   std::size_t built_runs = 0;
@@ -292,11 +293,11 @@ struct SummaryTable {
     std::string name;
     std::string kind;  ///< "index", "status", "parameter", "metric", "statistic", "message"
     std::string unit;
-    bool numeric = true;               ///< float64 / int64 column (else strings)
-    bool integer = false;              ///< int64
-    std::vector<double> numbers;       ///< numeric columns
+    bool numeric = true;          ///< float64 / int64 column (else strings)
+    bool integer = false;         ///< int64
+    std::vector<double> numbers;  ///< numeric columns
     std::vector<std::int64_t> integers;
-    std::vector<std::string> texts;    ///< string columns, and the display text of every cell
+    std::vector<std::string> texts;  ///< string columns, and the display text of every cell
   };
   std::vector<Column> columns;
   std::size_t rows = 0;

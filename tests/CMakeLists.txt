@@ -1,7 +1,7 @@
 # One doctest binary holding every unit; ctest sees each TEST_CASE separately.
-file(GLOB_RECURSE PZ_TEST_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
-list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/benchmarks/")
+# tests/ mirrors the source tree: tests/framework/engine/ tests framework/engine*, and so on.
+file(GLOB_RECURSE PZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/tests/(benchmarks|data)/|/tests/main\\.cpp$")
 add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES})
 target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
@@ -28,9 +28,9 @@ foreach(src ${PZ_BENCH_SOURCES})
 endforeach()
 target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
 
-# Python post-processing tests (output/python): each tests/python/test_*.py is one ctest test,
+# Python post-processing tests (output/python): each tests/output/python/test_*.py is one ctest test,
 # run with Debian's python3 (which has h5py and numpy), against the built CLI.
-file(GLOB PZ_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+file(GLOB PZ_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/output/python/test_*.py)
 foreach(py ${PZ_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME python:${name} COMMAND /usr/bin/python3 ${py})

@@ -14,7 +14,9 @@ class FirstOrderCreep : public piezosim::Block {
         .param(Param::number("tau", "s", "creep time constant").positive().required());
   }
   explicit FirstOrderCreep(const piezosim::BlockArgs& a)
-      : Block(a), gain_(a.params->number("gain")), creep_(a.params->number("creep")),
+      : Block(a),
+        gain_(a.params->number("gain")),
+        creep_(a.params->number("creep")),
         tau_(a.params->number("tau")) {
     set_sample_time(piezosim::SampleTime::continuous());
     declare_continuous_state(1);

@@ -1,6 +1,6 @@
 """Shared helpers of the Python post-processing tests (not a test itself: no test_ prefix).
 
-ctest runs each tests/python/test_*.py as `/usr/bin/python3 FILE` with PYTHONPATH=<repo>/output/
+ctest runs each tests/output/python/test_*.py as `/usr/bin/python3 FILE` with PYTHONPATH=<repo>/output/
 python, PIEZOSIM=<built CLI>, PZ_SOURCE_DIR=<repo> and MPLBACKEND=Agg. Run by hand, the same
 defaults are derived from this file's location (the CLI from build/release)."""
 
@@ -12,7 +12,7 @@ import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.environ.get("PZ_SOURCE_DIR") or os.path.dirname(os.path.dirname(HERE))
+SOURCE = os.environ.get("PZ_SOURCE_DIR") or os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
 PYDIR = os.path.join(SOURCE, "output", "python")
 if PYDIR not in sys.path:
     sys.path.insert(0, PYDIR)
