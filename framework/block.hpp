@@ -42,9 +42,9 @@ inline constexpr int kInferredWidth = 0;
 /// Documentation and defaults of one port.
 struct PortSpec {
   std::string name;
-  int width = 1;           ///< fixed width, or kInferredWidth
-  std::string unit;        ///< SI unit of the signal
-  std::string doc;         ///< one line
+  int width = 1;            ///< fixed width, or kInferredWidth
+  std::string unit;         ///< SI unit of the signal
+  std::string doc;          ///< one line
   bool feedthrough = true;  ///< inputs only: the outputs depend on this input at the same instant
   bool declared_by_block = false;  ///< doc only; the constructor declares it (variadic ports)
 };
@@ -95,9 +95,9 @@ struct SampleTime {
 
 /// What the engine passes to every call.
 struct Context {
-  double t = 0.0;            ///< s
+  double t = 0.0;             ///< s
   const double* x = nullptr;  ///< the whole continuous state vector being evaluated
-  bool major = true;         ///< false inside solver trial stages: do not change memory
+  bool major = true;          ///< false inside solver trial stages: do not change memory
   /// At an instant of the schedule (a rate's hit, a log period, a time event): t as an exact
   /// integer tick of `time_base`, t = time_base->seconds(tick). −1 (and no time base) at solver
   /// stages, solver steps and dense log rows. Lets a source step exactly from instant to
@@ -147,7 +147,10 @@ class Block {
   /// Computes every output from ctx.t, the state and the inputs.
   virtual void output(const Context& ctx) = 0;
   /// Continuous blocks: writes dx/dt (continuous_state_size() entries).
-  virtual void derivatives(const Context& ctx, double* dxdt) const { (void)ctx; (void)dxdt; }
+  virtual void derivatives(const Context& ctx, double* dxdt) const {
+    (void)ctx;
+    (void)dxdt;
+  }
   /// Discrete blocks: advances the discrete state at a sample hit, after output() and logging.
   virtual void update(const Context& ctx) { (void)ctx; }
   /// Blocks with memory (needs_commit()): accepts the present inputs at a major time.
@@ -155,11 +158,16 @@ class Block {
   /// A time event of this block is due at ctx.t: switch mode before outputs are evaluated.
   virtual void on_time_event(const Context& ctx) { (void)ctx; }
   /// Writes zero_crossing_count() values whose sign changes are events.
-  virtual void zero_crossings(const Context& ctx, double* g) const { (void)ctx; (void)g; }
+  virtual void zero_crossings(const Context& ctx, double* g) const {
+    (void)ctx;
+    (void)g;
+  }
   /// A zero crossing was located at ctx.t; `fired[i]` is +1 (rising), −1 (falling) or 0.
   /// The block may change its mode or its own continuous state `x` (block-local slice).
   virtual void on_zero_crossing(const Context& ctx, double* x, const int* fired) {
-    (void)ctx; (void)x; (void)fired;
+    (void)ctx;
+    (void)x;
+    (void)fired;
   }
   /// Reports metrics at the end of a run (or when it stops early).
   virtual void report(MetricSink& sink) const { (void)sink; }
@@ -168,7 +176,8 @@ class Block {
   /// instants, the engine then advances the state exactly (Φ = e^{AT}, Γ = ∫₀ᵀ e^{Aτ}dτ B)
   /// instead of integrating it. Call after finalize_widths().
   virtual bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
-    (void)a; (void)b;
+    (void)a;
+    (void)b;
     return false;
   }
   /// Sources whose outputs solve a linear autonomous system (a sine, a ramp): writes S (k×k)
@@ -176,11 +185,15 @@ class Block {
   /// true. A linear block fed by such a source is then still advanced exactly, together with
   /// z (the generator's state joins the exponential), instead of being integrated.
   virtual bool linear_generator(Eigen::MatrixXd* s, Eigen::MatrixXd* h) const {
-    (void)s; (void)h;
+    (void)s;
+    (void)h;
     return false;
   }
   /// A linear generator's state z(t), k values, in closed form (no drift over a long run).
-  virtual void generator_state(double t, double* z) const { (void)t; (void)z; }
+  virtual void generator_state(double t, double* z) const {
+    (void)t;
+    (void)z;
+  }
 
   // ---- Introspection used by the engine and the loader. ----
 

@@ -18,8 +18,10 @@ std::string width_text(const PortSpec& p) {
 std::string md_escape(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
@@ -84,7 +86,8 @@ std::string blocks_markdown() {
   const auto entries = BlockRegistry::instance().sorted();
   os << "| type | what it is |\n|---|---|\n";
   for (const auto* e : entries) {
-    os << "| [`" << e->description.type << "`](#" << e->description.type.substr(0, e->description.type.find('.'))
+    os << "| [`" << e->description.type << "`](#"
+       << e->description.type.substr(0, e->description.type.find('.'))
        << e->description.type.substr(e->description.type.find('.') + 1) << ") | "
        << md_escape(e->description.doc) << " |\n";
   }
@@ -100,8 +103,8 @@ std::string blocks_markdown() {
       os << "\n\n| port | unit | width |" << (inputs ? " feedthrough |" : "") << " description |\n"
          << "|---|---|---|" << (inputs ? "---|" : "") << "---|\n";
       for (const auto& p : list) {
-        os << "| `" << p.name << "` | " << (p.unit.empty() ? "–" : p.unit) << " | "
-           << width_text(p) << " | ";
+        os << "| `" << p.name << "` | " << (p.unit.empty() ? "–" : p.unit) << " | " << width_text(p)
+           << " | ";
         if (inputs) os << (p.feedthrough ? "yes" : "no") << " | ";
         os << md_escape(p.doc) << " |\n";
       }

@@ -40,7 +40,8 @@ ParamValue coerce(const ParamSpec& spec, const ParamValue& v) {
       }
       if (const auto* row = std::get_if<std::vector<double>>(&v)) {
         Eigen::MatrixXd m(1, static_cast<Eigen::Index>(row->size()));
-        for (std::size_t k = 0; k < row->size(); ++k) m(0, static_cast<Eigen::Index>(k)) = (*row)[k];
+        for (std::size_t k = 0; k < row->size(); ++k)
+          m(0, static_cast<Eigen::Index>(k)) = (*row)[k];
         return m;
       }
       return fail();

@@ -33,9 +33,12 @@ std::vector<std::string> port_names(const Ports& ports) {
 
 std::string SignalRate::str() const {
   switch (kind) {
-    case Kind::kConstant: return "constant";
-    case Kind::kContinuous: return "continuous";
-    case Kind::kMultiRate: return "piecewise constant (several rates)";
+    case Kind::kConstant:
+      return "constant";
+    case Kind::kContinuous:
+      return "continuous";
+    case Kind::kMultiRate:
+      return "piecewise constant (several rates)";
     case Kind::kDiscrete: {
       std::string s = "discrete, period " + period.str() + " s";
       if (!offset.is_zero()) s += ", offset " + offset.str() + " s";
@@ -76,9 +79,9 @@ std::unique_ptr<Block> make_entry_block(const BlockEntry& e, Parameters& params)
     throw ScenarioError(where,
                         "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
                             "' " + pe.message(),
-                        pe.hint().empty() ? "`piezosim describe " + e.type +
-                                                "` documents its parameters"
-                                          : pe.hint());
+                        pe.hint().empty()
+                            ? "`piezosim describe " + e.type + "` documents its parameters"
+                            : pe.hint());
   } catch (const ScenarioError&) {
     throw;
   } catch (const Error& err) {
@@ -91,9 +94,9 @@ void finalize_block_widths(Block& b, const BlockEntry& e) {
   try {
     b.finalize_widths();
   } catch (const ParameterError& pe) {
-    throw ScenarioError(e.where, "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
-                        pe.hint().empty() ? "check the widths of the signals it is fed"
-                                          : pe.hint());
+    throw ScenarioError(
+        e.where, "block '" + b.name() + "' (" + b.type() + "): " + pe.message(),
+        pe.hint().empty() ? "check the widths of the signals it is fed" : pe.hint());
   }
 }
 
@@ -183,11 +186,11 @@ void Diagram::connect(const Scenario& sc) {
     const int b = find(ref.block);
     if (b < 0) {
       const std::string near = nearest_name(ref.block, names);
-      throw ScenarioError(ref.where,
-                          std::string("unknown block '") + ref.block + "' in " + role + " '" +
-                              ref.str() + "'",
-                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                              "blocks: " + join_names(names));
+      throw ScenarioError(
+          ref.where,
+          std::string("unknown block '") + ref.block + "' in " + role + " '" + ref.str() + "'",
+          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+              "blocks: " + join_names(names));
     }
     return b;
   };
@@ -200,23 +203,21 @@ void Diagram::connect(const Scenario& sc) {
     if (in < 0) {
       const auto valid = port_names(tb.inputs());
       const std::string near = nearest_name(c.input.port, valid);
-      throw ScenarioError(c.input.where,
-                          "block '" + tb.name() + "' (" + tb.type() + ") has no input '" +
-                              c.input.port + "'",
-                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                              (valid.empty() ? std::string("it has no inputs")
-                                             : "inputs: " + join_names(valid)));
+      throw ScenarioError(
+          c.input.where,
+          "block '" + tb.name() + "' (" + tb.type() + ") has no input '" + c.input.port + "'",
+          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+              (valid.empty() ? std::string("it has no inputs") : "inputs: " + join_names(valid)));
     }
     const int out = fb.find_output(c.output.port);
     if (out < 0) {
       const auto valid = port_names(fb.outputs());
       const std::string near = nearest_name(c.output.port, valid);
-      throw ScenarioError(c.output.where,
-                          "block '" + fb.name() + "' (" + fb.type() + ") has no output '" +
-                              c.output.port + "'",
-                          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                              (valid.empty() ? std::string("it has no outputs")
-                                             : "outputs: " + join_names(valid)));
+      throw ScenarioError(
+          c.output.where,
+          "block '" + fb.name() + "' (" + fb.type() + ") has no output '" + c.output.port + "'",
+          (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
+              (valid.empty() ? std::string("it has no outputs") : "outputs: " + join_names(valid)));
     }
     input_connections_[to][in] = &c;
     nodes_[to].drivers[in] = from;
@@ -226,11 +227,10 @@ void Diagram::connect(const Scenario& sc) {
     const Block& b = *nodes_[i].block;
     for (std::size_t p = 0; p < b.inputs().size(); ++p) {
       if (nodes_[i].drivers[p] < 0) {
-        throw ScenarioError(nodes_[i].entry->where,
-                            "input '" + b.name() + "." + b.inputs()[p].name +
-                                "' is not connected",
-                            "add `" + b.name() + "." + b.inputs()[p].name +
-                                " = \"block.port\"` to [connections]");
+        throw ScenarioError(
+            nodes_[i].entry->where,
+            "input '" + b.name() + "." + b.inputs()[p].name + "' is not connected",
+            "add `" + b.name() + "." + b.inputs()[p].name + " = \"block.port\"` to [connections]");
       }
     }
   }
@@ -259,10 +259,10 @@ void Diagram::infer_widths(const Scenario&) {
     finalize_block_widths(b, *nodes_[i].entry);
     for (const auto& o : b.outputs()) {
       if (o.width <= 0) {
-        throw ScenarioError(nodes_[i].entry->where,
-                            "block '" + b.name() + "': output '" + o.name +
-                                "' has no width after inference",
-                            "check the block's width parameters");
+        throw ScenarioError(
+            nodes_[i].entry->where,
+            "block '" + b.name() + "': output '" + o.name + "' has no width after inference",
+            "check the block's width parameters");
       }
     }
     done[i] = true;
@@ -348,8 +348,8 @@ void Diagram::order_blocks(const Scenario&) {
     bool self_loop = false;
     const Block& b = *nodes_[i].block;
     for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-      self_loop = self_loop || (b.inputs()[p].feedthrough &&
-                                nodes_[i].drivers[p] == static_cast<int>(i));
+      self_loop =
+          self_loop || (b.inputs()[p].feedthrough && nodes_[i].drivers[p] == static_cast<int>(i));
     }
     if (members[static_cast<std::size_t>(component[i])] < 2 && !self_loop) continue;
     // Walk the cycle inside the component: from block i, follow a feedthrough input whose
@@ -383,7 +383,8 @@ void Diagram::order_blocks(const Scenario&) {
     for (const auto& h : hops) cycle += "\n    " + h;
     throw ScenarioError(first->input.where,
                         "algebraic loop: every block on this cycle feeds its input straight "
-                        "through to its output:" + cycle,
+                        "through to its output:" +
+                            cycle,
                         "break the loop with a block without direct feedthrough: insert a "
                         "math.delay or a daq.sample_hold (with delay = 1), or a continuous plant");
   }
@@ -404,8 +405,9 @@ void Diagram::order_blocks(const Scenario&) {
   }
   std::vector<int> by_depth(n);
   for (std::size_t i = 0; i < n; ++i) by_depth[i] = static_cast<int>(i);
-  std::stable_sort(by_depth.begin(), by_depth.end(),
-                   [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
+  std::stable_sort(by_depth.begin(), by_depth.end(), [&](int a, int b) {
+    return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)];
+  });
   order_ = by_depth;
 }
 

@@ -28,8 +28,8 @@ namespace piezosim {
 struct SignalRate {
   enum class Kind { kConstant, kDiscrete, kMultiRate, kContinuous };
   Kind kind = Kind::kConstant;
-  Rational period{0, 1};  ///< kDiscrete
-  Rational offset{0, 1};  ///< kDiscrete
+  Rational period{0, 1};    ///< kDiscrete
+  Rational offset{0, 1};    ///< kDiscrete
   std::string str() const;  ///< "constant", "discrete 1/20000 s", "continuous", …
 };
 
@@ -96,8 +96,7 @@ class Diagram {
   std::vector<Node> nodes_;
   std::vector<std::vector<const Connection*>> input_connections_;
   std::vector<int> order_;
-  std::vector<int> rhs_outputs_, state_blocks_, root_outputs_, root_blocks_,
-      continuous_outputs_;
+  std::vector<int> rhs_outputs_, state_blocks_, root_outputs_, root_blocks_, continuous_outputs_;
   int state_size_ = 0;
   int root_count_ = 0;
   std::vector<double> signals_;

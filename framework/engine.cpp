@@ -36,7 +36,7 @@ struct Simulator::LogAxis {
   int group = -1;
   std::int64_t period = 0;
   std::int64_t next = 0;
-  bool done = false;  ///< kConstant: logged once
+  bool done = false;     ///< kConstant: logged once
   bool due_now = false;  ///< kPeriod: the present instant is a log time
   double sample_period = 0.0;
   struct Entry {
@@ -132,7 +132,8 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
     const SampleTime& st = b.sample_time();
     int g = -1;
     for (std::size_t k = 0; k < groups_.size(); ++k) {
-      if (groups_[k]->period == st.period && groups_[k]->offset == st.offset) g = static_cast<int>(k);
+      if (groups_[k]->period == st.period && groups_[k]->offset == st.offset)
+        g = static_cast<int>(k);
     }
     if (g < 0) {
       auto grp = std::make_unique<RateGroup>();
@@ -231,9 +232,9 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
       const int v = diagram_.find(ref.block);
       if (v < 0) {
         const std::string near = nearest_name(ref.block, names);
-        throw ScenarioError(ref.where, "[log] names unknown block '" + ref.block + "'",
-                            near.empty() ? "log signals are \"block.port\""
-                                         : "did you mean '" + near + "'?");
+        throw ScenarioError(
+            ref.where, "[log] names unknown block '" + ref.block + "'",
+            near.empty() ? "log signals are \"block.port\"" : "did you mean '" + near + "'?");
       }
       const Block& b = diagram_.block(v);
       const int p = b.find_output(ref.port);
@@ -245,11 +246,10 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario)
           list += (list.empty() ? "" : ", ") + o.name;
         }
         const std::string near = nearest_name(ref.port, ports);
-        throw ScenarioError(ref.where,
-                            "[log]: block '" + b.name() + "' (" + b.type() + ") has no output '" +
-                                ref.port + "'",
-                            (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                                "outputs: " + list);
+        throw ScenarioError(
+            ref.where,
+            "[log]: block '" + b.name() + "' (" + b.type() + ") has no output '" + ref.port + "'",
+            (near.empty() ? std::string() : "did you mean '" + near + "'? ") + "outputs: " + list);
       }
       for (const auto& [sv, sp] : selected) {
         if (sv == v && sp == p) {
@@ -365,9 +365,8 @@ void Simulator::select_exact_blocks() {
   for (int v : diagram_.state_blocks()) {
     Block& b = diagram_.block(v);
     const auto& node = nodes[static_cast<std::size_t>(v)];
-    bool ok = settings_.exact_linear && settings_.method != "mri" &&
-              b.zero_crossing_count() == 0 && !in_list(diagram_.rhs_outputs(), v) &&
-              !in_list(diagram_.root_outputs(), v);
+    bool ok = settings_.exact_linear && settings_.method != "mri" && b.zero_crossing_count() == 0 &&
+              !in_list(diagram_.rhs_outputs(), v) && !in_list(diagram_.root_outputs(), v);
     std::vector<ExactLinearStep::InputSource> src(b.inputs().size());
     for (std::size_t p = 0; ok && p < b.inputs().size(); ++p) {
       const auto& driver = nodes[static_cast<std::size_t>(node.drivers[p])];
@@ -507,8 +506,8 @@ std::string Simulator::failure_culprit() {
   }
   if (worst < 0) return {};
   const Block& b = diagram_.block(worst);
-  return "largest state: block '" + b.name() + "' (" + b.type() + ") at |x| = " +
-         seconds_text(worst_value);
+  return "largest state: block '" + b.name() + "' (" + b.type() +
+         ") at |x| = " + seconds_text(worst_value);
 }
 
 void Simulator::check_finite(double t) const {
@@ -526,8 +525,8 @@ void Simulator::check_finite_at(double t, const double* x) const {
 
 void Simulator::throw_non_finite(double t, const double* x) const {
   // The culprit is searched only when something is not finite.
-  throw RunError(t, "a value became non-finite at t = " + seconds_text(t) +
-                        " s: " + non_finite_block(x));
+  throw RunError(
+      t, "a value became non-finite at t = " + seconds_text(t) + " s: " + non_finite_block(x));
 }
 
 void Simulator::append_row(const LogAxis& axis, double t) {
@@ -588,24 +587,30 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
     const int group = group_of_block_[static_cast<std::size_t>(v)];
     const bool hits = group >= 0 && groups_[static_cast<std::size_t>(group)]->hit_now;
     // A discrete block between hits holds its output; a constant one is computed once.
-    const bool held = (group >= 0 && !hits) ||
-                      (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
+    const bool held =
+        (group >= 0 && !hits) || (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
     // output() changes nothing but the outputs (the block contract): when nothing reads or
     // logs any of them (a metric's error signal) it is not called. A block without outputs
     // (a sink) keeps its calls.
     const auto& outputs = node.block->outputs();
-    const bool unread = !outputs.empty() &&
-                        std::none_of(outputs.begin(), outputs.end(),
-                                     [](const Block::OutputPort& port) { return port.needed; });
+    const bool unread =
+        !outputs.empty() && std::none_of(outputs.begin(), outputs.end(),
+                                         [](const Block::OutputPort& port) { return port.needed; });
     if (!held && !unread) plan.outputs.push_back(node.block.get());
     bool commit = false;
     if (node.block->needs_commit()) {
       // Commit when this block's inputs may have changed: always for continuous ones, at a hit
       // of their own rate for discrete ones, at any change for the rest.
       switch (node.rate.kind) {
-        case SignalRate::Kind::kContinuous: commit = true; break;
-        case SignalRate::Kind::kConstant: commit = first_instant_; break;
-        case SignalRate::Kind::kMultiRate: commit = changed; break;
+        case SignalRate::Kind::kContinuous:
+          commit = true;
+          break;
+        case SignalRate::Kind::kConstant:
+          commit = first_instant_;
+          break;
+        case SignalRate::Kind::kMultiRate:
+          commit = changed;
+          break;
         case SignalRate::Kind::kDiscrete: {
           const int rate_group = rate_group_of_block_[static_cast<std::size_t>(v)];
           commit = first_instant_ ||
@@ -741,8 +746,11 @@ bool Simulator::build_cycle(std::int64_t tick) {
           break;
         case LogAxis::Trigger::kContinuous:
         case LogAxis::Trigger::kStep:
-        case LogAxis::Trigger::kInstants: due = true; break;
-        case LogAxis::Trigger::kConstant: break;  // logged at the first instant
+        case LogAxis::Trigger::kInstants:
+          due = true;
+          break;
+        case LogAxis::Trigger::kConstant:
+          break;  // logged at the first instant
       }
       if (due) c.due_axes |= std::uint32_t{1} << k;
     }
@@ -878,7 +886,8 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
       Block& b = diagram_.block(v);
       const int count = b.zero_crossing_count();
       bool fired = false;
-      for (int i = 0; i < count; ++i) fired = fired || root_fired_[static_cast<std::size_t>(k + i)] != 0;
+      for (int i = 0; i < count; ++i)
+        fired = fired || root_fired_[static_cast<std::size_t>(k + i)] != 0;
       if (fired) {
         b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
         ++stats_.zero_crossings;

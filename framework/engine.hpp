@@ -127,9 +127,9 @@ class Simulator final : private OdeProblem {
 
   /// One instant of a cycle: what the general path would work out for it from the rates.
   struct CycleInstant {
-    std::int64_t delta = 0;       ///< ticks after the previous instant
-    std::size_t plan = 0;         ///< index in plans_
-    std::uint32_t due_axes = 0;   ///< bit k: axes_[k] logs a row
+    std::int64_t delta = 0;      ///< ticks after the previous instant
+    std::size_t plan = 0;        ///< index in plans_
+    std::uint32_t due_axes = 0;  ///< bit k: axes_[k] logs a row
     // The plan's lists, resolved by run_cycles (plans_ may grow between calls).
     Block* const* outputs = nullptr;
     Block* const* outputs_end = nullptr;
@@ -196,13 +196,13 @@ class Simulator final : private OdeProblem {
   std::vector<std::unique_ptr<LogAxis>> axes_;
   std::vector<std::pair<int, int>> logged_;  ///< (block, output port) of every logged signal
   bool log_only_outputs_ = true;
-  std::vector<int> group_of_block_;     ///< −1 when the block is not discrete
+  std::vector<int> group_of_block_;       ///< −1 when the block is not discrete
   std::vector<int> rate_group_of_block_;  ///< group hitting at the block's signal rate, or −1
-  std::vector<int> commit_continuous_;  ///< needs_commit blocks with continuous rate
-  std::vector<int> integrated_blocks_;  ///< state blocks the solver integrates
-  std::vector<int> exact_blocks_;       ///< linear blocks with held inputs, advanced exactly
+  std::vector<int> commit_continuous_;    ///< needs_commit blocks with continuous rate
+  std::vector<int> integrated_blocks_;    ///< state blocks the solver integrates
+  std::vector<int> exact_blocks_;         ///< linear blocks with held inputs, advanced exactly
   std::vector<std::unique_ptr<ExactLinearStep>> exact_steps_;
-  std::vector<int> fast_blocks_;        ///< mri: state blocks in the fast partition
+  std::vector<int> fast_blocks_;  ///< mri: state blocks in the fast partition
   std::vector<int> slow_blocks_;
   std::vector<std::int64_t> extra_stops_;  ///< log window edges
   std::vector<InstantPlan> plans_;
@@ -216,7 +216,7 @@ class Simulator final : private OdeProblem {
   std::vector<CycleInstant> cycle_;
   std::vector<int> cycle_transitions_;  ///< per cycle instant, per exact step: its cache index
   std::vector<ExactLinearStep*> cycle_steps_;  ///< exact_steps_, as plain pointers
-  std::int64_t cycle_ticks_ = 0;        ///< the hyperperiod
+  std::int64_t cycle_ticks_ = 0;               ///< the hyperperiod
   long cycle_sample_hits_ = 0;
   bool cycles_enabled_ = true;
   bool one_step_ = false;

@@ -37,8 +37,8 @@ ExactLinearStep::ExactLinearStep(Block& block, const std::vector<InputSource>& s
   cols_ = n_ + z_total + held;
   augmented_ = Eigen::MatrixXd::Zero(cols_, cols_);
   augmented_.topLeftCorner(n_, n_) = a;
-  int column = 0;       // of B
-  int held_index = 0;   // among the held entries
+  int column = 0;      // of B
+  int held_index = 0;  // among the held entries
   for (std::size_t p = 0; p < inputs.size(); ++p) {
     const int width = inputs[p].width;
     const InputSource src = source(p);
@@ -94,8 +94,16 @@ Eigen::MatrixXd balanced_exp(Eigen::MatrixXd m) {
       if (c == 0 || r == 0) continue;
       double f = 1;
       const double total = c + r;
-      while (c < r / 2) { c *= 2; r /= 2; f *= 2; }
-      while (c >= r * 2) { c /= 2; r *= 2; f /= 2; }
+      while (c < r / 2) {
+        c *= 2;
+        r /= 2;
+        f *= 2;
+      }
+      while (c >= r * 2) {
+        c /= 2;
+        r *= 2;
+        f /= 2;
+      }
       if ((c + r) < 0.95 * total) {
         changed = true;
         d(i) *= f;
@@ -113,8 +121,7 @@ Eigen::MatrixXd balanced_exp(Eigen::MatrixXd m) {
 
 }  // namespace
 
-const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t ticks,
-                                                               double seconds) {
+const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t ticks, double seconds) {
   for (std::size_t k = 0; k < cache_.size(); ++k) {
     if (cache_[k].ticks == ticks) {
       last_ = k;
@@ -147,7 +154,6 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
 
 namespace {
 
-
 /// [x; u] gathered into registers, then multiply_fixed: no loops, no copy through xu_.
 template <int N, int M>
 void apply_held(const double* columns, const double* const* u_sources, double* state) {
@@ -178,12 +184,18 @@ void propagate(int k, const double* __restrict e, const double* __restrict z0,
 
 ExactLinearStep::HeldKernel ExactLinearStep::held_kernel_for(int n, int held) {
   switch (n * 16 + held) {
-    case 1 * 16 + 1: return apply_held<1, 1>;
-    case 2 * 16 + 1: return apply_held<2, 1>;
-    case 2 * 16 + 2: return apply_held<2, 2>;
-    case 3 * 16 + 1: return apply_held<3, 1>;
-    case 4 * 16 + 1: return apply_held<4, 1>;
-    default: return nullptr;
+    case 1 * 16 + 1:
+      return apply_held<1, 1>;
+    case 2 * 16 + 1:
+      return apply_held<2, 1>;
+    case 2 * 16 + 2:
+      return apply_held<2, 2>;
+    case 3 * 16 + 1:
+      return apply_held<3, 1>;
+    case 4 * 16 + 1:
+      return apply_held<4, 1>;
+    default:
+      return nullptr;
   }
 }
 

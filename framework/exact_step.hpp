@@ -57,8 +57,7 @@ class ExactLinearStep {
   int cached_transition(std::int64_t ticks, const TimeBase& time_base);
   /// advance() by the cached transition `index` from cached_transition().
   void advance_cached(int index, double* x, std::int64_t from_tick, double t_start) {
-    apply(cache_[static_cast<std::size_t>(index)], x + block_.state_offset(), from_tick,
-          t_start);
+    apply(cache_[static_cast<std::size_t>(index)], x + block_.state_offset(), from_tick, t_start);
   }
   /// Forgets the generators' propagated state: the next interval reads the closed form. At the
   /// start of every run (a run may start at tick 0 again, where the last one's state is not).
@@ -71,7 +70,7 @@ class ExactLinearStep {
  private:
   struct Transition {
     std::int64_t ticks = -1;
-    std::vector<double> rows;  ///< n × cols_, column-major: [Φ Γ_z Γ_h]
+    std::vector<double> rows;            ///< n × cols_, column-major: [Φ Γ_z Γ_h]
     std::vector<double> generator_rows;  ///< each generator's e^{ST} (k × k, column-major)
   };
   struct Generator {
@@ -89,12 +88,10 @@ class ExactLinearStep {
     }
   }
   /// Any shape, with generators.
-  void apply_general(const Transition& tr, double* state, std::int64_t from_tick,
-                     double t_start);
+  void apply_general(const Transition& tr, double* state, std::int64_t from_tick, double t_start);
   /// x ← [Φ Γ] [x; u] for a plant of a common shape whose inputs are all held, unrolled at
   /// compile time (null for other shapes): the step of every exactly advanced lumped stage.
-  using HeldKernel = void (*)(const double* columns, const double* const* u_sources,
-                              double* state);
+  using HeldKernel = void (*)(const double* columns, const double* const* u_sources, double* state);
   static HeldKernel held_kernel_for(int n, int held);
   HeldKernel held_kernel_ = nullptr;
 
@@ -104,7 +101,7 @@ class ExactLinearStep {
   int cols_ = 0;               ///< n + Σ k + held inputs
   std::vector<Generator> generators_;
   std::vector<Transition> cache_;
-  Transition uncached_;  ///< the rows of a length past the cache's bound
+  Transition uncached_;                   ///< the rows of a length past the cache's bound
   std::size_t last_ = 0;                  ///< index of the transition used last
   std::vector<double> xu_;                ///< [x; z; u_h] of the step being taken
   std::vector<const double*> u_sources_;  ///< where each held input entry is read

@@ -7,14 +7,22 @@ namespace piezosim {
 
 const char* kind_name(ParamKind kind) {
   switch (kind) {
-    case ParamKind::kNumber: return "number";
-    case ParamKind::kInteger: return "integer";
-    case ParamKind::kBool: return "boolean";
-    case ParamKind::kString: return "string";
-    case ParamKind::kNumberList: return "list of numbers";
-    case ParamKind::kMatrix: return "matrix (number, list, or list of rows)";
-    case ParamKind::kStringList: return "list of strings";
-    case ParamKind::kPeriod: return "time (number or \"p/q\" string)";
+    case ParamKind::kNumber:
+      return "number";
+    case ParamKind::kInteger:
+      return "integer";
+    case ParamKind::kBool:
+      return "boolean";
+    case ParamKind::kString:
+      return "string";
+    case ParamKind::kNumberList:
+      return "list of numbers";
+    case ParamKind::kMatrix:
+      return "matrix (number, list, or list of rows)";
+    case ParamKind::kStringList:
+      return "list of strings";
+    case ParamKind::kPeriod:
+      return "time (number or \"p/q\" string)";
   }
   return "?";
 }

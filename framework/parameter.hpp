@@ -53,19 +53,57 @@ struct ParamSpec {
   bool is_file_path = false;         ///< kString: a relative path is the scenario folder's
 
   // Fluent setters.
-  ParamSpec& required() { is_required = true; return *this; }
-  ParamSpec& positive() { min = 0; min_exclusive = true; return *this; }
-  ParamSpec& non_negative() { min = 0; min_exclusive = false; return *this; }
-  ParamSpec& at_least(double v) { min = v; min_exclusive = false; return *this; }
-  ParamSpec& at_most(double v) { max = v; max_exclusive = false; return *this; }
-  ParamSpec& below(double v) { max = v; max_exclusive = true; return *this; }
-  ParamSpec& one_of(std::vector<std::string> c) { choices = std::move(c); return *this; }
-  ParamSpec& of_length(int n) { length = n; return *this; }
-  ParamSpec& non_empty() { allow_empty = false; return *this; }
+  ParamSpec& required() {
+    is_required = true;
+    return *this;
+  }
+  ParamSpec& positive() {
+    min = 0;
+    min_exclusive = true;
+    return *this;
+  }
+  ParamSpec& non_negative() {
+    min = 0;
+    min_exclusive = false;
+    return *this;
+  }
+  ParamSpec& at_least(double v) {
+    min = v;
+    min_exclusive = false;
+    return *this;
+  }
+  ParamSpec& at_most(double v) {
+    max = v;
+    max_exclusive = false;
+    return *this;
+  }
+  ParamSpec& below(double v) {
+    max = v;
+    max_exclusive = true;
+    return *this;
+  }
+  ParamSpec& one_of(std::vector<std::string> c) {
+    choices = std::move(c);
+    return *this;
+  }
+  ParamSpec& of_length(int n) {
+    length = n;
+    return *this;
+  }
+  ParamSpec& non_empty() {
+    allow_empty = false;
+    return *this;
+  }
   /// A file name: written relative in a scenario file, it is read from that file's folder
   /// (as `plugins` are); given with --set, from the current directory.
-  ParamSpec& file_path() { is_file_path = true; return *this; }
-  ParamSpec& defaults_to(ParamValue v) { default_value = std::move(v); return *this; }
+  ParamSpec& file_path() {
+    is_file_path = true;
+    return *this;
+  }
+  ParamSpec& defaults_to(ParamValue v) {
+    default_value = std::move(v);
+    return *this;
+  }
 
   /// "> 0", "in [0, 1]", "one of: a, b" — empty when unconstrained.
   std::string range_text() const;

@@ -28,7 +28,8 @@ void load_plugin(const std::string& path, const SourceLocation& where) {
   const BlockRegistry::PluginReport report = registry.end_plugin();
   if (handle == nullptr) {
     const char* why = dlerror();
-    throw ScenarioError(where, "cannot load plugin '" + path + "': " + (why ? why : "unknown error"),
+    throw ScenarioError(where,
+                        "cannot load plugin '" + path + "': " + (why ? why : "unknown error"),
                         "rebuild the plugin against this installation of piezosim");
   }
   if (!report.version_mismatch.empty()) {

@@ -77,8 +77,7 @@ std::optional<Rational> Rational::parse(const std::string& text) {
   errno = 0;
   const long long p = std::strtoll(a.c_str(), &end_a, 10);
   const long long q = std::strtoll(b.c_str(), &end_b, 10);
-  if (a.empty() || b.empty() || *end_a != '\0' || *end_b != '\0' || errno != 0 || p < 0 ||
-      q <= 0) {
+  if (a.empty() || b.empty() || *end_a != '\0' || *end_b != '\0' || errno != 0 || p < 0 || q <= 0) {
     return std::nullopt;
   }
   const std::int64_t g = gcd64(p, q);

@@ -63,8 +63,7 @@ struct Registrar {
   // another release is refused by the registry instead of being run with a mismatched ABI.
   Registrar() {
     BlockRegistry::instance().add(
-        T::description(),
-        [](const BlockArgs& args) { return std::unique_ptr<Block>(new T(args)); },
+        T::description(), [](const BlockArgs& args) { return std::unique_ptr<Block>(new T(args)); },
         PIEZOSIM_VERSION);
   }
 };
@@ -75,7 +74,7 @@ struct Registrar {
 #define PZ_REGISTER_BLOCK_CAT2(a, b) a##b
 #define PZ_REGISTER_BLOCK_CAT(a, b) PZ_REGISTER_BLOCK_CAT2(a, b)
 /// Registers block class `T` (one line in the block's .cpp, at namespace scope).
-#define PZ_REGISTER_BLOCK(T)                                                          \
-  namespace {                                                                         \
+#define PZ_REGISTER_BLOCK(T)                                                               \
+  namespace {                                                                              \
   const ::piezosim::internal::Registrar<T> PZ_REGISTER_BLOCK_CAT(pz_registrar_, __LINE__); \
   }

@@ -88,8 +88,7 @@ double read_positive(const Reader& r, const toml::node& n, const std::string& ke
 }
 
 /// A time written as a number (50e-6) or an exact fraction string ("1/3000").
-Rational read_time(const Reader& r, const toml::node& n, const std::string& key,
-                   bool allow_zero) {
+Rational read_time(const Reader& r, const toml::node& n, const std::string& key, bool allow_zero) {
   std::optional<Rational> value;
   if (const auto* s = n.as_string()) {
     value = Rational::parse(s->get());
@@ -219,9 +218,10 @@ ParamValue read_param(const Reader& r, const ParamSpec& spec, const toml::node& 
         }
         rows.push_back(number_list(*row));
         if (rows.back().size() != rows.front().size()) {
-          r.fail(r.at(el), what + ": row " + std::to_string(rows.size() - 1) + " has " +
-                               std::to_string(rows.back().size()) + " entries, row 0 has " +
-                               std::to_string(rows.front().size()),
+          r.fail(r.at(el),
+                 what + ": row " + std::to_string(rows.size() - 1) + " has " +
+                     std::to_string(rows.back().size()) + " entries, row 0 has " +
+                     std::to_string(rows.front().size()),
                  "every row of a matrix must have the same length");
         }
       }
@@ -408,9 +408,10 @@ void read_blocks(const Reader& r, const toml::node& node, Scenario& sc) {
     entry.type = read_string(r, *type, "type");
     entry.type_where = r.at(*type);
     if (const auto it = seen.find(entry.name); it != seen.end()) {
-      r.fail(r.at(*name), "duplicate block name '" + entry.name + "' (first defined at " +
-                              it->second.str() + ")",
-             "give every block a unique name");
+      r.fail(
+          r.at(*name),
+          "duplicate block name '" + entry.name + "' (first defined at " + it->second.str() + ")",
+          "give every block a unique name");
     }
     seen.emplace(entry.name, r.at(*name));
     const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
@@ -428,8 +429,8 @@ void read_blocks(const Reader& r, const toml::node& node, Scenario& sc) {
       const ParamSpec* spec = reg->description.find_param(k);
       if (spec == nullptr) {
         const std::string near = nearest_name(k, valid);
-        r.fail(r.at(key), "unknown parameter '" + k + "' for block '" + entry.name + "' (" +
-                              entry.type + ")",
+        r.fail(r.at(key),
+               "unknown parameter '" + k + "' for block '" + entry.name + "' (" + entry.type + ")",
                (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
                    (valid.empty() ? std::string("this type has no parameters")
                                   : "parameters: " + join(valid)) +
@@ -439,8 +440,9 @@ void read_blocks(const Reader& r, const toml::node& node, Scenario& sc) {
     }
     for (const auto& p : reg->description.params) {
       if (p.is_required && !entry.params.has(p.name)) {
-        r.fail(entry.where, "block '" + entry.name + "' (" + entry.type +
-                                ") is missing required parameter '" + p.name + "'",
+        r.fail(entry.where,
+               "block '" + entry.name + "' (" + entry.type + ") is missing required parameter '" +
+                   p.name + "'",
                "add `" + p.name + " = …`: " + p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]"));
       }
     }
@@ -603,8 +605,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   for (const auto& o : overrides) apply_override(r, root, o);
   sc.text_as_run = text_as_run_of(text, path, overrides, root);
 
-  static const std::vector<std::string> sections = {"plugins", "simulation", "solver", "block",
-                                                    "connections", "log", "sweep"};
+  static const std::vector<std::string> sections = {"plugins",     "simulation", "solver", "block",
+                                                    "connections", "log",        "sweep"};
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
     bool known = false;

@@ -46,7 +46,7 @@ struct Connection {
 
 struct LogSpec {
   enum class Mode { kOwnRate, kPeriod, kEveryStep };
-  std::string file;  ///< empty = <scenario stem>.h5
+  std::string file;              ///< empty = <scenario stem>.h5
   std::vector<PortRef> signals;  ///< empty = every output of every block
   Mode mode = Mode::kOwnRate;
   Rational period{0, 1};
@@ -72,7 +72,7 @@ struct Scenario {
   std::vector<Connection> connections;
   LogSpec log;
   std::vector<std::string> plugins;  ///< loaded plugin paths, resolved
-  bool has_sweep = false;  ///< the file has a [sweep] table (see framework/sweep.hpp)
+  bool has_sweep = false;            ///< the file has a [sweep] table (see framework/sweep.hpp)
 
   const BlockEntry* find_block(const std::string& name) const;
 };

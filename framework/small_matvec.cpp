@@ -38,27 +38,46 @@ void multiply(int n, int cols, const double* __restrict columns, const double* _
               double* __restrict y) {
   // The same sums in the same order on every path: Σⱼ column_j·v_j from zero, j ascending.
   switch (n < 16 && cols < 16 ? n * 16 + cols : -1) {
-    case 1 * 16 + 2: return multiply_fixed<1, 2>(columns, v, y);
-    case 2 * 16 + 3: return multiply_fixed<2, 3>(columns, v, y);
-    case 2 * 16 + 4: return multiply_fixed<2, 4>(columns, v, y);
-    case 3 * 16 + 4: return multiply_fixed<3, 4>(columns, v, y);
-    case 4 * 16 + 5: return multiply_fixed<4, 5>(columns, v, y);
-    default: break;
+    case 1 * 16 + 2:
+      return multiply_fixed<1, 2>(columns, v, y);
+    case 2 * 16 + 3:
+      return multiply_fixed<2, 3>(columns, v, y);
+    case 2 * 16 + 4:
+      return multiply_fixed<2, 4>(columns, v, y);
+    case 3 * 16 + 4:
+      return multiply_fixed<3, 4>(columns, v, y);
+    case 4 * 16 + 5:
+      return multiply_fixed<4, 5>(columns, v, y);
+    default:
+      break;
   }
   switch (n) {
-    case 1: return multiply_rows<1>(cols, columns, v, y);
-    case 2: return multiply_rows<2>(cols, columns, v, y);
-    case 3: return multiply_rows<3>(cols, columns, v, y);
-    case 4: return multiply_rows<4>(cols, columns, v, y);
-    case 5: return multiply_rows<5>(cols, columns, v, y);
-    case 6: return multiply_rows<6>(cols, columns, v, y);
-    case 7: return multiply_rows<7>(cols, columns, v, y);
-    case 8: return multiply_rows<8>(cols, columns, v, y);
-    case 9: return multiply_rows<9>(cols, columns, v, y);
-    case 10: return multiply_rows<10>(cols, columns, v, y);
-    case 11: return multiply_rows<11>(cols, columns, v, y);
-    case 12: return multiply_rows<12>(cols, columns, v, y);
-    default: break;
+    case 1:
+      return multiply_rows<1>(cols, columns, v, y);
+    case 2:
+      return multiply_rows<2>(cols, columns, v, y);
+    case 3:
+      return multiply_rows<3>(cols, columns, v, y);
+    case 4:
+      return multiply_rows<4>(cols, columns, v, y);
+    case 5:
+      return multiply_rows<5>(cols, columns, v, y);
+    case 6:
+      return multiply_rows<6>(cols, columns, v, y);
+    case 7:
+      return multiply_rows<7>(cols, columns, v, y);
+    case 8:
+      return multiply_rows<8>(cols, columns, v, y);
+    case 9:
+      return multiply_rows<9>(cols, columns, v, y);
+    case 10:
+      return multiply_rows<10>(cols, columns, v, y);
+    case 11:
+      return multiply_rows<11>(cols, columns, v, y);
+    case 12:
+      return multiply_rows<12>(cols, columns, v, y);
+    default:
+      break;
   }
   for (int i = 0; i < n; ++i) y[i] = 0.0;
   for (int j = 0; j < cols; ++j) {

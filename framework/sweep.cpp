@@ -23,9 +23,9 @@
 #include <thread>
 
 #include "framework/diagram.hpp"
-#include "framework/toml_reading.hpp"
 #include "framework/engine.hpp"
 #include "framework/registry.hpp"
+#include "framework/toml_reading.hpp"
 #include "output/hdf5_handle.hpp"
 
 namespace piezosim {
@@ -52,11 +52,21 @@ std::string toml_quote(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -89,11 +99,16 @@ SweepValue SweepValue::of_integer(std::int64_t v) {
 
 std::string SweepValue::toml() const {
   switch (kind) {
-    case Kind::kNumber: return exact_number_text(number);
-    case Kind::kInteger: return std::to_string(integer);
-    case Kind::kBool: return integer != 0 ? "true" : "false";
-    case Kind::kString: return toml_quote(text);
-    case Kind::kOther: return text;
+    case Kind::kNumber:
+      return exact_number_text(number);
+    case Kind::kInteger:
+      return std::to_string(integer);
+    case Kind::kBool:
+      return integer != 0 ? "true" : "false";
+    case Kind::kString:
+      return toml_quote(text);
+    case Kind::kOther:
+      return text;
   }
   return text;
 }
@@ -103,10 +118,13 @@ std::string SweepValue::display() const { return kind == Kind::kString ? text : 
 bool SweepValue::operator==(const SweepValue& o) const {
   if (kind != o.kind) return false;
   switch (kind) {
-    case Kind::kNumber: return std::memcmp(&number, &o.number, sizeof number) == 0;
+    case Kind::kNumber:
+      return std::memcmp(&number, &o.number, sizeof number) == 0;
     case Kind::kInteger:
-    case Kind::kBool: return integer == o.integer;
-    default: return text == o.text;
+    case Kind::kBool:
+      return integer == o.integer;
+    default:
+      return text == o.text;
   }
 }
 
@@ -121,8 +139,7 @@ std::vector<std::string> SweepSpec::overrides(std::size_t i) const {
     if (!p.file_folder.empty() && v.kind == SweepValue::Kind::kString && !v.text.empty() &&
         std::filesystem::path(v.text).is_relative()) {
       SweepValue resolved = v;
-      resolved.text =
-          (std::filesystem::path(p.file_folder) / v.text).lexically_normal().string();
+      resolved.text = (std::filesystem::path(p.file_folder) / v.text).lexically_normal().string();
       out.push_back(p.name + "=" + resolved.toml());
       continue;
     }
@@ -133,9 +150,12 @@ std::vector<std::string> SweepSpec::overrides(std::size_t i) const {
 
 const char* mode_name(SweepSpec::Mode mode) {
   switch (mode) {
-    case SweepSpec::Mode::kGrid: return "grid";
-    case SweepSpec::Mode::kZip: return "zip";
-    case SweepSpec::Mode::kMonteCarlo: return "monte_carlo";
+    case SweepSpec::Mode::kGrid:
+      return "grid";
+    case SweepSpec::Mode::kZip:
+      return "zip";
+    case SweepSpec::Mode::kMonteCarlo:
+      return "monte_carlo";
   }
   return "grid";
 }
@@ -213,7 +233,7 @@ double normal(std::uint64_t seed, const std::string& name, std::uint64_t run, do
   double u = 0.0;
   double v = 0.0;
   double s = 0.0;
-  do {  // a point uniform in the unit disc (accepted with probability π/4)
+  do {                         // a point uniform in the unit disc (accepted with probability π/4)
     u = 2.0 * g.unit() - 1.0;  // exact
     v = 2.0 * g.unit() - 1.0;
     s = u * u + v * v;
@@ -266,8 +286,8 @@ std::string array_text(const Reader& r, const toml::array& a, const std::string&
     } else if (const auto* sub = el.as_array()) {
       s += array_text(r, *sub, key);
     } else {
-      r.fail(r.at(el), "'" + key + "': a value inside a list cannot be " +
-                           std::string(toml_type_name(el)));
+      r.fail(r.at(el),
+             "'" + key + "': a value inside a list cannot be " + std::string(toml_type_name(el)));
     }
   }
   return s + "]";
@@ -314,10 +334,14 @@ bool same_family(const SweepValue& a, const SweepValue& b) {
 const char* family_name(const SweepValue& v) {
   switch (v.kind) {
     case SweepValue::Kind::kNumber:
-    case SweepValue::Kind::kInteger: return "a number";
-    case SweepValue::Kind::kBool: return "a boolean";
-    case SweepValue::Kind::kString: return "a string";
-    case SweepValue::Kind::kOther: return "a list";
+    case SweepValue::Kind::kInteger:
+      return "a number";
+    case SweepValue::Kind::kBool:
+      return "a boolean";
+    case SweepValue::Kind::kString:
+      return "a string";
+    case SweepValue::Kind::kOther:
+      return "a list";
   }
   return "a value";
 }
@@ -347,9 +371,10 @@ std::vector<double> range_numbers(const Reader& r, const toml::node& n, const st
                                   std::size_t count, const std::string& shape) {
   const auto* a = n.as_array();
   if (a == nullptr || a->size() != count) {
-    r.fail(r.at(n), what + " must be " + shape + ", got " +
-                        (a == nullptr ? std::string(toml_type_name(n))
-                                      : "a list of " + std::to_string(a->size())),
+    r.fail(r.at(n),
+           what + " must be " + shape + ", got " +
+               (a == nullptr ? std::string(toml_type_name(n))
+                             : "a list of " + std::to_string(a->size())),
            kRangeHint);
   }
   std::vector<double> out;
@@ -369,8 +394,8 @@ std::size_t range_count(const Reader& r, const toml::array& a, const std::string
   const toml::node& n = *a.get(2);
   const auto* i = n.as_integer();
   if (i == nullptr) {
-    r.fail(r.at(n), what + ": the count n must be a whole number, got " +
-                        std::string(toml_type_name(n)),
+    r.fail(r.at(n),
+           what + ": the count n must be a whole number, got " + std::string(toml_type_name(n)),
            "write it without a decimal point, e.g. [1e5, 3e5, 8]");
   }
   if (i->get() < 1 || static_cast<std::uint64_t>(i->get()) > kMaxSweepRuns) {
@@ -400,8 +425,9 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
     for (const auto& el : *a) {
       SweepValue v = list_value(r, el, name);
       if (!req.list.empty() && !same_family(req.list.front(), v)) {
-        r.fail(r.at(el), what + ": this value is " + std::string(family_name(v)) +
-                             ", the first one is " + family_name(req.list.front()),
+        r.fail(r.at(el),
+               what + ": this value is " + std::string(family_name(v)) + ", the first one is " +
+                   family_name(req.list.front()),
                "every value of one parameter must be of the same kind");
       }
       req.list.push_back(std::move(v));
@@ -411,8 +437,8 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
   }
   const auto* t = node.as_table();
   if (t == nullptr) {
-    r.fail(r.at(node), what + " must be a list of values or a range, got " +
-                           std::string(toml_type_name(node)),
+    r.fail(r.at(node),
+           what + " must be a list of values or a range, got " + std::string(toml_type_name(node)),
            std::string(kRangeHint) + "; a fixed value belongs in the block (or --set)");
   }
   if (t->size() != 1) {
@@ -446,14 +472,13 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
         x = last;  // the end points are exact
       } else if (k > 0) {
         const double f = static_cast<double>(k) / static_cast<double>(n - 1);
-        x = kind == "linspace" ? first + (last - first) * f
-                               : first * std::pow(last / first, f);
+        x = kind == "linspace" ? first + (last - first) * f : first * std::pow(last / first, f);
       }
       req.list.push_back(SweepValue::of(x));
     }
     std::ostringstream os;
-    os << kind << " [" << exact_number_text(first) << ", " << exact_number_text(last) << ", "
-       << n << "]";
+    os << kind << " [" << exact_number_text(first) << ", " << exact_number_text(last) << ", " << n
+       << "]";
     req.param.how = os.str();
     return req;
   }
@@ -462,8 +487,7 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
       r.fail(r.at(rkey), rwhat + " draws values at random, which needs mode = \"monte_carlo\"",
              "add `mode = \"monte_carlo\"`, `runs = 100` and `seed = 1` to [sweep]");
     }
-    const auto v = range_numbers(r, rnode, rwhat, 2,
-                                 kind == "normal" ? "[mean, sd]" : "[lo, hi]");
+    const auto v = range_numbers(r, rnode, rwhat, 2, kind == "normal" ? "[mean, sd]" : "[lo, hi]");
     req.a = v[0];
     req.b = v[1];
     if (kind == "normal" && req.b < 0) {
@@ -480,8 +504,8 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
   r.fail(r.at(rkey), what + ": unknown range '" + kind + "'",
          (nearest_name(kind, {"linspace", "logspace", "normal", "uniform"}).empty()
               ? std::string()
-              : "did you mean '" + nearest_name(kind, {"linspace", "logspace", "normal", "uniform"}) +
-                    "'? ") +
+              : "did you mean '" +
+                    nearest_name(kind, {"linspace", "logspace", "normal", "uniform"}) + "'? ") +
              kRangeHint);
 }
 
@@ -516,8 +540,9 @@ std::string check_target(const Reader& r, SweepParameter& p, const Scenario& bas
     std::vector<std::string> valid;
     for (const auto& q : reg->description.params) valid.push_back(q.name);
     const std::string near = nearest_name(key, valid);
-    r.fail(p.where, "'" + p.name + "': block '" + owner + "' (" + block->type +
-                        ") has no parameter '" + key + "'",
+    r.fail(p.where,
+           "'" + p.name + "': block '" + owner + "' (" + block->type + ") has no parameter '" +
+               key + "'",
            (near.empty() ? std::string() : "did you mean '" + owner + "." + near + "'? ") +
                (valid.empty() ? std::string("this type has no parameters")
                               : "parameters: " + join(valid)) +
@@ -596,8 +621,9 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
     } else {
       const std::string near = nearest_name(m, modes);
       r.fail(r.at(*mode_node),
-             s == nullptr ? "'mode' must be a string, got " + std::string(toml_type_name(*mode_node))
-                          : "unknown sweep mode '" + m + "'",
+             s == nullptr
+                 ? "'mode' must be a string, got " + std::string(toml_type_name(*mode_node))
+                 : "unknown sweep mode '" + m + "'",
              (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
                  "modes: \"grid\" (every combination), \"zip\" (the lists side by side), "
                  "\"monte_carlo\" (random draws; with runs and seed)");
@@ -692,9 +718,9 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
       const std::size_t n = requests.front().list.size();
       for (const auto& q : requests) {
         if (q.list.size() != n) {
-          r.fail(q.param.where, "'" + q.param.name + "' has " + std::to_string(q.list.size()) +
-                                    " values but '" + requests.front().param.name + "' has " +
-                                    std::to_string(n),
+          r.fail(q.param.where,
+                 "'" + q.param.name + "' has " + std::to_string(q.list.size()) + " values but '" +
+                     requests.front().param.name + "' has " + std::to_string(n),
                  "mode = \"zip\" pairs the lists one to one: give them the same length, or use "
                  "mode = \"grid\" for every combination");
         }
@@ -757,9 +783,9 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
     auto diagram = Diagram::build(sc);
     Simulator sim(*diagram, sc);
   } catch (const UserError& e) {
-    throw ScenarioError(e.where(),
-                        "run 0 of the sweep (" + join(p.spec.overrides(0), " ") + "): " + e.message(),
-                        e.hint());
+    throw ScenarioError(
+        e.where(), "run 0 of the sweep (" + join(p.spec.overrides(0), " ") + "): " + e.message(),
+        e.hint());
   }
   return p;
 }
@@ -777,11 +803,16 @@ SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& se
 
 const char* status_name(RunStatus s) {
   switch (s) {
-    case RunStatus::kCompleted: return "completed";
-    case RunStatus::kFailed: return "failed";
-    case RunStatus::kInvalid: return "invalid";
-    case RunStatus::kInterrupted: return "interrupted";
-    case RunStatus::kNotRun: return "not run";
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kInvalid:
+      return "invalid";
+    case RunStatus::kInterrupted:
+      return "interrupted";
+    case RunStatus::kNotRun:
+      return "not run";
   }
   return "not run";
 }
@@ -827,8 +858,7 @@ void h5check(herr_t status, const std::string& file, const std::string& what) {
 /// A UTF-8 string type: variable-length (size 0), or fixed-length of `size` bytes.
 H5Id utf8_type(const std::string& file, std::size_t size = 0) {
   H5Id t = h5own(H5Tcopy(H5T_C_S1), H5Tclose, file, "cannot create a string type");
-  h5check(H5Tset_size(t.get(), size == 0 ? H5T_VARIABLE : size), file,
-          "cannot size a string type");
+  h5check(H5Tset_size(t.get(), size == 0 ? H5T_VARIABLE : size), file, "cannot size a string type");
   h5check(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "cannot set a string type's encoding");
   return t;
 }
@@ -841,8 +871,8 @@ H5Id untimed(hid_t cls, const std::string& file) {
 
 H5Id ordered_gcpl(const std::string& file) {
   H5Id p = untimed(H5P_GROUP_CREATE, file);
-  h5check(H5Pset_link_creation_order(p.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
-          file, "cannot track link order");
+  h5check(H5Pset_link_creation_order(p.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
+          "cannot track link order");
   return p;
 }
 
@@ -874,35 +904,47 @@ void attr_strings(hid_t obj, const std::string& name, const std::vector<std::str
 void attr_double(hid_t obj, const std::string& name, double v, const std::string& file) {
   H5Id space = h5own(H5Screate(H5S_SCALAR), H5Sclose, file, "cannot create a dataspace");
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  H5Id a = h5own(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                            H5P_DEFAULT),
-                 H5Aclose, file, "cannot create attribute '" + name + "'");
+  H5Id a =
+      h5own(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+            H5Aclose, file, "cannot create attribute '" + name + "'");
   h5check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &v), file, "cannot write attribute '" + name + "'");
 }
 
 void attr_int(hid_t obj, const std::string& name, std::int64_t v, const std::string& file) {
   H5Id space = h5own(H5Screate(H5S_SCALAR), H5Sclose, file, "cannot create a dataspace");
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  H5Id a = h5own(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT,
-                            H5P_DEFAULT),
-                 H5Aclose, file, "cannot create attribute '" + name + "'");
+  H5Id a =
+      h5own(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+            H5Aclose, file, "cannot create attribute '" + name + "'");
   h5check(H5Awrite(a.get(), H5T_NATIVE_INT64, &v), file, "cannot write attribute '" + name + "'");
 }
 
 void attr_meta(hid_t obj, const std::string& name, const MetaValue& v, const std::string& file) {
   switch (v.kind) {
-    case MetaValue::Kind::kNumber: attr_double(obj, name, v.number, file); break;
-    case MetaValue::Kind::kInteger: attr_int(obj, name, v.integer, file); break;
-    case MetaValue::Kind::kString: attr_string(obj, name, v.text, file); break;
+    case MetaValue::Kind::kNumber:
+      attr_double(obj, name, v.number, file);
+      break;
+    case MetaValue::Kind::kInteger:
+      attr_int(obj, name, v.integer, file);
+      break;
+    case MetaValue::Kind::kString:
+      attr_string(obj, name, v.text, file);
+      break;
   }
 }
 
 void attr_value(hid_t obj, const std::string& name, const SweepValue& v, const std::string& file) {
   switch (v.kind) {
-    case SweepValue::Kind::kNumber: attr_double(obj, name, v.number, file); break;
+    case SweepValue::Kind::kNumber:
+      attr_double(obj, name, v.number, file);
+      break;
     case SweepValue::Kind::kInteger:
-    case SweepValue::Kind::kBool: attr_int(obj, name, v.integer, file); break;
-    default: attr_string(obj, name, v.display(), file); break;
+    case SweepValue::Kind::kBool:
+      attr_int(obj, name, v.integer, file);
+      break;
+    default:
+      attr_string(obj, name, v.display(), file);
+      break;
   }
 }
 
@@ -929,9 +971,9 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
   // The /meta of every run file, `piezosim run`'s and each sweep run's alike.
   std::map<std::string, MetaValue> m;
   const auto& s = r.stats;
-  const char* status = r.status == RunResult::Status::kCompleted   ? "completed"
-                       : r.status == RunResult::Status::kFailed    ? "failed"
-                                                                   : "interrupted";
+  const char* status = r.status == RunResult::Status::kCompleted ? "completed"
+                       : r.status == RunResult::Status::kFailed  ? "failed"
+                                                                 : "interrupted";
   m["version"] = MetaValue::of(std::string(PIEZOSIM_VERSION));
   m["status"] = MetaValue::of(std::string(status));
   m["message"] = MetaValue::of(r.message);
@@ -978,8 +1020,7 @@ int overridden_block(const Scenario& base, const std::string& text) {
     const BlockEntry& e = base.blocks[b];
     if (e.name != owner) continue;
     const BlockRegistry::Entry* reg = BlockRegistry::instance().find(e.type);
-    return reg != nullptr && reg->description.find_param(key) != nullptr ? static_cast<int>(b)
-                                                                          : -1;
+    return reg != nullptr && reg->description.find_param(key) != nullptr ? static_cast<int>(b) : -1;
   }
   return -1;
 }
@@ -1254,9 +1295,11 @@ SummaryTable summary_table(const SweepPlan& plan, const std::vector<RunRecord>& 
     bool all_numeric = true;
     for (const auto& row : spec.values) {
       const auto k = row[j].kind;
-      all_integer = all_integer && (k == SweepValue::Kind::kInteger || k == SweepValue::Kind::kBool);
-      all_numeric = all_numeric && (k == SweepValue::Kind::kNumber ||
-                                    k == SweepValue::Kind::kInteger || k == SweepValue::Kind::kBool);
+      all_integer =
+          all_integer && (k == SweepValue::Kind::kInteger || k == SweepValue::Kind::kBool);
+      all_numeric =
+          all_numeric && (k == SweepValue::Kind::kNumber || k == SweepValue::Kind::kInteger ||
+                          k == SweepValue::Kind::kBool);
     }
     auto& c = add(spec.parameters[j].name, "parameter", spec.parameters[j].unit, all_numeric,
                   all_integer);
@@ -1312,8 +1355,8 @@ SummaryTable summary_table(const SweepPlan& plan, const std::vector<RunRecord>& 
 namespace {
 
 std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos && (s.empty() || (s.front() != ' ' &&
-                                                                        s.back() != ' '))) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos &&
+      (s.empty() || (s.front() != ' ' && s.back() != ' '))) {
     return s;
   }
   std::string out = "\"";
@@ -1361,11 +1404,11 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
     const std::string& text = plan.base.text_as_run;
     H5Id text_type = utf8_type(out, text.size() + 1);
     H5Id space = h5own(H5Screate(H5S_SCALAR), H5Sclose, out, "cannot create a dataspace");
-    H5Id ds = h5own(H5Dcreate2(f, "scenario", text_type.get(), space.get(), H5P_DEFAULT,
-                               dcpl.get(), H5P_DEFAULT),
+    H5Id ds = h5own(H5Dcreate2(f, "scenario", text_type.get(), space.get(), H5P_DEFAULT, dcpl.get(),
+                               H5P_DEFAULT),
                     H5Dclose, out, "cannot create /scenario");
-    h5check(H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()),
-            out, "cannot write /scenario");
+    h5check(H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), out,
+            "cannot write /scenario");
   }
   H5Id gcpl = ordered_gcpl(out);
   {
@@ -1400,7 +1443,7 @@ void write_summary(const SweepPlan& plan, const std::vector<RunRecord>& runs,
         for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
       }
       H5Id fixed_type = c.numeric ? H5Id() : utf8_type(out, width);
-      const hid_t file_type = !c.numeric ? fixed_type.get()
+      const hid_t file_type = !c.numeric  ? fixed_type.get()
                               : c.integer ? H5T_STD_I64LE
                                           : H5T_IEEE_F64LE;
       H5Id ds = h5own(H5Dcreate2(g.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
@@ -1505,8 +1548,9 @@ class ProgressBar {
     const std::size_t finished = done + failed;
     const int width = 30;
     const int filled =
-        total_ == 0 ? width : static_cast<int>(width * static_cast<double>(finished) /
-                                               static_cast<double>(total_));
+        total_ == 0
+            ? width
+            : static_cast<int>(width * static_cast<double>(finished) / static_cast<double>(total_));
     std::fprintf(stderr, "\r  %s[%s%s] %zu/%zu  done %zu  failed %zu  left %zu ", label_.c_str(),
                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), finished,
@@ -1565,8 +1609,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
       // A placeholder until the summary replaces it: /sweep status = "running".
       H5Id f = h5own(H5Fcreate(outcome.output.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
                      H5Fclose, outcome.output, "cannot create the file");
-      H5Id g = h5own(H5Gcreate2(f.get(), "sweep", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Gclose, outcome.output, "cannot create /sweep");
+      H5Id g = h5own(H5Gcreate2(f.get(), "sweep", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                     outcome.output, "cannot create /sweep");
       attr_string(g.get(), "status", "running", outcome.output);
       g.reset();
       h5check(f.reset(), outcome.output, "cannot close the file");
@@ -1587,11 +1631,11 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
 
   // This rank's runs, on its worker threads (dynamic: the next free worker takes the next run).
   const std::vector<std::size_t> mine = runs_of_rank(n, rank, ranks);
-  int threads = opt.threads > 0 ? opt.threads
-                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(
-                                                          static_cast<std::size_t>(threads),
-                                                          mine.size())));
+  int threads = opt.threads > 0
+                    ? opt.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(threads), mine.size())));
   outcome.threads = threads;
   // Lazily initialised statics, initialised here before the workers read them: ours, and
   // Eigen's cache sizes (Eigen asks for initParallel() before threads call it).
@@ -1614,8 +1658,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& opt) {
         return;
       }
       const std::size_t index = mine[k];
-      const std::string file =
-          outcome.runs_dir.empty() ? std::string()
+      const std::string file = outcome.runs_dir.empty()
+                                   ? std::string()
                                    : outcome.runs_dir + "/" + std::to_string(index) + ".h5";
       records[k] = w.run_one(index, file, opt.interrupt);
       {

@@ -45,8 +45,7 @@ constexpr std::size_t kMaxChunkBytes = std::size_t{1} << 20;
 /// same information instead. The setting is per thread in a thread-safe HDF5 build, so every
 /// entry point calls this (it is cheap) rather than relying on the thread that built the log.
 double steady_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
@@ -131,9 +130,9 @@ void write_string_attribute(hid_t object, const std::string& where, const std::s
   const std::string what = "attribute '" + name + "' of " + where;
   H5Id type = make_utf8_string_type(path);
   H5Id space = make_scalar_space(path);
-  H5Id attr = own(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                             H5P_DEFAULT),
-                  H5Aclose, path, "cannot create " + what);
+  H5Id attr =
+      own(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose, path, "cannot create " + what);
   const char* text = value.c_str();
   check(H5Awrite(attr.get(), type.get(), &text), path, "cannot write " + what);
   check(attr.reset(), path, "cannot close " + what);
@@ -144,9 +143,9 @@ void write_scalar_attribute(hid_t object, const std::string& where, const std::s
                             hid_t file_type, hid_t memory_type, T value, const std::string& path) {
   const std::string what = "attribute '" + name + "' of " + where;
   H5Id space = make_scalar_space(path);
-  H5Id attr = own(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                             H5P_DEFAULT),
-                  H5Aclose, path, "cannot create " + what);
+  H5Id attr =
+      own(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose, path, "cannot create " + what);
   check(H5Awrite(attr.get(), memory_type, &value), path, "cannot write " + what);
   check(attr.reset(), path, "cannot close " + what);
 }
@@ -221,9 +220,9 @@ void write_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std
         path, "cannot select rows in " + where);
   H5Id memory_space = own(H5Screate_simple(rank, counts, nullptr), H5Sclose, path,
                           "cannot create a memory dataspace for " + where);
-  check(H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT,
-                 data),
-        path, "cannot write rows to " + where);
+  check(
+      H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, data),
+      path, "cannot write rows to " + where);
 }
 
 /// Appends `rows` rows of `width` doubles from `data` at row `first` of a 1-D (width 0) or 2-D
@@ -248,8 +247,8 @@ void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, st
   std::size_t done = head;
   for (; rows - done >= chunk_rows; done += chunk_rows) {
     const hsize_t offset[2] = {first + done, 0};
-    check(H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset,
-                         chunk_rows * row_values * sizeof(double), data + done * row_values),
+    check(H5Dwrite_chunk(dataset, H5P_DEFAULT, 0, offset, chunk_rows * row_values * sizeof(double),
+                         data + done * row_values),
           path, "cannot write rows to " + where);
   }
   if (done < rows) {
@@ -364,8 +363,8 @@ void Hdf5Log::create_layout() {
                      "cannot create the dataspace of " + where);
     H5Id dcpl = make_append_dcpl(1, chunk, path_);
     H5Id dapl = make_append_dapl(kChunkRows * sizeof(double), path_);
-    axis.dataset = own(H5Dcreate2(time_group.get(), axis.name.c_str(), H5T_IEEE_F64LE,
-                                  space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
+    axis.dataset = own(H5Dcreate2(time_group.get(), axis.name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                  H5P_DEFAULT, dcpl.get(), dapl.get()),
                        H5Dclose, path_, "cannot create " + where);
     check(H5DSset_scale(axis.dataset.get(), axis.name.c_str()), path_,
           "cannot make " + where + " a dimension scale");
@@ -475,10 +474,10 @@ void Hdf5Log::write_buffers() {
     if (signal.buffer.size() % width != 0 || signal_rows != axis_rows) {
       misuse(path_, "cannot flush " + signal_where(signal.info) + ": it has " +
                         std::to_string(signal.buffer.size() / width) + "+" +
-                        std::to_string(signal.buffer.size() % width) + "/" +
-                        std::to_string(width) + " rows buffered and " +
-                        std::to_string(signal.rows_written) + " written, but its time axis /time/" +
-                        axis.name + " has " + std::to_string(axis_rows) + " rows");
+                        std::to_string(signal.buffer.size() % width) + "/" + std::to_string(width) +
+                        " rows buffered and " + std::to_string(signal.rows_written) +
+                        " written, but its time axis /time/" + axis.name + " has " +
+                        std::to_string(axis_rows) + " rows");
     }
   }
   // Signals before time axes: a reader that trusts the time axis length then only sees rows
@@ -488,16 +487,16 @@ void Hdf5Log::write_buffers() {
     const auto width = static_cast<std::size_t>(signal.info.width);
     const std::size_t rows = signal.buffer.size() / width;
     append_rows(signal.dataset.get(), 2, width, signal.rows_written, rows,
-                chunk_rows_for(signal.info.width), signal.buffer.data(),
-                signal_where(signal.info), path_);
+                chunk_rows_for(signal.info.width), signal.buffer.data(), signal_where(signal.info),
+                path_);
     signal.rows_written += rows;
     signal.buffer.clear();  // keeps the capacity
   }
   for (auto& axis : axes_) {
     if (axis.buffer.empty()) continue;
     const std::size_t rows = axis.buffer.size();
-    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, kChunkRows,
-                axis.buffer.data(), "/time/" + axis.name, path_);
+    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, kChunkRows, axis.buffer.data(),
+                "/time/" + axis.name, path_);
     axis.rows_written += rows;
     axis.buffer.clear();
   }
@@ -603,8 +602,7 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
     H5Id dataset = own(H5Dcreate2(block_group.get(), metric.name.c_str(), H5T_IEEE_F64LE,
                                   space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                        H5Dclose, path_, "cannot create " + where);
-    check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                   &metric.value),
+    check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &metric.value),
           path_, "cannot write " + where);
     write_string_attribute(dataset.get(), where, "unit", metric.unit, path_);
     check(dataset.reset(), path_, "cannot close " + where);

@@ -3,8 +3,8 @@
 // Layout (documented for users in docs/user-guide.md):
 //   /scenario                 string dataset: the scenario text as run (after --set overrides)
 //   /signals/<block>/<port>   float64, rows × width, chunked and extendible; attributes
-//                             unit, block_type, sample_period (s; 0 = continuous, -1 = solver steps)
-//                             and its time axis attached as an HDF5 dimension scale (dim 0)
+//                             unit, block_type, sample_period (s; 0 = continuous, -1 = solver
+//                             steps) and its time axis attached as an HDF5 dimension scale (dim 0)
 //   /time/<axis>              float64 time vectors (s), HDF5 dimension scales, attribute unit = "s"
 //   /meta                     group; attributes: version, status, solver settings, statistics
 //   /metrics/<block>/<name>   float64 scalars with attribute unit
@@ -41,9 +41,24 @@ struct MetaValue {
   double number = 0;
   std::int64_t integer = 0;
   std::string text;
-  static MetaValue of(double v) { MetaValue m; m.kind = Kind::kNumber; m.number = v; return m; }
-  static MetaValue of(std::int64_t v) { MetaValue m; m.kind = Kind::kInteger; m.integer = v; return m; }
-  static MetaValue of(std::string v) { MetaValue m; m.kind = Kind::kString; m.text = std::move(v); return m; }
+  static MetaValue of(double v) {
+    MetaValue m;
+    m.kind = Kind::kNumber;
+    m.number = v;
+    return m;
+  }
+  static MetaValue of(std::int64_t v) {
+    MetaValue m;
+    m.kind = Kind::kInteger;
+    m.integer = v;
+    return m;
+  }
+  static MetaValue of(std::string v) {
+    MetaValue m;
+    m.kind = Kind::kString;
+    m.text = std::move(v);
+    return m;
+  }
 };
 
 struct MetricValue {
@@ -91,7 +106,10 @@ class Hdf5Log {
   /// many chunks per flush, a slow one flushes each chunk).
   void flush_if_full() {
     for (const auto& a : axes_) {
-      if (a.buffer.size() >= kChunkRows) { write_full(); return; }
+      if (a.buffer.size() >= kChunkRows) {
+        write_full();
+        return;
+      }
     }
   }
   /// Writes buffered rows to the file and flushes it. @throws Error if a signal's row count

@@ -204,9 +204,9 @@ std::string Hdf5Reader::string_attribute(const std::string& object, const std::s
   const htri_t exists = H5Aexists_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT);
   if (exists < 0) fail(path_, object, "cannot look up attribute '" + name + "'");
   if (exists == 0) return {};
-  H5Id attr = own(H5Aopen_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                  H5Aclose, path_, object, "cannot open attribute '" + name + "'");
+  H5Id attr =
+      own(H5Aopen_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose, path_, object, "cannot open attribute '" + name + "'");
   H5Id type = own(H5Aget_type(attr.get()), H5Tclose, path_, object,
                   "cannot get the type of attribute '" + name + "'");
   if (H5Tget_class(type.get()) != H5T_STRING) {

@@ -141,8 +141,8 @@ class ArkodeIntegrator : public Integrator {
   std::vector<double> slope_;
   std::vector<double> g_before_;
   std::vector<double> g_after_;
-  Vector dense_;             ///< interpolate()'s output, allocated once
-  bool bridged_ = false;     ///< the last advance was bridge(): interpolate linearly across it
+  Vector dense_;              ///< interpolate()'s output, allocated once
+  bool bridged_ = false;      ///< the last advance was bridge(): interpolate linearly across it
   double bridge_from_ = 0.0;  ///< where that bridge started
   double t_ = 0.0;
   bool initialized_ = false;

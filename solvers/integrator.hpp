@@ -34,21 +34,21 @@ struct SolverSettings {
   std::string method = "erk";  ///< erk | ark | mri | rk4
   double rtol = 1e-6;
   double atol = 1e-9;
-  double max_step = 0.0;       ///< 0 = unlimited (adaptive); the fixed step h for rk4 (required)
-  double fast_step = 0.0;      ///< mri: fixed fast step; 0 = adaptive inner ERK
-  std::vector<bool> fast_mask; ///< mri: which state entries belong to the fast partition
+  double max_step = 0.0;        ///< 0 = unlimited (adaptive); the fixed step h for rk4 (required)
+  double fast_step = 0.0;       ///< mri: fixed fast step; 0 = adaptive inner ERK
+  std::vector<bool> fast_mask;  ///< mri: which state entries belong to the fast partition
   long max_internal_steps = 1000000;  ///< per advance() call
-  bool exact_linear = true;    ///< engine: advance linear blocks with held inputs exactly
-  bool dense_output = true;    ///< engine: log between events from the interpolant, not stops
+  bool exact_linear = true;           ///< engine: advance linear blocks with held inputs exactly
+  bool dense_output = true;  ///< engine: log between events from the interpolant, not stops
 };
 
 struct SolverStats {
-  long steps = 0;           ///< accepted internal steps
-  long rhs_evals = 0;       ///< right-hand-side evaluations (all partitions)
-  long failed_steps = 0;    ///< error-test and convergence failures
-  long root_events = 0;     ///< zero crossings located
-  long resets = 0;          ///< reinitialisations at discontinuities
-  long linear_setups = 0;   ///< ark: Jacobian/linear-solver setups
+  long steps = 0;          ///< accepted internal steps
+  long rhs_evals = 0;      ///< right-hand-side evaluations (all partitions)
+  long failed_steps = 0;   ///< error-test and convergence failures
+  long root_events = 0;    ///< zero crossings located
+  long resets = 0;         ///< reinitialisations at discontinuities
+  long linear_setups = 0;  ///< ark: Jacobian/linear-solver setups
 };
 
 /// Why advance() returned.

@@ -56,13 +56,20 @@ int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
   for (int i = 0; i < nvec; ++i) x[i] = data(X[i]);
   double* zd = data(z);
   switch (length(z)) {
-    case 2: return combine_pairs<1>(nvec, c, x, zd), 0;
-    case 4: return combine_pairs<2>(nvec, c, x, zd), 0;
-    case 6: return combine_pairs<3>(nvec, c, x, zd), 0;
-    case 8: return combine_pairs<4>(nvec, c, x, zd), 0;
-    case 10: return combine_pairs<5>(nvec, c, x, zd), 0;
-    case 12: return combine_pairs<6>(nvec, c, x, zd), 0;
-    default: return combine_any(nvec, c, x, zd, length(z)), 0;
+    case 2:
+      return combine_pairs<1>(nvec, c, x, zd), 0;
+    case 4:
+      return combine_pairs<2>(nvec, c, x, zd), 0;
+    case 6:
+      return combine_pairs<3>(nvec, c, x, zd), 0;
+    case 8:
+      return combine_pairs<4>(nvec, c, x, zd), 0;
+    case 10:
+      return combine_pairs<5>(nvec, c, x, zd), 0;
+    case 12:
+      return combine_pairs<6>(nvec, c, x, zd), 0;
+    default:
+      return combine_any(nvec, c, x, zd, length(z)), 0;
   }
 }
 

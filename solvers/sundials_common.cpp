@@ -26,7 +26,8 @@ Vector make_vector(int size, SUNContext ctx) {
   // N_VLinearSum calls; off by default in SUNDIALS, they halve ERKStep's vector work on small
   // systems. Vectors cloned from this one (the stepper's stages) inherit the setting.
   if (N_VEnableFusedOps_Serial(v.get(), SUNTRUE) != 0) {
-    throw SolverError(0.0, "N_VEnableFusedOps_Serial", "FAIL", "cannot enable fused vector operations");
+    throw SolverError(0.0, "N_VEnableFusedOps_Serial", "FAIL",
+                      "cannot enable fused vector operations");
   }
   install_serial_vector_kernels(v.get());
   return v;

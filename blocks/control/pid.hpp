@@ -42,7 +42,7 @@ class Pid final : public Block {
   double kp_;
   double ki_;
   double kd_;
-  double tau_;  // derivative filter time constant, s
+  double tau_;                       // derivative filter time constant, s
   double inverse_period_ = 0.0;      // 1/T, 1/s
   double inverse_tau_period_ = 0.0;  // 1/(τ + T), 1/s
   double u_min_;

@@ -16,8 +16,9 @@ constexpr int kH = 1;
 BlockDescription BoucWen::description() {
   BlockDescription d;
   d.type = "hysteresis.bouc_wen";
-  d.doc = "Bouc–Wen hysteresis (continuous state): y = d·u − h, "
-          "dh/dt = α d u̇ − β|u̇||h|^(n−1) h − γ u̇ |h|^n.";
+  d.doc =
+      "Bouc–Wen hysteresis (continuous state): y = d·u − h, "
+      "dh/dt = α d u̇ − β|u̇||h|^(n−1) h − γ u̇ |h|^n.";
   d.input("u", 1, "V", "input voltage")
       .input("du", 1, "V/s", "time derivative of u (e.g. a trajectory block's `dy`)",
              /*feedthrough=*/false)

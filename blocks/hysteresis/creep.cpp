@@ -8,12 +8,13 @@ namespace piezosim::blocks {
 BlockDescription Creep::description() {
   BlockDescription d;
   d.type = "hysteresis.creep";
-  d.doc = "Creep operator: instantaneous gain plus a sum of first-order lags, "
-          "y = gain·u + Σ c_k z_k, dz_k/dt = (u − z_k)/τ_k.";
+  d.doc =
+      "Creep operator: instantaneous gain plus a sum of first-order lags, "
+      "y = gain·u + Σ c_k z_k, dz_k/dt = (u − z_k)/τ_k.";
   d.input("u", 1, "", "input (a voltage, or a hysteresis operator's output)")
       .output("y", 1, "", "output (the unit of gain·u)")
-      .param(Param::number("gain", "1", "instantaneous gain (output per input unit)")
-                 .defaults_to(1.0))
+      .param(
+          Param::number("gain", "1", "instantaneous gain (output per input unit)").defaults_to(1.0))
       .param(Param::numbers("creep_gains", "1",
                             "c_k: creep amplitude of each lag (output per input unit)")
                  .non_empty()

@@ -7,18 +7,18 @@ namespace piezosim::blocks {
 BlockDescription MemoryExponential::description() {
   BlockDescription d;
   d.type = "hysteresis.memory_exponential";
-  d.doc = "Memory-based hysteresis model with exponential mapping between turning points, "
-          "Eq. (2.6)–(2.10), open/closed memory allocation.";
+  d.doc =
+      "Memory-based hysteresis model with exponential mapping between turning points, "
+      "Eq. (2.6)–(2.10), open/closed memory allocation.";
   d.input("u", 1, "V", "input voltage, inside `range`")
       .output("y", 1, "m", "displacement (the unit of `output_range`, e.g. µm)")
-      .param(Param::number("a_ascending", "1", "shape a of ascending curves (paper: 0.37)")
-                 .required())
+      .param(
+          Param::number("a_ascending", "1", "shape a of ascending curves (paper: 0.37)").required())
       .param(Param::number("tau_ascending", "1/V", "shape τ of ascending curves (paper: -0.019)")
                  .required())
       .param(Param::number("a_descending", "1", "shape a of descending curves (paper: 0.58)")
                  .required())
-      .param(Param::number("tau_descending", "1/V",
-                           "shape τ of descending curves (paper: 0.0074)")
+      .param(Param::number("tau_descending", "1/V", "shape τ of descending curves (paper: 0.0074)")
                  .required())
       .param(hysteresis::range_param_spec("V", "input range [v_min, v_max]: the threshold points"))
       .param(hysteresis::output_range_param_spec(
@@ -28,8 +28,7 @@ BlockDescription MemoryExponential::description() {
   return d;
 }
 
-MemoryExponential::MemoryExponential(const BlockArgs& args)
-    : MemoryModelBlock(args, "u", "V") {
+MemoryExponential::MemoryExponential(const BlockArgs& args) : MemoryModelBlock(args, "u", "V") {
   const Parameters& params = *args.params;
   const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, true);
   const double a_asc = params.number("a_ascending");

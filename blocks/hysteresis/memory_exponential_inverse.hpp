@@ -12,7 +12,8 @@ namespace piezosim::blocks {
 /// own shaping parameters a', τ' (identified on the inverse response, Fig. 2.21; the paper's
 /// −0.46, −0.20 ascending and −0.68, 0.18 descending). Turning points of the desired trajectory
 /// are recorded, wiped and allocated exactly as in the direct model.
-class MemoryExponentialInverse final : public MemoryModelBlock<hysteresis::ExponentialMappingFamily> {
+class MemoryExponentialInverse final
+    : public MemoryModelBlock<hysteresis::ExponentialMappingFamily> {
  public:
   static BlockDescription description();
   explicit MemoryExponentialInverse(const BlockArgs& args);

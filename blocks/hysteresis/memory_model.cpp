@@ -44,8 +44,8 @@ MemoryParameters read_memory_parameters(const Parameters& params, bool has_outpu
   p.v_min = range[0];
   p.v_max = range[1];
   if (!(p.v_min < p.v_max)) {
-    throw ParameterError("range", "must be [min, max] with min < max, got [" + num(p.v_min) +
-                                      ", " + num(p.v_max) + "]");
+    throw ParameterError("range", "must be [min, max] with min < max, got [" + num(p.v_min) + ", " +
+                                      num(p.v_max) + "]");
   }
   if (has_output_range) {
     const std::vector<double>& out = params.numbers("output_range");
@@ -59,8 +59,8 @@ MemoryParameters read_memory_parameters(const Parameters& params, bool has_outpu
   if (params.has("memory_units")) {
     const std::int64_t n = params.integer("memory_units");
     if (n < 1 || n > 1000000) {
-      throw ParameterError("memory_units", "must be a whole number in [1, 1000000], got " +
-                                               std::to_string(n));
+      throw ParameterError("memory_units",
+                           "must be a whole number in [1, 1000000], got " + std::to_string(n));
     }
     p.units = static_cast<int>(n);
   }
@@ -99,10 +99,9 @@ void check_increasing_polynomial(const std::string& name, const std::vector<doub
     const double v = v_min + (v_max - v_min) * k / kSamples;
     const double cur = f(v);
     if (!(cur > prev)) {
-      throw ParameterError(name,
-                           "the reference curve does not rise strictly over the range (at v = " +
-                               num(v) + ")",
-                           "reference curves must be monotonically increasing on [v_min, v_max]");
+      throw ParameterError(
+          name, "the reference curve does not rise strictly over the range (at v = " + num(v) + ")",
+          "reference curves must be monotonically increasing on [v_min, v_max]");
     }
     prev = cur;
   }

@@ -46,11 +46,11 @@ struct TurningPoint {
 /// U(·; P1, r). The coefficients c0, c1 are precomputed by the family.
 struct MemoryCurve {
   TurningPoint start{0.0, 0.0, 0, false};  ///< P1 (P2 enters only through the coefficients)
-  int direction = 1;   ///< r: +1 ascending shape, −1 descending shape
-  int target = -1;     ///< index into the memory, −1 = no target
-  double c0 = 0.0;     ///< family coefficient (linear: f_r(v1); exponential: a_r)
-  double c1 = 0.0;     ///< family coefficient (linear: scale s; exponential: k)
-  double c2 = 0.0;     ///< family coefficient (exponential: τ_r)
+  int direction = 1;                       ///< r: +1 ascending shape, −1 descending shape
+  int target = -1;                         ///< index into the memory, −1 = no target
+  double c0 = 0.0;  ///< family coefficient (linear: f_r(v1); exponential: a_r)
+  double c1 = 0.0;  ///< family coefficient (linear: scale s; exponential: k)
+  double c2 = 0.0;  ///< family coefficient (exponential: τ_r)
 };
 
 enum class Allocation { kOpen, kClosed };
@@ -284,8 +284,7 @@ class MemoryMachine {
     // the newest stored point, is not reached in the same step — REVERSAL appends c and
     // heads for S[−2]; WIPE does nothing.
     const auto n = static_cast<int>(points_.size());
-    if (state_.d_last != 0 && m != state_.d_last && n >= 1 &&
-        !(units_ && n >= *units_ + 2) &&
+    if (state_.d_last != 0 && m != state_.d_last && n >= 1 && !(units_ && n >= *units_ + 2) &&
         m * (v - points_[static_cast<std::size_t>(n - 1)].v) < 0) {
       cached_reversal_ = true;
       const TurningPoint c{state_.v_prev, state_.x_prev, -m, false};

@@ -7,8 +7,9 @@ namespace piezosim::blocks {
 BlockDescription MemoryPolynomial::description() {
   BlockDescription d;
   d.type = "hysteresis.memory_polynomial";
-  d.doc = "Memory-based hysteresis model with linear mapping of polynomial reference curves, "
-          "Eq. (2.11)–(2.24), open/closed memory allocation.";
+  d.doc =
+      "Memory-based hysteresis model with linear mapping of polynomial reference curves, "
+      "Eq. (2.11)–(2.24), open/closed memory allocation.";
   d.input("u", 1, "V", "input voltage, inside `range`")
       .output("y", 1, "m", "displacement (the unit of the reference curves, e.g. µm)")
       .param(Param::numbers("ascending", "m",
@@ -27,8 +28,7 @@ BlockDescription MemoryPolynomial::description() {
   return d;
 }
 
-MemoryPolynomial::MemoryPolynomial(const BlockArgs& args)
-    : MemoryModelBlock(args, "u", "V") {
+MemoryPolynomial::MemoryPolynomial(const BlockArgs& args) : MemoryModelBlock(args, "u", "V") {
   const Parameters& params = *args.params;
   const hysteresis::MemoryParameters p = hysteresis::read_memory_parameters(params, false);
   const std::vector<double>& asc = params.numbers("ascending");

@@ -7,8 +7,9 @@ namespace piezosim::blocks {
 BlockDescription ModifiedPrandtlIshlinskii::description() {
   BlockDescription d;
   d.type = "hysteresis.modified_pi";
-  d.doc = "Modified Prandtl–Ishlinskii operator: plays with a descending-threshold factor η_i, "
-          "Eq. (2.3)–(2.4).";
+  d.doc =
+      "Modified Prandtl–Ishlinskii operator: plays with a descending-threshold factor η_i, "
+      "Eq. (2.3)–(2.4).";
   d.input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
       .param(hysteresis::thresholds_param_spec())

@@ -8,8 +8,9 @@ namespace piezosim::blocks {
 BlockDescription ModifiedPrandtlIshlinskiiInverse::description() {
   BlockDescription d;
   d.type = "hysteresis.modified_pi_inverse";
-  d.doc = "Inverse of the modified PI operator from the direct parameters: Eq. (2.5) "
-          "(analytic) or a per-sample exact inversion.";
+  d.doc =
+      "Inverse of the modified PI operator from the direct parameters: Eq. (2.5) "
+      "(analytic) or a per-sample exact inversion.";
   d.input("y", 1, "m", "desired output of the direct operator (the weights' output unit)")
       .output("u", 1, "V", "input of the direct operator that produces y")
       .param(hysteresis::thresholds_param_spec())
@@ -65,9 +66,9 @@ ModifiedPrandtlIshlinskiiInverse::ModifiedPrandtlIshlinskiiInverse(const BlockAr
     direct_ = hysteresis::PlayBank(p.thresholds, p.eta, p.weights, p.initial_states);
   } else {
     // Eq. (2.5) as the paper states it: the inverse reuses η_i (ERRATA 3).
-    analytic_ = hysteresis::PlayBank(inverse_.thresholds, p.eta, inverse_.weights,
-                                     hysteresis::pi_inverse_initial_states(p.weights,
-                                                                           p.initial_states));
+    analytic_ =
+        hysteresis::PlayBank(inverse_.thresholds, p.eta, inverse_.weights,
+                             hysteresis::pi_inverse_initial_states(p.weights, p.initial_states));
   }
   set_needs_commit();
 }

@@ -105,11 +105,10 @@ double default_tolerance(double a_norm, double b_norm, int m, int n) {
 NnlsResult nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, double tolerance,
                 int max_iterations) {
   const int n = static_cast<int>(a.cols());
-  const double tol = tolerance > 0.0
-                         ? tolerance
-                         : default_tolerance(a.cwiseAbs().colwise().sum().maxCoeff(),
-                                             b.cwiseAbs().maxCoeff(), static_cast<int>(a.rows()),
-                                             n);
+  const double tol =
+      tolerance > 0.0 ? tolerance
+                      : default_tolerance(a.cwiseAbs().colwise().sum().maxCoeff(),
+                                          b.cwiseAbs().maxCoeff(), static_cast<int>(a.rows()), n);
   const PassiveSolver solve = [&](const std::vector<int>& p) {
     Eigen::MatrixXd ap(a.rows(), static_cast<Eigen::Index>(p.size()));
     for (std::size_t k = 0; k < p.size(); ++k) ap.col(static_cast<Eigen::Index>(k)) = a.col(p[k]);
@@ -127,10 +126,10 @@ NnlsResult nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, double toler
 NnlsResult nnls_normal(const Eigen::MatrixXd& g, const Eigen::VectorXd& h, double b_norm2,
                        double tolerance, int max_iterations) {
   const int n = static_cast<int>(g.cols());
-  const double tol =
-      tolerance > 0.0 ? tolerance
-                      : 10.0 * std::numeric_limits<double>::epsilon() *
-                            std::max(g.cwiseAbs().colwise().sum().maxCoeff(), 1e-300) * n;
+  const double tol = tolerance > 0.0
+                         ? tolerance
+                         : 10.0 * std::numeric_limits<double>::epsilon() *
+                               std::max(g.cwiseAbs().colwise().sum().maxCoeff(), 1e-300) * n;
   const PassiveSolver solve = [&](const std::vector<int>& p) {
     const auto k = static_cast<Eigen::Index>(p.size());
     Eigen::MatrixXd gp(k, k);
@@ -323,7 +322,8 @@ std::vector<double> refine_eta(const std::vector<double>& u, const Eigen::Vector
   const auto build = [&](const std::vector<double>& e) {
     for (Eigen::Index i = 0; i < n; ++i) {
       Eigen::VectorXd z(m), dz(m);
-      play_column(u, thresholds[static_cast<std::size_t>(i)], e[static_cast<std::size_t>(i)], z, dz);
+      play_column(u, thresholds[static_cast<std::size_t>(i)], e[static_cast<std::size_t>(i)], z,
+                  dz);
       a.col(i) = z;
       da.col(i) = dz;
     }
@@ -392,7 +392,8 @@ PiFit fit_pi_weights(const std::vector<double>& u, const std::vector<double>& y,
 PiFit fit_modified_pi(const std::vector<double>& u, const std::vector<double>& y,
                       const std::vector<double>& thresholds, EtaSearch mode,
                       const EtaSearchOptions& options) {
-  if (u.size() != y.size()) throw std::invalid_argument("fit_modified_pi: u and y differ in length");
+  if (u.size() != y.size())
+    throw std::invalid_argument("fit_modified_pi: u and y differ in length");
   const std::size_t n = thresholds.size();
   const Eigen::VectorXd yv = to_vector(y);
   std::vector<double> eta(n, 1.0);
@@ -407,9 +408,9 @@ PiFit fit_modified_pi(const std::vector<double>& u, const std::vector<double>& y
     for (std::size_t i = 0; i < n; ++i) all[i] = thresholds[i] == 0.0 ? 1.0 : e;
     return all;
   };
-  const double eta_common = minimise_1d(
-      [&](double e) { return residual(pi_regressors(u, thresholds, common(e))); },
-      options.eta_min, options.eta_max, options.grid_points, options.tolerance);
+  const double eta_common =
+      minimise_1d([&](double e) { return residual(pi_regressors(u, thresholds, common(e))); },
+                  options.eta_min, options.eta_max, options.grid_points, options.tolerance);
   eta = common(eta_common);
   if (mode == EtaSearch::kPerOperator) {
     a = pi_regressors(u, thresholds, eta);

@@ -55,7 +55,7 @@ struct PiFit {
   std::vector<double> eta;      ///< 1 for the classical operator
   double offset = 0.0;          ///< added constant (when fitted), any sign
   FitErrors errors;
-  double residual_norm = 0.0;   ///< ‖y − y_model‖₂
+  double residual_norm = 0.0;  ///< ‖y − y_model‖₂
 };
 
 /// Non-negative weights for given thresholds and η (all 1 = classical). `fit_offset` adds a
@@ -72,9 +72,9 @@ enum class EtaSearch {
 struct EtaSearchOptions {
   double eta_min = 0.0;
   double eta_max = 4.0;
-  int grid_points = 41;    ///< coarse grid before each golden-section refinement
-  double tolerance = 1e-9; ///< on η
-  int sweeps = 4;          ///< coordinate-descent sweeps (kPerOperator)
+  int grid_points = 41;     ///< coarse grid before each golden-section refinement
+  double tolerance = 1e-9;  ///< on η
+  int sweeps = 4;           ///< coordinate-descent sweeps (kPerOperator)
   bool fit_offset = false;
 };
 

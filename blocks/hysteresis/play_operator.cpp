@@ -36,7 +36,8 @@ std::vector<double> pi_inverse_descending_factors(const std::vector<double>& thr
   for (std::size_t i = 1; i < n; ++i) {
     const double d_i = (1.0 + eta[i]) * thresholds[i];
     double big_d = 0.0;  // the output drop of the first descent at Δx = d_i
-    for (std::size_t j = 0; j <= i; ++j) big_d += weights[j] * (d_i - (1.0 + eta[j]) * thresholds[j]);
+    for (std::size_t j = 0; j <= i; ++j)
+      big_d += weights[j] * (d_i - (1.0 + eta[j]) * thresholds[j]);
     eta_prime[i] = big_d / inv.thresholds[i] - 1.0;
   }
   return eta_prime;
@@ -69,7 +70,7 @@ double PlayBank::solve_input(double y) const {
   const std::size_t n = r_.size();
   double slope = 0.0;  // Σ w_i: the slope outside all break points
   for (std::size_t i = 0; i < n; ++i) {
-    breaks_[2 * i] = z_[i] + r_[i];               // above: the play follows x − r_i
+    breaks_[2 * i] = z_[i] + r_[i];                // above: the play follows x − r_i
     breaks_[2 * i + 1] = z_[i] - eta_[i] * r_[i];  // below: the play follows x + η_i r_i
     slope += w_[i];
   }
@@ -136,10 +137,10 @@ std::vector<double> broadcast(const Parameters& params, const std::string& name,
   const std::vector<double>& v = params.numbers(name);
   if (v.size() == 1) return std::vector<double>(n, v[0]);
   if (v.size() != n) {
-    throw ParameterError(name,
-                         "has " + std::to_string(v.size()) + " values but `thresholds` has " +
-                             std::to_string(n),
-                         "give one value per operator, or a single value for all of them");
+    throw ParameterError(
+        name,
+        "has " + std::to_string(v.size()) + " values but `thresholds` has " + std::to_string(n),
+        "give one value per operator, or a single value for all of them");
   }
   return v;
 }

@@ -57,7 +57,8 @@ class PlayBank {
   /// Output for input x with the committed states (the states are not changed).
   double output(double x) const {
     double y = 0.0;
-    for (std::size_t i = 0; i < r_.size(); ++i) y += w_[i] * modified_play(x, r_[i], eta_[i], z_[i]);
+    for (std::size_t i = 0; i < r_.size(); ++i)
+      y += w_[i] * modified_play(x, r_[i], eta_[i], z_[i]);
     return y;
   }
   /// Accepts input x into the states.

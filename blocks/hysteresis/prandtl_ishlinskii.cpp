@@ -7,8 +7,9 @@ namespace piezosim::blocks {
 BlockDescription PrandtlIshlinskii::description() {
   BlockDescription d;
   d.type = "hysteresis.prandtl_ishlinskii";
-  d.doc = "Classical Prandtl–Ishlinskii operator: weighted sum of play (backlash) operators, "
-          "Eq. (2.1)–(2.2).";
+  d.doc =
+      "Classical Prandtl–Ishlinskii operator: weighted sum of play (backlash) operators, "
+      "Eq. (2.1)–(2.2).";
   d.input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
       .param(hysteresis::thresholds_param_spec())

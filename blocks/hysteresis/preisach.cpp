@@ -10,8 +10,9 @@ namespace piezosim::blocks {
 BlockDescription Preisach::description() {
   BlockDescription d;
   d.type = "hysteresis.preisach";
-  d.doc = "Discretised Preisach operator: 0/1 relays on a threshold grid with a "
-          "lower-triangular weight matrix.";
+  d.doc =
+      "Discretised Preisach operator: 0/1 relays on a threshold grid with a "
+      "lower-triangular weight matrix.";
   d.input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ μ_ij γ_ij (in the weights' unit, e.g. µm)")
       .param(Param::numbers("thresholds", "V",
@@ -33,16 +34,16 @@ Preisach::Preisach(const BlockArgs& args) : Block(args) {
   const int n = static_cast<int>(thresholds_.size());
   for (int i = 1; i < n; ++i) {
     if (!(thresholds_[i] > thresholds_[i - 1])) {
-      throw ParameterError("thresholds", "must be strictly increasing",
-                           "element " + std::to_string(i) + " is not larger than element " +
-                               std::to_string(i - 1));
+      throw ParameterError(
+          "thresholds", "must be strictly increasing",
+          "element " + std::to_string(i) + " is not larger than element " + std::to_string(i - 1));
     }
   }
   if (mu.rows() != n || mu.cols() != n) {
-    throw ParameterError("weights",
-                         "must be " + std::to_string(n) + "×" + std::to_string(n) +
-                             " (one row and one column per threshold), got " +
-                             std::to_string(mu.rows()) + "×" + std::to_string(mu.cols()));
+    throw ParameterError("weights", "must be " + std::to_string(n) + "×" + std::to_string(n) +
+                                        " (one row and one column per threshold), got " +
+                                        std::to_string(mu.rows()) + "×" +
+                                        std::to_string(mu.cols()));
   }
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {

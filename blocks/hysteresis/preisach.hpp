@@ -32,9 +32,9 @@ class Preisach final : public Block {
   double evaluate(double u, int* counts) const;
 
   std::vector<double> thresholds_;
-  std::vector<double> prefix_;      // row i: prefix sums Σ_{j<c} μ_ij for c = 0..i+1
-  std::vector<std::size_t> row_;    // start of row i in prefix_
-  std::vector<int> counts_;         // committed staircase
+  std::vector<double> prefix_;    // row i: prefix sums Σ_{j<c} μ_ij for c = 0..i+1
+  std::vector<std::size_t> row_;  // start of row i in prefix_
+  std::vector<int> counts_;       // committed staircase
   mutable std::vector<int> scratch_;
 };
 

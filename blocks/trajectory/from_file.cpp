@@ -67,11 +67,11 @@ BlockDescription FromFileTrajectory::description() {
   d.output("y", kInferredWidth, "", "the value (width = number of value columns)")
       .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
       .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
-      .param(
-          Param::string("file", "path of the CSV file (time column first, then values); "
-                                "relative to the scenario's folder")
-              .file_path()
-              .required())
+      .param(Param::string("file",
+                           "path of the CSV file (time column first, then values); "
+                           "relative to the scenario's folder")
+                 .file_path()
+                 .required())
       .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
                  .one_of({"linear", "hold"})
                  .defaults_to(std::string("linear")));

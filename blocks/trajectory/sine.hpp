@@ -52,8 +52,8 @@ class SineTrajectory final : public TrajectorySource {
   double arg_ = 0.0;             ///< θ there, when read from the closed form
   double sin_ = 0.0;
   double cos_ = 1.0;
-  bool cos_known_ = false;       ///< cos_ is only computed once a rotation needs it
-  int rotations_ = 0;            ///< since the closed form was last read
+  bool cos_known_ = false;             ///< cos_ is only computed once a rotation needs it
+  int rotations_ = 0;                  ///< since the closed form was last read
   std::int64_t rotation_ticks_ = -1;   ///< Δ of the cached rotation (−1: none)
   std::int64_t candidate_ticks_ = -1;  ///< a Δ seen once: cached when it comes again
   double rotation_cos_ = 1.0;

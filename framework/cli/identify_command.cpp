@@ -55,7 +55,8 @@ const char* kIdentifyUsage =
     "                   0 is the paper's 'conventional' one-sided play)\n"
     "  --offset         also fit a constant output offset (the paper's 'adjustable offset')\n"
     "memory_polynomial  least-squares polynomials through the rising and the falling samples of\n"
-    "                   a major loop: the reference curves f_a, f_d of hysteresis.memory_polynomial\n"
+    "                   a major loop: the reference curves f_a, f_d of "
+    "hysteresis.memory_polynomial\n"
     "  --degree N       polynomial degree (default 3, Eq. (2.23)-(2.24))\n"
     "\n"
     "Prints the fit error (max % = 100 max|e| / max|y|, mean |e|, RMS) and a [[block]] for a\n"
@@ -158,8 +159,8 @@ std::vector<double> parse_thresholds(const std::string& text) {
                  "the play thresholds r_i are input amplitudes (V), e.g. 0,1,2,5,10");
     }
     if (i > 0 && !(r[i] > r[i - 1])) {
-      user_error("--thresholds: must be strictly increasing (" + show(r[i - 1]) + " is followed by " +
-                     show(r[i]) + ")",
+      user_error("--thresholds: must be strictly increasing (" + show(r[i - 1]) +
+                     " is followed by " + show(r[i]) + ")",
                  "sort them and remove duplicates");
     }
   }
@@ -257,8 +258,9 @@ Options parse_options(const std::vector<std::string>& args) {
     o.modified = true;  // a search implies the modified operator
   }
   if (o.eta && o.modified) {
-    user_error("--eta (fixed factors) and --modified / --eta-search (searched factors) exclude "
-               "each other");
+    user_error(
+        "--eta (fixed factors) and --modified / --eta-search (searched factors) exclude "
+        "each other");
   }
   if (o.block_name.empty()) o.block_name = pi ? "pi" : "hysteresis";
   if (!valid_block_name(o.block_name)) {
@@ -324,8 +326,7 @@ int emit(const Options& o, const std::string& summary, const std::string& toml) 
 
 std::string errors_line(const hysteresis::FitErrors& e) {
   return "# fit error: max " + show(e.max_percent) + " % of max |y| (max |e| = " + show(e.max_abs) +
-         "), mean |e| = " + show(e.mean_abs) + ", RMS = " + show(e.rms) +
-         " (output units)\n";
+         "), mean |e| = " + show(e.mean_abs) + ", RMS = " + show(e.rms) + " (output units)\n";
 }
 
 int identify_pi(const Options& o, const std::vector<double>& u, const std::vector<double>& y) {
@@ -351,7 +352,8 @@ int identify_pi(const Options& o, const std::vector<double>& u, const std::vecto
     opt.fit_offset = o.offset;
     const bool common = o.eta_search && *o.eta_search == "common";
     fit = hysteresis::fit_modified_pi(
-        u, y, r, common ? hysteresis::EtaSearch::kCommon : hysteresis::EtaSearch::kPerOperator, opt);
+        u, y, r, common ? hysteresis::EtaSearch::kCommon : hysteresis::EtaSearch::kPerOperator,
+        opt);
     kind = std::string("modified PI operator, eta searched (") +
            (common ? "common" : "per operator") + ")";
     type = "hysteresis.modified_pi";
@@ -395,13 +397,18 @@ int identify_pi(const Options& o, const std::vector<double>& u, const std::vecto
   if (type == "hysteresis.modified_pi") toml += list_line("eta", fit.eta);
   if (o.offset) {
     const std::string& n = o.block_name;
-    toml += "\n# The fitted offset is added to " + n + ".y by these two blocks; under\n"
+    toml += "\n# The fitted offset is added to " + n +
+            ".y by these two blocks; under\n"
             "# [connections] write:\n"
-            "#   " + n + "_total.u1 = \"" + n + ".y\"\n"
-            "#   " + n + "_total.u2 = \"" + n + "_offset.y\"\n"
-            "[[block]]\nname = \"" + n + "_offset\"\ntype = \"trajectory.constant\"\nvalue = " +
-            num(fit.offset) + "\n\n[[block]]\nname = \"" + n +
-            "_total\"\ntype = \"math.sum\"\nsigns = \"++\"\n";
+            "#   " +
+            n + "_total.u1 = \"" + n +
+            ".y\"\n"
+            "#   " +
+            n + "_total.u2 = \"" + n +
+            "_offset.y\"\n"
+            "[[block]]\nname = \"" +
+            n + "_offset\"\ntype = \"trajectory.constant\"\nvalue = " + num(fit.offset) +
+            "\n\n[[block]]\nname = \"" + n + "_total\"\ntype = \"math.sum\"\nsigns = \"++\"\n";
   }
   return emit(o, summary, toml);
 }
@@ -475,23 +482,22 @@ int identify_memory_polynomial(const Options& o, const std::vector<double>& u,
                "the record must be a major loop (minimum → maximum → minimum); try a lower "
                "--degree");
   }
-  const hysteresis::FitErrors err =
-      hysteresis::fit_errors(y, Eigen::Map<const Eigen::VectorXd>(model.data(),
-                                                                   static_cast<Eigen::Index>(model.size())));
+  const hysteresis::FitErrors err = hysteresis::fit_errors(
+      y, Eigen::Map<const Eigen::VectorXd>(model.data(), static_cast<Eigen::Index>(model.size())));
   std::string summary = source_line(o, u.size());
   summary += "# reference curves of degree " + std::to_string(degree) + " over [" + show(v_min) +
              ", " + show(v_max) + "] V: RMS residual ascending " + show(fit.rms_ascending) +
              ", descending " + show(fit.rms_descending) + " (output units)\n";
   summary += "# model over the record (unlimited memory): max " + show(err.max_percent) +
-             " % of max |y| (max |e| = " + show(err.max_abs) + "), mean |e| = " +
-             show(err.mean_abs) + ", RMS = " + show(err.rms) + "\n";
+             " % of max |y| (max |e| = " + show(err.max_abs) +
+             "), mean |e| = " + show(err.mean_abs) + ", RMS = " + show(err.rms) + "\n";
   if (reversals > 1) {
     summary += "# note: the input reverses " + std::to_string(reversals) +
                " times; the fit uses every rising and every falling sample as if they were "
                "on the reference curves\n";
   }
-  std::string toml = "[[block]]\nname = \"" + o.block_name +
-                     "\"\ntype = \"hysteresis.memory_polynomial\"\n";
+  std::string toml =
+      "[[block]]\nname = \"" + o.block_name + "\"\ntype = \"hysteresis.memory_polynomial\"\n";
   toml += list_line("ascending", fit.ascending);
   toml += list_line("descending", fit.descending);
   toml += list_line("range", {v_min, v_max});

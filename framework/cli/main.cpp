@@ -11,11 +11,11 @@
 
 #include <atomic>
 #include <chrono>
-#include <map>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -190,7 +190,8 @@ int command_run(const Args& a, bool validate_only) {
       sim.set_progress_callback([start = std::chrono::steady_clock::now()](double f) {
         if (std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
         const int filled = static_cast<int>(f * 30);
-        std::fprintf(stderr, "\r  [%s%s] %3.0f%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+        std::fprintf(stderr, "\r  [%s%s] %3.0f%%",
+                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
                      std::string(static_cast<std::size_t>(30 - filled), ' ').c_str(), 100 * f);
       });
     }
@@ -229,8 +230,8 @@ int command_describe(const Args& a) {
   const auto* e = BlockRegistry::instance().find(a.type);
   if (e == nullptr) {
     const std::string near = BlockRegistry::instance().nearest(a.type);
-    std::cerr << "piezosim: error: unknown block type '" << a.type << "'\n  hint: "
-              << (near.empty() ? std::string() : "did you mean '" + near + "'? ")
+    std::cerr << "piezosim: error: unknown block type '" << a.type
+              << "'\n  hint: " << (near.empty() ? std::string() : "did you mean '" + near + "'? ")
               << "`piezosim blocks` lists every type\n";
     return kExitUser;
   }

@@ -106,8 +106,8 @@ class MpiModule {
       why_ = "cannot load libpiezosim-mpi.so:" + tried;
       return;
     }
-    const auto version = reinterpret_cast<PzMpiModuleVersionFn>(
-        ::dlsym(handle_, "piezosim_mpi_module_version"));
+    const auto version =
+        reinterpret_cast<PzMpiModuleVersionFn>(::dlsym(handle_, "piezosim_mpi_module_version"));
     library_ = reinterpret_cast<PzMpiLibraryFn>(::dlsym(handle_, "piezosim_mpi_library"));
     open_ = reinterpret_cast<PzMpiOpenFn>(::dlsym(handle_, "piezosim_mpi_open"));
     if (version == nullptr || library_ == nullptr || open_ == nullptr) {
@@ -275,8 +275,9 @@ void print_summary(const SweepPlan& plan, const SweepOutcome& out) {
   if (plan.spec.mode == SweepSpec::Mode::kMonteCarlo) {
     std::printf(", seed %llu", static_cast<unsigned long long>(plan.spec.seed));
   }
-  std::printf("\n  status      %zu completed, %zu failed, %zu invalid", out.count(RunStatus::kCompleted),
-              out.count(RunStatus::kFailed), out.count(RunStatus::kInvalid));
+  std::printf("\n  status      %zu completed, %zu failed, %zu invalid",
+              out.count(RunStatus::kCompleted), out.count(RunStatus::kFailed),
+              out.count(RunStatus::kInvalid));
   const std::size_t stopped = out.count(RunStatus::kInterrupted) + out.count(RunStatus::kNotRun);
   if (stopped > 0) std::printf(", %zu interrupted or not run", stopped);
   std::printf("\n  workers     %d thread%s", out.threads, out.threads == 1 ? "" : "s");
@@ -305,8 +306,8 @@ void report_failures(const SweepPlan& plan, const SweepOutcome& out) {
   }
   if (failures > 10) std::cerr << "piezosim: … and " << failures - 10 << " more\n";
   if (failures > 0) {
-    std::cerr << "  the other runs are complete; " << out.csv << " and /summary in "
-              << out.output << " give every run's status\n";
+    std::cerr << "  the other runs are complete; " << out.csv << " and /summary in " << out.output
+              << " give every run's status\n";
   }
 }
 
@@ -318,7 +319,8 @@ int command_sweep(const std::vector<std::string>& args) {
   const auto mpi_unavailable = [&](const std::string& why) {
     if (launcher_world_rank() == 0) {
       std::cerr << "piezosim: error: under mpirun, every one of the " << world
-                << " processes would run the whole sweep: " << why << "\n"
+                << " processes would run the whole sweep: " << why
+                << "\n"
                    "  hint: install OpenMPI (apt-get install libopenmpi-dev openmpi-bin), then "
                    "reconfigure and rebuild (cmake --preset release && cmake --build --preset "
                    "release); `piezosim sweep --help` then says \"MPI: yes\". Without mpirun, "
@@ -356,7 +358,9 @@ int command_sweep(const std::vector<std::string>& args) {
   // Every rank parses the scenario (the same way, so a user error stops them all); rank 0 speaks.
   const bool speaker = rank == 0;
   if (a.file.empty()) {
-    if (speaker) std::cerr << "piezosim: error: sweep needs a scenario FILE\n  hint: run `piezosim sweep --help`\n";
+    if (speaker)
+      std::cerr
+          << "piezosim: error: sweep needs a scenario FILE\n  hint: run `piezosim sweep --help`\n";
     return kExitUser;
   }
   try {

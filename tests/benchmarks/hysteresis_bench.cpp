@@ -114,14 +114,14 @@ std::vector<Model> models() {
   std::vector<Model> out;
   {
     Model m{"modified_pi (26 operators, Table 2.1)", "hysteresis.modified_pi", {}, 0.0, 60.0};
-    m.params.set("thresholds", std::vector<double>{0,  1,  2,  3,  4,  5,  6,  7,  8,
-                                                   9,  10, 12, 14, 16, 18, 20, 22, 24,
-                                                   26, 28, 30, 35, 40, 45, 50, 55});
-    m.params.set("weights", std::vector<double>{0.0824, 0.0178, 0.0071, 0.0048, 0.0041, 0.0025,
-                                                0.0012, 0.0022, 0.0010, 0.0007, 0.0011, 0.0003,
-                                                0.0033, 0.0018, 0.0011, 0.0009, 0.0031, 0.0023,
-                                                0.0038, 0.0012, 0.0043, 0.0101, 0.0009, 0.0006,
-                                                0.0004, 0.0079});
+    m.params.set("thresholds",
+                 std::vector<double>{0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 12, 14,
+                                     16, 18, 20, 22, 24, 26, 28, 30, 35, 40, 45, 50, 55});
+    m.params.set(
+        "weights",
+        std::vector<double>{0.0824, 0.0178, 0.0071, 0.0048, 0.0041, 0.0025, 0.0012, 0.0022, 0.0010,
+                            0.0007, 0.0011, 0.0003, 0.0033, 0.0018, 0.0011, 0.0009, 0.0031, 0.0023,
+                            0.0038, 0.0012, 0.0043, 0.0101, 0.0009, 0.0006, 0.0004, 0.0079});
     m.params.set("eta", std::vector<double>{0.35, 1.04, 1.74, 1.87, 3.13, 0.97, 2.27, 0.69, 0.75,
                                             0.51, 0.54, 0.31, 0.49, 0.26, 0.18, 0.19, 0.17, 0.15,
                                             0.15, 0.07, 0.29, 0.16, 0.35, 0.35, 0.35, 0.35});
@@ -129,7 +129,10 @@ std::vector<Model> models() {
   }
   for (const std::int64_t units : {5, 50}) {
     Model m{"memory_exponential (" + std::to_string(units) + " units, closed)",
-            "hysteresis.memory_exponential", {}, 0.0, 100.0};
+            "hysteresis.memory_exponential",
+            {},
+            0.0,
+            100.0};
     m.params.set("a_ascending", 0.37);
     m.params.set("tau_ascending", -0.019);
     m.params.set("a_descending", 0.58);
@@ -147,7 +150,8 @@ std::vector<Model> models() {
     for (int i = 0; i < n; ++i) thresholds[static_cast<std::size_t>(i)] = 1.2 * (i + 0.5);
     Eigen::MatrixXd w = Eigen::MatrixXd::Zero(n, n);
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j <= i; ++j) w(i, j) = 0.01 / (1.0 + 0.2 * (i - j));  // weights fall off the diagonal
+      for (int j = 0; j <= i; ++j)
+        w(i, j) = 0.01 / (1.0 + 0.2 * (i - j));  // weights fall off the diagonal
     }
     m.params.set("thresholds", thresholds);
     m.params.set("weights", w);

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
               engine_steps);
   std::printf("  (b) hand-written ERKStep loop, memory log: %8.2f ms\n", 1e3 * b);
   std::printf("ratio = %.3f\n", a / b);
-  std::printf("check: final stage position %.12e m (engine) vs %.12e m (hand loop)\n",
-              engine_last, hand_last);
+  std::printf("check: final stage position %.12e m (engine) vs %.12e m (hand loop)\n", engine_last,
+              hand_last);
   return 0;
 }

@@ -26,13 +26,13 @@ inline double median(std::vector<double> v) {
 /// The W1 scenario with `solver` as the body of [solver]; `blocks` are appended to the blocks,
 /// `connections` to [connections], `rest` after [log].
 inline std::string w1_scenario(const std::string& solver, const std::string& blocks = "",
-                               const std::string& connections = "",
-                               const std::string& rest = "") {
+                               const std::string& connections = "", const std::string& rest = "") {
   return R"(
 [simulation]
 t_end = 1.0
 [solver]
-)" + solver + R"(
+)" + solver +
+         R"(
 [[block]]
 name = "ref"
 type = "trajectory.sine"
@@ -55,14 +55,16 @@ gain = 1e-6
 name = "e"
 type = "math.sum"
 signs = "+-"
-)" + blocks + R"(
+)" + blocks +
+         R"(
 [connections]
 pid.r = "ref.y"
 pid.y = "stage.y"
 stage.u = "pid.u"
 e.u1 = "ref.y"
 e.u2 = "stage.y"
-)" + connections + R"(
+)" + connections +
+         R"(
 [log]
 signals = ["stage.y", "pid.u", "e.y"]
 period = 50e-6

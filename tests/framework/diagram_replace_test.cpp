@@ -19,8 +19,9 @@ using namespace piezosim::testing;
 
 std::string quickstart() {
   std::string text = read_text(source_path("scenarios/quickstart.toml"));
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"t_end = 0.2 ", "t_end = 0.02"},
-                                 {"t_from = 0.1 ", "t_from = 0.01"}}) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"t_end = 0.2 ", "t_end = 0.02"},
+        {"t_from = 0.1 ", "t_from = 0.01"}}) {
     const auto pos = text.find(from);
     REQUIRE(pos != std::string::npos);
     text.replace(pos, from.size(), to);

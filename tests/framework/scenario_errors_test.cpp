@@ -45,7 +45,6 @@ stage.u = "pid.u"
 signals = ["stage.y"]
 )";
 
-
 /// Builds `text` (parse + diagram + simulator) and checks it fails with `message` at `line`.
 void scenario_should_fail(const std::string& text, const std::string& message, int line) {
   try {
@@ -86,8 +85,7 @@ TEST_CASE("user errors: unknown block type suggests the nearest") {
 
 TEST_CASE("user errors: unknown, missing and ill-typed parameters") {
   scenario_should_fail(replace(kValid, "kp = 1.0", "kpp = 1.0"), "did you mean 'kp'", 17);
-  scenario_should_fail(replace(kValid, "wn = 2700.0\n", ""), "missing required parameter 'wn'",
-                       19);
+  scenario_should_fail(replace(kValid, "wn = 2700.0\n", ""), "missing required parameter 'wn'", 19);
   scenario_should_fail(replace(kValid, "kp = 1.0", "kp = \"1.0\""), "must be a number", 17);
   scenario_should_fail(replace(kValid, "wn = 2700.0", "wn = [2700.0]"), "must be a number", 22);
 }
@@ -100,7 +98,8 @@ TEST_CASE("an infinity equal to a parameter's unlimited default is accepted") {
   Simulator sim(*d, sc);
   CHECK(sim.run(nullptr).status == RunResult::Status::kCompleted);
   // The other infinity is still refused, naming the one that is allowed.
-  scenario_should_fail(replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = -inf"), "or inf (no limit", 18);
+  scenario_should_fail(replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = -inf"), "or inf (no limit",
+                       18);
   scenario_should_fail(replace(kValid, "kp = 1.0", "kp = 1.0\nu_max = nan"), "finite", 18);
 }
 
@@ -133,8 +132,9 @@ TEST_CASE("user errors: unknown block or port in connections and [log]") {
 }
 
 TEST_CASE("user errors: input driven twice, input unconnected") {
-  scenario_should_fail(replace(kValid, "pid.r = \"ref.y\"", "pid.r = \"ref.y\"\n\"pid.r\" = \"ref.y\""),
-                       "driven twice", 27);
+  scenario_should_fail(
+      replace(kValid, "pid.r = \"ref.y\"", "pid.r = \"ref.y\"\n\"pid.r\" = \"ref.y\""),
+      "driven twice", 27);
   scenario_should_fail(replace(kValid, "pid.r = \"ref.y\"\n", ""), "input 'pid.r' is not connected",
                        13);
 }
@@ -155,8 +155,8 @@ two.u2 = "ref.y")");
 TEST_CASE("user errors: unknown solver method and solver keys") {
   scenario_should_fail(replace(kValid, "method = \"erk\"", "method = \"rk45\""),
                        "unknown solver method 'rk45'", 5);
-  scenario_should_fail(replace(kValid, "method = \"erk\"", "method = \"rk4\""),
-                       "needs 'max_step'", 4);
+  scenario_should_fail(replace(kValid, "method = \"erk\"", "method = \"rk4\""), "needs 'max_step'",
+                       4);
   scenario_should_fail(replace(kValid, "method = \"erk\"", "methd = \"erk\""),
                        "did you mean 'method'", 5);
 }

@@ -37,9 +37,8 @@ class TempDir {
  public:
   TempDir() {
     static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("piezosim_hdf5_log_test_" + std::to_string(::getpid()) + "_" +
-             std::to_string(counter++));
+    path_ = fs::temp_directory_path() / ("piezosim_hdf5_log_test_" + std::to_string(::getpid()) +
+                                         "_" + std::to_string(counter++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -84,8 +83,7 @@ std::vector<double> read_doubles(hid_t dataset) {
   for (hsize_t d : dims_of(dataset)) n *= d;
   std::vector<double> values(n);
   if (n > 0) {
-    REQUIRE(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >=
-            0);
+    REQUIRE(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0);
   }
   return values;
 }
@@ -113,10 +111,9 @@ std::string read_string(hid_t object, bool is_attribute) {
   }
   const std::size_t size = H5Tget_size(type.get());
   std::string buffer(size, '\0');
-  const herr_t status = is_attribute
-                            ? H5Aread(object, type.get(), buffer.data())
-                            : H5Dread(object, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                      buffer.data());
+  const herr_t status =
+      is_attribute ? H5Aread(object, type.get(), buffer.data())
+                   : H5Dread(object, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
   REQUIRE(status >= 0);
   return buffer.substr(0, buffer.find('\0'));
 }
@@ -158,7 +155,9 @@ std::string dimension_label(hid_t dataset, unsigned dim) {
 }
 
 // Deterministic test data: every value identifies its signal, row and component.
-double time_value(int axis, std::size_t row) { return (axis + 1) * 1e-3 * static_cast<double>(row); }
+double time_value(int axis, std::size_t row) {
+  return (axis + 1) * 1e-3 * static_cast<double>(row);
+}
 double signal_value(int signal, std::size_t row, int component) {
   return signal * 1e6 + static_cast<double>(row) + 0.25 * component;
 }
@@ -643,9 +642,8 @@ TEST_CASE("Hdf5Log: misuse is reported as Error") {
   const double row[2] = {1, 2};
   log.append_row(s, row);
   CHECK_NOTHROW(log.flush());
-  CHECK_THROWS_AS(
-      log.close({}, {{"m", "e", 1, "J"}, {"m", "e", 2, "J"}}),  // duplicate metric
-      piezosim::Error);
+  CHECK_THROWS_AS(log.close({}, {{"m", "e", 1, "J"}, {"m", "e", 2, "J"}}),  // duplicate metric
+                  piezosim::Error);
 }
 
 TEST_CASE("Hdf5Log: the same data gives the same file bytes") {
@@ -683,7 +681,9 @@ TEST_CASE("Hdf5Log: h5py sees the time axis as dims[0][0] (skipped without h5py)
   write_standard_file(path);
   const std::string script =
       "import h5py, numpy\n"
-      "f = h5py.File('" + path + "', 'r')\n"
+      "f = h5py.File('" +
+      path +
+      "', 'r')\n"
       "ds = f['signals/beam/modal_state']\n"
       "t = ds.dims[0][0]\n"
       "assert t.name == '/time/fast', t.name\n"

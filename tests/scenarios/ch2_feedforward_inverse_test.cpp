@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -44,7 +44,8 @@ std::pair<double, double> line_fit(const std::vector<double>& x, const std::vect
 
 }  // namespace
 
-TEST_CASE("scenario ch2_feedforward_inverse: error falls with memory units, one unit loses to a line") {
+TEST_CASE(
+    "scenario ch2_feedforward_inverse: error falls with memory units, one unit loses to a line") {
   const ScenarioRun run("ch2_feedforward_inverse");
 
   SUBCASE("xa, the +-1 um/s profile: needs four units") {

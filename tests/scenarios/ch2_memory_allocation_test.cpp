@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -59,7 +59,8 @@ TEST_CASE("scenario ch2_memory_allocation: closed beats open when large excursio
     double on_lower = 0.0, on_upper = 0.0;
     for (std::size_t k = 0; k < t.size(); ++k) {
       if (t[k] <= 9.0) on_lower = std::max(on_lower, std::abs(full[k] - paper_lower(u[k])));
-      if (t[k] >= 41.2 && t[k] <= 49.1) on_upper = std::max(on_upper, std::abs(full[k] - paper_upper(u[k])));
+      if (t[k] >= 41.2 && t[k] <= 49.1)
+        on_upper = std::max(on_upper, std::abs(full[k] - paper_upper(u[k])));
     }
     CHECK(on_lower < 1e-9);
     CHECK(on_upper < 1e-9);

@@ -3,14 +3,14 @@
 // the unlimited model plus a weak creep (its error floor, 0.01 µm).
 #include <doctest/doctest.h>
 
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
 
 namespace {
-constexpr double kPass1 = 23.0;  // s: the input reaches 70 V again (first dominant extremum)
-constexpr double kPass2 = 29.0;  // s: the input reaches 30 V again (second)
+constexpr double kPass1 = 23.0;    // s: the input reaches 70 V again (first dominant extremum)
+constexpr double kPass2 = 29.0;    // s: the input reaches 30 V again (second)
 constexpr double kFloor = 0.0101;  // µm: the creep term, c·τ·rate = 0.001 · 1 · 10
 }  // namespace
 
@@ -30,7 +30,7 @@ TEST_CASE("scenario ch2_memory_units: error near zero until the lost extremum, t
   SUBCASE("the creep floor is the only error of a model with enough memory") {
     CHECK(max_diff(t, stage, full) < kFloor);
     CHECK(max_diff(t, stage, full) > 0.009);  // the stage is richer than the model
-    CHECK(max_diff(t, m3, full) < 1e-12);      // three units: the unlimited model exactly
+    CHECK(max_diff(t, m3, full) < 1e-12);     // three units: the unlimited model exactly
     CHECK(run.metric("e3", "max_abs_error") < kFloor);
   }
 

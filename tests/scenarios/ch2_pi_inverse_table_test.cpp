@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -42,7 +42,8 @@ constexpr std::array<double, 26> kRPrinted = {
 
 /// Eq. (2.5) written out here, independently of the block: w'_0 = 1/w_0,
 /// w'_i = −w_i / (W_i W_{i−1}), r'_i = Σ_{j≤i} w_j (r_i − r_j).
-void eq_2_5(const std::array<double, 26>& w, std::array<double, 26>& wp, std::array<double, 26>& rp) {
+void eq_2_5(const std::array<double, 26>& w, std::array<double, 26>& wp,
+            std::array<double, 26>& rp) {
   double partial = 0.0;
   for (std::size_t i = 0; i < 26; ++i) {
     const double prev = partial;
@@ -61,8 +62,10 @@ TEST_CASE("scenario ch2_pi_inverse_table: Eq. (2.5) parameters, Table 2.2, the t
   SUBCASE("w'_i and r'_i match Eq. (2.5) applied to Table 2.1 (1e-6)") {
     for (std::size_t i = 0; i < 26; ++i) {
       CAPTURE(i);
-      CHECK(std::abs(run.metric("inv_analytic", "w_prime_" + std::to_string(i)) - kWPrime[i]) < 1e-6);
-      CHECK(std::abs(run.metric("inv_analytic", "r_prime_" + std::to_string(i)) - kRPrime[i]) < 1e-6);
+      CHECK(std::abs(run.metric("inv_analytic", "w_prime_" + std::to_string(i)) - kWPrime[i]) <
+            1e-6);
+      CHECK(std::abs(run.metric("inv_analytic", "r_prime_" + std::to_string(i)) - kRPrime[i]) <
+            1e-6);
     }
     CHECK(run.metric("inv_analytic", "w_prime_0") == doctest::Approx(1.0 / 0.0824).epsilon(1e-12));
   }
@@ -109,8 +112,8 @@ TEST_CASE("scenario ch2_pi_inverse_table: Eq. (2.5) parameters, Table 2.2, the t
     for (std::size_t i = 0; i < 6; ++i) {
       CAPTURE(i);
       CHECK(u[10 * (i + 1)] == doctest::Approx(10.0 * static_cast<double>(i + 1)));
-      CHECK(std::abs(y[10 * (i + 1)] - rising[i]) < 5e-5);         // 10, 20, … 60 V rising
-      CHECK(std::abs(y[60 + 10 * (i + 1)] - falling[i]) < 5e-6);   // 50, 40, … 0 V falling
+      CHECK(std::abs(y[10 * (i + 1)] - rising[i]) < 5e-5);        // 10, 20, … 60 V rising
+      CHECK(std::abs(y[60 + 10 * (i + 1)] - falling[i]) < 5e-6);  // 50, 40, … 0 V falling
     }
     CHECK(std::abs((y[90] - y[30]) - 1.1984) < 5e-5);  // loop width at 30 V
     CHECK(std::abs((y[60] - y[59]) - 0.1669) < 1e-9);  // Σ w_i: every play moves above 55 V

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -38,8 +38,8 @@ TEST_CASE("scenario ch2_pi_modified_vs_classical: the modified operator fits bet
 
   // With the paper's adjustable offset, as the scenario's pasted models.
   const PrintedFit classical = identify(run, "--offset");
-  const PrintedFit modified = identify(run, "--offset --modified");       // η per operator
-  const PrintedFit conventional = identify(run, "--offset --eta 0");      // the paper's η = 0
+  const PrintedFit modified = identify(run, "--offset --modified");   // η per operator
+  const PrintedFit conventional = identify(run, "--offset --eta 0");  // the paper's η = 0
   CAPTURE(classical.max_percent);
   CAPTURE(modified.max_percent);
   CAPTURE(conventional.max_percent);
@@ -75,9 +75,10 @@ TEST_CASE("scenario ch2_pi_modified_vs_classical: the modified operator fits bet
   {
     // Same record, same parameters (printed to 12 digits): the run's tracking errors are the
     // printed fit errors.
-    for (const auto& [block, fit] : {std::pair<std::string, PrintedFit>{"err_classical", classical},
-                                     std::pair<std::string, PrintedFit>{"err_modified", modified},
-                                     std::pair<std::string, PrintedFit>{"err_conventional", conventional}}) {
+    for (const auto& [block, fit] :
+         {std::pair<std::string, PrintedFit>{"err_classical", classical},
+          std::pair<std::string, PrintedFit>{"err_modified", modified},
+          std::pair<std::string, PrintedFit>{"err_conventional", conventional}}) {
       CAPTURE(block);
       CHECK(run.metric(block, "rms_error") == doctest::Approx(fit.rms).epsilon(1e-5));
       CHECK(run.metric(block, "max_abs_error") == doctest::Approx(fit.max_abs).epsilon(1e-5));

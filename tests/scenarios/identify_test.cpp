@@ -11,7 +11,7 @@
 
 #include "framework/error.hpp"
 #include "output/hdf5_reader.hpp"
-#include "scenarios/scenario_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -46,11 +46,12 @@ std::string record_scenario(const std::string& blocks, const std::string& connec
                             double t_end = 10.0) {
   return "[simulation]\nt_end = " + std::to_string(t_end) +
          "\n\n"
-         "[[block]]\nname = \"slow\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 40.0\nrate = 8.0\n\n"
-         "[[block]]\nname = \"fast\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 20.0\nrate = 20.0\n\n"
+         "[[block]]\nname = \"slow\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 40.0\nrate "
+         "= 8.0\n\n"
+         "[[block]]\nname = \"fast\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 20.0\nrate "
+         "= 20.0\n\n"
          "[[block]]\nname = \"u\"\ntype = \"math.sum\"\nsigns = \"++\"\n\n" +
-         blocks +
-         "\n[connections]\nu.u1 = \"slow.y\"\nu.u2 = \"fast.y\"\n" + connections +
+         blocks + "\n[connections]\nu.u1 = \"slow.y\"\nu.u2 = \"fast.y\"\n" + connections +
          "\n[log]\nperiod = 0.01\nsignals = [" + signals + "]\n";
 }
 
@@ -105,12 +106,12 @@ TEST_CASE("identify pi: the classical weights from their own record, and the pri
   const std::string h5 = run_scenario(
       dir, "classical",
       record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-                      "thresholds = " + std::string(kThresholdsToml) + "\nweights = " +
-                          toml_list(kW) + "\n",
+                      "thresholds = " +
+                          std::string(kThresholdsToml) + "\nweights = " + toml_list(kW) + "\n",
                       "stage.u = \"u.y\"\n"));
-  const std::string out = stdout_of("identify pi " + h5 +
-                                    " --input /signals/u/y --output /signals/stage/y --thresholds " +
-                                    kThresholds + " --block-name model");
+  const std::string out = stdout_of(
+      "identify pi " + h5 + " --input /signals/u/y --output /signals/stage/y --thresholds " +
+      kThresholds + " --block-name model");
   const PrintedFit fit = parse_fit_line(out);
   REQUIRE(fit.ok);
   CHECK(fit.max_percent < 1e-8);
@@ -127,11 +128,12 @@ TEST_CASE("identify pi: the classical weights from their own record, and the pri
   // Paste the printed text into a scenario next to the stage: the model reproduces it.
   const std::string h5b = run_scenario(
       dir, "pasted",
-      record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-                      "thresholds = " + std::string(kThresholdsToml) + "\nweights = " +
-                          toml_list(kW) + "\n\n" + out +
-                          "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\n",
-                      "stage.u = \"u.y\"\nmodel.u = \"u.y\"\nerr.r = \"stage.y\"\nerr.y = \"model.y\"\n"));
+      record_scenario(
+          "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
+          "thresholds = " +
+              std::string(kThresholdsToml) + "\nweights = " + toml_list(kW) + "\n\n" + out +
+              "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\n",
+          "stage.u = \"u.y\"\nmodel.u = \"u.y\"\nerr.r = \"stage.y\"\nerr.y = \"model.y\"\n"));
   const Dataset2 e = read_dataset(h5b, "/metrics/err/max_abs_error");
   REQUIRE(e.ok);
   CHECK(e.data[0] < 1e-9);
@@ -142,17 +144,18 @@ TEST_CASE("identify pi --eta: the modified operator of Table 2.1 with its eta fi
   const std::string h5 = run_scenario(
       dir, "modified",
       record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.modified_pi\"\n"
-                      "thresholds = " + std::string(kThresholdsToml) + "\nweights = " +
-                          toml_list(kW) + "\neta = " + toml_list(kEta) + "\n",
+                      "thresholds = " +
+                          std::string(kThresholdsToml) + "\nweights = " + toml_list(kW) +
+                          "\neta = " + toml_list(kEta) + "\n",
                       "stage.u = \"u.y\"\n"));
   std::string eta;
   for (std::size_t i = 0; i < kEta.size(); ++i) {
     if (i > 0) eta += ',';
     eta += std::to_string(kEta[i]);
   }
-  const std::string out = stdout_of("identify pi " + h5 +
-                                    " --input /signals/u/y --output /signals/stage/y --thresholds " +
-                                    kThresholds + " --eta " + eta);
+  const std::string out = stdout_of(
+      "identify pi " + h5 + " --input /signals/u/y --output /signals/stage/y --thresholds " +
+      kThresholds + " --eta " + eta);
   const toml::table block = first_block(out);
   CHECK(block["type"].value<std::string>() == "hysteresis.modified_pi");
   const std::vector<double> w = numbers(block, "weights");
@@ -173,8 +176,8 @@ TEST_CASE("identify pi --modified --eta-search common: eta recovered by the oute
   const std::string h5 = run_scenario(
       dir, "common",
       record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.modified_pi\"\n"
-                      "thresholds = " + toml_list(r) + "\nweights = " + toml_list(w) +
-                          "\neta = [0.6]\n",
+                      "thresholds = " +
+                          toml_list(r) + "\nweights = " + toml_list(w) + "\neta = [0.6]\n",
                       "stage.u = \"u.y\"\n"));
   const std::string out = stdout_of("identify pi " + h5 +
                                     " --input /signals/u/y --output /signals/stage/y "
@@ -194,15 +197,17 @@ TEST_CASE("identify pi --offset -o FILE: the offset blocks, written to a file, r
   TempDir dir;
   const std::string h5 = run_scenario(
       dir, "offset",
-      record_scenario("[[block]]\nname = \"pi\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-                      "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n"
-                      "[[block]]\nname = \"bias\"\ntype = \"trajectory.constant\"\nvalue = -0.75\n\n"
-                      "[[block]]\nname = \"stage\"\ntype = \"math.sum\"\nsigns = \"++\"\n",
-                      "pi.u = \"u.y\"\nstage.u1 = \"pi.y\"\nstage.u2 = \"bias.y\"\n"));
+      record_scenario(
+          "[[block]]\nname = \"pi\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
+          "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n"
+          "[[block]]\nname = \"bias\"\ntype = \"trajectory.constant\"\nvalue = -0.75\n\n"
+          "[[block]]\nname = \"stage\"\ntype = \"math.sum\"\nsigns = \"++\"\n",
+          "pi.u = \"u.y\"\nstage.u1 = \"pi.y\"\nstage.u2 = \"bias.y\"\n"));
   const std::string toml_file = dir.file("fit.toml");
   const CliResult r = run_cli("identify pi " + h5 +
                               " --input /signals/u/y --output /signals/stage/y --thresholds 0,3,10 "
-                              "--offset --block-name fit -o " + toml_file);
+                              "--offset --block-name fit -o " +
+                              toml_file);
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK(r.output.find("# wrote " + toml_file) != std::string::npos);
@@ -213,15 +218,17 @@ TEST_CASE("identify pi --offset -o FILE: the offset blocks, written to a file, r
   const toml::array& blocks = *t["block"].as_array();
   REQUIRE(blocks.size() == 3);
   CHECK(blocks[1].as_table()->at("name").value<std::string>() == "fit_offset");
-  CHECK(blocks[1].as_table()->at("value").value<double>().value() == doctest::Approx(-0.75).epsilon(1e-9));
+  CHECK(blocks[1].as_table()->at("value").value<double>().value() ==
+        doctest::Approx(-0.75).epsilon(1e-9));
   // The three blocks with the connections the comment gives reproduce the stage.
   const std::string h5b = run_scenario(
       dir, "offset_pasted",
-      record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-                      "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n" + text +
-                          "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\n",
-                      "stage.u = \"u.y\"\nfit.u = \"u.y\"\nfit_total.u1 = \"fit.y\"\n"
-                      "fit_total.u2 = \"fit_offset.y\"\nerr.r = \"stage.y\"\nerr.y = \"fit_total.y\"\n"));
+      record_scenario(
+          "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
+          "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n" +
+              text + "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\n",
+          "stage.u = \"u.y\"\nfit.u = \"u.y\"\nfit_total.u1 = \"fit.y\"\n"
+          "fit_total.u2 = \"fit_offset.y\"\nerr.r = \"stage.y\"\nerr.y = \"fit_total.y\"\n"));
   const Dataset2 e = read_dataset(h5b, "/metrics/err/max_abs_error");
   REQUIRE(e.ok);
   CHECK(std::abs(e.data[0] - 0.75) < 1e-9);  // the model has the offset, this stage not
@@ -232,11 +239,13 @@ TEST_CASE("identify memory_polynomial: the cubic reference curves from a major l
   const std::string h5 = run_scenario(
       dir, "loop",
       "[simulation]\nt_end = 20.0\n\n"
-      "[[block]]\nname = \"u\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 100.0\nrate = 10.0\n\n"
+      "[[block]]\nname = \"u\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 100.0\nrate = "
+      "10.0\n\n"
       "[[block]]\nname = \"stage\"\ntype = \"hysteresis.memory_polynomial\"\n"
       "ascending = [0.0, 0.10, 6.0e-4, -2.0e-6]\ndescending = [0.0, 0.18, -2.0e-4, -2.0e-6]\n"
       "range = [0.0, 100.0]\n\n"
-      "[connections]\nstage.u = \"u.y\"\n\n[log]\nperiod = 0.1\nsignals = [\"u.y\", \"stage.y\"]\n");
+      "[connections]\nstage.u = \"u.y\"\n\n[log]\nperiod = 0.1\nsignals = [\"u.y\", "
+      "\"stage.y\"]\n");
   const std::string out = stdout_of("identify memory_polynomial " + h5 +
                                     " --input /signals/u/y --output /signals/stage/y");
   CAPTURE(out);
@@ -264,12 +273,13 @@ TEST_CASE("identify: user errors exit 2 and say what to fix") {
   TempDir dir;
   const std::string h5 = run_scenario(
       dir, "rec",
-      record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-                      "thresholds = [0.0, 5.0]\nweights = [0.1, 0.05]\n\n"
-                      "[[block]]\nname = \"both\"\ntype = \"math.mux\"\n\n"
-                      "[[block]]\nname = \"adc\"\ntype = \"daq.sample_hold\"\nperiod = 0.1\n",
-                      "stage.u = \"u.y\"\nboth.u1 = \"u.y\"\nboth.u2 = \"stage.y\"\nadc.u = \"u.y\"\n",
-                      "\"u.y\", \"stage.y\", \"both.y\""));
+      record_scenario(
+          "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
+          "thresholds = [0.0, 5.0]\nweights = [0.1, 0.05]\n\n"
+          "[[block]]\nname = \"both\"\ntype = \"math.mux\"\n\n"
+          "[[block]]\nname = \"adc\"\ntype = \"daq.sample_hold\"\nperiod = 0.1\n",
+          "stage.u = \"u.y\"\nboth.u1 = \"u.y\"\nboth.u2 = \"stage.y\"\nadc.u = \"u.y\"\n",
+          "\"u.y\", \"stage.y\", \"both.y\""));
   const std::string io = " --input /signals/u/y --output /signals/stage/y";
   const auto expect = [](const std::string& args, const std::string& message) {
     const CliResult r = run_cli("identify " + args);
@@ -329,7 +339,8 @@ TEST_CASE("identify: user errors exit 2 and say what to fix") {
       "[[block]]\nname = \"stage\"\ntype = \"math.gain\"\ngain = 2.0\n\n"
       "[connections]\nstage.u = \"u.y\"\n\n[log]\nperiod = 0.01\n");
   expect("memory_polynomial " + h5s + io, "has 5 rising and 0 falling samples");
-  expect("pi " + h5s + io + " --thresholds " + std::string(kThresholds), "too few for 26 operators");
+  expect("pi " + h5s + io + " --thresholds " + std::string(kThresholds),
+         "too few for 26 operators");
   // Help is not an error.
   const CliResult help = run_cli("identify --help");
   CHECK(help.status == 0);
@@ -350,13 +361,14 @@ TEST_CASE("Hdf5Reader: lists and reads datasets, errors name the file and the da
   CHECK(signals == std::vector<std::string>{"/signals/both/y", "/signals/stage/y", "/signals/u/y"});
   CHECK(reader.datasets("/nowhere").empty());
   CHECK(reader.has_dataset("/signals/u/y"));
-  CHECK_FALSE(reader.has_dataset("/signals/u"));      // a group
-  CHECK_FALSE(reader.has_dataset("/signals/x/y"));    // a missing intermediate group
+  CHECK_FALSE(reader.has_dataset("/signals/u"));    // a group
+  CHECK_FALSE(reader.has_dataset("/signals/x/y"));  // a missing intermediate group
   CHECK_FALSE(reader.has_dataset("relative/path"));
   const piezosim::Hdf5Matrix both = reader.read("/signals/both/y");
   CHECK(both.rows == 101);
   CHECK(both.cols == 2);
-  for (std::size_t r = 0; r < both.rows; ++r) CHECK(both.at(r, 1) == doctest::Approx(2.0 * both.at(r, 0)));
+  for (std::size_t r = 0; r < both.rows; ++r)
+    CHECK(both.at(r, 1) == doctest::Approx(2.0 * both.at(r, 0)));
   const piezosim::Hdf5Matrix time = reader.read("/time/log");  // 1-D
   CHECK(time.cols == 1);
   CHECK(time.at(100, 0) == doctest::Approx(1.0));

@@ -19,7 +19,7 @@ struct Vectors {
   Vectors(int length, int count, SUNContext ctx, std::mt19937& rng) {
     std::uniform_real_distribution<double> value(-2.0, 2.0);
     for (int i = 0; i < count; ++i) {
-      mine.push_back(make_vector(length, ctx));           // the kernels installed
+      mine.push_back(make_vector(length, ctx));             // the kernels installed
       plain.push_back(Vector(N_VNew_Serial(length, ctx)));  // the serial module's operations
       for (int j = 0; j < length; ++j) {
         const double v = value(rng);

@@ -52,7 +52,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline std::string source_path(const std::string& rel) { return std::string(PZ_SOURCE_DIR) + "/" + rel; }
+inline std::string source_path(const std::string& rel) {
+  return std::string(PZ_SOURCE_DIR) + "/" + rel;
+}
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);

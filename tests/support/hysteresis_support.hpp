@@ -19,17 +19,14 @@ inline const std::vector<double> kTable21Weights = {
     0.0824, 0.0178, 0.0071, 0.0048, 0.0041, 0.0025, 0.0012, 0.0022, 0.0010,
     0.0007, 0.0011, 0.0003, 0.0033, 0.0018, 0.0011, 0.0009, 0.0031, 0.0023,
     0.0038, 0.0012, 0.0043, 0.0101, 0.0009, 0.0006, 0.0004, 0.0079};
-inline const std::vector<double> kTable21Thresholds = {0,  1,  2,  3,  4,  5,  6,  7,  8,
-                                                       9,  10, 12, 14, 16, 18, 20, 22, 24,
-                                                       26, 28, 30, 35, 40, 45, 50, 55};
+inline const std::vector<double> kTable21Thresholds = {
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30, 35, 40, 45, 50, 55};
 inline const std::vector<double> kTable21Eta = {
     0.35, 1.04, 1.74, 1.87, 3.13, 0.97, 2.27, 0.69, 0.75, 0.51, 0.54, 0.31, 0.49,
     0.26, 0.18, 0.19, 0.17, 0.15, 0.15, 0.07, 0.29, 0.16, 0.35, 0.35, 0.35, 0.35};
 
 inline Values table21_values() {
-  return {{"thresholds", kTable21Thresholds},
-          {"weights", kTable21Weights},
-          {"eta", kTable21Eta}};
+  return {{"thresholds", kTable21Thresholds}, {"weights", kTable21Weights}, {"eta", kTable21Eta}};
 }
 
 // ---- The reference cubics of the memory-model definition (µm, V). ----

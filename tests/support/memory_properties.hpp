@@ -12,7 +12,7 @@
 #include <random>
 
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 namespace piezosim::testing::hyst {
 
@@ -21,11 +21,11 @@ using MappingFormula = std::function<double(double v1, double x1, double v2, dou
 
 struct MemoryModelUnderTest {
   std::string type;
-  Values params;             ///< without memory_units / allocation
-  std::string in = "u";      ///< input port
-  std::string out = "y";     ///< output port
-  double lo = 0, hi = 100;   ///< input range
-  double x_lo = 0, x_hi = 0; ///< outputs at the threshold points
+  Values params;              ///< without memory_units / allocation
+  std::string in = "u";       ///< input port
+  std::string out = "y";      ///< output port
+  double lo = 0, hi = 100;    ///< input range
+  double x_lo = 0, x_hi = 0;  ///< outputs at the threshold points
   MappingFormula map;
   /// The block's peak number of stored turning points (threshold points not counted).
   std::function<int(BlockHarness& h)> peak_turning_points;
@@ -96,16 +96,36 @@ inline std::vector<double> expected_path_a(const MemoryModelUnderTest& m, const 
   for (std::size_t k = 0; k < p.v.size(); ++k) {
     const double v = p.v[k];
     switch (p.segment[k]) {
-      case 0: x.push_back(m.x_lo); break;
-      case 1: x.push_back(M(m.lo, m.x_lo, m.hi, m.x_hi, v)); break;
-      case 2: x.push_back(M(v8, x8, m.lo, m.x_lo, v)); break;
-      case 3: x.push_back(M(v2, x2, v8, x8, v)); break;
-      case 4: x.push_back(M(v6, x6, v2, x2, v)); break;
-      case 5: x.push_back(M(v3, x3, v6, x6, v)); break;
-      case 6: x.push_back(M(v5, x5, v3, x3, v)); break;
-      case 7: x.push_back(v < v5 ? M(v4, x4, v5, x5, v) : M(v3, x3, v6, x6, v)); break;
-      case 8: x.push_back(v < v6 ? M(v3, x3, v6, x6, v) : M(v2, x2, v8, x8, v)); break;
-      default: x.push_back(v > v2 ? M(v65, x65, v2, x2, v) : M(v8, x8, m.lo, m.x_lo, v)); break;
+      case 0:
+        x.push_back(m.x_lo);
+        break;
+      case 1:
+        x.push_back(M(m.lo, m.x_lo, m.hi, m.x_hi, v));
+        break;
+      case 2:
+        x.push_back(M(v8, x8, m.lo, m.x_lo, v));
+        break;
+      case 3:
+        x.push_back(M(v2, x2, v8, x8, v));
+        break;
+      case 4:
+        x.push_back(M(v6, x6, v2, x2, v));
+        break;
+      case 5:
+        x.push_back(M(v3, x3, v6, x6, v));
+        break;
+      case 6:
+        x.push_back(M(v5, x5, v3, x3, v));
+        break;
+      case 7:
+        x.push_back(v < v5 ? M(v4, x4, v5, x5, v) : M(v3, x3, v6, x6, v));
+        break;
+      case 8:
+        x.push_back(v < v6 ? M(v3, x3, v6, x6, v) : M(v2, x2, v8, x8, v));
+        break;
+      default:
+        x.push_back(v > v2 ? M(v65, x65, v2, x2, v) : M(v8, x8, m.lo, m.x_lo, v));
+        break;
     }
   }
   return x;
@@ -205,8 +225,8 @@ class ReferenceMachine {
       s_.resize(static_cast<std::size_t>(curve_.target));
       const auto n = static_cast<int>(s_.size());
       if (n >= 2) {
-        curve_ = {s_[static_cast<std::size_t>(n - 1)], s_[static_cast<std::size_t>(n - 2)],
-                  false, n - 2};
+        curve_ = {s_[static_cast<std::size_t>(n - 1)], s_[static_cast<std::size_t>(n - 2)], false,
+                  n - 2};
         continue;
       }
       curve_ = {a, t, false, -1};
@@ -226,9 +246,8 @@ class ReferenceMachine {
 
 /// Compares the block with ReferenceMachine on random inputs, every allocation and size.
 inline void check_against_reference(const MemoryModelUnderTest& m, const MappingFormula& unit) {
-  for (std::optional<int> units :
-       {std::optional<int>{}, std::optional<int>{1}, std::optional<int>{2},
-        std::optional<int>{3}}) {
+  for (std::optional<int> units : {std::optional<int>{}, std::optional<int>{1},
+                                   std::optional<int>{2}, std::optional<int>{3}}) {
     for (bool open : {false, true}) {
       for (unsigned seed : {31u, 32u, 33u}) {
         ReferenceMachine ref(m, units, open, unit);
@@ -254,8 +273,8 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
   SUBCASE("targeting and curve alignment along a Fig. 2.9-like input (independent formulas)") {
     const SampledPath p = sample(m, kKnotsA, m.step());
     for (const char* alloc : {"closed", "open"}) {
-      for (std::optional<std::int64_t> units : {std::optional<std::int64_t>{},
-                                                std::optional<std::int64_t>{6}}) {
+      for (std::optional<std::int64_t> units :
+           {std::optional<std::int64_t>{}, std::optional<std::int64_t>{6}}) {
         CAPTURE(alloc);
         BlockHarness h = m.make(units, alloc);
         const std::vector<double> x = m.run(h, p.v);
@@ -279,8 +298,8 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
   }
 
   SUBCASE("wiping-out: after passing a dominant extremum the minor loops are forgotten") {
-    for (std::optional<std::int64_t> units : {std::optional<std::int64_t>{},
-                                              std::optional<std::int64_t>{6}}) {
+    for (std::optional<std::int64_t> units :
+         {std::optional<std::int64_t>{}, std::optional<std::int64_t>{6}}) {
       BlockHarness a = m.make(units);
       BlockHarness b = m.make(units);
       const SampledPath pa = sample(m, kKnotsA, m.step());
@@ -311,7 +330,8 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
     const std::vector<double> xa = m.run(a, ua), xb = m.run(b, ub);
     const std::size_t loop = path({m.at(0.6), m.at(0.35), m.at(0.6)}, m.step()).size() - 1;
     REQUIRE(ua.size() == ub.size() + loop);
-    const std::size_t start = path(std::vector<double>(ka.begin(), ka.begin() + 4), m.step()).size();
+    const std::size_t start =
+        path(std::vector<double>(ka.begin(), ka.begin() + 4), m.step()).size();
     CHECK(std::abs(xa[start - 1] - xa[start - 1 + loop]) < 1e-12);  // back at the same point
     double worst = 0.0;
     for (std::size_t k = start - 1; k < ub.size(); ++k) {
@@ -393,8 +413,8 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
       h.hit(static_cast<double>(k));
       ref.set_input(m.in, u[k]);
       ref.hit(static_cast<double>(k));
-      worst = std::max({worst, std::abs(h.out(m.out) - ref.out(m.out)),
-                        std::abs(trial - ref.out(m.out))});
+      worst = std::max(
+          {worst, std::abs(h.out(m.out) - ref.out(m.out)), std::abs(trial - ref.out(m.out))});
     }
     CHECK(worst == 0.0);
   }

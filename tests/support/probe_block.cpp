@@ -5,8 +5,8 @@
 namespace piezosim::testing {
 
 BlockDescription Probe::description() {
-  return BlockDescription{"testing.probe", "test block: records its input at every commit"}
-      .input("u", kInferredWidth, "-", "the signal to record", false);
+  return BlockDescription{"testing.probe", "test block: records its input at every commit"}.input(
+      "u", kInferredWidth, "-", "the signal to record", false);
 }
 
 Probe::Probe(const BlockArgs& args) : Block(args) { set_needs_commit(); }

@@ -21,8 +21,8 @@ class ScenarioRun {
   /// Runs scenarios/<name>.toml (plus `extra` arguments) into a fresh folder; REQUIREs exit 0.
   explicit ScenarioRun(const std::string& name, const std::string& extra = "") {
     file_ = dir_.file(name + ".h5");
-    const CliResult r =
-        run_cli("run " + source_path("scenarios/" + name + ".toml") + " -q -o " + file_ + " " + extra);
+    const CliResult r = run_cli("run " + source_path("scenarios/" + name + ".toml") + " -q -o " +
+                                file_ + " " + extra);
     INFO(r.output);
     REQUIRE(r.status == 0);
   }
@@ -90,9 +90,10 @@ inline PrintedFit parse_fit_line(const std::string& output) {
   PrintedFit f;
   const auto pos = output.find("# fit error: max ");
   if (pos == std::string::npos) return f;
-  f.ok = std::sscanf(output.c_str() + pos,
-                     "# fit error: max %lf %% of max |y| (max |e| = %lf), mean |e| = %lf, RMS = %lf",
-                     &f.max_percent, &f.max_abs, &f.mean_abs, &f.rms) == 4;
+  f.ok =
+      std::sscanf(output.c_str() + pos,
+                  "# fit error: max %lf %% of max |y| (max |e| = %lf), mean |e| = %lf, RMS = %lf",
+                  &f.max_percent, &f.max_abs, &f.mean_abs, &f.rms) == 4;
   return f;
 }
 

@@ -54,8 +54,8 @@ class MpiComm final : public piezosim::SweepComm {
       }
       all.resize(static_cast<std::size_t>(total));
     }
-    MPI_Gatherv(blob.data(), mine, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR,
-                0, MPI_COMM_WORLD);
+    MPI_Gatherv(blob.data(), mine, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
     std::vector<std::string> out;
     if (rank_ == 0) {
       for (int r = 0; r < size_; ++r) {

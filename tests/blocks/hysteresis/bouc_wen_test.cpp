@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "blocks/hysteresis/bouc_wen.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::testing::BlockHarness;
 using namespace piezosim::testing::hyst;

@@ -3,7 +3,7 @@
 
 #include "blocks/hysteresis/creep.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::ParameterError;
 using piezosim::testing::BlockHarness;

@@ -6,7 +6,7 @@
 #include "blocks/hysteresis/memory_exponential.hpp"
 #include "blocks/hysteresis/memory_exponential_inverse.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/memory_properties.hpp"
+#include "support/memory_properties.hpp"
 
 using piezosim::ParameterError;
 using piezosim::blocks::MemoryExponentialInverse;
@@ -84,14 +84,14 @@ TEST_CASE("memory_exponential_inverse: property tests") {
 
 TEST_CASE("memory_exponential_inverse: agrees with a plain transcription of the definition") {
   const double x_max = cubic_x_max();
-  check_against_reference(inverse_model(), [x_max](double x1, double v1, double dir, double,
-                                                   double x) {
-    const double a = dir > 0 ? kAAscInv : kADescInv;
-    const double tau = dir > 0 ? kTauAscInv : kTauDescInv;
-    const double dx_ref = dir > 0 ? x_max : -x_max;
-    const double k = (dir > 0 ? 100.0 : -100.0) / dx_ref / (1.0 + a * std::exp(-tau * dx_ref));
-    return k * (1.0 + a * std::exp(-tau * (x - x1))) * (x - x1) + v1;
-  });
+  check_against_reference(
+      inverse_model(), [x_max](double x1, double v1, double dir, double, double x) {
+        const double a = dir > 0 ? kAAscInv : kADescInv;
+        const double tau = dir > 0 ? kTauAscInv : kTauDescInv;
+        const double dx_ref = dir > 0 ? x_max : -x_max;
+        const double k = (dir > 0 ? 100.0 : -100.0) / dx_ref / (1.0 + a * std::exp(-tau * dx_ref));
+        return k * (1.0 + a * std::exp(-tau * (x - x1))) * (x - x1) + v1;
+      });
 }
 
 TEST_CASE("memory_exponential_inverse: closed allocation is not band-bounded for every shape") {
@@ -127,8 +127,7 @@ TEST_CASE("memory_exponential_inverse: round trip in feedforward (x_d -> inverse
       BlockHarness direct("hysteresis.memory_exponential",
                           direct_params(0.37, -0.019, 0.58, 0.0074));
       const auto& mi = dynamic_cast<MemoryExponentialInverse&>(inverse.block()).machine();
-      const auto& md =
-          dynamic_cast<piezosim::blocks::MemoryExponential&>(direct.block()).machine();
+      const auto& md = dynamic_cast<piezosim::blocks::MemoryExponential&>(direct.block()).machine();
       const std::vector<double> xd = random_input(inverse_model(), seed, 2000);
       for (std::size_t k = 0; k < xd.size(); ++k) {
         inverse.set_input("y", xd[k]);
@@ -143,14 +142,13 @@ TEST_CASE("memory_exponential_inverse: round trip in feedforward (x_d -> inverse
       }
     }
     CAPTURE(units.value_or(0));
-    CHECK(worst < 0.4);                              // µm, of a 14 µm stroke
-    CHECK(std::sqrt(sum_sq / samples) < 0.1);        // µm
+    CHECK(worst < 0.4);                        // µm, of a 14 µm stroke
+    CHECK(std::sqrt(sum_sq / samples) < 0.1);  // µm
     CHECK(in_step);
   }
   // Exact at the thresholds: x_d = x_max needs v = v_max.
   BlockHarness inverse("hysteresis.memory_exponential_inverse", inverse_model().params);
-  const std::vector<double> v =
-      drive(inverse, path({0, 5, 2, cubic_x_max(), 3, 0}, 0.1), "y", "u");
+  const std::vector<double> v = drive(inverse, path({0, 5, 2, cubic_x_max(), 3, 0}, 0.1), "y", "u");
   const std::size_t top = path({0, 5, 2, cubic_x_max()}, 0.1).size() - 1;
   CHECK(v[top] == 100.0);
   CHECK(v.back() == 0.0);
@@ -164,7 +162,7 @@ TEST_CASE("memory_exponential_inverse: round trip the other way (v -> direct -> 
   const std::vector<double> v_hat = drive(inverse, x, "y", "u");
   double sum_sq = 0.0;
   for (std::size_t k = 0; k < v.size(); ++k) sum_sq += (v_hat[k] - v[k]) * (v_hat[k] - v[k]);
-  CHECK(max_abs_diff(v, v_hat) < 3.0);                         // V, of 100 V
+  CHECK(max_abs_diff(v, v_hat) < 3.0);                             // V, of 100 V
   CHECK(std::sqrt(sum_sq / static_cast<double>(v.size())) < 1.0);  // V
 }
 

@@ -4,7 +4,7 @@
 
 #include "blocks/hysteresis/memory_exponential.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/memory_properties.hpp"
+#include "support/memory_properties.hpp"
 
 using piezosim::ParameterError;
 using piezosim::blocks::MemoryExponential;
@@ -51,14 +51,14 @@ TEST_CASE("memory_exponential: property tests") { check_memory_properties(expone
 TEST_CASE("memory_exponential: agrees with a plain transcription of the definition") {
   // U(v; P1, r) = k_ref,r (1 + a_r e^{−τ_r (v − v1)})(v − v1) + x1, k_ref of the reference curve.
   const double x_max = cubic_x_max();
-  check_against_reference(exponential_model(), [x_max](double v1, double x1, double dir,
-                                                       double, double v) {
-    const double a = dir > 0 ? kAAsc : kADesc;
-    const double tau = dir > 0 ? kTauAsc : kTauDesc;
-    const double dv_ref = dir > 0 ? 100.0 : -100.0;
-    const double k = (dir > 0 ? x_max : -x_max) / dv_ref / (1.0 + a * std::exp(-tau * dv_ref));
-    return k * (1.0 + a * std::exp(-tau * (v - v1))) * (v - v1) + x1;
-  });
+  check_against_reference(
+      exponential_model(), [x_max](double v1, double x1, double dir, double, double v) {
+        const double a = dir > 0 ? kAAsc : kADesc;
+        const double tau = dir > 0 ? kTauAsc : kTauDesc;
+        const double dv_ref = dir > 0 ? 100.0 : -100.0;
+        const double k = (dir > 0 ? x_max : -x_max) / dv_ref / (1.0 + a * std::exp(-tau * dv_ref));
+        return k * (1.0 + a * std::exp(-tau * (v - v1))) * (v - v1) + x1;
+      });
 }
 
 TEST_CASE("memory_exponential: the major loop is 4.31 um wide at its widest") {

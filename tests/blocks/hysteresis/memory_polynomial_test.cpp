@@ -4,7 +4,7 @@
 
 #include "blocks/hysteresis/memory_polynomial.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/memory_properties.hpp"
+#include "support/memory_properties.hpp"
 
 using piezosim::ParameterError;
 using piezosim::blocks::MemoryPolynomial;
@@ -46,11 +46,11 @@ TEST_CASE("memory_polynomial: property tests") { check_memory_properties(polynom
 
 TEST_CASE("memory_polynomial: agrees with a plain transcription of the definition") {
   // U(v; P1, r) = x1 + f_r(v) − f_r(v1).
-  check_against_reference(polynomial_model(), [](double v1, double x1, double dir, double,
-                                                 double v) {
-    const auto f = dir > 0 ? cubic_fa : cubic_fd;
-    return x1 + f(v) - f(v1);
-  });
+  check_against_reference(polynomial_model(),
+                          [](double v1, double x1, double dir, double, double v) {
+                            const auto f = dir > 0 ? cubic_fa : cubic_fd;
+                            return x1 + f(v) - f(v1);
+                          });
 }
 
 TEST_CASE("memory_polynomial: reference curves are f_a and f_d of the example cubics") {
@@ -76,7 +76,8 @@ TEST_CASE("memory_polynomial: Theorem 2.16 - restarting at the passed point is t
   const double x0 = linear_map(v1, x1, v2, x2, v0);
   double worst = 0.0;
   for (double v = v0; v <= v2; v += 0.5) {
-    worst = std::max(worst, std::abs(linear_map(v0, x0, v2, x2, v) - linear_map(v1, x1, v2, x2, v)));
+    worst =
+        std::max(worst, std::abs(linear_map(v0, x0, v2, x2, v) - linear_map(v1, x1, v2, x2, v)));
   }
   CHECK(worst < 1e-13);
 }

@@ -7,7 +7,7 @@
 #include "blocks/hysteresis/modified_pi_inverse.hpp"
 #include "blocks/hysteresis/play_operator.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::ParameterError;
 using piezosim::testing::BlockHarness;
@@ -59,8 +59,7 @@ class Sink : public piezosim::MetricSink {
 }  // namespace
 
 TEST_CASE("modified_pi_inverse: Table 2.1 -> w'_i, r'_i of Eq. (2.5)") {
-  const auto inv = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds,
-                                                               kTable21Weights);
+  const auto inv = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds, kTable21Weights);
   REQUIRE(inv.weights.size() == 26);
   for (int i = 0; i < 26; ++i) {
     CHECK(std::abs(inv.weights[i] - kWPrime[i]) < 1e-6);
@@ -89,8 +88,8 @@ TEST_CASE("modified_pi_inverse: analytic inverse on the 0 -> 60 -> 0 V triangle"
       falling = std::max(falling, std::abs(e));
     }
   }
-  CHECK(rising < 1e-12);                             // exact on the ascending branch
-  CHECK(std::abs(falling - 0.2690) < 5e-4);           // ERRATA 3: 0.269 V
+  CHECK(rising < 1e-12);                     // exact on the ascending branch
+  CHECK(std::abs(falling - 0.2690) < 5e-4);  // ERRATA 3: 0.269 V
   CHECK(std::abs((rt.u_hat.back() - rt.u.back()) + 0.2690) < 5e-4);  // −0.269 V at the end
   const double rms = std::sqrt(sum_sq / static_cast<double>(rt.u.size()));
   CHECK(std::abs(rms - 0.1200) < 5e-3);
@@ -98,11 +97,9 @@ TEST_CASE("modified_pi_inverse: analytic inverse on the 0 -> 60 -> 0 V triangle"
 
 TEST_CASE("modified_pi_inverse: eta' = 1 instead of eta leaves 3.655 V") {
   // The inverse operator with the classical play (η' = 1), built directly from Eq. (2.5).
-  const auto inv = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds,
-                                                               kTable21Weights);
-  piezosim::hysteresis::PlayBank classical_inverse(inv.thresholds,
-                                                   std::vector<double>(26, 1.0), inv.weights,
-                                                   std::vector<double>(26, 0.0));
+  const auto inv = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds, kTable21Weights);
+  piezosim::hysteresis::PlayBank classical_inverse(inv.thresholds, std::vector<double>(26, 1.0),
+                                                   inv.weights, std::vector<double>(26, 0.0));
   BlockHarness d("hysteresis.modified_pi", table21_values());
   const std::vector<double> u = path({0, 60, 0}, 1.0);
   const std::vector<double> y = drive(d, u);
@@ -152,8 +149,8 @@ TEST_CASE("modified_pi_inverse: non-zero initial states (Eq. (2.5) z'_0, ERRATA 
                                       std::vector<double>(5, 0.0));
   for (double x : {0.0, 40.0, 15.0}) bank.commit(x);
   const std::vector<double> z0 = bank.states();
-  const Values direct = {{"thresholds", r}, {"weights", w}, {"eta", std::vector<double>{1.0}},
-                         {"initial_states", z0}};
+  const Values direct = {
+      {"thresholds", r}, {"weights", w}, {"eta", std::vector<double>{1.0}}, {"initial_states", z0}};
   for (const char* method : {"analytic", "exact"}) {
     CAPTURE(method);
     const RoundTrip rt = round_trip(direct, method, path({15, 30, 5, 45, 0}, 0.5));
@@ -176,17 +173,16 @@ TEST_CASE("modified_pi_inverse: output() is pure") {
 
 TEST_CASE("modified_pi_inverse: parameter errors") {
   const auto make = [](std::vector<double> r, std::vector<double> w, const char* method) {
-    return BlockHarness("hysteresis.modified_pi_inverse",
-                        {{"thresholds", r},
-                         {"weights", w},
-                         {"eta", std::vector<double>{1.0}},
-                         {"method", std::string(method)}});
+    return BlockHarness("hysteresis.modified_pi_inverse", {{"thresholds", r},
+                                                           {"weights", w},
+                                                           {"eta", std::vector<double>{1.0}},
+                                                           {"method", std::string(method)}});
   };
-  CHECK_THROWS_AS(make({1, 2}, {1, 1}, "analytic"), ParameterError);      // r_0 ≠ 0
+  CHECK_THROWS_AS(make({1, 2}, {1, 1}, "analytic"), ParameterError);        // r_0 ≠ 0
   CHECK_THROWS_AS(make({0, 2, 1}, {1, 1, 1}, "analytic"), ParameterError);  // not sorted
-  CHECK_THROWS_AS(make({0, 2}, {0, 1}, "exact"), ParameterError);          // w_0 = 0
-  CHECK_THROWS_AS(make({0, 2}, {1, -0.5}, "exact"), ParameterError);       // not monotone
-  CHECK_THROWS_AS(make({0, 2}, {1, -1.5}, "analytic"), ParameterError);    // W_1 < 0
+  CHECK_THROWS_AS(make({0, 2}, {0, 1}, "exact"), ParameterError);           // w_0 = 0
+  CHECK_THROWS_AS(make({0, 2}, {1, -0.5}, "exact"), ParameterError);        // not monotone
+  CHECK_THROWS_AS(make({0, 2}, {1, -1.5}, "analytic"), ParameterError);     // W_1 < 0
   CHECK_NOTHROW(make({0, 2}, {1, -0.5}, "analytic"));
 }
 
@@ -215,14 +211,14 @@ TEST_CASE("modified_pi_inverse: corrected descending factors eta'_i = D_i / r'_i
   for (int k = 0; k < 5000; ++k) u.push_back(std::clamp(u.back() + d(rng), 0.0, 60.0));
   CHECK(run(piezosim::hysteresis::pi_inverse_descending_factors(r, w, eta), u) < 1e-10);
   CHECK(run(eta, u) > 0.1);  // the paper's η' = η
-  const auto uniform = piezosim::hysteresis::pi_inverse_descending_factors(
-      r, w, std::vector<double>(r.size(), 0.7));
+  const auto uniform =
+      piezosim::hysteresis::pi_inverse_descending_factors(r, w, std::vector<double>(r.size(), 0.7));
   for (std::size_t i = 1; i < r.size(); ++i) CHECK(uniform[i] == doctest::Approx(0.7));
   // Table 2.1 (d_i not monotone): not exact, but 0.0076 V instead of 0.269 V on the triangle.
   const auto t21 = piezosim::hysteresis::pi_inverse_descending_factors(
       kTable21Thresholds, kTable21Weights, kTable21Eta);
-  const auto inv21 = piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds,
-                                                                 kTable21Weights);
+  const auto inv21 =
+      piezosim::hysteresis::pi_inverse_parameters(kTable21Thresholds, kTable21Weights);
   piezosim::hysteresis::PlayBank direct(kTable21Thresholds, kTable21Eta, kTable21Weights,
                                         std::vector<double>(26, 0.0));
   piezosim::hysteresis::PlayBank inverse(inv21.thresholds, t21, inv21.weights,

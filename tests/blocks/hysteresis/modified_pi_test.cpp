@@ -5,7 +5,7 @@
 
 #include "blocks/hysteresis/modified_pi.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::ParameterError;
 using piezosim::testing::BlockHarness;
@@ -53,8 +53,8 @@ TEST_CASE("modified_pi: eta = 0 is the one-sided play max(x - r, min(x, z)) (ERR
   CHECK(worst == 0.0);
   // ... and not the classical operator: 0 → 10 → 9 holds the classical play but not this one.
   BlockHarness one("hysteresis.modified_pi", {{"thresholds", std::vector<double>{2}},
-                                               {"weights", std::vector<double>{1}},
-                                               {"eta", std::vector<double>{0}}});
+                                              {"weights", std::vector<double>{1}},
+                                              {"eta", std::vector<double>{0}}});
   const std::vector<double> y1 = drive(one, {0, 10, 9});
   CHECK(y1[1] == doctest::Approx(8));
   CHECK(y1[2] == doctest::Approx(8));  // min(9, 8) = 8: still inside [x − r, x]
@@ -70,7 +70,7 @@ TEST_CASE("modified_pi: Table 2.1 on the 0 -> 60 -> 0 V triangle (reference valu
   const double rising[] = {1.1258, 2.4064, 3.7856, 5.3061, 6.8891, 8.5186};
   const double falling[] = {7.51377, 6.31824, 4.98400, 3.55141, 1.98647, 0.41007};
   for (int k = 0; k < 6; ++k) {
-    CHECK(std::abs(y[10 * (k + 1)] - rising[k]) < 6e-5);   // printed to 4 decimals
+    CHECK(std::abs(y[10 * (k + 1)] - rising[k]) < 6e-5);        // printed to 4 decimals
     CHECK(std::abs(y[60 + 10 * (k + 1)] - falling[k]) < 6e-6);  // printed to 5 decimals
   }
   // The rising values are exactly r'_i = Σ_{j≤i} w_j (r_i − r_j) (thresholds 10, 20, 30 …).
@@ -103,21 +103,20 @@ TEST_CASE("modified_pi: rate independence (the same path at two speeds)") {
 
 TEST_CASE("modified_pi: common eta broadcast and parameter errors") {
   BlockHarness a("hysteresis.modified_pi", {{"thresholds", std::vector<double>{0, 2}},
-                                             {"weights", std::vector<double>{1, 1}},
-                                             {"eta", std::vector<double>{0.5}}});
+                                            {"weights", std::vector<double>{1, 1}},
+                                            {"eta", std::vector<double>{0.5}}});
   BlockHarness b("hysteresis.modified_pi", {{"thresholds", std::vector<double>{0, 2}},
-                                             {"weights", std::vector<double>{1, 1}},
-                                             {"eta", std::vector<double>{0.5, 0.5}}});
+                                            {"weights", std::vector<double>{1, 1}},
+                                            {"eta", std::vector<double>{0.5, 0.5}}});
   const std::vector<double> u = {0, 5, 1, 4, 0};
   CHECK(max_abs_diff(drive(a, u), drive(b, u)) == 0.0);
-  CHECK_THROWS_AS(BlockHarness("hysteresis.modified_pi",
-                               {{"thresholds", std::vector<double>{0, 2, 3}},
-                                {"weights", std::vector<double>{1, 1, 1}},
-                                {"eta", std::vector<double>{0.5, 0.5}}}),
-                  ParameterError);
-  CHECK_THROWS_AS(BlockHarness("hysteresis.modified_pi",
-                               {{"thresholds", std::vector<double>{0, 2}},
-                                {"weights", std::vector<double>{1, 1}},
-                                {"eta", std::vector<double>{-0.5}}}),
+  CHECK_THROWS_AS(
+      BlockHarness("hysteresis.modified_pi", {{"thresholds", std::vector<double>{0, 2, 3}},
+                                              {"weights", std::vector<double>{1, 1, 1}},
+                                              {"eta", std::vector<double>{0.5, 0.5}}}),
+      ParameterError);
+  CHECK_THROWS_AS(BlockHarness("hysteresis.modified_pi", {{"thresholds", std::vector<double>{0, 2}},
+                                                          {"weights", std::vector<double>{1, 1}},
+                                                          {"eta", std::vector<double>{-0.5}}}),
                   ParameterError);
 }

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "blocks/hysteresis/pi_identification.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using namespace piezosim::hysteresis;
 using piezosim::testing::BlockHarness;
@@ -93,7 +93,8 @@ TEST_CASE("pi identification: recovers Table 2.1 weights to 1e-8 from noise-free
     const std::vector<double> y = simulate(table21_values(), u);
     const PiFit fit = fit_pi_weights(u, y, kTable21Thresholds, kTable21Eta);
     REQUIRE(fit.weights.size() == 26);
-    for (std::size_t i = 0; i < 26; ++i) CHECK(std::abs(fit.weights[i] - kTable21Weights[i]) < 1e-8);
+    for (std::size_t i = 0; i < 26; ++i)
+      CHECK(std::abs(fit.weights[i] - kTable21Weights[i]) < 1e-8);
     CHECK(fit.errors.max_abs < 1e-9);
   }
   SUBCASE("classical operator") {
@@ -101,7 +102,8 @@ TEST_CASE("pi identification: recovers Table 2.1 weights to 1e-8 from noise-free
     p["eta"] = std::vector<double>{1.0};
     const std::vector<double> y = simulate(p, u);
     const PiFit fit = fit_pi_weights(u, y, kTable21Thresholds, std::vector<double>(26, 1.0));
-    for (std::size_t i = 0; i < 26; ++i) CHECK(std::abs(fit.weights[i] - kTable21Weights[i]) < 1e-8);
+    for (std::size_t i = 0; i < 26; ++i)
+      CHECK(std::abs(fit.weights[i] - kTable21Weights[i]) < 1e-8);
   }
   SUBCASE("zero weights stay zero (the non-negativity is active)") {
     std::vector<double> w = kTable21Weights;
@@ -139,8 +141,7 @@ TEST_CASE("pi identification: per-operator eta by coordinate descent") {
   const std::vector<double> w = {0.08, 0.02, 0.015, 0.01, 0.02};
   const std::vector<double> eta = {1.0, 0.4, 1.6, 0.8, 0.3};
   const std::vector<double> u = identification_input();
-  const std::vector<double> y =
-      simulate({{"thresholds", r}, {"weights", w}, {"eta", eta}}, u);
+  const std::vector<double> y = simulate({{"thresholds", r}, {"weights", w}, {"eta", eta}}, u);
   const PiFit common = fit_modified_pi(u, y, r, EtaSearch::kCommon);
   const PiFit per = fit_modified_pi(u, y, r, EtaSearch::kPerOperator);
   CHECK(per.errors.rms < 1e-3 * common.errors.rms);
@@ -165,7 +166,8 @@ TEST_CASE("pi identification: the modified operator beats the classical one on a
 TEST_CASE("reference curves of memory_polynomial from a major loop") {
   const std::vector<double> u = path({0, 100, 0}, 0.5);
   std::vector<double> y;
-  for (std::size_t k = 0; k < u.size(); ++k) y.push_back(k <= 200 ? cubic_fa(u[k]) : cubic_fd(u[k]));
+  for (std::size_t k = 0; k < u.size(); ++k)
+    y.push_back(k <= 200 ? cubic_fa(u[k]) : cubic_fd(u[k]));
   const ReferenceCurveFit fit = fit_reference_curves(u, y, 3);
   for (std::size_t i = 0; i < 4; ++i) {
     CHECK(std::abs(fit.ascending[i] - kCubicAscending[i]) < 1e-9);

@@ -5,7 +5,7 @@
 
 #include "blocks/hysteresis/prandtl_ishlinskii.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::ParameterError;
 using piezosim::testing::BlockHarness;
@@ -18,12 +18,12 @@ TEST_CASE("prandtl_ishlinskii: hand-computed sequence") {
   //   z_1  : 0    1    2    2    1    1.5
   //   z_2  : 0    0    1    1    1    1
   //   y    : 0    2.5  4.25 2.25 0.75 3.5
-  BlockHarness h("hysteresis.prandtl_ishlinskii",
-                 {{"thresholds", std::vector<double>{0, 1, 2}},
-                  {"weights", std::vector<double>{1, 0.5, 0.25}}});
+  BlockHarness h("hysteresis.prandtl_ishlinskii", {{"thresholds", std::vector<double>{0, 1, 2}},
+                                                   {"weights", std::vector<double>{1, 0.5, 0.25}}});
   const std::vector<double> y = drive(h, {0, 2, 3, 1, 0, 2.5});
   const std::vector<double> expected = {0, 2.5, 4.25, 2.25, 0.75, 3.5};
-  for (std::size_t k = 0; k < y.size(); ++k) CHECK(y[k] == doctest::Approx(expected[k]).epsilon(1e-15));
+  for (std::size_t k = 0; k < y.size(); ++k)
+    CHECK(y[k] == doctest::Approx(expected[k]).epsilon(1e-15));
 }
 
 TEST_CASE("prandtl_ishlinskii: weights multiply each operator's own state (ERRATA 1)") {
@@ -56,9 +56,8 @@ TEST_CASE("prandtl_ishlinskii: initial states and reset") {
 }
 
 TEST_CASE("prandtl_ishlinskii: output() is pure; only commit() changes the memory") {
-  BlockHarness h("hysteresis.prandtl_ishlinskii",
-                 {{"thresholds", std::vector<double>{0, 1, 3}},
-                  {"weights", std::vector<double>{1, 0.5, 0.25}}});
+  BlockHarness h("hysteresis.prandtl_ishlinskii", {{"thresholds", std::vector<double>{0, 1, 3}},
+                                                   {"weights", std::vector<double>{1, 0.5, 0.25}}});
   drive(h, {0, 4});
   // Trial stages at other inputs, several times at the same time.
   for (double trial : {10.0, -3.0, 2.0, 10.0}) {
@@ -89,14 +88,14 @@ TEST_CASE("prandtl_ishlinskii: wiping-out and return-point memory") {
 }
 
 TEST_CASE("prandtl_ishlinskii: parameter errors") {
-  CHECK_THROWS_AS(BlockHarness("hysteresis.prandtl_ishlinskii",
-                               {{"thresholds", std::vector<double>{0, 1}},
-                                {"weights", std::vector<double>{1}}}),
-                  ParameterError);
-  CHECK_THROWS_AS(BlockHarness("hysteresis.prandtl_ishlinskii",
-                               {{"thresholds", std::vector<double>{0, -1}},
-                                {"weights", std::vector<double>{1, 1}}}),
-                  ParameterError);
+  CHECK_THROWS_AS(
+      BlockHarness("hysteresis.prandtl_ishlinskii", {{"thresholds", std::vector<double>{0, 1}},
+                                                     {"weights", std::vector<double>{1}}}),
+      ParameterError);
+  CHECK_THROWS_AS(
+      BlockHarness("hysteresis.prandtl_ishlinskii", {{"thresholds", std::vector<double>{0, -1}},
+                                                     {"weights", std::vector<double>{1, 1}}}),
+      ParameterError);
   CHECK_THROWS_AS(BlockHarness("hysteresis.prandtl_ishlinskii",
                                {{"thresholds", std::vector<double>{0, 1, 2}},
                                 {"weights", std::vector<double>{1, 1, 1}},

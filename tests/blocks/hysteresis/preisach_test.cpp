@@ -5,7 +5,7 @@
 
 #include "blocks/hysteresis/preisach.hpp"
 #include "framework/error.hpp"
-#include "hysteresis/hysteresis_support.hpp"
+#include "support/hysteresis_support.hpp"
 
 using piezosim::ParameterError;
 using piezosim::testing::BlockHarness;
@@ -82,12 +82,12 @@ TEST_CASE("preisach: parameter errors") {
   CHECK_THROWS_AS(BlockHarness("hysteresis.preisach",
                                {{"thresholds", std::vector<double>{1, 2}}, {"weights", upper}}),
                   ParameterError);
-  CHECK_THROWS_AS(BlockHarness("hysteresis.preisach",
-                               {{"thresholds", std::vector<double>{1, 2, 3}},
-                                {"weights", Eigen::MatrixXd::Identity(2, 2)}}),
-                  ParameterError);
-  CHECK_THROWS_AS(BlockHarness("hysteresis.preisach",
-                               {{"thresholds", std::vector<double>{2, 1}},
-                                {"weights", Eigen::MatrixXd::Identity(2, 2)}}),
-                  ParameterError);
+  CHECK_THROWS_AS(
+      BlockHarness("hysteresis.preisach", {{"thresholds", std::vector<double>{1, 2, 3}},
+                                           {"weights", Eigen::MatrixXd::Identity(2, 2)}}),
+      ParameterError);
+  CHECK_THROWS_AS(
+      BlockHarness("hysteresis.preisach", {{"thresholds", std::vector<double>{2, 1}},
+                                           {"weights", Eigen::MatrixXd::Identity(2, 2)}}),
+      ParameterError);
 }

@@ -175,8 +175,8 @@ period = 0.5
   const piezosim::SweepPlan plan = piezosim::plan_sweep(text, scenario_path);
   for (std::size_t i = 0; i < 2; ++i) {
     CAPTURE(i);
-    const piezosim::Scenario sc = piezosim::parse_scenario(text, scenario_path,
-                                                           plan.run_overrides(i));
+    const piezosim::Scenario sc =
+        piezosim::parse_scenario(text, scenario_path, plan.run_overrides(i));
     auto d = piezosim::Diagram::build(sc);
     piezosim::Simulator sim(*d, sc);
     REQUIRE(sim.run(nullptr).status == piezosim::RunResult::Status::kCompleted);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 #include <numbers>
+#include <vector>
 
 #include "support/block_harness.hpp"
 
@@ -79,15 +79,17 @@ TEST_CASE("trajectory.sine: at instants on the tick grid it steps by rotations, 
     worst = std::max(worst, static_cast<double>(std::abs(h.out("y") - (0.5 + amplitude * s))));
     worst_dy = std::max(
         worst_dy, static_cast<double>(std::abs(h.out("dy") - amplitude * w_long * c) / w_long));
-    closed_form = std::max(closed_form, static_cast<double>(std::abs(
-                                            amplitude * std::sin(w * t + phase) - amplitude * s)));
+    closed_form = std::max(
+        closed_form,
+        static_cast<double>(std::abs(amplitude * std::sin(w * t + phase) - amplitude * s)));
   }
   CHECK(closed_form > 1e-13);  // the reference is finer than the closed form
   CHECK(worst <= closed_form + 1e-14 * amplitude);
   CHECK(worst_dy <= closed_form + 1e-14 * amplitude);
 }
 
-TEST_CASE("trajectory.sine: alternating gaps, repeats and a new run give the closed form's values") {
+TEST_CASE(
+    "trajectory.sine: alternating gaps, repeats and a new run give the closed form's values") {
   BlockHarness h("trajectory.sine", {{"amplitude", 1.0}, {"frequency", 7.0}});
   BlockHarness fresh("trajectory.sine", {{"amplitude", 1.0}, {"frequency", 7.0}});
   const piezosim::TimeBase tb = piezosim::TimeBase::for_times({{1, 3000}, {1, 1000}}, {1, 1});

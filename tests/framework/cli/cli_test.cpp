@@ -84,21 +84,25 @@ TEST_CASE("cli: the same scenario gives bit-identical datasets") {
   }
   // A different seed gives a different noise sequence.
   const std::string c = dir.file("c.h5");
-  REQUIRE(run_cli("run " + scen + " -q -o " + c + " --set adc.noise_rms=1e-8 --set adc.seed=7").status == 0);
+  REQUIRE(run_cli("run " + scen + " -q -o " + c + " --set adc.noise_rms=1e-8 --set adc.seed=7")
+              .status == 0);
   CHECK(read_dataset(a, "/signals/pid/u").data != read_dataset(c, "/signals/pid/u").data);
 }
 
 TEST_CASE("cli: user errors exit 2 with file:line:col") {
   TempDir dir;
-  const std::string bad = dir.write("bad.toml", "[simulation]\nt_end = 1.0\n[[block]]\nname = \"s\"\ntype = \"trajectory.sin\"\n");
+  const std::string bad =
+      dir.write("bad.toml",
+                "[simulation]\nt_end = 1.0\n[[block]]\nname = \"s\"\ntype = \"trajectory.sin\"\n");
   const auto r = run_cli("run " + bad);
   CHECK(r.status == 2);
-  CHECK(r.output.find("bad.toml:5:8: error: unknown block type 'trajectory.sin'") != std::string::npos);
+  CHECK(r.output.find("bad.toml:5:8: error: unknown block type 'trajectory.sin'") !=
+        std::string::npos);
   CHECK(r.output.find("did you mean 'trajectory.sine'") != std::string::npos);
   CHECK(run_cli("validate " + bad).status == 2);
   CHECK(run_cli("run " + dir.file("missing.toml")).status == 2);
-  const auto unwritable = run_cli("run " + source_path("scenarios/quickstart.toml") +
-                                  " -o /nonexistent/dir/x.h5");
+  const auto unwritable =
+      run_cli("run " + source_path("scenarios/quickstart.toml") + " -o /nonexistent/dir/x.h5");
   CHECK(unwritable.status == 2);
   CHECK(unwritable.output.find("/nonexistent/dir/x.h5") != std::string::npos);
   const auto set = run_cli("run " + source_path("scenarios/quickstart.toml") + " --set pid.kq=1");
@@ -147,7 +151,8 @@ signals = ["unstable.y"]
   CAPTURE(exact.output);
   CHECK(exact.status == 3);
   CHECK(exact.output.find("non-finite") != std::string::npos);
-  CHECK(exact.output.find("block 'unstable' (plant.state_space): state 0 = inf") != std::string::npos);
+  CHECK(exact.output.find("block 'unstable' (plant.state_space): state 0 = inf") !=
+        std::string::npos);
 }
 
 TEST_CASE("cli: validate --rates prints each block's rate") {

@@ -30,8 +30,10 @@ TEST_CASE("plugin: the custom-block tutorial builds out of tree and runs") {
   TempDir dir;
   const std::string prefix = dir.file("prefix");
   std::string log;
-  REQUIRE_MESSAGE(shell("cmake --install \"" + std::string(PZ_BINARY_DIR) + "\" --prefix \"" +
-                            prefix + "\"", &log) == 0, log);
+  REQUIRE_MESSAGE(
+      shell("cmake --install \"" + std::string(PZ_BINARY_DIR) + "\" --prefix \"" + prefix + "\"",
+            &log) == 0,
+      log);
   const std::string piezosim = prefix + "/bin/piezosim";
   REQUIRE(fs::exists(piezosim));
 
@@ -48,14 +50,17 @@ TEST_CASE("plugin: the custom-block tutorial builds out of tree and runs") {
   // Its blocks appear in `blocks` and `describe` like built-in ones.
   REQUIRE(shell("\"" + piezosim + "\" blocks --plugin \"" + plugin + "\"", &log) == 0);
   CHECK(log.find("custom.first_order_creep") != std::string::npos);
-  REQUIRE(shell("\"" + piezosim + "\" describe custom.first_order_creep --plugin \"" + plugin + "\"",
-                &log) == 0);
+  REQUIRE(
+      shell("\"" + piezosim + "\" describe custom.first_order_creep --plugin \"" + plugin + "\"",
+            &log) == 0);
   CHECK(log.find("tau") != std::string::npos);
 
   // The scenario runs, and the creep follows its closed form.
   const std::string out = dir.file("creep.h5");
-  REQUIRE_MESSAGE(shell("\"" + piezosim + "\" run \"" + example + "/scenario.toml\" -q -o \"" + out + "\"",
-                        &log) == 0, log);
+  REQUIRE_MESSAGE(
+      shell("\"" + piezosim + "\" run \"" + example + "/scenario.toml\" -q -o \"" + out + "\"",
+            &log) == 0,
+      log);
   const auto y = read_dataset(out, "/signals/stack/y");
   const auto t = read_dataset(out, "/time/log");
   REQUIRE(y.ok);
@@ -71,16 +76,19 @@ TEST_CASE("plugin: the custom-block tutorial builds out of tree and runs") {
   // A plugin built against another release is refused with a clear error.
   const std::string bad = dir.file("bad_version");
   fs::copy(source_path("tests/data/plugins/bad_version"), bad, fs::copy_options::recursive);
-  REQUIRE(shell("cmake -S \"" + bad + "\" -B \"" + bad + "/build\" -DCMAKE_PREFIX_PATH=\"" + prefix +
-                    "\" && cmake --build \"" + bad + "/build\"", &log) == 0);
-  const int status = shell("\"" + piezosim + "\" blocks --plugin \"" + bad + "/build/libbad_version.so\"", &log);
+  REQUIRE(shell("cmake -S \"" + bad + "\" -B \"" + bad + "/build\" -DCMAKE_PREFIX_PATH=\"" +
+                    prefix + "\" && cmake --build \"" + bad + "/build\"",
+                &log) == 0);
+  const int status =
+      shell("\"" + piezosim + "\" blocks --plugin \"" + bad + "/build/libbad_version.so\"", &log);
   CHECK(status == 2);
   CHECK(log.find("built against piezosim 0.0.1") != std::string::npos);
 }
 
 TEST_CASE("plugin: a missing plugin is a user error naming the file and line") {
   TempDir dir;
-  const std::string scen = dir.write("p.toml", "plugins = [\"nosuch/libx.so\"]\n[simulation]\nt_end = 1.0\n");
+  const std::string scen =
+      dir.write("p.toml", "plugins = [\"nosuch/libx.so\"]\n[simulation]\nt_end = 1.0\n");
   const auto r = run_cli("run " + scen);
   CHECK(r.status == 2);
   CHECK(r.output.find("p.toml:1:12: error: plugin") != std::string::npos);

@@ -22,8 +22,8 @@ testing::Probe& probe(testing::ScenarioRun& run, const char* name) {
 TEST_CASE("plant.second_order step response matches the closed form to 1e-7 (erk, ark, rk4)") {
   const double wn = 2700.0, zeta = 0.3, gain = 2.0, amplitude = 1.5, t0 = 1e-3;
   for (const char* solver :
-       {"method = \"erk\"\nrtol = 1e-10\natol = 1e-13", "method = \"ark\"\nrtol = 1e-10\natol = 1e-13",
-        "method = \"rk4\"\nmax_step = 2e-6"}) {
+       {"method = \"erk\"\nrtol = 1e-10\natol = 1e-13",
+        "method = \"ark\"\nrtol = 1e-10\natol = 1e-13", "method = \"rk4\"\nmax_step = 2e-6"}) {
     CAPTURE(solver);
     const std::string text = std::string(R"(
 [simulation]
@@ -61,7 +61,8 @@ p.u = "stage.y"
           tau <= 0 ? 0.0
                    : gain * amplitude *
                          (1 - std::exp(-zeta * wn * tau) *
-                                  (std::cos(wd * tau) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * tau)));
+                                  (std::cos(wd * tau) +
+                                   zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * tau)));
       worst = std::max(worst, std::abs(pr.values[k][0] - exact) / (gain * amplitude));
     }
     CAPTURE(worst);
@@ -121,10 +122,10 @@ period = 0.25
 }
 
 TEST_CASE("sampled-data loop: state_space + sample_hold + gain equals the exact recursion") {
- for (const char* exact : {"true", "false"}) {
-  CAPTURE(exact);
-  const double T = 1e-3, K = 0.8;
-  const std::string text = std::string(R"(
+  for (const char* exact : {"true", "false"}) {
+    CAPTURE(exact);
+    const double T = 1e-3, K = 0.8;
+    const std::string text = std::string(R"(
 [simulation]
 t_end = 0.2
 [solver]
@@ -156,31 +157,31 @@ k.u = "adc.y"
 plant.u = "k.y"
 p.u = "adc.y"
 )";
-  auto run = testing::run_text(text);
-  REQUIRE(run->result.status == RunResult::Status::kCompleted);
-  Eigen::Matrix2d A;
-  A << 0.0, 1.0, -400.0, -4.0;
-  const Eigen::Vector2d B(0.0, 400.0);
-  // Zero-order-hold discretisation: [Φ Γ; 0 1] = exp([A B; 0 0]·T).
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  M.topLeftCorner<2, 2>() = A;
-  M.topRightCorner<2, 1>() = B;
-  const Eigen::Matrix3d E = (M * T).exp();
-  const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
-  const Eigen::Vector2d Gamma = E.topRightCorner<2, 1>();
-  Eigen::Vector2d x(1.0, 0.0);
-  const auto& pr = probe(*run, "p");
-  REQUIRE(pr.times.size() == 201);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < pr.times.size(); ++k) {
-    CHECK(pr.times[k] == static_cast<double>(k) / 1000.0);
-    worst = std::max(worst, std::abs(pr.values[k][0] - x(0)));
-    const double u = -K * x(0);
-    x = Phi * x + Gamma * u;
+    auto run = testing::run_text(text);
+    REQUIRE(run->result.status == RunResult::Status::kCompleted);
+    Eigen::Matrix2d A;
+    A << 0.0, 1.0, -400.0, -4.0;
+    const Eigen::Vector2d B(0.0, 400.0);
+    // Zero-order-hold discretisation: [Φ Γ; 0 1] = exp([A B; 0 0]·T).
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    M.topLeftCorner<2, 2>() = A;
+    M.topRightCorner<2, 1>() = B;
+    const Eigen::Matrix3d E = (M * T).exp();
+    const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
+    const Eigen::Vector2d Gamma = E.topRightCorner<2, 1>();
+    Eigen::Vector2d x(1.0, 0.0);
+    const auto& pr = probe(*run, "p");
+    REQUIRE(pr.times.size() == 201);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < pr.times.size(); ++k) {
+      CHECK(pr.times[k] == static_cast<double>(k) / 1000.0);
+      worst = std::max(worst, std::abs(pr.values[k][0] - x(0)));
+      const double u = -K * x(0);
+      x = Phi * x + Gamma * u;
+    }
+    CAPTURE(worst);
+    CHECK(worst < 1e-9);
+    // Exact discretisation replaces the solver entirely here; without it the solver runs.
+    CHECK((run->result.stats.solver.steps == 0) == (std::string(exact) == "true"));
   }
-  CAPTURE(worst);
-  CHECK(worst < 1e-9);
-  // Exact discretisation replaces the solver entirely here; without it the solver runs.
-  CHECK((run->result.stats.solver.steps == 0) == (std::string(exact) == "true"));
- }
 }

@@ -78,8 +78,8 @@ std::string loop(const std::string& solver) {
 }  // namespace
 
 TEST_CASE("engine allocation: nothing per instant, per step or per dense row") {
-  for (const char* solver : {"method = \"erk\"",                         // exact plant
-                             "method = \"erk\"\nexact_linear = false",   // ERK, dense rows
+  for (const char* solver : {"method = \"erk\"",                        // exact plant
+                             "method = \"erk\"\nexact_linear = false",  // ERK, dense rows
                              "method = \"erk\"\nexact_linear = false\ndense_output = false",
                              "method = \"rk4\"\nmax_step = 5e-6\nexact_linear = false"}) {
     CAPTURE(solver);

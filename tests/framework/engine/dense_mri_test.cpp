@@ -22,7 +22,8 @@ max_step = 2e-5
 fast = ["fast"]
 rtol = 1e-9
 atol = 1e-13
-)" + extra + R"(
+)" + extra +
+         R"(
 [[block]]
 name = "force"
 type = "trajectory.sine"

@@ -23,11 +23,13 @@ std::string forced_stage(const std::string& solver, const std::string& method = 
 [simulation]
 t_end = 0.01
 [solver]
-method = ")" + method + R"("
+method = ")" +
+         method + R"("
 rtol = 1e-9
 atol = 1e-13
 exact_linear = false
-)" + solver + R"(
+)" + solver +
+         R"(
 [[block]]
 name = "force"
 type = "trajectory.sine"
@@ -92,10 +94,9 @@ TEST_CASE("dense output: rows between instants match the exact solution, in fewe
   for (const std::string method : {"erk", "ark"}) {
     CAPTURE(method);
     testing::TempDir dir;
-    const Logged dense =
-        run_logged(forced_stage("", method), dir, "dense.h5", "/signals/stage/y");
-    const Logged stops = run_logged(forced_stage("dense_output = false", method), dir,
-                                    "stops.h5", "/signals/stage/y");
+    const Logged dense = run_logged(forced_stage("", method), dir, "dense.h5", "/signals/stage/y");
+    const Logged stops = run_logged(forced_stage("dense_output = false", method), dir, "stops.h5",
+                                    "/signals/stage/y");
     REQUIRE(dense.t.rows == 1001);
     REQUIRE(stops.t.rows == 1001);
     // The rows are at the same (exact tick) times either way.
@@ -132,7 +133,8 @@ t_end = 0.01
 method = "erk"
 rtol = 1e-9
 atol = 1e-13
-)" + dense + R"(
+)" + dense +
+           R"(
 [[block]]
 name = "force"
 type = "trajectory.sine"
@@ -192,7 +194,8 @@ period = 1e-5
 }
 
 TEST_CASE("dense output: rows across zero crossings follow the bounces") {
-  // testing.bouncing_ball (tests/engine/zero_crossing_test.cpp): h = 1 m, g = 9.81, e = 0.8.
+  // testing.bouncing_ball (tests/framework/engine/zero_crossing_test.cpp): h = 1 m, g = 9.81, e =
+  // 0.8.
   const std::string text = R"(
 [simulation]
 t_end = 1.5
@@ -240,8 +243,8 @@ period = 1e-3
 
 TEST_CASE("dense output: fixed-step rk4 keeps a stop at every log time") {
   testing::TempDir dir;
-  const Logged r = run_logged(forced_stage("max_step = 1e-6", "rk4"), dir, "rk4.h5",
-                              "/signals/stage/y");
+  const Logged r =
+      run_logged(forced_stage("max_step = 1e-6", "rk4"), dir, "rk4.h5", "/signals/stage/y");
   CHECK(r.stats.dense_rows == 0);
   CHECK(r.t.rows == 1001);
 }

@@ -20,7 +20,8 @@ t_end = 0.5
 method = "erk"
 rtol = 1e-11
 atol = 1e-14
-)" + solver + R"(
+)" + solver +
+         R"(
 [[block]]
 name = "ref"
 type = "trajectory.sine"

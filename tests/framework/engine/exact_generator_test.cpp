@@ -23,7 +23,8 @@ std::string scenario(const std::string& port, const std::string& solver) {
 [simulation]
 t_end = 0.02
 [solver]
-)" + solver + R"(
+)" + solver +
+         R"(
 [[block]]
 name = "force"
 type = "trajectory.sine"
@@ -37,7 +38,8 @@ type = "plant.second_order"
 wn = 2700.0
 zeta = 0.3
 [connections]
-stage.u = "force.)" + port + R"("
+stage.u = "force.)" +
+         port + R"("
 [log]
 signals = ["stage.y"]
 period = 1e-4
@@ -118,8 +120,9 @@ TEST_CASE("exact generator: a plant fed by a sine is advanced exactly, for y, dy
 
 TEST_CASE("exact generator: agrees with the integrated plant to the solver tolerance") {
   const Trace a = run_trace(scenario("y", "method = \"erk\""));
-  const Trace b = run_trace(scenario("y", "method = \"erk\"\nrtol = 1e-10\natol = 1e-12\n"
-                                          "exact_linear = false"));
+  const Trace b = run_trace(scenario("y",
+                                     "method = \"erk\"\nrtol = 1e-10\natol = 1e-12\n"
+                                     "exact_linear = false"));
   CHECK(b.exact_blocks.empty());
   CHECK(b.steps > 0);
   REQUIRE(a.t.size() == b.t.size());
@@ -168,8 +171,8 @@ TEST_CASE("exact generator: its state carried across 200 000 intervals stays on 
   // Between resyncs (ExactLinearStep::kResyncIntervals) the sine's state is rotated on by
   // e^{ST} instead of read from sin and cos; rounding must not build up over a long run.
   std::string text = scenario("y", "method = \"erk\"");
-  text = testing::replace(testing::replace(text, "t_end = 0.02", "t_end = 2.0"),
-                          "period = 1e-4", "period = 1e-5");
+  text = testing::replace(testing::replace(text, "t_end = 0.02", "t_end = 2.0"), "period = 1e-4",
+                          "period = 1e-5");
   const Trace tr = run_trace(text);
   REQUIRE(tr.exact_blocks.size() == 1);
   REQUIRE(tr.t.size() == 200001);

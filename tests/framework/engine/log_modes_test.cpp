@@ -46,20 +46,23 @@ TEST_CASE("log: each signal at its own rate") {
   const std::string out = dir.file("own.h5");
   {
     Hdf5Log log(out, kLoop);
-    auto run = testing::run_text(kLoop + "[log]\nsignals = [\"adc.y\", \"stage.y\", \"c.y\"]\n", &log);
+    auto run =
+        testing::run_text(kLoop + "[log]\nsignals = [\"adc.y\", \"stage.y\", \"c.y\"]\n", &log);
     REQUIRE(run->result.status == RunResult::Status::kCompleted);
     log.close({}, {});
     const auto adc = testing::read_dataset(out, "/signals/adc/y");
     CHECK(adc.rows == 11);  // hits at 0, 1, …, 10 ms
     const auto t_adc = testing::read_dataset(out, "/time/discrete_0.001");
     REQUIRE(t_adc.ok);
-    for (hsize_t k = 0; k < t_adc.rows; ++k) CHECK(t_adc.data[k] == static_cast<double>(k) / 1000.0);
+    for (hsize_t k = 0; k < t_adc.rows; ++k)
+      CHECK(t_adc.data[k] == static_cast<double>(k) / 1000.0);
     // Continuous: every accepted step plus every instant.
     const auto stage = testing::read_dataset(out, "/signals/stage/y");
     const auto t_stage = testing::read_dataset(out, "/time/continuous");
     REQUIRE(t_stage.rows == stage.rows);
     CHECK(stage.rows > static_cast<hsize_t>(run->result.stats.instants));
-    CHECK(stage.rows <= static_cast<hsize_t>(run->result.stats.solver.steps + run->result.stats.instants));
+    CHECK(stage.rows <=
+          static_cast<hsize_t>(run->result.stats.solver.steps + run->result.stats.instants));
     int on_hits = 0;
     for (hsize_t k = 1; k < t_stage.rows; ++k) {
       CHECK(t_stage.data[k] > t_stage.data[k - 1]);
@@ -77,7 +80,9 @@ TEST_CASE("log: period and window") {
   const std::string out = dir.file("period.h5");
   Hdf5Log log(out, kLoop);
   auto run = testing::run_text(
-      kLoop + "[log]\nsignals = [\"stage.y\", \"adc.y\"]\nperiod = 1e-4\nt_from = 2e-3\nt_to = 5e-3\n", &log);
+      kLoop +
+          "[log]\nsignals = [\"stage.y\", \"adc.y\"]\nperiod = 1e-4\nt_from = 2e-3\nt_to = 5e-3\n",
+      &log);
   REQUIRE(run->result.status == RunResult::Status::kCompleted);
   log.close({}, {});
   const auto t = testing::read_dataset(out, "/time/log");

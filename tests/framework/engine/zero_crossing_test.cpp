@@ -68,8 +68,9 @@ std::vector<double> analytic_impacts(double h, double g, double e, int n) {
 }  // namespace
 
 TEST_CASE("zero crossing: bounce times within 1e-9 s of the analytic ones") {
-  for (const char* solver : {"method = \"rk4\"\nmax_step = 1e-3", "method = \"erk\"\nrtol = 1e-10\natol = 1e-12",
-                             "method = \"rk4\"\nmax_step = 1e-3"}) {
+  for (const char* solver :
+       {"method = \"rk4\"\nmax_step = 1e-3", "method = \"erk\"\nrtol = 1e-10\natol = 1e-12",
+        "method = \"rk4\"\nmax_step = 1e-3"}) {
     CAPTURE(solver);
     const std::string text = std::string(R"(
 [simulation]

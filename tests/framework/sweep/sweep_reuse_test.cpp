@@ -81,10 +81,10 @@ const char* kDatasets[] = {"/signals/stage/y", "/signals/ref/y",         "/signa
 }  // namespace
 
 TEST_CASE("sweep reuse: the kept diagram gives the runs of full rebuilds, files bit for bit") {
-  const SweepPlan plan = plan_sweep(
-      scenario("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 3] }\n"
-               "\"adc.noise_rms\" = [0.0, 2e-8]\n\"stage.zeta\" = [0.3, 0.25]\n"),
-      "reuse.toml");
+  const SweepPlan plan =
+      plan_sweep(scenario("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 3] }\n"
+                          "\"adc.noise_rms\" = [0.0, 2e-8]\n\"stage.zeta\" = [0.3, 0.25]\n"),
+                 "reuse.toml");
   TempDir dir;
   SweepOptions opt;
   opt.threads = 1;  // one worker: every run after the first reuses its diagram
@@ -202,16 +202,17 @@ TEST_CASE("sweep reuse: structural overrides and changed block layouts fall back
     CHECK(w.built_runs() == plan.size());
   }
   SUBCASE("solver.rtol: every run parsed and built") {
-    const SweepPlan plan = plan_sweep(
-        scenario("[sweep]\n\"solver.rtol\" = [1e-6, 1e-9]\n"), "rtol.toml");
+    const SweepPlan plan =
+        plan_sweep(scenario("[sweep]\n\"solver.rtol\" = [1e-6, 1e-9]\n"), "rtol.toml");
     RunWorker w(plan);
-    for (std::size_t i = 0; i < plan.size(); ++i) check_same_run(w.run_one(i, ""), rebuilt(plan, i));
+    for (std::size_t i = 0; i < plan.size(); ++i)
+      check_same_run(w.run_one(i, ""), rebuilt(plan, i));
     CHECK(w.reused_runs() == 0);
   }
   SUBCASE("a new sample time: that run is built, and kept for the next") {
     // err's period decides its rate, its rate group and log axis: not a parameter swap.
-    const SweepPlan plan = plan_sweep(
-        scenario("[sweep]\n\"err.period\" = [5e-5, 1e-4, 1e-4, 5e-5]\n"), "period.toml");
+    const SweepPlan plan =
+        plan_sweep(scenario("[sweep]\n\"err.period\" = [5e-5, 1e-4, 1e-4, 5e-5]\n"), "period.toml");
     RunWorker w(plan);
     std::vector<double> samples;
     for (std::size_t i = 0; i < plan.size(); ++i) {

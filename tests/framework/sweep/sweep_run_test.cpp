@@ -195,9 +195,9 @@ const char* kMetrics[] = {"/metrics/err/rms_error", "/metrics/err/max_abs_error"
 
 TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for bit") {
   TempDir dir;
-  const std::string scen = dir.write(
-      "s.toml", small_quickstart("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 3] }\n"
-                                 "\"pid.ki\" = [1e8, 7.5e8]\n"));
+  const std::string scen =
+      dir.write("s.toml", small_quickstart("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 3] }\n"
+                                           "\"pid.ki\" = [1e8, 7.5e8]\n"));
   // The same scenario without [sweep], for the single runs (`run` sweeps a file with [sweep]).
   const std::string plain = dir.write("plain.toml", small_quickstart(""));
   const std::string out = dir.file("sweep.h5");
@@ -217,9 +217,9 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
   for (std::size_t i = 0; i < 6; ++i) {
     CAPTURE(i);
     const std::string single = dir.file("single" + std::to_string(i) + ".h5");
-    const auto s = run_cli("run " + plain + " -q -o " + single + " --set pid.kp=" +
-                           exact_number_text(kp.data[i]) + " --set pid.ki=" +
-                           exact_number_text(ki.data[i]));
+    const auto s = run_cli("run " + plain + " -q -o " + single +
+                           " --set pid.kp=" + exact_number_text(kp.data[i]) +
+                           " --set pid.ki=" + exact_number_text(ki.data[i]));
     CAPTURE(s.output);
     REQUIRE(s.status == 0);
     const std::string run_file = dir.file("sweep.runs/" + std::to_string(i) + ".h5");
@@ -242,9 +242,9 @@ TEST_CASE("sweep: every run equals `piezosim run --set` of its values, bit for b
 
 TEST_CASE("sweep: the summary file, its attributes and the CSV") {
   TempDir dir;
-  const std::string scen = dir.write(
-      "s.toml", small_quickstart("[sweep]\nmode = \"zip\"\n\"pid.kp\" = [1e5, 2e5]\n"
-                                 "\"pid.kd\" = [10.0, 30.0]\n"));
+  const std::string scen =
+      dir.write("s.toml", small_quickstart("[sweep]\nmode = \"zip\"\n\"pid.kp\" = [1e5, 2e5]\n"
+                                           "\"pid.kd\" = [10.0, 30.0]\n"));
   const std::string out = dir.file("z.h5");
   const auto r = run_cli("sweep " + scen + " -o " + out + " -q");
   CAPTURE(r.output);
@@ -361,10 +361,10 @@ TEST_CASE("sweep: a combination that is not a valid scenario is reported as inva
 
 TEST_CASE("sweep: 1 thread and 2 threads give identical results") {
   TempDir dir;
-  const std::string scen = dir.write(
-      "s.toml", small_quickstart("[sweep]\nmode = \"monte_carlo\"\nruns = 7\nseed = 3\n"
-                                 "\"stage.wn\" = { normal = [2700.0, 100.0] }\n"
-                                 "\"pid.kp\" = { uniform = [1e5, 3e5] }\n"));
+  const std::string scen =
+      dir.write("s.toml", small_quickstart("[sweep]\nmode = \"monte_carlo\"\nruns = 7\nseed = 3\n"
+                                           "\"stage.wn\" = { normal = [2700.0, 100.0] }\n"
+                                           "\"pid.kp\" = { uniform = [1e5, 3e5] }\n"));
   const std::string one = dir.file("one.h5");
   const std::string two = dir.file("two.h5");
   const auto r1 = run_cli("sweep " + scen + " -o " + one + " --threads 1 -q");
@@ -379,8 +379,8 @@ TEST_CASE("sweep: 1 thread and 2 threads give identical results") {
   check_same_summary(one, two);
   // The path taken with a libhdf5 that is not thread-safe (each logged run holds the HDF5 mutex).
   const std::string serial = dir.file("serial.h5");
-  const auto help = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) +
-                              "\" sweep --help");
+  const auto help =
+      run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) + "\" sweep --help");
   CHECK(help.output.find("HDF5 thread-safe: no") != std::string::npos);
   const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) +
                             "\" sweep " + scen + " -o " + serial + " -j 2 -q");
@@ -440,8 +440,8 @@ TEST_CASE("sweep: command-line errors exit 2") {
   CHECK(run_cli("sweep").status == 2);
   CHECK(run_cli("sweep " + scen + " --threads 0").status == 2);
   CHECK(run_cli("sweep " + scen + " --bogus").status == 2);
-  const auto none = run_cli("sweep " + source_path("scenarios/quickstart.toml") + " -o " +
-                            dir.file("x.h5"));
+  const auto none =
+      run_cli("sweep " + source_path("scenarios/quickstart.toml") + " -o " + dir.file("x.h5"));
   CHECK(none.status == 2);
   CHECK(none.output.find("has no [sweep] table") != std::string::npos);
   const auto set = run_cli("sweep " + scen + " --set pid.kp=3 -o " + dir.file("y.h5"));
@@ -463,17 +463,17 @@ TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
     return;
   }
   TempDir dir;
-  const std::string scen = dir.write(
-      "s.toml", small_quickstart("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 5] }\n"
-                                 "\"stage.zeta\" = [0.3, -1.0]\n"));  // some runs invalid
+  const std::string scen =
+      dir.write("s.toml", small_quickstart("[sweep]\n\"pid.kp\" = { linspace = [1e5, 3e5, 5] }\n"
+                                           "\"stage.zeta\" = [0.3, -1.0]\n"));  // some runs invalid
   const std::string threaded = dir.file("threaded.h5");
   const std::string mpi = dir.file("mpi.h5");
   const auto t = run_cli("sweep " + scen + " -o " + threaded + " --threads 2 -q");
   CAPTURE(t.output);
   CHECK(t.status == 3);
-  const auto m = run_shell("mpirun --allow-run-as-root --oversubscribe -n 2 \"" +
-                           std::string(PZ_CLI_PATH) + "\" sweep " + scen + " -o " + mpi +
-                           " --threads 1 -q");
+  const auto m =
+      run_shell("mpirun --allow-run-as-root --oversubscribe -n 2 \"" + std::string(PZ_CLI_PATH) +
+                "\" sweep " + scen + " -o " + mpi + " --threads 1 -q");
   CAPTURE(m.output);
   CHECK(m.status == 3);
   CHECK(read_number_attribute(mpi, "/sweep", "ranks") == 2);

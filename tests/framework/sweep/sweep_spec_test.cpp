@@ -173,9 +173,10 @@ mode = "zip"
 }
 
 TEST_CASE("sweep: value texts read back to the same double") {
-  const double samples[] = {0.1, 1.0 / 3.0, 2e5, 166666.66666666666, 1e-300, 5e-324, 1.7e308,
-                            -2.5e-7, 12345678901234567890.0, 9007199254740993.0, 123456.0,
-                            -0.0, 0.0};
+  const double samples[] = {
+      0.1,      1.0 / 3.0, 2e5,     166666.66666666666,     1e-300,
+      5e-324,   1.7e308,   -2.5e-7, 12345678901234567890.0, 9007199254740993.0,
+      123456.0, -0.0,      0.0};
   for (const double v : samples) {
     const std::string t = exact_number_text(v);
     CAPTURE(t);
@@ -296,12 +297,12 @@ TEST_CASE("sweep: errors name file:line:col and say how to fix them") {
                     "linspace");
   sweep_should_fail("[sweep]\n\"pid.kp\" = []\n", "empty list", 1);
   sweep_should_fail("[sweep]\n\"pid.kp\" = [1.0, \"x\"]\n", "this value is a string", 1);
-  sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0] }\n",
-                    "must be [first, last, n]", 1);
+  sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0] }\n", "must be [first, last, n]",
+                    1);
   sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 3.5] }\n",
                     "the count n must be a whole number", 1);
-  sweep_should_fail("[sweep]\n\"pid.kp\" = { logspace = [0.0, 2.0, 3] }\n",
-                    "same sign and not 0", 1, "not exponents");
+  sweep_should_fail("[sweep]\n\"pid.kp\" = { logspace = [0.0, 2.0, 3] }\n", "same sign and not 0",
+                    1, "not exponents");
   sweep_should_fail("[sweep]\n\"pid.kp\" = { linspaced = [1.0, 2.0, 3] }\n",
                     "unknown range 'linspaced'", 1, "did you mean 'linspace'?");
   sweep_should_fail("[sweep]\n\"pid.kp\" = { normal = [1.0, 0.1] }\n",
@@ -310,10 +311,12 @@ TEST_CASE("sweep: errors name file:line:col and say how to fix them") {
                     "draws every parameter at random", 3);
   sweep_should_fail("[sweep]\nmode = \"monte_carlo\"\n\"pid.kp\" = { uniform = [1.0, 2.0] }\n",
                     "needs 'runs'", 0);
-  sweep_should_fail("[sweep]\nmode = \"monte_carlo\"\nruns = 0\n\"pid.kp\" = { uniform = [1.0, 2.0] }\n",
-                    "'runs' must be a whole number", 2);
-  sweep_should_fail("[sweep]\nmode = \"monte_carlo\"\nruns = 2\n\"pid.kp\" = { normal = [1.0, -1.0] }\n",
-                    "standard deviation must not be negative", 3);
+  sweep_should_fail(
+      "[sweep]\nmode = \"monte_carlo\"\nruns = 0\n\"pid.kp\" = { uniform = [1.0, 2.0] }\n",
+      "'runs' must be a whole number", 2);
+  sweep_should_fail(
+      "[sweep]\nmode = \"monte_carlo\"\nruns = 2\n\"pid.kp\" = { normal = [1.0, -1.0] }\n",
+      "standard deviation must not be negative", 3);
   sweep_should_fail("[sweep]\nruns = 5\n\"pid.kp\" = [1.0]\n", "'runs' applies only to", 1);
   sweep_should_fail("[sweep]\nseed = 5\n\"pid.kp\" = [1.0]\n", "'seed' applies only to", 1);
   sweep_should_fail("[sweep]\nmode = \"zip\"\n\"pid.kp\" = [1.0, 2.0]\n\"pid.kd\" = [1.0]\n",
@@ -322,9 +325,10 @@ TEST_CASE("sweep: errors name file:line:col and say how to fix them") {
   sweep_should_fail("[sweep]\nmode = \"grid\"\n", "names no parameter", 0);
   sweep_should_fail("[sweep]\n\"pid.name\" = [\"a\"]\n", "cannot be swept", 1);
   sweep_should_fail("[sweep]\n\"pid.kp\" = [1.0]\npid.kp = [2.0]\n", "'pid.kp' is swept twice", 2);
-  sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 1001] }\n"
-                    "\"pid.ki\" = { linspace = [1.0, 2.0, 1001] }\n",
-                    "more than 1000000 runs", 0);
+  sweep_should_fail(
+      "[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 1001] }\n"
+      "\"pid.ki\" = { linspace = [1.0, 2.0, 1001] }\n",
+      "more than 1000000 runs", 0);
 }
 
 TEST_CASE("sweep: the first combination is checked like a scenario before anything runs") {
@@ -414,8 +418,9 @@ TEST_CASE("sweep: run records survive the trip through bytes bit for bit") {
 }
 
 TEST_CASE("sweep: strings and lists are swept as TOML values; the summary keeps their text") {
-  const SweepPlan p = plan_sweep(kBase + "[sweep]\n\"pid.discretisation\" = "
-                                         "[\"backward_euler\", \"trapezoidal\"]\n",
+  const SweepPlan p = plan_sweep(kBase +
+                                     "[sweep]\n\"pid.discretisation\" = "
+                                     "[\"backward_euler\", \"trapezoidal\"]\n",
                                  "t.toml");
   REQUIRE(p.size() == 2);
   CHECK(p.spec.overrides(1) == std::vector<std::string>{"pid.discretisation=\"trapezoidal\""});
