@@ -53,8 +53,8 @@ struct SweepTiming {
   bool ok = true;
 };
 
-SweepTiming engine_sweep(const std::string& text, const std::string& out, int threads,
-                         bool reuse, const std::vector<std::string>& sets = {}) {
+SweepTiming engine_sweep(const std::string& text, const std::string& out, int threads, bool reuse,
+                         const std::vector<std::string>& sets = {}) {
   SweepTiming t;
   const auto t0 = Clock::now();
   const SweepPlan plan = plan_sweep(text, "w2.toml", sets);
@@ -76,7 +76,7 @@ bool close_to(double v, double ref) { return std::abs(v - ref) <= 1e-6 * std::ab
 
 }  // namespace
 
-void run_w2(int reps) {
+void run_w2(int reps, const piezosim::bench::CorePinning& pinning) {
   reps = std::max(reps, 1);
   const std::string text = w2_scenario();
   // The hand loop runs the kp values the sweep runs, bit for bit.
@@ -86,8 +86,8 @@ void run_w2(int reps) {
   const Disc d = w1_discretise();
   std::vector<double> log(3 * kN);
   // Per process: two benchmarks running at once must not share (and delete) one folder.
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("piezosim_bench_w2_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("piezosim_bench_w2_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "w2.h5").string();
 
@@ -107,13 +107,16 @@ void run_w2(int reps) {
     hand.push_back(std::chrono::duration<double>(Clock::now() - h0).count());
     last = engine_sweep(text, out, 1, true);
     one.push_back(last.total);
+    pinning.unpin();  // the 2-thread figure runs on every core
     const SweepTiming t2 = engine_sweep(text, out, 2, true);
+    pinning.pin();
     two.push_back(t2.total);
     const SweepTiming tb = engine_sweep(text, out, 1, false);
     rebuild.push_back(tb.total);
     setup_kept.push_back(engine_sweep(text, out, 1, true, one_sample).total / kRuns);
     setup_built.push_back(engine_sweep(text, out, 1, false, one_sample).total / kRuns);
-    if (!last.ok || !t2.ok || !tb.ok) std::fprintf(stderr, "W2: warning: some runs did not complete\n");
+    if (!last.ok || !t2.ok || !tb.ok)
+      std::fprintf(stderr, "W2: warning: some runs did not complete\n");
   }
   std::filesystem::remove_all(dir);
 
@@ -126,23 +129,26 @@ void run_w2(int reps) {
     per_rep_speedup.push_back(one[r] / two[r]);
   }
   const double ratio = median(per_rep_ratio), speedup = median(per_rep_speedup);
-  std::printf("W2 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f speedup_2threads=%.2f  "
-              "(%d runs, metrics only: 1 thread %.3f s, 2 threads %.3f s, hand loop %.3f s = "
-              "%.3f ms per copy; without reuse 1 thread %.3f s; setup per run (the sweep cut "
-              "to one sample) %.1f us with the kept diagram (%zu of %d runs reused it), %.1f us "
-              "parsing and building every run; "
-              "RMS(e) first %.6e, last %.6e m)\n",
-              1e3 * t1 / kRuns, ratio, ratio, speedup, kRuns, t1, t2, th, 1e3 * th / kRuns,
-              tb, 1e6 * median(setup_kept), last.reused, kRuns, 1e6 * median(setup_built),
-              last.rms_first, last.rms_last);
+  std::printf(
+      "W2 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f speedup_2threads=%.2f  "
+      "(%d runs, metrics only: 1 thread %.3f s, 2 threads %.3f s, hand loop %.3f s = "
+      "%.3f ms per copy; without reuse 1 thread %.3f s; setup per run (the sweep cut "
+      "to one sample) %.1f us with the kept diagram (%zu of %d runs reused it), %.1f us "
+      "parsing and building every run; "
+      "RMS(e) first %.6e, last %.6e m)\n",
+      1e3 * t1 / kRuns, ratio, ratio, speedup, kRuns, t1, t2, th, 1e3 * th / kRuns, tb,
+      1e6 * median(setup_kept), last.reused, kRuns, 1e6 * median(setup_built), last.rms_first,
+      last.rms_last);
   if (!close_to(last.rms_first, kRmsFirst) || !close_to(last.rms_last, kRmsLast)) {
-    std::printf("W2: warning: RMS(e) of the engine (%.7e, %.7e) is not the reference (%.7e, "
-                "%.7e) within 1e-6\n",
-                last.rms_first, last.rms_last, kRmsFirst, kRmsLast);
+    std::printf(
+        "W2: warning: RMS(e) of the engine (%.7e, %.7e) is not the reference (%.7e, "
+        "%.7e) within 1e-6\n",
+        last.rms_first, last.rms_last, kRmsFirst, kRmsLast);
   }
   if (!close_to(hand_first, kRmsFirst) || !close_to(hand_last, kRmsLast)) {
-    std::printf("W2: warning: RMS(e) of the hand loop (%.7e, %.7e) is not the reference (%.7e, "
-                "%.7e) within 1e-6\n",
-                hand_first, hand_last, kRmsFirst, kRmsLast);
+    std::printf(
+        "W2: warning: RMS(e) of the hand loop (%.7e, %.7e) is not the reference (%.7e, "
+        "%.7e) within 1e-6\n",
+        hand_first, hand_last, kRmsFirst, kRmsLast);
   }
 }

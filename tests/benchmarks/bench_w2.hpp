@@ -3,8 +3,11 @@
 // the same 1000 copies. Part of piezosim-bench.
 #pragma once
 
-/// Runs W2 `reps` times (medians are printed) and prints one line:
+#include "benchmarks/core_pinning.hpp"
+
+/// Runs W2 `reps` times on the pinned core (the 2-thread runs unpinned) (medians are printed) and
+/// prints one line:
 ///   W2 time_ms=<engine ms per run> ratio_same=<engine / hand per run> ratio_exact=<same>
 ///      speedup_2threads=<1-thread time / 2-thread time>  (totals, setup per run)
 /// and a warning when the first or last RMS(e) is not the reference value.
-void run_w2(int reps);
+void run_w2(int reps, const piezosim::bench::CorePinning& pinning);

@@ -27,13 +27,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "benchmarks/bench_w2.hpp"
+#include "benchmarks/w1_workload.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/hdf5_reader.hpp"
-#include "benchmarks/bench_w2.hpp"
-#include "benchmarks/w1_workload.hpp"
 
 namespace {
 
@@ -49,8 +49,8 @@ double time_it(const std::function<void()>& f) {
 
 std::string temp_file(const char* name) {
   // Per process, so that two benchmarks running at once do not write one file.
-  return (std::filesystem::temp_directory_path() /
-          (std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 struct EngineTiming {
@@ -137,7 +137,8 @@ std::string w3_scenario(const std::string& solver) {
 [simulation]
 t_end = 0.01
 [solver]
-)" + solver + R"(
+)" + solver +
+         R"(
 rtol = 1e-6
 atol = 1e-9
 [[block]]
@@ -148,7 +149,8 @@ frequency = 1000.0
 [[block]]
 name = "plant"
 type = "plant.state_space"
-A = )" + a + "\nB = " + b + "\nC = " + c + R"(
+A = )" + a +
+         "\nB = " + b + "\nC = " + c + R"(
 [connections]
 plant.u = "force.y"
 [log]
@@ -173,13 +175,13 @@ double w3_hand_dp5(std::vector<double>& y_out) {
       dx[2 * i + 1] = w2[i] * (force - x[2 * i]) - cc[i] * x[2 * i + 1];
     }
   };
-  static const double a21 = 1. / 5, a31 = 3. / 40, a32 = 9. / 40, a41 = 44. / 45,
-                      a42 = -56. / 15, a43 = 32. / 9, a51 = 19372. / 6561, a52 = -25360. / 2187,
-                      a53 = 64448. / 6561, a54 = -212. / 729, a61 = 9017. / 3168,
-                      a62 = -355. / 33, a63 = 46732. / 5247, a64 = 49. / 176,
-                      a65 = -5103. / 18656, b1 = 35. / 384, b3 = 500. / 1113, b4 = 125. / 192,
-                      b5 = -2187. / 6784, b6 = 11. / 84, e1 = 71. / 57600, e3 = -71. / 16695,
-                      e4 = 71. / 1920, e5 = -17253. / 339200, e6 = 22. / 525, e7 = -1. / 40;
+  static const double a21 = 1. / 5, a31 = 3. / 40, a32 = 9. / 40, a41 = 44. / 45, a42 = -56. / 15,
+                      a43 = 32. / 9, a51 = 19372. / 6561, a52 = -25360. / 2187, a53 = 64448. / 6561,
+                      a54 = -212. / 729, a61 = 9017. / 3168, a62 = -355. / 33, a63 = 46732. / 5247,
+                      a64 = 49. / 176, a65 = -5103. / 18656, b1 = 35. / 384, b3 = 500. / 1113,
+                      b4 = 125. / 192, b5 = -2187. / 6784, b6 = 11. / 84, e1 = 71. / 57600,
+                      e3 = -71. / 16695, e4 = 71. / 1920, e5 = -17253. / 339200, e6 = 22. / 525,
+                      e7 = -1. / 40;
   constexpr int n = 2 * kModes;
   double x[n] = {0}, k1[n], k2[n], k3[n], k4[n], k5[n], k6[n], k7[n], tmp[n], xn[n];
   double t = 0, h = 1e-7;
@@ -206,8 +208,8 @@ double w3_hand_dp5(std::vector<double>& y_out) {
       f(t + hh, xn, k7);
       double err = 0;
       for (int i = 0; i < n; ++i) {
-        const double ei = hh * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] +
-                                e7 * k7[i]);
+        const double ei =
+            hh * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
         const double sc = 1e-9 + 1e-6 * std::max(std::abs(x[i]), std::abs(xn[i]));
         err += (ei / sc) * (ei / sc);
       }
@@ -241,7 +243,8 @@ std::vector<double> w3_transition() {
   }
   m(8, 9) = wf;   // s' = ωf c
   m(9, 8) = -wf;  // c' = −ωf s
-  const Eigen::Matrix<double, 10, 10> scaled = d.asDiagonal() * m * 1e-6 * d.cwiseInverse().asDiagonal();
+  const Eigen::Matrix<double, 10, 10> scaled =
+      d.asDiagonal() * m * 1e-6 * d.cwiseInverse().asDiagonal();
   const Eigen::Matrix<double, 10, 10> e =
       d.cwiseInverse().asDiagonal() * Eigen::Matrix<double, 10, 10>(scaled.exp()) * d.asDiagonal();
   std::vector<double> phi(100);
@@ -322,6 +325,11 @@ std::vector<double> logged_column(const std::string& file, const std::string& da
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
+  const piezosim::bench::CorePinning pinning;
+  std::printf(
+      "pinned to core %d of %d (PZ_BENCH_CORE=N chooses); the 2-thread figure runs "
+      "unpinned\n",
+      pinning.core(), pinning.cores_available());
   std::vector<double> log(3 * kN);
   const Disc d = w1_discretise();
 
@@ -336,7 +344,8 @@ int main(int argc, char** argv) {
   // The hand exact loop is the exact ZOH solution (golden.py's W1): the traces are compared to it.
   std::vector<double> x_exact(kN);
   w1_hand<false>(d, kKp, log.data());
-  for (int k = 0; k < kN; ++k) x_exact[static_cast<std::size_t>(k)] = log[static_cast<std::size_t>(3 * k)];
+  for (int k = 0; k < kN; ++k)
+    x_exact[static_cast<std::size_t>(k)] = log[static_cast<std::size_t>(3 * k)];
   // The hand loops are timed again between the engine's repetitions, so that both medians cover
   // the same minutes.
   const EngineTiming w1 = engine_run(w1_scenario("method = \"erk\""), out, reps, [&] {
@@ -348,26 +357,28 @@ int main(int argc, char** argv) {
                  [&] { hand_rk4.push_back(time_it([&] { w1_hand<true>(d, kKp, log.data()); })); });
   const double w1_rk4_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const double he = median(hand_exact), hr = median(hand_rk4);
-  std::printf("W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
-              "(exact discretisation; max error %.1e of the peak; without the HDF5 file %.3f ms = "
-              "%.2f×; hand exact %.3f ms, RMS(e) %.4e m)\n",
-              1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, w1_error,
-              1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
+  std::printf(
+      "W1 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  "
+      "(exact discretisation; max error %.1e of the peak; without the HDF5 file %.3f ms = "
+      "%.2f×; hand exact %.3f ms, RMS(e) %.4e m)\n",
+      1e3 * w1.simulate, w1.simulate / he, w1.simulate / he, 1e3 * w1.whole, w1_error,
+      1e3 * w1.no_log, w1.no_log / he, 1e3 * he, rms_hand);
   // The same run as a process, and a process that does nothing for scale (what starting any
   // program costs on this machine).
   const double process = run_process_time(w1_scenario("method = \"erk\""), out, 2 * reps);
   const double process_error = relative_error(logged_column(out, "/signals/stage/y"), x_exact);
   const double empty_process = process_time({"/bin/true"}, 2 * reps);
-  std::printf("W1-process time_ms=%.2f  (the whole `piezosim run` process with its HDF5 file; "
-              "target < 20 ms; max error %.1e; /bin/true takes %.2f ms)\n",
-              1e3 * process, process_error, 1e3 * empty_process);
-  std::printf("W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; max error %.1e; "
-              "hand RK4 %.3f ms)\n",
-              1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, w1_rk4_error,
-              1e3 * hr);
+  std::printf(
+      "W1-process time_ms=%.2f  (the whole `piezosim run` process with its HDF5 file; "
+      "target < 20 ms; max error %.1e; /bin/true takes %.2f ms)\n",
+      1e3 * process, process_error, 1e3 * empty_process);
+  std::printf(
+      "W1-rk4 time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f  (RK4 h = 5 µs; max error %.1e; "
+      "hand RK4 %.3f ms)\n",
+      1e3 * w1_rk4.simulate, w1_rk4.simulate / hr, w1_rk4.simulate / he, w1_rk4_error, 1e3 * hr);
 
   // W2 (bench_w2.cpp): W1 × 1000 over kp as a sweep, 1 and 2 threads ---------------------------
-  run_w2(std::max(3, reps / 3));
+  run_w2(std::max(3, reps / 3), pinning);
 
   // W3 -----------------------------------------------------------------------------------------
   const std::vector<double> phi = w3_transition();
@@ -385,12 +396,13 @@ int main(int argc, char** argv) {
     });
     const double hd = median(dp5), hx = median(exact);
     const double error = relative_error(logged_column(out, "/signals/plant/y"), y_exact);
-    std::printf("%s time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  (%s; "
-                "max error %.1e of the peak; %ld steps, %ld RHS evaluations, %ld of %ld rows "
-                "from dense output; without the HDF5 file %.3f ms)\n",
-                label, 1e3 * w3.simulate, w3.simulate / hd, w3.simulate / hx, 1e3 * w3.whole, what,
-                error, w3.stats.solver.steps, w3.stats.solver.rhs_evals, w3.stats.dense_rows,
-                w3.stats.logged_rows, 1e3 * w3.no_log);
+    std::printf(
+        "%s time_ms=%.3f ratio_same=%.2f ratio_exact=%.2f whole_run_ms=%.2f  (%s; "
+        "max error %.1e of the peak; %ld steps, %ld RHS evaluations, %ld of %ld rows "
+        "from dense output; without the HDF5 file %.3f ms)\n",
+        label, 1e3 * w3.simulate, w3.simulate / hd, w3.simulate / hx, 1e3 * w3.whole, what, error,
+        w3.stats.solver.steps, w3.stats.solver.rhs_evals, w3.stats.dense_rows, w3.stats.logged_rows,
+        1e3 * w3.no_log);
   };
   w3_line("W3", "method = \"erk\"\nexact_linear = false",
           "ERKStep DP5(4), rows from its dense output");
@@ -399,9 +411,10 @@ int main(int argc, char** argv) {
   w3_line("W3-exact", "method = \"erk\"",
           "exact discretisation of the plant with the sine's generator state");
   w3_hand_dp5(y);  // the timed calls overwrote y with the exact loop's
-  std::printf("   hand-written: DP5(4) with a stop at every log time %.3f ms (max error %.1e), "
-              "exact 10-state transition %.3f ms\n",
-              1e3 * median(hand_dp5), relative_error(y, y_exact), 1e3 * median(hand_w3_exact));
+  std::printf(
+      "   hand-written: DP5(4) with a stop at every log time %.3f ms (max error %.1e), "
+      "exact 10-state transition %.3f ms\n",
+      1e3 * median(hand_dp5), relative_error(y, y_exact), 1e3 * median(hand_w3_exact));
   std::filesystem::remove(out);
   return 0;
 }
