@@ -649,7 +649,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   }
   if (const auto* t = root.get_as<toml::table>("connections")) read_connections(r, *t, sc);
   if (const auto* t = root.get_as<toml::table>("log")) read_log(r, *t, sc);
-  // [sweep] is read by framework/sweep.cpp; a single run ignores it.
+  // [sweep] is read by framework/sweep/spec_parsing.cpp; a single run ignores it.
   sc.has_sweep = root.get("sweep") != nullptr;
   for (const auto& f : sc.solver.fast_blocks) {
     if (sc.find_block(f.block) == nullptr) {
@@ -710,7 +710,7 @@ bool apply_parameter_override(BlockEntry& entry, const std::string& override_tex
   return true;
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_scenario_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ScenarioError(SourceLocation{path, 0, 0}, "cannot open the scenario file",
@@ -718,7 +718,21 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   std::ostringstream os;
   os << in.rdbuf();
-  return parse_scenario(os.str(), path, overrides);
+  return os.str();
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scenario(read_scenario_file(path), path, overrides);
+}
+
+std::string default_output(const Scenario& sc) {
+  if (!sc.log.file.empty()) return sc.log.file;
+  std::string stem = sc.path;
+  const auto slash = stem.find_last_of('/');
+  if (slash != std::string::npos) stem = stem.substr(slash + 1);
+  const auto dot = stem.find_last_of('.');
+  if (dot != std::string::npos) stem = stem.substr(0, dot);
+  return stem + ".h5";
 }
 
 }  // namespace piezosim

@@ -72,7 +72,7 @@ struct Scenario {
   std::vector<Connection> connections;
   LogSpec log;
   std::vector<std::string> plugins;  ///< loaded plugin paths, resolved
-  bool has_sweep = false;            ///< the file has a [sweep] table (see framework/sweep.hpp)
+  bool has_sweep = false;  ///< the file has a [sweep] table (see framework/sweep/sweep.hpp)
 
   const BlockEntry* find_block(const std::string& name) const;
 };
@@ -83,11 +83,19 @@ struct Scenario {
 Scenario parse_scenario(const std::string& text, const std::string& path,
                         const std::vector<std::string>& overrides = {});
 
+/// The text of the scenario file `path` (byte for byte). @throws ScenarioError when it cannot
+/// be read.
+std::string read_scenario_file(const std::string& path);
+
 /// Reads `path` and parses it. @throws ScenarioError (also when the file cannot be read).
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// The file a run (or a sweep) of `sc` writes when not told (-o): the [log] file, else the
+/// scenario file's name with .h5 for its extension, in the current folder.
+std::string default_output(const Scenario& sc);
+
 /// A scenario text parsed once, for many runs of it that differ only in their overrides
-/// (sweeps, framework/sweep.cpp): text_as_run() gives what parse_scenario(text, path,
+/// (sweeps, framework/sweep/run_worker.cpp): text_as_run() gives what parse_scenario(text, path,
 /// overrides).text_as_run would be, byte for byte, from a copy of the parsed table instead of a
 /// new parse.
 class ScenarioText {

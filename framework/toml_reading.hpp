@@ -1,5 +1,6 @@
-// Small helpers shared by the strict TOML readers (framework/scenario.cpp, framework/sweep.cpp).
-// Internal: include only from .cpp files that already include <toml++/toml.h>.
+// Small helpers shared by the strict TOML readers (framework/scenario.cpp,
+// framework/sweep/spec_parsing.cpp). Internal: include only from .cpp files that already include
+// <toml++/toml.h>.
 #pragma once
 
 #include <toml++/toml.h>

@@ -5,48 +5,16 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/random.hpp"
 
 namespace piezosim::blocks {
 
 namespace internal {
 
-/// xoshiro256** 1.0 (Blackman & Vigna 2018), its state seeded from one 64-bit seed through
-/// splitmix64 as its authors recommend. Integer arithmetic only: the same bits everywhere.
-class Xoshiro256StarStar {
- public:
-  explicit Xoshiro256StarStar(std::uint64_t seed = 1) { reseed(seed); }
-  void reseed(std::uint64_t seed);
-  std::uint64_t next();
-  /// Uniform on [0, 1): the top 53 bits of next() scaled by 2⁻⁵³ (exact).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
- private:
-  std::uint64_t s_[4];
-};
-
-/// Standard normal deviates by Marsaglia's polar method. It needs, besides + − × ÷ and sqrt
-/// (correctly rounded by IEEE 754 on every platform), one logarithm, which is computed here
-/// (portable_log) rather than by the C library, whose last bits differ between platforms:
-/// so a seed gives bit-identical noise on every IEEE-754 machine. std::normal_distribution is
-/// avoided for the same reason (its algorithm is implementation-defined).
-class NormalGenerator {
- public:
-  explicit NormalGenerator(std::uint64_t seed = 1) : uniform_(seed) {}
-  void reseed(std::uint64_t seed) {
-    uniform_.reseed(seed);
-    has_spare_ = false;
-  }
-  double next();
-
- private:
-  Xoshiro256StarStar uniform_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
-/// ln x for finite x > 0, from frexp (exact) and the series 2·atanh(r) = ln((1 + r)/(1 − r)),
-/// using only correctly rounded operations; within about 1 ulp of the true value.
-double portable_log(double x);
+// The noise generator is the framework's portable one (framework/random.hpp).
+using piezosim::random::NormalGenerator;
+using piezosim::random::portable_log;
+using piezosim::random::Xoshiro256StarStar;
 
 }  // namespace internal
 

@@ -21,17 +21,19 @@
 
 #include "framework/block_docs.hpp"
 #include "framework/cli/commands.hpp"
+#include "framework/cli/progress_bar.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 #include "framework/scenario.hpp"
-#include "framework/sweep.hpp"
 #include "output/hdf5_log.hpp"
+#include "output/run_meta.hpp"
 
 namespace {
 
 using namespace piezosim;
+using piezosim::cli::ProgressBar;
 
 constexpr int kExitOk = 0;
 constexpr int kExitUser = 2;
@@ -117,16 +119,6 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-std::string default_output(const Scenario& sc) {
-  if (!sc.log.file.empty()) return sc.log.file;
-  std::string stem = sc.path;
-  const auto slash = stem.find_last_of('/');
-  if (slash != std::string::npos) stem = stem.substr(slash + 1);
-  const auto dot = stem.find_last_of('.');
-  if (dot != std::string::npos) stem = stem.substr(0, dot);
-  return stem + ".h5";
-}
-
 void print_summary(const Scenario& sc, const Simulator& sim, const RunResult& r,
                    const std::string& out) {
   const auto& s = r.stats;
@@ -186,17 +178,10 @@ int command_run(const Args& a, bool validate_only) {
     }
     std::signal(SIGINT, on_sigint);
     const bool show_progress = !a.quiet && isatty(STDERR_FILENO);
-    if (show_progress) {
-      sim.set_progress_callback([start = std::chrono::steady_clock::now()](double f) {
-        if (std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
-        const int filled = static_cast<int>(f * 30);
-        std::fprintf(stderr, "\r  [%s%s] %3.0f%%",
-                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                     std::string(static_cast<std::size_t>(30 - filled), ' ').c_str(), 100 * f);
-      });
-    }
+    ProgressBar bar({}, std::chrono::seconds(1));  // a run shorter than 1 s shows no bar
+    if (show_progress) sim.set_progress_callback([&bar](double f) { bar.draw_fraction(f); });
     const RunResult r = sim.run(log.get(), &g_interrupted);
-    if (show_progress) std::fprintf(stderr, "\r%50s\r", "");
+    if (show_progress) bar.clear();
     log->close(run_meta(sc, sim, r), r.metrics);
     if (!a.quiet) print_summary(sc, sim, r, out);
     if (r.status == RunResult::Status::kFailed) {

@@ -1,8 +1,8 @@
 // `piezosim sweep FILE [-o OUT] [--threads N] [--set block.param=value]... [--metrics-only]
 //                 [--quiet]`
 //
-// Runs the [sweep] of a scenario (framework/sweep.hpp) on the machine's cores; under mpirun, on
-// every rank. MPI lives in libpiezosim-mpi.so (framework/cli/mpi/), built when CMake found MPI
+// Runs the [sweep] of a scenario (framework/sweep/sweep.hpp) on the machine's cores; under mpirun,
+// on every rank. MPI lives in libpiezosim-mpi.so (framework/cli/mpi/), built when CMake found MPI
 // (PZ_HAVE_MPI) and loaded from here only when the process was started by a launcher
 // (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the environment), so a plain `piezosim`
 // neither loads nor initialises MPI.
@@ -24,7 +24,9 @@
 
 #include "framework/cli/commands.hpp"
 #include "framework/cli/mpi/mpi_module.hpp"
-#include "framework/sweep.hpp"
+#include "framework/cli/progress_bar.hpp"
+#include "framework/sweep/sweep.hpp"
+#include "output/sweep_file.hpp"
 
 namespace piezosim::cli {
 
@@ -373,11 +375,18 @@ int command_sweep(const std::vector<std::string>& args) {
       opt.threads = std::max(1, static_cast<int>(hw) / launcher_local_size());
     }
     opt.write_runs = !a.metrics_only;
-    opt.progress = speaker && !a.quiet && isatty(STDERR_FILENO);
+    ProgressBar bar(ranks > 1 ? "rank 0 of " + std::to_string(ranks) + " " : std::string());
+    if (speaker && !a.quiet && isatty(STDERR_FILENO)) {
+      opt.progress = [&bar](const SweepProgress& p) {
+        bar.draw_counts(p.completed, p.failed, p.total, p.finished);
+        if (p.finished) bar.clear();
+      };
+    }
     opt.interrupt = &g_sweep_interrupted;
     opt.comm = mpi.get();
     std::signal(SIGINT, on_sweep_sigint);
-    const SweepOutcome out = run_sweep(plan, opt);
+    SweepFile files;  // the sweep's files are HDF5 (output/sweep_file.hpp)
+    const SweepOutcome out = run_sweep(plan, opt, files);
     if (speaker) {
       if (!a.quiet) print_summary(plan, out);
       report_failures(plan, out);

@@ -18,7 +18,8 @@
 #include <unistd.h>
 
 #include "benchmarks/w1_workload.hpp"
-#include "framework/sweep.hpp"
+#include "framework/sweep/sweep.hpp"
+#include "output/sweep_file.hpp"
 
 namespace {
 
@@ -59,11 +60,12 @@ SweepTiming engine_sweep(const std::string& text, const std::string& out, int th
   const auto t0 = Clock::now();
   const SweepPlan plan = plan_sweep(text, "w2.toml", sets);
   SweepOptions opt;
+  SweepFile files;  // the HDF5 files (output/sweep_file.hpp)
   opt.output = out;
   opt.threads = threads;
   opt.write_runs = false;
   opt.reuse_diagrams = reuse;
-  const SweepOutcome o = run_sweep(plan, opt);
+  const SweepOutcome o = run_sweep(plan, opt, files);
   t.total = std::chrono::duration<double>(Clock::now() - t0).count();
   for (const auto& r : o.runs) t.ok = t.ok && r.status == RunStatus::kCompleted;
   t.rms_first = rms_of(o.runs.front());

@@ -6,7 +6,7 @@
 // a module from another build.
 #pragma once
 
-#include "framework/sweep_comm.hpp"
+#include "framework/sweep/sweep_comm.hpp"
 
 #define PZ_MPI_MODULE_VERSION 1
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "framework/sweep.hpp"
+#include "framework/sweep/sweep.hpp"
 #include "support/block_harness.hpp"
 #include "support/run_scenario.hpp"
 

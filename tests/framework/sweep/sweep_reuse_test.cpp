@@ -11,7 +11,9 @@
 
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
-#include "framework/sweep.hpp"
+#include "framework/sweep/run_worker.hpp"
+#include "framework/sweep/sweep.hpp"
+#include "output/sweep_file.hpp"
 #include "support/cli.hpp"
 #include "support/compare.hpp"
 #include "support/h5_read.hpp"
@@ -87,12 +89,13 @@ TEST_CASE("sweep reuse: the kept diagram gives the runs of full rebuilds, files 
                  "reuse.toml");
   TempDir dir;
   SweepOptions opt;
+  SweepFile files;  // the HDF5 files (output/sweep_file.hpp)
   opt.threads = 1;  // one worker: every run after the first reuses its diagram
   opt.output = dir.file("kept.h5");
-  const SweepOutcome kept = run_sweep(plan, opt);
+  const SweepOutcome kept = run_sweep(plan, opt, files);
   opt.reuse_diagrams = false;
   opt.output = dir.file("built.h5");
-  const SweepOutcome built = run_sweep(plan, opt);
+  const SweepOutcome built = run_sweep(plan, opt, files);
   REQUIRE(kept.runs.size() == 12);
   CHECK(kept.exit_status == 0);
   CHECK(kept.built_runs == 1);

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/sweep.hpp"
+#include "framework/sweep/sweep.hpp"
+#include "output/sweep_file.hpp"
 #include "support/cli.hpp"
 #include "support/compare.hpp"
 #include "support/h5_read.hpp"
@@ -403,10 +404,11 @@ TEST_CASE("sweep: run_sweep in process, metrics only, more threads than runs") {
       "inproc.toml");
   TempDir dir;
   SweepOptions opt;
+  SweepFile files;  // the HDF5 files (output/sweep_file.hpp)
   opt.output = dir.file("m.h5");
   opt.threads = 16;
   opt.write_runs = false;
-  const SweepOutcome o = run_sweep(plan, opt);
+  const SweepOutcome o = run_sweep(plan, opt, files);
   CHECK(o.exit_status == 0);
   CHECK(o.threads == 6);
   REQUIRE(o.runs.size() == 6);
@@ -425,7 +427,7 @@ TEST_CASE("sweep: run_sweep in process, metrics only, more threads than runs") {
   // The same plan on one thread: the same numbers.
   opt.threads = 1;
   opt.output = dir.file("m1.h5");
-  const SweepOutcome o1 = run_sweep(plan, opt);
+  const SweepOutcome o1 = run_sweep(plan, opt, files);
   for (std::size_t i = 0; i < 6; ++i) {
     REQUIRE(o1.runs[i].metrics.size() == o.runs[i].metrics.size());
     for (std::size_t k = 0; k < o.runs[i].metrics.size(); ++k) {

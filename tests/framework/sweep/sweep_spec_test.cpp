@@ -10,7 +10,9 @@
 
 #include <toml++/toml.h>
 
-#include "framework/sweep.hpp"
+#include "framework/sweep/draws.hpp"
+#include "framework/sweep/record_bytes.hpp"
+#include "framework/sweep/sweep.hpp"
 #include "support/run_scenario.hpp"
 
 namespace {

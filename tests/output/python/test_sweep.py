@@ -2,7 +2,7 @@
 with h5py from real runs of the CLI (one per parameter combination), in the layouts a sweep file
 may have:
 
-  linked   as framework/sweep.hpp describes the sweep command's output: OUT with /scenario,
+  linked   as framework/sweep/sweep.hpp describes the sweep command's output: OUT with /scenario,
            /sweep, /summary/<column> (attributes kind, unit) and /runs/<i> an external link to
            OUT-stem.runs/<i>.h5:/, a run file with the attributes sweep_index and the parameters
   inline   /runs/<i>/… groups laid out like run files inside the sweep file, the parameter values

@@ -1,4 +1,4 @@
-// SweepComm: how the runs of a sweep are shared between processes (framework/sweep.hpp).
+// SweepComm: how the runs of a sweep are shared between processes (framework/sweep/sweep.hpp).
 // Header-only and free of the rest of piezosim, so that the MPI module (framework/cli/mpi/)
 // implements it without linking the library.
 #pragma once

@@ -1,0 +1,33 @@
+// A sweep ready to run: the scenario, the user's --set overrides and the expanded [sweep].
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/scenario.hpp"
+#include "framework/sweep/spec.hpp"
+
+namespace piezosim {
+
+/// A sweep ready to run: the scenario text, the user's --set overrides (applied before every
+/// run's own values), the scenario parsed with them, and the expanded [sweep].
+struct SweepPlan {
+  std::string text;
+  std::string path;
+  std::vector<std::string> sets;
+  Scenario base;
+  SweepSpec spec;
+
+  std::size_t size() const { return spec.size(); }
+  /// `sets` followed by run i's "block.param=value" strings.
+  std::vector<std::string> run_overrides(std::size_t i) const;
+};
+
+/// Parses the scenario (with `sets`) and its [sweep]; checks that a --set does not also name a
+/// swept parameter, and that run 0 parses and builds. @throws ScenarioError / UserError.
+SweepPlan plan_sweep(const std::string& text, const std::string& path,
+                     const std::vector<std::string>& sets = {});
+/// Reads `path` and plans it. @throws ScenarioError (also when the file cannot be read).
+SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets = {});
+
+}  // namespace piezosim
