@@ -546,13 +546,13 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
   const SourceLocation where{"--set " + text, 0, 0};
   const auto eq = text.find('=');
   const std::string path = eq == std::string::npos ? text : text.substr(0, eq);
-  const auto dot = path.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == path.size()) {
+  const auto target_name = split_target(path);
+  if (eq == std::string::npos || !target_name) {
     throw ScenarioError(where, "override '" + text + "' is not block.param=value",
                         "write e.g. --set pid.kp=3e5 or --set solver.rtol=1e-9");
   }
-  const std::string owner = path.substr(0, dot);
-  const std::string key = path.substr(dot + 1);
+  const std::string& owner = target_name->owner;
+  const std::string& key = target_name->key;
   toml::table parsed = parse_override_value(text.substr(eq + 1));
   toml::node& value = *parsed.get("v");
 
@@ -565,7 +565,7 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
       if (n != nullptr && n->get() == owner) target = t;
     }
   }
-  if (target == nullptr && (owner == "simulation" || owner == "solver" || owner == "log")) {
+  if (target == nullptr && is_section_name(owner)) {
     if (root.get(owner) == nullptr) root.insert(owner, toml::table{});
     target = root.get_as<toml::table>(owner);
   }
@@ -578,6 +578,16 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
 }
 
 }  // namespace
+
+std::optional<ParameterTarget> split_target(const std::string& path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == path.size()) return std::nullopt;
+  return ParameterTarget{path.substr(0, dot), path.substr(dot + 1)};
+}
+
+bool is_section_name(const std::string& owner) {
+  return owner == "simulation" || owner == "solver" || owner == "log";
+}
 
 const BlockEntry* Scenario::find_block(const std::string& name) const {
   for (const auto& b : blocks) {
@@ -687,11 +697,9 @@ std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides)
 bool apply_parameter_override(BlockEntry& entry, const std::string& override_text) {
   const auto eq = override_text.find('=');
   const std::string path = override_text.substr(0, std::min(eq, override_text.size()));
-  const auto dot = path.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || path.substr(0, dot) != entry.name) {
-    return false;
-  }
-  const std::string key = path.substr(dot + 1);
+  const auto target = split_target(path);
+  if (eq == std::string::npos || !target || target->owner != entry.name) return false;
+  const std::string& key = target->key;
   if (key == "name" || key == "type") return false;
   const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
   const ParamSpec* spec = reg == nullptr ? nullptr : reg->description.find_param(key);

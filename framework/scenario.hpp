@@ -114,6 +114,20 @@ class ScenarioText {
   std::unique_ptr<Impl> impl_;
 };
 
+/// What a "block.param" key names: split at its LAST dot, so that a block name may hold dots
+/// ("x_axis.pid.kp" is parameter kp of block x_axis.pid). The owner is a block's name, or one of
+/// the sections simulation, solver, log ("simulation.t_end") when no block has that name.
+struct ParameterTarget {
+  std::string owner;  ///< "pid", "x_axis.pid", "simulation"
+  std::string key;    ///< "kp", "t_end"
+};
+/// The target of `path` ("block.param", without "=value"); nullopt when it has no dot or
+/// nothing before or after its last dot. The one resolver of such keys (--set, [sweep], sweeps'
+/// diagram reuse).
+std::optional<ParameterTarget> split_target(const std::string& path);
+/// Whether `owner` is one of the sections an override may name: simulation, solver, log.
+bool is_section_name(const std::string& owner);
+
 /// Sets the block parameter named by `override_text` ("block.param=value", `block` being
 /// entry.name) in entry.params, read exactly as parse_scenario reads that override: the value as
 /// TOML, converted to the parameter's kind, located at the override ("--set block.param=value").

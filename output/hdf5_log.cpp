@@ -27,12 +27,9 @@
 #include <utility>
 
 #include "framework/error.hpp"
+#include "output/hdf5_support.hpp"
 
 namespace piezosim {
-
-// H5Id (hdf5_handle.hpp) stores ids as int64_t and closers as int(int64_t) without <hdf5.h>.
-static_assert(std::is_same_v<hid_t, std::int64_t>, "H5Id assumes hid_t is int64_t (HDF5 >= 1.10)");
-static_assert(std::is_same_v<herr_t, int>, "H5Id assumes herr_t is int");
 
 namespace {
 
@@ -41,39 +38,17 @@ namespace {
 /// flush_if_full() writes stay chunk-aligned.
 constexpr std::size_t kMaxChunkBytes = std::size_t{1} << 20;
 
-/// Turns off HDF5's printing of its error stack on stderr: errors become exceptions carrying the
-/// same information instead. The setting is per thread in a thread-safe HDF5 build, so every
-/// entry point calls this (it is cheap) rather than relying on the thread that built the log.
 double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-/// The description of the innermost (first detected) entry of the HDF5 error stack, e.g.
-/// "unable to open file: name = '/x/run.h5', errno = 2, error message = 'No such file or
-/// directory'", which is the one that says what actually went wrong. Clears the stack.
-std::string hdf5_error_detail() {
-  struct Walk {
-    std::string innermost;
-    std::string api_function;
-  } walk;
-  // Upward walk: entry 0 is the innermost frame, the last one the public API function.
-  auto visit = [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
-    auto* w = static_cast<Walk*>(data);
-    if (n == 0 && e->desc != nullptr) w->innermost = e->desc;
-    if (e->func_name != nullptr) w->api_function = e->func_name;
-    return 0;
-  };
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &walk);
-  H5Eclear2(H5E_DEFAULT);
-  if (walk.innermost.empty()) return "no HDF5 error description";
-  if (walk.api_function.empty()) return walk.innermost;
-  return walk.api_function + ": " + walk.innermost;
+/// The run log's failures: "HDF5 run file '<path>': <what> (<HDF5's own description>)".
+hdf5::Failure failure(const std::string& path) {
+  return hdf5::Failure("HDF5 run file '" + path + "'", true);
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw Error("HDF5 run file '" + path + "': " + what + " (" + hdf5_error_detail() + ")");
+  failure(path).fail(what);
 }
 
 /// Misuse of the class (not an HDF5 failure): no HDF5 detail to add.
@@ -90,64 +65,15 @@ H5Id own(hid_t id, H5Id::CloseFn close, const std::string& path, const std::stri
   return H5Id(id, close);
 }
 
-H5Id make_plist(hid_t cls, const std::string& path) {
-  return own(H5Pcreate(cls), H5Pclose, path, "cannot create a property list");
-}
-
 /// File access: the latest format is what SWMR requires (check-summed metadata, v2 object
 /// headers, extensible-array chunk indices). File locking is best effort so that the log still
 /// works on file systems without flock (some NFS / container mounts).
 H5Id make_fapl(const std::string& path) {
-  H5Id fapl = make_plist(H5P_FILE_ACCESS, path);
+  H5Id fapl = failure(path).plist(H5P_FILE_ACCESS);
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), path,
         "cannot select the latest file format");
   check(H5Pset_file_locking(fapl.get(), true, true), path, "cannot configure file locking");
   return fapl;
-}
-
-/// Creation property list without object modification times, so that the same run produces
-/// the same file bytes (times are the only run-dependent bytes HDF5 would otherwise add).
-H5Id make_untimed_plist(hid_t cls, const std::string& path) {
-  H5Id plist = make_plist(cls, path);
-  check(H5Pset_obj_track_times(plist.get(), false), path, "cannot disable object time tracking");
-  return plist;
-}
-
-H5Id make_utf8_string_type(const std::string& path) {
-  H5Id type = own(H5Tcopy(H5T_C_S1), H5Tclose, path, "cannot create a string type");
-  check(H5Tset_size(type.get(), H5T_VARIABLE), path, "cannot make a variable-length string type");
-  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), path, "cannot make a UTF-8 string type");
-  return type;
-}
-
-H5Id make_scalar_space(const std::string& path) {
-  return own(H5Screate(H5S_SCALAR), H5Sclose, path, "cannot create a scalar dataspace");
-}
-
-/// `where` names the object in error messages, e.g. "/signals/motor/omega".
-void write_string_attribute(hid_t object, const std::string& where, const std::string& name,
-                            const std::string& value, const std::string& path) {
-  const std::string what = "attribute '" + name + "' of " + where;
-  H5Id type = make_utf8_string_type(path);
-  H5Id space = make_scalar_space(path);
-  H5Id attr =
-      own(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-          H5Aclose, path, "cannot create " + what);
-  const char* text = value.c_str();
-  check(H5Awrite(attr.get(), type.get(), &text), path, "cannot write " + what);
-  check(attr.reset(), path, "cannot close " + what);
-}
-
-template <typename T>
-void write_scalar_attribute(hid_t object, const std::string& where, const std::string& name,
-                            hid_t file_type, hid_t memory_type, T value, const std::string& path) {
-  const std::string what = "attribute '" + name + "' of " + where;
-  H5Id space = make_scalar_space(path);
-  H5Id attr =
-      own(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-          H5Aclose, path, "cannot create " + what);
-  check(H5Awrite(attr.get(), memory_type, &value), path, "cannot write " + what);
-  check(attr.reset(), path, "cannot close " + what);
 }
 
 H5Id create_group(hid_t parent, const std::string& name, const std::string& where, hid_t gcpl,
@@ -191,7 +117,7 @@ hsize_t chunk_rows_for(int width) {
 /// makes a row that was counted in the extent but whose data never reached the disk (a kill in
 /// the middle of a flush) read as NaN instead of a plausible-looking 0.
 H5Id make_append_dcpl(int rank, const hsize_t* chunk, const std::string& path) {
-  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path);
+  H5Id dcpl = failure(path).untimed_plist(H5P_DATASET_CREATE);
   check(H5Pset_chunk(dcpl.get(), rank, chunk), path, "cannot set the chunk size");
   const double fill = std::numeric_limits<double>::quiet_NaN();
   check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &fill), path, "cannot set fill value");
@@ -202,7 +128,7 @@ H5Id make_append_dcpl(int rank, const hsize_t* chunk, const std::string& path) {
 /// touch at most two chunks when flushes are not chunk-aligned (an explicit flush()); the default
 /// 1 MiB per dataset would keep up to 1 MiB of stale chunks alive for every logged signal.
 H5Id make_append_dapl(std::size_t chunk_bytes, const std::string& path) {
-  H5Id dapl = make_plist(H5P_DATASET_ACCESS, path);
+  H5Id dapl = failure(path).plist(H5P_DATASET_ACCESS);
   check(H5Pset_chunk_cache(dapl.get(), 13, 2 * chunk_bytes, 1.0), path,
         "cannot set the chunk cache");
   return dapl;
@@ -261,7 +187,7 @@ void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, st
 
 Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
     : path_(path), scenario_text_(scenario_text) {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   // Truncating a file of a few MB costs ext4 5 ms, a fifth of a short run; unlinking it costs
   // 1 ms. Only a regular file is removed: through a symlink, TRUNC writes where it points.
   std::error_code ignored;
@@ -271,7 +197,7 @@ Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
   }
   H5Id fapl = make_fapl(path_);
   // A file creation list is also a group creation list (for the root group): no times there too.
-  H5Id fcpl = make_untimed_plist(H5P_FILE_CREATE, path_);
+  H5Id fcpl = failure(path_).untimed_plist(H5P_FILE_CREATE);
   file_ = own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose, path_,
               "cannot create file");
 
@@ -283,8 +209,8 @@ Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
         "cannot size the /scenario string type");
   check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), path_, "cannot set the string padding");
   check(H5Tset_cset(type.get(), H5T_CSET_UTF8), path_, "cannot make a UTF-8 string type");
-  H5Id space = make_scalar_space(path_);
-  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path_);
+  H5Id space = failure(path_).scalar_space();
+  H5Id dcpl = failure(path_).untimed_plist(H5P_DATASET_CREATE);
   H5Id dataset = own(H5Dcreate2(file_.get(), "scenario", type.get(), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, path_, "cannot create /scenario");
@@ -349,9 +275,9 @@ void Hdf5Log::begin() {
 }
 
 void Hdf5Log::create_layout() {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   const hid_t file = file_.get();
-  H5Id gcpl = make_untimed_plist(H5P_GROUP_CREATE, path_);
+  H5Id gcpl = failure(path_).untimed_plist(H5P_GROUP_CREATE);
 
   H5Id time_group = create_group(file, "time", "/time", gcpl.get(), path_);
   for (auto& axis : axes_) {
@@ -368,7 +294,7 @@ void Hdf5Log::create_layout() {
                        H5Dclose, path_, "cannot create " + where);
     check(H5DSset_scale(axis.dataset.get(), axis.name.c_str()), path_,
           "cannot make " + where + " a dimension scale");
-    write_string_attribute(axis.dataset.get(), where, "unit", "s", path_);
+    failure(path_).attribute(axis.dataset.get(), where, "unit", "s");
   }
 
   H5Id signals_group = create_group(file, "signals", "/signals", gcpl.get(), path_);
@@ -395,10 +321,9 @@ void Hdf5Log::create_layout() {
                                     space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
                          H5Dclose, path_, "cannot create " + where);
     const hid_t ds = signal.dataset.get();
-    write_string_attribute(ds, where, "unit", info.unit, path_);
-    write_string_attribute(ds, where, "block_type", info.block_type, path_);
-    write_scalar_attribute(ds, where, "sample_period", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                           info.sample_period, path_);
+    failure(path_).attribute(ds, where, "unit", info.unit);
+    failure(path_).attribute(ds, where, "block_type", info.block_type);
+    failure(path_).attribute(ds, where, "sample_period", info.sample_period);
     const Axis& axis = axes_[static_cast<std::size_t>(info.time_axis)];
     check(H5DSattach_scale(ds, axis.dataset.get(), 0), path_,
           "cannot attach /time/" + axis.name + " to " + where);
@@ -409,7 +334,7 @@ void Hdf5Log::create_layout() {
   // /meta and /metrics exist from the start, since nothing can be created once in SWMR mode:
   // a killed run leaves status = "running"; close() replaces it.
   H5Id meta_group = create_group(file, "meta", "/meta", gcpl.get(), path_);
-  write_string_attribute(meta_group.get(), "/meta", "status", "running", path_);
+  failure(path_).attribute(meta_group.get(), "/meta", "status", "running");
   H5Id metrics_group = create_group(file, "metrics", "/metrics", gcpl.get(), path_);
 
   // Groups may stay open across H5Fstart_swmr_write, but closing them first keeps the only open
@@ -505,7 +430,7 @@ void Hdf5Log::write_buffers() {
 void Hdf5Log::flush() {
   if (!begun_) misuse(path_, "flush() before begin()");
   if (closed_) misuse(path_, "flush() after close()");
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   write_buffers();
   check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL), path_, "cannot flush file");
   last_flush_ = steady_seconds();
@@ -520,7 +445,7 @@ void Hdf5Log::write_full() {
     flush();
     return;
   }
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   write_buffers();
 }
 
@@ -539,7 +464,7 @@ void Hdf5Log::close(const std::map<std::string, MetaValue>& meta,
 
 void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
                      const std::vector<MetricValue>& metrics, bool make_layout) {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   // The layout contract holds even for a run that never got to begin() (0 rows everywhere).
   if (!begun_ && make_layout) create_layout();
   if (begun_) {
@@ -558,35 +483,27 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
   H5Id fapl = make_fapl(path_);
   H5Id file = own(H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose, path_,
                   "cannot reopen file to write /meta and /metrics");
-  H5Id gcpl = make_untimed_plist(H5P_GROUP_CREATE, path_);
+  H5Id gcpl = failure(path_).untimed_plist(H5P_GROUP_CREATE);
 
   H5Id meta_group = open_or_create_group(file.get(), "meta", "/meta", gcpl.get(), path_);
   for (const auto& [name, value] : meta) {
-    // begin() wrote status = "running"; replace it (and anything else re-set) wholesale.
-    const htri_t exists = H5Aexists(meta_group.get(), name.c_str());
-    if (exists < 0) fail(path_, "cannot look up attribute '" + name + "' of /meta");
-    if (exists > 0) {
-      check(H5Adelete(meta_group.get(), name.c_str()), path_,
-            "cannot replace attribute '" + name + "' of /meta");
-    }
+    // begin() wrote status = "running"; attribute() replaces it (and anything else re-set).
     switch (value.kind) {
       case MetaValue::Kind::kNumber:
-        write_scalar_attribute(meta_group.get(), "/meta", name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                               value.number, path_);
+        failure(path_).attribute(meta_group.get(), "/meta", name, value.number);
         break;
       case MetaValue::Kind::kInteger:
-        write_scalar_attribute(meta_group.get(), "/meta", name, H5T_STD_I64LE, H5T_NATIVE_INT64,
-                               value.integer, path_);
+        failure(path_).attribute(meta_group.get(), "/meta", name, value.integer);
         break;
       case MetaValue::Kind::kString:
-        write_string_attribute(meta_group.get(), "/meta", name, value.text, path_);
+        failure(path_).attribute(meta_group.get(), "/meta", name, value.text);
         break;
     }
   }
   check(meta_group.reset(), path_, "cannot close /meta");
 
   H5Id metrics_group = open_or_create_group(file.get(), "metrics", "/metrics", gcpl.get(), path_);
-  H5Id dcpl = make_untimed_plist(H5P_DATASET_CREATE, path_);
+  H5Id dcpl = failure(path_).untimed_plist(H5P_DATASET_CREATE);
   std::set<std::pair<std::string, std::string>> seen;
   for (const auto& metric : metrics) {
     check_name(metric.block, "metric block", path_);
@@ -598,13 +515,13 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
     }
     H5Id block_group =
         open_or_create_group(metrics_group.get(), metric.block, block_where, gcpl.get(), path_);
-    H5Id space = make_scalar_space(path_);
+    H5Id space = failure(path_).scalar_space();
     H5Id dataset = own(H5Dcreate2(block_group.get(), metric.name.c_str(), H5T_IEEE_F64LE,
                                   space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                        H5Dclose, path_, "cannot create " + where);
     check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &metric.value),
           path_, "cannot write " + where);
-    write_string_attribute(dataset.get(), where, "unit", metric.unit, path_);
+    failure(path_).attribute(dataset.get(), where, "unit", metric.unit);
     check(dataset.reset(), path_, "cannot close " + where);
   }
   check(metrics_group.reset(), path_, "cannot close /metrics");

@@ -1,46 +1,22 @@
 // Reading run files; see hdf5_reader.hpp.
 #include "output/hdf5_reader.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <system_error>
 
 #include "framework/error.hpp"
+#include "output/hdf5_support.hpp"
 
 namespace piezosim {
 
 namespace {
 
-void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-/// The innermost entry of HDF5's error stack (what actually went wrong); clears the stack.
-std::string hdf5_error_detail() {
-  struct Walk {
-    std::string innermost;
-    std::string api_function;
-  } walk;
-  auto visit = [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
-    auto* w = static_cast<Walk*>(data);
-    if (n == 0 && e->desc != nullptr) w->innermost = e->desc;
-    if (e->func_name != nullptr) w->api_function = e->func_name;
-    return 0;
-  };
-  if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &walk) < 0) return "no HDF5 error description";
-  H5Eclear2(H5E_DEFAULT);
-  if (walk.innermost.empty()) return "no HDF5 error description";
-  if (walk.api_function.empty()) return walk.innermost;
-  return walk.api_function + ": " + walk.innermost;
-}
-
 [[noreturn]] void fail(const std::string& file, const std::string& object, const std::string& what,
                        bool with_detail = true) {
   std::string msg = "HDF5 file '" + file + "'";
   if (!object.empty()) msg += ", '" + object + "'";
-  msg += ": " + what;
-  if (with_detail) msg += " (" + hdf5_error_detail() + ")";
-  throw Error(msg);
+  hdf5::Failure(msg, with_detail).fail(what);
 }
 
 H5Id own(hid_t id, H5Id::CloseFn close, const std::string& file, const std::string& object,
@@ -99,7 +75,7 @@ std::vector<double> Hdf5Matrix::column(std::size_t c) const {
 }
 
 Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail(path, "", "no such file", false);
   if (std::filesystem::is_directory(path, ec)) fail(path, "", "is a directory", false);
@@ -117,13 +93,13 @@ Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
 }
 
 bool Hdf5Reader::has_dataset(const std::string& dataset) const {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   if (!path_exists(file_.get(), path_, dataset)) return false;
   return object_type(file_.get(), path_, dataset) == H5I_DATASET;
 }
 
 std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   std::vector<std::string> out;
   if (!path_exists(file_.get(), path_, group) ||
       object_type(file_.get(), path_, group) != H5I_GROUP) {
@@ -161,7 +137,7 @@ std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
 }
 
 Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   if (!path_exists(file_.get(), path_, dataset)) fail(path_, dataset, "no such dataset", false);
   if (object_type(file_.get(), path_, dataset) != H5I_DATASET) {
     fail(path_, dataset, "is not a dataset (a group?)", false);
@@ -199,7 +175,7 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
 }
 
 std::string Hdf5Reader::string_attribute(const std::string& object, const std::string& name) const {
-  silence_hdf5_errors();
+  hdf5::silence_errors();
   if (!path_exists(file_.get(), path_, object)) fail(path_, object, "no such object", false);
   const htri_t exists = H5Aexists_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT);
   if (exists < 0) fail(path_, object, "cannot look up attribute '" + name + "'");

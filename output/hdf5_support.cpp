@@ -68,7 +68,9 @@ void write_attribute(const Failure& f, hid_t object, const std::string& where,
                      const std::string& name, hid_t file_type, hid_t memory_type, hid_t space,
                      const void* data) {
   const std::string what = "attribute '" + name + "'" + (where.empty() ? "" : " of " + where);
-  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  const htri_t exists = H5Aexists(object, name.c_str());
+  if (exists < 0) f.fail("cannot look up " + what);
+  if (exists > 0) f.check(H5Adelete(object, name.c_str()), "cannot replace " + what);
   H5Id attr = f.own(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
                     H5Aclose, "cannot create " + what);
   if (data != nullptr) f.check(H5Awrite(attr.get(), memory_type, data), "cannot write " + what);

@@ -50,7 +50,7 @@ class Failure {
   H5Id scalar_space() const;
 
   /// Scalar attributes `name` of `object` (`where` names the object in messages: "/meta");
-  /// an attribute of that name is replaced.
+  /// an attribute of that name is replaced (deleted, then created).
   void attribute(hid_t object, const std::string& where, const std::string& name,
                  const std::string& value) const;
   void attribute(hid_t object, const std::string& where, const std::string& name,

@@ -15,10 +15,10 @@ namespace {
 int overridden_block(const Scenario& base, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos) return -1;
-  const auto dot = text.find('.');
-  if (dot == std::string::npos || dot > eq) return -1;
-  const std::string owner = text.substr(0, dot);
-  const std::string key = text.substr(dot + 1, eq - dot - 1);
+  const auto target = split_target(text.substr(0, eq));
+  if (!target) return -1;
+  const std::string& owner = target->owner;
+  const std::string& key = target->key;
   if (key == "name" || key == "type") return -1;
   // parse_scenario looks for a block of that name first, then [simulation], [solver], [log].
   for (std::size_t b = 0; b < base.blocks.size(); ++b) {

@@ -290,10 +290,10 @@ ParamRequest read_request(const Reader& r, const std::string& name, const toml::
 /// Checks "block.param" against the scenario; returns the parameter's unit and sets
 /// p.file_folder for a file-path parameter.
 std::string check_target(const Reader& r, SweepParameter& p, const Scenario& base) {
-  const auto dot = p.name.find('.');
-  const std::string owner = p.name.substr(0, dot);
-  const std::string key = p.name.substr(dot + 1);
-  if (owner == "simulation" || owner == "solver" || owner == "log") {
+  const ParameterTarget target = *split_target(p.name);  // parse_sweep checked the key
+  const std::string& owner = target.owner;
+  const std::string& key = target.key;
+  if (is_section_name(owner)) {
     if (base.find_block(owner) == nullptr) {
       return owner == "simulation" && key == "t_end" ? "s" : "";
     }
@@ -443,9 +443,7 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
   std::vector<ParamRequest> requests;
   std::set<std::string> names;
   for (const auto& p : pending) {
-    const auto dot = p.name.find('.');
-    if (dot == std::string::npos || dot == 0 || dot + 1 == p.name.size() ||
-        p.name.find('.', dot + 1) != std::string::npos) {
+    if (!split_target(p.name)) {
       static const std::vector<std::string> options = {"mode", "runs", "seed"};
       const std::string near = nearest_name(p.name, options);
       r.fail(r.at(*p.key), "unknown key '" + p.name + "' in [sweep]",
