@@ -25,39 +25,24 @@ using internal::toml_type_name;
 // ---------------------------------------------------------------------------------------------
 // Locations and messages
 
-struct Reader {
-  std::string path;
+/// The scenario reader: a TomlReader whose nodes set by --set are located at the override.
+struct Reader : internal::TomlReader {
+  Reader(std::string p, std::map<const toml::node*, std::string> o)
+      : TomlReader{std::move(p), "docs/user-guide.md describes the scenario format"},
+        override_of(std::move(o)) {}
   /// Keys set by --set have no source in the file; messages name the override instead.
   std::map<const toml::node*, std::string> override_of;
 
+  using TomlReader::at;
   SourceLocation at(const toml::node& node) const {
     const auto it = override_of.find(&node);
     if (it != override_of.end()) return SourceLocation{"--set " + it->second, 0, 0};
-    const auto& src = node.source();
-    return SourceLocation{path, src.begin.line, src.begin.column};
-  }
-  SourceLocation at(const toml::key& key) const {
-    const auto& src = key.source();
-    return SourceLocation{path, src.begin.line, src.begin.column};
-  }
-  SourceLocation file_only() const { return SourceLocation{path, 0, 0}; }
-
-  [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
-                         const std::string& hint = {}) const {
-    throw ScenarioError(where, what,
-                        hint.empty() ? "docs/user-guide.md describes the scenario format" : hint);
+    return TomlReader::at(node);
   }
 };
 
 toml::table parse_root(const std::string& text, const std::string& path) {
-  try {
-    return toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
-                        "TOML syntax: " + std::string(e.description()),
-                        "see https://toml.io for the syntax; strings need double quotes");
-  }
+  return internal::parse_toml(text, path);
 }
 
 std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {

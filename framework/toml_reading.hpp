@@ -9,7 +9,40 @@
 #include <string>
 #include <vector>
 
+#include "framework/error.hpp"
+
 namespace piezosim::internal {
+
+/// `text` parsed as TOML; a syntax error is a ScenarioError at its line and column in `path`.
+inline toml::table parse_toml(const std::string& text, const std::string& path) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
+                        "TOML syntax: " + std::string(e.description()),
+                        "see https://toml.io for the syntax; strings need double quotes");
+  }
+}
+
+/// A strict reader of one file: where its nodes and keys are, and its failures, located, with
+/// `default_hint` (the page that documents the format) when no better hint is given.
+struct TomlReader {
+  std::string path;
+  const char* default_hint = "";
+
+  SourceLocation at(const toml::node& n) const {
+    return SourceLocation{path, n.source().begin.line, n.source().begin.column};
+  }
+  SourceLocation at(const toml::key& k) const {
+    return SourceLocation{path, k.source().begin.line, k.source().begin.column};
+  }
+  SourceLocation file_only() const { return SourceLocation{path, 0, 0}; }
+  [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
+                         const std::string& hint = {}) const {
+    throw ScenarioError(where, what, hint.empty() ? std::string(default_hint) : hint);
+  }
+};
 
 /// "a table", "an integer", … for "expected X, got Y" messages.
 inline const char* toml_type_name(const toml::node& n) {

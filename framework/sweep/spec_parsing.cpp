@@ -27,18 +27,9 @@ using internal::toml_type_name;
 
 namespace {
 
-struct Reader {
-  std::string path;
-  SourceLocation at(const toml::node& n) const {
-    return SourceLocation{path, n.source().begin.line, n.source().begin.column};
-  }
-  SourceLocation at(const toml::key& k) const {
-    return SourceLocation{path, k.source().begin.line, k.source().begin.column};
-  }
-  [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
-                         const std::string& hint = {}) const {
-    throw ScenarioError(where, what, hint.empty() ? "docs/sweeps.md describes [sweep]" : hint);
-  }
+/// The [sweep] reader (its default hint: the page that documents [sweep]).
+struct Reader : internal::TomlReader {
+  explicit Reader(std::string p) : TomlReader{std::move(p), "docs/sweeps.md describes [sweep]"} {}
 };
 
 const char* kRangeHint =
@@ -334,15 +325,7 @@ std::string check_target(const Reader& r, SweepParameter& p, const Scenario& bas
 
 SweepSpec parse_sweep(const std::string& text, const std::string& path, const Scenario* base) {
   const Reader r{path};
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
-                        "TOML syntax: " + std::string(e.description()),
-                        "see https://toml.io for the syntax; strings need double quotes");
-  }
+  const toml::table root = internal::parse_toml(text, path);
   const toml::node* node = root.get("sweep");
   if (node == nullptr) {
     r.fail(SourceLocation{path, 0, 0}, "the scenario has no [sweep] table",
