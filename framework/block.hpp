@@ -13,14 +13,10 @@
 // state is a slice of the solver's state vector (passed in through the Context, because the
 // solver evaluates trial states). Discrete state may live in members; `initialize()` resets it.
 //
-// Calls, in the order the engine makes them at one instant t (see framework/engine.hpp):
-//   on_time_event()  — a scheduled event of this block is due at t (mode switch of a source)
-//   output()         — compute outputs from t, state and inputs (pure: may be called in trial
-//                      stages with ctx.major == false; must not change the block's memory)
-//   update()         — discrete blocks at their sample hits: advance discrete state
-//   commit()         — blocks with memory but no rate of their own: accept the present input
-//   derivatives()    — continuous blocks, at every solver stage
-//   zero_crossings() / on_zero_crossing() — state events located by the solver's root finding
+// The calls the engine makes — on_time_event(), output() (pure: may be called in trial stages
+// with ctx.major == false; must not change the block's memory), update(), commit(),
+// derivatives(), zero_crossings() / on_zero_crossing() — and their order at an instant and
+// between instants are stated once, in framework/engine.hpp's pseudocode.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,6 @@
 // The engine: a discrete-event scheduler wrapped around a continuous integrator (DESIGN §3).
+// This pseudocode is the one statement of the step order; framework/block.hpp and the docs
+// (architecture.md, user-guide.md) refer to it.
 //
 // Time is int64 ticks (framework/time_base.hpp). The event queue holds the next sample hit of
 // every rate group (blocks sharing period and offset), every scheduled time event of a block,
@@ -28,6 +30,23 @@
 //     solver returns after each accepted step: outputs, log, commit
 //     t = t_next
 //
+// The state gets from one instant to the next in one of three ways, each giving what the
+// loop above states:
+//   - the solver, as above; a [log] period's rows strictly between instants are then read off
+//     its dense output (interpolated state, continuous outputs evaluated with ctx.major false,
+//     logged) instead of being instants of their own (engine/log_axes.cpp, log_dense);
+//   - exact discretisation: a linear block whose inputs are held between instants (or come
+//     from a linear generator) is not integrated; at t_next its state becomes
+//     x ← Φ(T)x + Γ(T)u, T = t_next − t (framework/exact_step.hpp);
+//   - the precomputed cycle: with no solver, no time events and no log window the instants
+//     repeat with the hyperperiod of the rates and log period; the plans, log rows due and
+//     exact transitions of one hyperperiod are worked out once and replayed, bit for bit what
+//     the loop computes (engine/cycle.cpp; tests/framework/engine/cycle_test.cpp).
+//
+// The engine's sources are split by job under framework/engine/: setup.cpp (resolved once),
+// instant.cpp (the instant and the solver's interval), log_axes.cpp (when an axis is due:
+// LogAxis::due, one rule for both paths), cycle.cpp, failure.cpp, run.cpp (the loop).
+//
 // Hits shared by several rates happen in one instant: every block that hits is evaluated in
 // the one sorted order (so a 1 kHz block fed by a 3 kHz block sees that block's new output),
 // then all of them update in the same order.
@@ -45,9 +64,9 @@
 
 #include "framework/diagram.hpp"
 #include "framework/exact_step.hpp"
+#include "framework/log_sink.hpp"
 #include "framework/scenario.hpp"
 #include "framework/time_base.hpp"
-#include "output/hdf5_log.hpp"
 #include "solvers/integrator.hpp"
 
 namespace piezosim {
@@ -73,18 +92,22 @@ struct RunResult {
   std::vector<MetricValue> metrics;
 };
 
+/// Receives a warning's text (one sentence, no "warning:" prefix, no newline).
+using WarningCallback = std::function<void(const std::string&)>;
+
 class Simulator final : private OdeProblem {
  public:
   /// Prepares a run of `diagram` (which must outlive the simulator) with the scenario's solver,
   /// horizon and log settings. @throws ScenarioError for log entries naming unknown ports, or
-  /// mri's fast blocks without states.
-  Simulator(Diagram& diagram, const Scenario& scenario);
+  /// mri's fast blocks without states. `warn` (if set) receives what the caller may want to tell
+  /// the user (times rounded to 1 ps); the library prints nothing.
+  Simulator(Diagram& diagram, const Scenario& scenario, const WarningCallback& warn = {});
   ~Simulator() override;
 
   /// Runs from t = 0 to t_end. Logs to `log` when non-null (declares its axes and signals,
   /// calls begin(), appends rows; the caller closes it). Solver failures and non-finite values
   /// are returned as kFailed, not thrown; `interrupt` (if set) is polled at every instant.
-  RunResult run(Hdf5Log* log, const std::atomic<bool>* interrupt = nullptr);
+  RunResult run(LogSink* log, const std::atomic<bool>* interrupt = nullptr);
 
   /// A strictly periodic schedule (no solver, no time events, no log window) runs from a cycle
   /// of instants worked out once (on by default). Off, every instant takes the general path,
@@ -141,6 +164,15 @@ class Simulator final : private OdeProblem {
   void rhs(double t, const double* x, double* dxdt, Partition part) override;
   void roots(double t, const double* x, double* g) override;
 
+  // Setup (engine/setup.cpp).
+  void make_time_base(const WarningCallback& warn);
+  /// The index in groups_ of the rate group with this period and offset, or −1.
+  int group_index(const Rational& period, const Rational& offset) const;
+  void make_rate_groups();  ///< and the time events, and each block's signal-rate group
+  void partition_mri();
+  /// The (block, output port) of every logged signal. @throws ScenarioError for unknown names.
+  std::vector<std::pair<int, int>> resolve_log_signals() const;
+  void make_log_axes(const std::vector<std::pair<int, int>>& selected);
   /// OutputPort::needed: connected to an input that reads the port (not a generator input of
   /// an exact block without feedthrough), or logged. After select_exact_blocks().
   void mark_needed_outputs(const std::vector<std::pair<int, int>>& logged);
@@ -166,7 +198,10 @@ class Simulator final : private OdeProblem {
   /// A cycle instant's log rows (bit k of due_axes: axes_[k]).
   void log_cycle_rows(std::uint32_t due_axes, double t);
   void after_step(double t, bool is_zero_crossing);
-  void log_axes_at(double t, bool instant, bool solver_step);
+  /// The rows due at t: at an instant (`instant`) or after a solver step.
+  void log_axes_at(double t, bool instant);
+  /// Declares the axes and signals on log_ and begins it.
+  void declare_log();
   /// One row of `axis` at t: its time and every signal on it (log_ set).
   void append_row(const LogAxis& axis, double t);
   void check_finite(double t) const;
@@ -221,7 +256,7 @@ class Simulator final : private OdeProblem {
   bool cycles_enabled_ = true;
   bool one_step_ = false;
   bool first_instant_ = true;
-  Hdf5Log* log_ = nullptr;
+  LogSink* log_ = nullptr;
   RunStatistics stats_;
   std::function<void(double)> progress_;
 };

@@ -21,67 +21,25 @@
 #include <string>
 #include <vector>
 
+#include "framework/log_sink.hpp"
 #include "output/hdf5_handle.hpp"
 
 namespace piezosim {
 
-struct LoggedSignal {
-  std::string block;
-  std::string port;
-  std::string block_type;
-  std::string unit;
-  int width = 1;
-  double sample_period = 0.0;  ///< s; 0 continuous, -1 every solver step
-  int time_axis = 0;           ///< index returned by add_time_axis()
-};
-
-/// A value stored in /meta: a number, an integer or a string.
-struct MetaValue {
-  enum class Kind { kNumber, kInteger, kString } kind = Kind::kString;
-  double number = 0;
-  std::int64_t integer = 0;
-  std::string text;
-  static MetaValue of(double v) {
-    MetaValue m;
-    m.kind = Kind::kNumber;
-    m.number = v;
-    return m;
-  }
-  static MetaValue of(std::int64_t v) {
-    MetaValue m;
-    m.kind = Kind::kInteger;
-    m.integer = v;
-    return m;
-  }
-  static MetaValue of(std::string v) {
-    MetaValue m;
-    m.kind = Kind::kString;
-    m.text = std::move(v);
-    return m;
-  }
-};
-
-struct MetricValue {
-  std::string block;
-  std::string name;
-  double value = 0;
-  std::string unit;
-};
-
-class Hdf5Log {
+class Hdf5Log final : public LogSink {
  public:
   /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
   Hdf5Log(const std::string& path, const std::string& scenario_text);
-  ~Hdf5Log();  ///< closes if still open, with /meta status = "incomplete" (never throws)
+  ~Hdf5Log() override;  ///< closes if still open, with /meta status = "incomplete" (never throws)
   Hdf5Log(const Hdf5Log&) = delete;
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
   /// Declares /time/<name>; returns its index. Before begin() only.
-  int add_time_axis(const std::string& name);
+  int add_time_axis(const std::string& name) override;
   /// Declares /signals/<block>/<port>; returns its index. Before begin() only.
-  int add_signal(const LoggedSignal& signal);
+  int add_signal(const LoggedSignal& signal) override;
   /// Creates every dataset, attaches scales, enters SWMR mode.
-  void begin();
+  void begin() override;
 
   /// Appends one time value to an axis. Every signal on the axis must get exactly one row per
   /// time value.
@@ -91,7 +49,7 @@ class Hdf5Log {
   /// After begin(): one row of axis `axis` and of each of its signals, as append_time() and an
   /// append_row() per signal do, without looking anything up: `values[k]` is the row of the
   /// axis' k-th signal in the order add_signal() declared them (axis_signals()).
-  void append_axis_row(int axis, double t, const double* const* values) {
+  void append_axis_row(int axis, double t, const double* const* values) override {
     Axis& a = axes_[axis];
     a.buffer.push_back(t);
     Signal* const* members = a.members.data();
@@ -104,7 +62,7 @@ class Hdf5Log {
   /// Call after the rows of one instant are appended: when a buffer holds a chunk, writes the
   /// buffers, and flushes the file if the last flush is kFlushInterval old (a fast run writes
   /// many chunks per flush, a slow one flushes each chunk).
-  void flush_if_full() {
+  void flush_if_full() override {
     for (const auto& a : axes_) {
       if (a.buffer.size() >= kChunkRows) {
         write_full();
@@ -114,11 +72,12 @@ class Hdf5Log {
   }
   /// Writes buffered rows to the file and flushes it. @throws Error if a signal's row count
   /// differs from its time axis'.
-  void flush();
+  void flush() override;
   /// Flushes, then reopens to write /meta attributes and /metrics. /meta gets status = "complete"
   /// unless `meta` has its own "status". Rows of an instant that did not reach every signal of its
   /// axis (one interrupted instant) are dropped. Calls after the first do nothing.
-  void close(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics);
+  void close(const std::map<std::string, MetaValue>& meta,
+             const std::vector<MetricValue>& metrics) override;
 
   const std::string& path() const { return path_; }
   /// Rows per chunk and per write.

@@ -26,16 +26,13 @@
 #include "blocks/hysteresis/pi_identification.hpp"
 #include "framework/block_factory.hpp"
 #include "framework/cli/commands.hpp"
+#include "framework/cli/exit_codes.hpp"
 #include "framework/error.hpp"
 #include "output/hdf5_reader.hpp"
 
 namespace piezosim::cli {
 
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitUser = 2;
-constexpr int kExitRun = 3;
 
 const char* kIdentifyUsage =
     "usage: piezosim identify pi RUN.h5 --input PATH --output PATH --thresholds R0,R1,...\n"

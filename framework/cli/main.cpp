@@ -21,6 +21,7 @@
 
 #include "framework/block_docs.hpp"
 #include "framework/cli/commands.hpp"
+#include "framework/cli/exit_codes.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/plugin.hpp"
@@ -33,12 +34,17 @@ namespace {
 
 using namespace piezosim;
 
-constexpr int kExitOk = 0;
-constexpr int kExitUser = 2;
-constexpr int kExitRun = 3;
-constexpr int kExitInterrupted = 130;
+using cli::kExitInterrupted;
+using cli::kExitOk;
+using cli::kExitRun;
+using cli::kExitUser;
 
 std::atomic<bool> g_interrupted{false};
+
+/// The library's warnings (Simulator's WarningCallback), on stderr.
+void print_warning(const std::string& text) {
+  std::fprintf(stderr, "piezosim: warning: %s\n", text.c_str());
+}
 
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
@@ -161,7 +167,7 @@ int command_run(const Args& a, bool validate_only) {
       return cli::command_sweep(args);
     }
     auto diagram = Diagram::build(sc);
-    Simulator sim(*diagram, sc);
+    Simulator sim(*diagram, sc, print_warning);
     if (validate_only) {
       std::printf("%s: ok — %d blocks, %zu connections, %d continuous states, base tick 1/%lld s\n",
                   a.file.c_str(), diagram->size(), sc.connections.size(), diagram->state_size(),

@@ -23,16 +23,13 @@
 #include <vector>
 
 #include "framework/cli/commands.hpp"
+#include "framework/cli/exit_codes.hpp"
 #include "framework/cli/mpi/mpi_module.hpp"
 #include "framework/sweep.hpp"
 
 namespace piezosim::cli {
 
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitUser = 2;
-constexpr int kExitRun = 3;
 
 std::atomic<bool> g_sweep_interrupted{false};
 extern "C" void on_sweep_sigint(int) { g_sweep_interrupted.store(true); }
@@ -381,7 +378,7 @@ int command_sweep(const std::vector<std::string>& args) {
     if (speaker) {
       if (!a.quiet) print_summary(plan, out);
       report_failures(plan, out);
-      if (out.exit_status == 130) {
+      if (out.exit_status == kExitInterrupted) {
         std::cerr << "piezosim: sweep interrupted; " << out.output
                   << " lists the runs that completed\n";
       }

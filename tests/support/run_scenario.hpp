@@ -21,7 +21,7 @@ struct ScenarioRun {
 };
 
 /// Parses, builds and runs `text`; `log` optional.
-inline std::unique_ptr<ScenarioRun> run_text(const std::string& text, Hdf5Log* log = nullptr,
+inline std::unique_ptr<ScenarioRun> run_text(const std::string& text, LogSink* log = nullptr,
                                              const std::vector<std::string>& overrides = {}) {
   auto run = std::make_unique<ScenarioRun>();
   run->scenario = parse_scenario(text, "test.toml", overrides);

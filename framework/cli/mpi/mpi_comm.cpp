@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "framework/cli/exit_codes.hpp"
 #include "framework/cli/mpi/mpi_module.hpp"
 
 namespace {
 
-constexpr int kExitRun = 3;
+using piezosim::cli::kExitRun;
 
 class MpiComm final : public piezosim::SweepComm {
  public:

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "output/hdf5_log.hpp"
 #include "support/cli.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "output/hdf5_log.hpp"
 #include "support/cli.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"

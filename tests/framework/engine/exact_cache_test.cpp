@@ -3,6 +3,7 @@
 // which past the bound are computed per use — with the same results.
 #include <doctest/doctest.h>
 
+#include "output/hdf5_log.hpp"
 #include "support/cli.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"

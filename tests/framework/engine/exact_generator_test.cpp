@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 
+#include "output/hdf5_log.hpp"
 #include "support/cli.hpp"
 #include "support/compare.hpp"
 #include "support/h5_read.hpp"

@@ -1,6 +1,7 @@
 // [log] modes: each signal at its own rate, one period, every solver step; the window.
 #include <doctest/doctest.h>
 
+#include "output/hdf5_log.hpp"
 #include "support/cli.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"

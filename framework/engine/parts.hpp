@@ -1,0 +1,109 @@
+// The engine's private pieces shared by its source files (framework/engine/*.cpp); the public
+// header is framework/engine.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "framework/engine.hpp"
+#include "framework/rational.hpp"
+
+namespace piezosim {
+
+struct Simulator::RateGroup {
+  Rational period;
+  Rational offset;
+  std::int64_t period_ticks = 0;
+  std::int64_t offset_ticks = 0;
+  std::int64_t next = 0;
+  bool hit_now = false;
+};
+
+struct Simulator::TimeEventSource {
+  int block = 0;
+  std::int64_t first = 0;
+  std::int64_t period = 0;  ///< 0 = once
+  std::int64_t next = -1;   ///< −1 = no more
+};
+
+struct Simulator::LogAxis {
+  enum class Trigger { kPeriod, kGroup, kContinuous, kInstants, kStep, kConstant };
+  Trigger trigger = Trigger::kContinuous;
+  std::string name;
+  int writer_index = -1;
+  int group = -1;
+  std::int64_t period = 0;
+  std::int64_t next = 0;
+  bool done = false;     ///< kConstant: logged once
+  bool due_now = false;  ///< kPeriod: the present instant is a log time
+  double sample_period = 0.0;
+  struct Entry {
+    int block;
+    int port;
+  };
+  std::vector<Entry> signals;
+  /// Each entry's output values, in the order the log declares them (for append_axis_row).
+  std::vector<const double*> sources;
+
+  /// kPeriod: whether `tick` is the log time `next_time`, which then moves on by a period.
+  bool period_hit(std::int64_t& next_time, std::int64_t tick) const {
+    if (trigger != Trigger::kPeriod || next_time != tick) return false;
+    next_time += period;
+    return true;
+  }
+
+  /// The one rule for when the axis logs a row, used by the general path (log_axes_at) and
+  /// worked out ahead by the cycle (build_cycle). `instant`: at an instant of the event queue,
+  /// else after a solver step; `period_hit`: a log time of the period is now; `group_hit`: the
+  /// axis' rate group hits now.
+  bool due(bool instant, bool period_hit, bool group_hit) const {
+    switch (trigger) {
+      case Trigger::kPeriod:
+        return instant && period_hit;
+      case Trigger::kGroup:
+        return instant && group_hit;
+      case Trigger::kContinuous:
+      case Trigger::kStep:
+        return true;  // every instant and every solver step
+      case Trigger::kInstants:
+        return instant;
+      case Trigger::kConstant:
+        return !done;  // the first instant logged
+    }
+    return false;
+  }
+};
+
+namespace engine_detail {
+
+/// "%.9g": times and values in messages and axis names.
+std::string seconds_text(double s);
+
+/// Adds v − v over n values into two lanes of `sums`: 0 for every finite v, NaN otherwise.
+/// Two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
+/// loads; may_alias, since the values are doubles), with no branch per value.
+using FinitePair = double __attribute__((vector_size(16), aligned(8), may_alias));
+inline void add_finiteness(const double* v, std::size_t n, FinitePair& sums, double& tail) {
+  std::size_t k = 0;
+  for (; k + 2 <= n; k += 2) {
+    const FinitePair a = *reinterpret_cast<const FinitePair*>(v + k);
+    sums += a - a;
+  }
+  if (k < n) tail += v[k] - v[k];
+}
+
+/// Whether no value of either span is ±inf or NaN: one reduction and one test for both (the
+/// signals and the states of an instant).
+inline bool all_finite(const double* a, std::size_t na, const double* b, std::size_t nb) {
+  FinitePair sums = {0.0, 0.0};
+  double tail = 0.0;
+  add_finiteness(a, na, sums, tail);
+  add_finiteness(b, nb, sums, tail);
+  const double total = sums[0] + sums[1] + tail;
+  return total == total;
+}
+
+}  // namespace engine_detail
+}  // namespace piezosim
