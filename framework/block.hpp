@@ -13,10 +13,14 @@
 // state is a slice of the solver's state vector (passed in through the Context, because the
 // solver evaluates trial states). Discrete state may live in members; `initialize()` resets it.
 //
-// The calls the engine makes — on_time_event(), output() (pure: may be called in trial stages
-// with ctx.major == false; must not change the block's memory), update(), commit(),
-// derivatives(), zero_crossings() / on_zero_crossing() — and their order at an instant and
-// between instants are stated once, in framework/engine.hpp's pseudocode.
+// The calls the engine makes (their order, at an instant and between instants, is stated once,
+// in framework/engine.hpp's pseudocode):
+//   on_time_event()  — a scheduled event of this block is due (mode switch of a source)
+//   output()         — outputs from t, state and inputs (pure: may be called in trial stages
+//                      with ctx.major == false; must not change the block's memory)
+//   update()         — discrete blocks at their sample hits; commit() — blocks with memory but
+//                      no rate of their own accept the present input
+//   derivatives(), zero_crossings() / on_zero_crossing() — solver stages, located state events
 #pragma once
 
 #include <cstdint>

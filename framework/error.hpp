@@ -1,8 +1,8 @@
-// Error hierarchy of piezosim.
-//
-// Every error a user can cause derives from UserError and makes the CLI exit with status 2;
-// every failure of a well-formed run derives from RunError and exits with status 3. The printed
-// form follows compilers: `file:line:col: error: <what>` then `  hint: <how to fix>`.
+// Error hierarchy of piezosim. A leaf (the standard library only): solvers/ and output/ include
+// it without the rest of framework/, so there is no include cycle framework ↔ solvers.
+// Every error a user can cause derives from UserError (exit status 2, framework/cli/exit_codes.hpp)
+// and every failure of a well-formed run from RunError (status 3). The printed form follows
+// compilers: `file:line:col: error: <what>` then `  hint: <how to fix>`.
 #pragma once
 
 #include <cstdint>

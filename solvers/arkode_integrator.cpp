@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "framework/error.hpp"
 #include "solvers/zero_crossing.hpp"

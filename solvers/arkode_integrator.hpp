@@ -20,7 +20,6 @@
 //    step); reset() before advancing again.
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "solvers/integrator.hpp"
