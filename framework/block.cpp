@@ -35,6 +35,11 @@ BlockDescription& BlockDescription::param(ParamSpec spec) {
   return *this;
 }
 
+BlockDescription& BlockDescription::plot_as(std::string kind) {
+  plot = std::move(kind);
+  return *this;
+}
+
 const ParamSpec* BlockDescription::find_param(const std::string& name) const {
   for (const auto& p : params) {
     if (p.name == name) return &p;

@@ -60,6 +60,8 @@ struct BlockDescription {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
+  std::string plot;  ///< how piezosim.plot draws this block ("hysteresis", "tracking", …); empty:
+                     ///< signals only
 
   BlockDescription& input(std::string name, int width, std::string unit, std::string doc,
                           bool feedthrough = true);
@@ -69,6 +71,7 @@ struct BlockDescription {
                                    bool feedthrough = true);
   BlockDescription& variadic_output(std::string pattern, std::string unit, std::string doc);
   BlockDescription& param(ParamSpec spec);
+  BlockDescription& plot_as(std::string kind);
 
   const ParamSpec* find_param(const std::string& name) const;
 };

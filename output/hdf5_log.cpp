@@ -27,6 +27,7 @@
 #include <utility>
 
 #include "framework/error.hpp"
+#include "framework/registry.hpp"
 
 namespace piezosim {
 
@@ -177,6 +178,14 @@ void check_name(const std::string& name, const std::string& role, const std::str
 }
 
 std::string signal_where(const LoggedSignal& s) { return "/signals/" + s.block + "/" + s.port; }
+
+/// The attribute `plot` of /signals/<block>: the figure piezosim.plot draws for the block, from
+/// its type's BlockDescription::plot (looked up once per block, at begin()); none when empty.
+void write_plot_kind(hid_t block_group, const LoggedSignal& s, const std::string& path) {
+  const BlockRegistry::Entry* entry = BlockRegistry::instance().find(s.block_type);
+  if (entry == nullptr || entry->description.plot.empty()) return;
+  write_string_attribute(block_group, "/signals/" + s.block, "plot", entry->description.plot, path);
+}
 
 /// Rows per chunk for a signal of `width` columns: kChunkRows, halved while the chunk is over
 /// kMaxChunkBytes (never below one row).
@@ -382,6 +391,7 @@ void Hdf5Log::create_layout() {
                   .emplace(info.block, create_group(signals_group.get(), info.block,
                                                     "/signals/" + info.block, gcpl.get(), path_))
                   .first;
+      write_plot_kind(group->second.get(), info, path_);
     }
     const auto width = static_cast<hsize_t>(info.width);
     const hsize_t dims[2] = {0, width};

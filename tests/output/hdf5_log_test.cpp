@@ -17,10 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "framework/error.hpp"
+#include "framework/registry.hpp"
 #include "output/hdf5_handle.hpp"
 
 namespace fs = std::filesystem;
@@ -247,6 +249,16 @@ void write_standard_file(const std::string& path, bool do_close = true) {
              {"rect", "peak_power", 0.25, "W"},
              {"beam", "max_stress", 2.5e6, "Pa"}});
 }
+
+/// A block type whose description asks piezosim.plot for a hysteresis loop (registered only for
+/// its description: the log looks the plot kind up by the signal's block_type).
+const bool kPlottedTypeRegistered = [] {
+  piezosim::BlockRegistry::instance().add(
+      piezosim::BlockDescription{"testing.plotted", "test block: drawn as a hysteresis loop"}
+          .plot_as("hysteresis"),
+      [](const piezosim::BlockArgs&) { return std::unique_ptr<piezosim::Block>(); });
+  return true;
+}();
 
 std::vector<char> file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -644,6 +656,28 @@ TEST_CASE("Hdf5Log: misuse is reported as Error") {
   CHECK_NOTHROW(log.flush());
   CHECK_THROWS_AS(log.close({}, {{"m", "e", 1, "J"}, {"m", "e", 2, "J"}}),  // duplicate metric
                   piezosim::Error);
+}
+
+TEST_CASE("Hdf5Log: a block whose description has a plot kind gets attribute plot on its group") {
+  REQUIRE(kPlottedTypeRegistered);
+  TempDir dir;
+  const std::string path = dir.file("plot.h5");
+  {
+    Hdf5Log log(path, kScenario);
+    const int axis = log.add_time_axis("log");
+    log.add_signal({"loop", "y", "testing.plotted", "m", 1, 0.0, axis});
+    log.add_signal({"loop", "u", "testing.plotted", "V", 1, 0.0, axis});
+    log.add_signal({"beam", "tip", "CantileverBeam", "m", 1, 0.0, axis});  // not registered
+    log.begin();
+    log.close({}, {});
+  }
+  H5Id file = open_file(path);
+  H5Id loop(H5Gopen2(file.get(), "/signals/loop", H5P_DEFAULT), H5Gclose);
+  REQUIRE(loop.valid());
+  CHECK(string_attribute(loop.get(), "plot") == "hysteresis");
+  H5Id beam(H5Gopen2(file.get(), "/signals/beam", H5P_DEFAULT), H5Gclose);
+  REQUIRE(beam.valid());
+  CHECK(H5Aexists(beam.get(), "plot") == 0);  // no kind: no attribute
 }
 
 TEST_CASE("Hdf5Log: the same data gives the same file bytes") {

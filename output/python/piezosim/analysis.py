@@ -1,5 +1,6 @@
-"""Numerical helpers behind the plots (numpy only): resampling, derivatives, frequency-response
-estimates, AFM raster images and the error bound of the robust adaptive controller."""
+"""Numerical helpers behind the plots (numpy only): sampling and resampling, derivatives,
+frequency-response estimates, AFM raster images and the error bound of the robust adaptive
+controller."""
 
 from __future__ import annotations
 
@@ -16,6 +17,22 @@ def is_uniform(t, rtol=1e-6):
     return len(d) > 0 and np.all(d > 0) and (d.max() - d.min()) <= rtol * abs(d.mean())
 
 
+def sample(t, x, at, hold=False):
+    """x, sampled at times t (s, ascending), at the times `at`: held (hold=True: the last sample
+    at or before each time, a zero-order hold) or linearly interpolated. Before t[0] this is the
+    first value, after t[-1] the last. x is 1-D or [rows x width] (each column alike)."""
+    t = np.asarray(t, float)
+    x = np.asarray(x, float)
+    at = np.asarray(at, float)
+    if len(t) == 1:
+        return np.repeat(x, at.size, axis=0)
+    if hold:
+        return x[np.clip(np.searchsorted(t, at, side="right") - 1, 0, len(t) - 1)]
+    if x.ndim == 1:
+        return np.interp(at, t, x)
+    return np.column_stack([np.interp(at, t, x[:, k]) for k in range(x.shape[1])])
+
+
 def uniform(t, x, dt=None, hold=False):
     """Resample x(t) onto a uniform grid (t0, t0 + dt, ...): returns (tu, xu).
 
@@ -28,10 +45,7 @@ def uniform(t, x, dt=None, hold=False):
         dt = (t[-1] - t[0]) / max(len(t) - 1, 1)
     n = int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1
     tu = t[0] + dt * np.arange(n)
-    if hold:
-        i = np.clip(np.searchsorted(t, tu, side="right") - 1, 0, len(t) - 1)
-        return tu, x[i]
-    return tu, np.interp(tu, t, x)
+    return tu, sample(t, x, tu, hold)
 
 
 def derivative(t, x):

@@ -2,13 +2,16 @@
 
 Each plot function returns a matplotlib Figure (no pyplot state, no display needed) whose lines
 carry the data exactly as read from the file (in SI units; only the tick labels are scaled to a
-prefix such as µm or ms, and the axis label says so). figures(run) chooses what a run shows:
+prefix such as µm or ms, and the axis label says so). figures(run) chooses what a run shows; a
+block asks for its figure in the file, by the attribute `plot` of its group /signals/<block>
+(from its description, BlockDescription::plot):
 
-    tracking_<blk>.png      reference and output, tracking error beneath   (metrics.tracking_error)
-    phase_<blk>.png         error phase portrait de/dt against e, with the parallelogram of
-                            Eq. (3.36) when the run has a robust adaptive controller
-    hysteresis_<blk>.png    y against u of a hysteresis.* block whose input and output are logged
-    image_<blk>_<port>.png  an AFM image (a signal with attribute `image`, or of an afm.* block)
+    tracking_<blk>.png      reference and output, tracking error beneath   (plot = "tracking")
+    phase_<blk>.png         error phase portrait de/dt against e; with --bounds, the
+                            parallelogram of Eq. (3.36)                     (plot = "tracking")
+    hysteresis_<blk>.png    output against input of the block               (plot = "hysteresis")
+    image_<blk>_<port>.png  an image of a signal with attribute `image`, or of a block's signal
+                                                                            (plot = "image")
     bode_<blk>.png          Bode magnitude/phase of a plant.* / hysteresis.* block driven by a
                             chirp or multisine (or --bode IN OUT)
     sweep_<blk>_<metric>.png  a metric against the swept parameter (a sweep file)
@@ -17,7 +20,7 @@ prefix such as µm or ms, and the axis label says so). figures(run) chooses what
 
 from __future__ import annotations
 
-import argparse
+import io
 import math
 import os
 import re
@@ -29,13 +32,15 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 from matplotlib.ticker import FuncFormatter, MaxNLocator
 
-from . import analysis
-from .run import Metric, open as open_run
+from . import analysis, cli
+from .run import Metric
 
 SIZE = (8.0, 5.0)      # inches
 DPI = 100              # so a figure is 800 x 500 pixels unless told otherwise
 COLORS = {"ref": "#1f77b4", "out": "#d62728", "err": "#2ca02c", "loop": "#9467bd",
           "bound": "#ff7f0e"}
+# the values of a block's attribute `plot` that this module draws (docs/postprocessing.md)
+PLOT_KINDS = ("tracking", "hysteresis", "image")
 
 # ----------------------------------------------------------------------------------------------
 # axes with units
@@ -104,15 +109,23 @@ def _fmt(m):
 
 
 # ----------------------------------------------------------------------------------------------
-# choosing signals from the scenario
+# choosing signals: the blocks' plot kinds, their ports from the scenario
+
+def blocks_to_plot(run, kind):
+    """The blocks whose attribute `plot` is `kind`, in scenario order (file order without one)."""
+    blocks = [b for b, k in run.plot_kinds.items() if k == kind]
+    order = list(run.scenario.blocks) if run.scenario is not None else []
+    return sorted(blocks, key=lambda b: order.index(b) if b in order else len(order))
+
 
 def tracking_blocks(run):
-    """metrics.tracking_error blocks whose r and y drivers are both logged: [(blk, r, y)]."""
+    """Blocks with plot = "tracking" (inputs r and y, e.g. metrics.tracking_error) whose r and y
+    drivers are both logged: [(blk, r, y)]."""
     sc = run.scenario
     out = []
     if sc is None:
         return out
-    for blk in sc.of_type("metrics.tracking_error"):
+    for blk in blocks_to_plot(run, "tracking"):
         r, y = sc.driver(blk, "r"), sc.driver(blk, "y")
         if r in run.signals and y in run.signals:
             out.append((blk, r, y))
@@ -133,71 +146,36 @@ def hysteresis_ports(run, block):
 
 
 def hysteresis_blocks(run):
-    """hysteresis.* blocks whose input (its driver) and output are logged: [(blk, in, out)]."""
+    """Blocks with plot = "hysteresis" whose input (its driver) and output are logged:
+    [(blk, in, out)]."""
     sc = run.scenario
     out = []
     if sc is None:
         return out
-    for blk in sc.of_family("hysteresis"):
+    for blk in blocks_to_plot(run, "hysteresis"):
         u, y = hysteresis_ports(run, blk)
         if u in run.signals and y in run.signals:
             out.append((blk, u, y))
     return out
 
 
-_RA_TYPES = re.compile(r"^control\.(robust_adaptive\w*|ra\w*|soft_vsc\w*|svsc\w*|\w*robust\w*)$")
-
-
-def _first(table, *names):
-    for n in names:
-        if n in table and isinstance(table[n], (int, float)) and not isinstance(table[n], bool):
-            return float(table[n])
-    return None
-
-
-def robust_adaptive_bounds(run):
-    """(sigma, lambda, beta) of Eq. (3.36) from a robust adaptive controller block in the
-    scenario (a control.* type named robust_adaptive..., with parameters sigma, eta1, eta2,
-    epsilon), or None when the run has none."""
-    sc = run.scenario
-    if sc is None:
-        return None
-    for blk, typ in sc.types.items():
-        if not _RA_TYPES.match(typ):
-            continue
-        p = sc.blocks[blk]
-        sigma = _first(p, "sigma", "lambda_s", "slope")
-        eta1 = _first(p, "eta1", "eta_1")
-        eta2 = _first(p, "eta2", "eta_2")
-        eps = _first(p, "epsilon", "eps", "boundary_layer")
-        if None not in (sigma, eta1, eta2, eps) and sigma > 0:
-            lam, beta = analysis.ultimate_bound(sigma, eta1, eta2, eps)
-            return sigma, lam, beta
-    return None
-
-
 def image_signals(run):
-    """Signals to show as images: attribute `image` set, or logged from an afm.* block."""
+    """Signals to show as images: attribute `image` set, or logged from a block with
+    plot = "image"."""
     return [s for s in run.signals.values()
             if s.attrs.get("image") not in (None, 0, "", False)
-            or s.block_type.split(".", 1)[0] == "afm"]
+            or run.plot_kinds.get(s.block) == "image"]
 
 
-def image_lines(run, sig, lines=None):
-    """The scan-line count of an image signal: given, attribute image/lines, or the block's
-    `lines` parameter in the scenario."""
+def image_lines(sig, lines=None):
+    """The scan-line count of an image signal: given, else its attribute `lines` or `image`
+    when that is an integer > 1; None when neither says."""
     if lines:
         return int(lines)
     for key in ("lines", "image"):
         v = sig.attrs.get(key)
         if isinstance(v, (int, float, np.integer)) and not isinstance(v, bool) and v > 1:
             return int(v)
-    sc = run.scenario
-    if sc is not None:
-        for key in ("lines", "scan_lines", "rows"):
-            v = sc.param(sig.block, key)
-            if isinstance(v, int) and v > 1:
-                return v
     return None
 
 
@@ -250,14 +228,8 @@ def tracking_error(run, block=None, r=None, y=None):
         if f"{block}.e" in run.signals:
             s = run.signal(f"{block}.e")
             return s.t, s.values, _unit_of(run, block, s, r, y), s.name
-    rs, ys = run.signal(r), run.signal(y)
-    if rs.axis_path == ys.axis_path:
-        t, e = ys.t, rs.values - ys.values
-    else:                                 # the denser axis, the other signal held/interpolated
-        base = ys if ys.rows >= rs.rows else rs
-        t = base.t
-        e = rs.at(t) - ys.at(t)
-    return t, e, _unit_of(run, block, None, r, y), f"{r} - {y}"
+    both = run.aligned(r, y)
+    return both.t, both.a - both.b, _unit_of(run, block, None, r, y), f"{r} - {y}"
 
 
 def _unit_of(run, block, e_sig, r, y):
@@ -346,8 +318,7 @@ def draw_parallelogram(ax, sigma, lam, beta=None, **style):
 
 def plot_phase(run, block=None, r=None, y=None, bounds=None, t_from=None, size=None, dpi=None):
     """Error phase portrait: de/dt against e (e of a tracking block, or r - y). bounds =
-    (sigma, lambda[, beta]) draws the parallelogram of Eq. (3.36); by default it is drawn when
-    the scenario has a robust adaptive controller."""
+    (sigma, lambda[, beta]) draws the parallelogram of Eq. (3.36)."""
     if block is None and (r is None or y is None):
         found = tracking_blocks(run)
         if not found:
@@ -362,8 +333,6 @@ def plot_phase(run, block=None, r=None, y=None, bounds=None, t_from=None, size=N
     ax.plot(e, de, lw=0.8, color=COLORS["loop"], label="error trajectory")
     ax.plot(e[:1], de[:1], "o", color="k", ms=4, label=f"t = {t[0]:.4g} s")
     ax.plot(e[-1:], de[-1:], "s", color="k", ms=4, label=f"t = {t[-1]:.4g} s")
-    if bounds is None:
-        bounds = robust_adaptive_bounds(run)
     if bounds is not None:
         sigma, lam = bounds[0], bounds[1]
         beta = bounds[2] if len(bounds) > 2 else None
@@ -390,9 +359,7 @@ def plot_hysteresis(run, block=None, u=None, y=None, t_from=None, size=None, dpi
             raise ValueError(f"{run.name} has no hysteresis block with logged input and output")
         block, u, y = found[0]
     us, ys = run.signal(u), run.signal(y)
-    t = ys.t
-    x = us.values if us.axis_path == ys.axis_path else us.at(t)
-    v = ys.values
+    t, x, v, _ = run.aligned(u, y, on=y)
     if t_from is not None:
         keep = t >= t_from
         x, v = x[keep], v[keep]
@@ -414,7 +381,7 @@ def plot_image(run, signal, lines=None, pixels=None, retrace=False, serpentine=F
     if s.width > 1 and not lines:
         img = s.data
     else:
-        n = image_lines(run, s, lines)
+        n = image_lines(s, lines)
         if n is None:
             raise ValueError(f"{s.name}: give the number of scan lines (--lines N)")
         img = analysis.rasterise(s.values if s.width == 1 else s.data[:, 0], n, pixels,
@@ -434,16 +401,13 @@ def frequency_response(run, input, output, frequencies=None, t_from=None, nperse
     """H(f) from input to output: a multisine fit at `frequencies`, else Welch's H1 estimate.
     For a multisine fit t_from defaults to a quarter of the run (the start-up transient would
     bias the fit); Welch's estimate uses the whole run (a chirp sweeps through it)."""
-    us, ys = run.signal(input), run.signal(output)
-    base = ys if ys.rows >= us.rows else us
-    t = base.t
-    u = us.values if us.axis_path == base.axis_path else us.at(t)
-    y = ys.values if ys.axis_path == base.axis_path else ys.at(t)
+    t, u, y, axis = run.aligned(input, output)
     if frequencies:
         if t_from is None:
             t_from = t[0] + 0.25 * (t[-1] - t[0])
         return analysis.multisine_response(t, u, y, frequencies, t_from)
-    held = us.discrete and us.axis_path != base.axis_path
+    us = run.signal(input)
+    held = us.discrete and us.axis_path != axis      # u was resampled: hold it, as it was held
     return analysis.frequency_response(t, u, y, nperseg=nperseg, t_from=t_from, hold_u=held)
 
 
@@ -533,6 +497,10 @@ def figures(run, signals=None, kinds=None, lines=None, pixels=None, retrace=Fals
     kinds: any of tracking, phase, hysteresis, image, bode, sweep, signal. A figure that cannot
     be drawn from this run's data (a ValueError, e.g. too few samples for a Bode plot) is
     skipped with a warning; unknown signal names are a KeyError."""
+    for blk, kind in run.plot_kinds.items():
+        if kind not in PLOT_KINDS:
+            warnings.warn(f"block {blk} asks for a {kind!r} figure, which this piezosim.plot "
+                          f"does not draw (it draws {', '.join(PLOT_KINDS)})", stacklevel=2)
     made = 0
     for name, make in _planned(run, signals, kinds, lines, pixels, retrace, serpentine, bode,
                                bounds, t_from, size, dpi):
@@ -562,7 +530,7 @@ def _planned(run, signals, kinds, lines, pixels, retrace, serpentine, bode, boun
     kw = {"size": size, "dpi": dpi}
     both = {blk for blk, _, _ in tracking_blocks(run)}
     sc = run.scenario
-    for blk in (sc.of_type("metrics.tracking_error") if sc is not None else []):
+    for blk in (blocks_to_plot(run, "tracking") if sc is not None else []):
         r, y = sc.driver(blk, "r"), sc.driver(blk, "y")
         if blk in both and ok("tracking", r, y):
             made |= {r, y}
@@ -579,7 +547,7 @@ def _planned(run, signals, kinds, lines, pixels, retrace, serpentine, bode, boun
             yield (f"hysteresis_{_safe(blk)}.png",
                    lambda: plot_hysteresis(run, blk, t_from=t_from, **kw))
     for s in image_signals(run):
-        if ok("image", s.name) and (s.width > 1 or image_lines(run, s, lines)):
+        if ok("image", s.name) and (s.width > 1 or image_lines(s, lines)):
             made.add(s.name)
             yield (f"image_{_safe(s.block)}_{_safe(s.port)}.png",
                    lambda: plot_image(run, s.name, lines, pixels, retrace, serpentine, **kw))
@@ -607,33 +575,48 @@ def _planned(run, signals, kinds, lines, pixels, retrace, serpentine, bode, boun
                    lambda: plot_signal(run, n, **kw))
 
 
-def save(fig, path, compact=False):
-    """Write a figure as PNG at its own size (figsize x dpi pixels). compact=True writes a
+def png(fig, compact=False):
+    """The figure as PNG bytes at its own size (figsize x dpi pixels). compact=True gives a
     64-colour palette PNG, about a third of the size (for documentation)."""
-    if not compact:
-        fig.savefig(path, dpi=fig.dpi, format="png")
-        return path
-    import io
-    from PIL import Image                  # a dependency of matplotlib
     buf = io.BytesIO()
     fig.savefig(buf, dpi=fig.dpi, format="png")
+    if not compact:
+        return buf.getvalue()
+    from PIL import Image                  # a dependency of matplotlib
     buf.seek(0)
+    out = io.BytesIO()
     with Image.open(buf) as im:
-        im.convert("RGB").quantize(colors=64).save(path, format="PNG", optimize=True)
+        im.convert("RGB").quantize(colors=64).save(out, format="PNG", optimize=True)
+    return out.getvalue()
+
+
+def save(fig, path, compact=False):
+    """Write a figure as PNG (png()); returns path."""
+    with open(path, "wb") as f:
+        f.write(png(fig, compact))
     return path
+
+
+def pngs(figs, folder=None, compact=False):
+    """Yield (name, PNG bytes, path) for each (name, Figure) of figs, saving each in `folder`
+    (path None without a folder)."""
+    for name, fig in figs:
+        data = png(fig, compact)
+        path = None
+        if folder is not None:
+            path = os.path.join(folder, name)
+            with open(path, "wb") as f:
+                f.write(data)
+        yield name, data, path
 
 
 # ----------------------------------------------------------------------------------------------
 # command line
 
 def _parser():
-    p = argparse.ArgumentParser(
-        prog="python3 -m piezosim.plot",
-        description="Write PNG figures of a piezosim run file (one figure per file).")
-    p.add_argument("run", help="the run file (.h5) or a sweep file")
-    p.add_argument("--signals", nargs="+", metavar="BLOCK.PORT",
-                   help="plot these signals (a time series each, and the figures that use "
-                        "only these)")
+    p = cli.parser("plot", "Write PNG figures of a piezosim run file (one figure per file).")
+    cli.add_signals(p, "plot these signals (a time series each, and the figures that use only "
+                       "these)")
     p.add_argument("-o", "--output", metavar="DIR",
                    help="folder for the PNGs (default: <run name>_figures)")
     p.add_argument("--only", nargs="+", metavar="KIND",
@@ -661,38 +644,25 @@ def _parser():
     return p
 
 
-def _cli_warnings(prog):
-    warnings.formatwarning = lambda msg, *_a, **_k: f"{prog}: warning: {msg}\n"
+def _plot(args):
+    run = cli.open_run_file(args.run, args.run_index)
+    if args.bounds is not None and len(args.bounds) not in (2, 3):
+        raise ValueError("--bounds takes SIGMA LAMBDA [BETA]")
+    out = cli.folder(args.output or
+                     os.path.splitext(os.path.basename(args.run))[0] + "_figures")
+    n = 0
+    for _name, _data, path in pngs(
+            figures(run, args.signals, args.only, args.lines, args.pixels, args.retrace,
+                    args.serpentine, args.bode, args.bounds, args.t_from,
+                    tuple(args.size) if args.size else None, args.dpi), out, args.compact):
+        print(path)
+        n += 1
+    if n == 0:
+        print(f"nothing to plot in {args.run}", file=sys.stderr)
 
 
 def main(argv=None):
-    args = _parser().parse_args(argv)
-    _cli_warnings("piezosim.plot")
-    try:
-        run = open_run(args.run)
-        if args.run_index is not None:
-            match = [r for r in run.runs if r.index == args.run_index]
-            if not match:
-                raise ValueError(f"{args.run} has no run {args.run_index}")
-            run = match[0]
-        if args.bounds is not None and len(args.bounds) not in (2, 3):
-            raise ValueError("--bounds takes SIGMA LAMBDA [BETA]")
-        out = args.output or (os.path.splitext(os.path.basename(args.run))[0] + "_figures")
-        os.makedirs(out, exist_ok=True)
-        n = 0
-        for name, fig in figures(run, args.signals, args.only, args.lines, args.pixels,
-                                 args.retrace, args.serpentine, args.bode, args.bounds,
-                                 args.t_from, tuple(args.size) if args.size else None, args.dpi):
-            path = save(fig, os.path.join(out, name), args.compact)
-            print(path)
-            n += 1
-        if n == 0:
-            print(f"nothing to plot in {args.run}", file=sys.stderr)
-    except (OSError, KeyError, ValueError) as e:
-        msg = e.args[0] if isinstance(e, KeyError) and e.args else e
-        print(f"piezosim.plot: error: {msg}", file=sys.stderr)
-        return 2
-    return 0
+    return cli.main("plot", _parser(), argv, _plot)
 
 
 if __name__ == "__main__":

@@ -7,16 +7,15 @@ can be mailed or archived on its own. By default it is written beside the run fi
 
 from __future__ import annotations
 
-import argparse
 import base64
 import datetime
 import html
-import io
 import os
 import sys
 
+from . import cli
 from . import plot as _plot
-from .run import Metric, open as open_run
+from .run import Metric
 
 STAT_LABELS = [("steps", "steps"), ("rhs_evals", "rhs evaluations"),
                ("failed_steps", "failed steps"), ("resets", "resets"),
@@ -138,12 +137,6 @@ def _table(headers, rows, numeric=()):
     return f"<table><tr>{h}</tr>{''.join(body)}</table>"
 
 
-def _png(fig):
-    buf = io.BytesIO()
-    fig.savefig(buf, dpi=fig.dpi, format="png")
-    return buf.getvalue()
-
-
 def html_report(run, figures):
     """The report as an HTML string; figures: [(name, png bytes)]."""
     m = run.meta
@@ -213,47 +206,35 @@ def html_report(run, figures):
 # ----------------------------------------------------------------------------------------------
 
 def _parser():
-    p = argparse.ArgumentParser(
-        prog="python3 -m piezosim.report",
-        description="Print the metrics of a piezosim run and write a one-page HTML report.")
-    p.add_argument("run", help="the run file (.h5) or a sweep file")
+    p = cli.parser("report",
+                   "Print the metrics of a piezosim run and write a one-page HTML report.")
     p.add_argument("-o", "--output", metavar="FILE.html",
                    help="the report (default: the run file with .html)")
     p.add_argument("--figures", metavar="DIR", help="also save the figures as PNGs in DIR")
-    p.add_argument("--signals", nargs="+", metavar="BLOCK.PORT",
-                   help="figures of these signals only (as piezosim.plot --signals)")
+    cli.add_signals(p, "figures of these signals only (as piezosim.plot --signals)")
     p.add_argument("--no-figures", action="store_true", help="a report without figures")
     p.add_argument("--text-only", action="store_true", help="print the summary, write nothing")
     return p
 
 
+def _report(args):
+    run = cli.open_run_file(args.run)
+    print(summary_text(run))
+    if args.text_only:
+        return
+    figs = []
+    if not args.no_figures:
+        folder = cli.folder(args.figures) if args.figures else None
+        figs = [(name, data) for name, data, _path in
+                _plot.pngs(_plot.figures(run, args.signals), folder)]
+    out = args.output or os.path.splitext(args.run)[0] + ".html"
+    with open(out, "w", encoding="utf-8") as f:
+        f.write(html_report(run, figs))
+    print(f"report    {out} ({len(figs)} figures)")
+
+
 def main(argv=None):
-    args = _parser().parse_args(argv)
-    _plot._cli_warnings("piezosim.report")
-    try:
-        run = open_run(args.run)
-        print(summary_text(run))
-        if args.text_only:
-            return 0
-        figs = []
-        if not args.no_figures:
-            if args.figures:
-                os.makedirs(args.figures, exist_ok=True)
-            for name, fig in _plot.figures(run, args.signals):
-                data = _png(fig)
-                figs.append((name, data))
-                if args.figures:
-                    with open(os.path.join(args.figures, name), "wb") as f:
-                        f.write(data)
-        out = args.output or os.path.splitext(args.run)[0] + ".html"
-        with open(out, "w", encoding="utf-8") as f:
-            f.write(html_report(run, figs))
-        print(f"report    {out} ({len(figs)} figures)")
-    except (OSError, KeyError, ValueError) as e:
-        msg = e.args[0] if isinstance(e, KeyError) and e.args else e
-        print(f"piezosim.report: error: {msg}", file=sys.stderr)
-        return 2
-    return 0
+    return cli.main("report", _parser(), argv, _report)
 
 
 if __name__ == "__main__":

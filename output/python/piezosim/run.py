@@ -1,8 +1,9 @@
 """Reading piezosim run files (and sweep files) into numpy.
 
-The layout (docs/user-guide.md, "The HDF5 run file"; docs/postprocessing.md):
+The layout, in short (docs/postprocessing.md, "The HDF5 layout", is the contract):
 
     /scenario                 the scenario text as run
+    /signals/<block>          a group per logged block; attribute plot: the figure it asks for
     /signals/<block>/<port>   float64 [rows x width], attributes unit, block_type, sample_period;
                               dim 0 has an HDF5 dimension scale attached: its time axis
     /time/<axis>              float64 [rows], s
@@ -22,10 +23,12 @@ from __future__ import annotations
 import os
 import re
 import warnings
+from typing import NamedTuple
 
 import h5py
 import numpy as np
 
+from . import analysis
 from . import scenario as _scenario
 
 # attributes of a sweep's run group that are not swept parameters
@@ -187,15 +190,8 @@ class Signal:
         Before the first sample the first value is returned, after the last the last.
         """
         t = np.asarray(t, dtype=float)
-        ts, d = self.t, self.data
-        if len(ts) == 1:
-            out = np.repeat(d, t.size, axis=0)
-        elif self.discrete:
-            i = np.clip(np.searchsorted(ts, t.ravel(), side="right") - 1, 0, len(ts) - 1)
-            out = d[i]
-        else:
-            out = np.column_stack([np.interp(t.ravel(), ts, d[:, k]) for k in range(d.shape[1])])
-        return out[:, 0].reshape(t.shape) if d.shape[1] == 1 else out
+        out = analysis.sample(self.t, self.data, t.ravel(), hold=self.discrete)
+        return out[:, 0].reshape(t.shape) if self.data.shape[1] == 1 else out
 
     def window(self, t_from=None, t_to=None):
         """(t, values) restricted to t_from <= t <= t_to."""
@@ -230,6 +226,15 @@ class Signal:
                 f"{self.block_type})")
 
 
+class Aligned(NamedTuple):
+    """Two signals on one time axis (Run.aligned): t (s), the values a(t) and b(t), and the path
+    of the time axis used (a signal on another axis was resampled onto it)."""
+    t: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    axis: str | None
+
+
 # ----------------------------------------------------------------------------------------------
 # runs
 
@@ -237,6 +242,8 @@ class Run:
     """A run file, a run inside a sweep file (/runs/<index>), or a sweep file itself.
 
     signals:  {'block.port': Signal}            (run['stage.y'] is run.signals['stage.y'])
+    plot_kinds: {block: kind}                   the figure a block asks for (attribute plot of
+                                                /signals/<block>: 'tracking', 'hysteresis', …)
     metrics:  {'block.name': Metric}            (floats with .unit)
     meta:     the /meta attributes;  status, message, solver (the statistics), t_end, t_reached
     scenario_text, scenario (parsed: .blocks, .types, .connections; None if absent or invalid)
@@ -289,11 +296,15 @@ class Run:
                     self.time_axes[name] = f"{self.group}time/{name}"
         # signals
         self.signals = {}
+        self.plot_kinds = {}
         sig = g.get("signals")
         if isinstance(sig, h5py.Group):
             for block, bg in sig.items():
                 if not isinstance(bg, h5py.Group):
                     continue
+                kind = _attrs(bg).get("plot")
+                if isinstance(kind, str) and kind:
+                    self.plot_kinds[block] = kind
                 for port, ds in bg.items():
                     if not isinstance(ds, h5py.Dataset):
                         continue
@@ -430,6 +441,28 @@ class Run:
 
     def __contains__(self, name):
         return name.replace("/", ".") in self.signals
+
+    def aligned(self, a, b, on=None):
+        """Signals a and b ('block.port') on one time axis, as an Aligned (t, a, b, axis).
+
+        on: the signal whose time axis is used; by default the denser of the two (b when both
+        have as many rows). A signal on that axis gives its values as logged, the other is
+        resampled onto it by Signal.at (held if discrete, linear otherwise)."""
+        sa, sb = self.signal(a), self.signal(b)
+        if on is None:
+            base = sb if sb.rows >= sa.rows else sa
+        else:
+            base = self.signal(on)
+            if base is not sa and base is not sb:
+                raise ValueError(f"aligned({a!r}, {b!r}): on={on!r} is neither of them")
+        if sa.axis_path == sb.axis_path:
+            va, vb = sa.values, sb.values
+            n = min(len(va), len(vb))     # a killed run may stop between two signals' rows
+            return Aligned(base.t[:n], va[:n], vb[:n], base.axis_path)
+        t = base.t
+        va = sa.values if sa is base else sa.at(t)
+        vb = sb.values if sb is base else sb.at(t)
+        return Aligned(t, va, vb, base.axis_path)
 
     def metric(self, block, name=None):
         key = block if name is None else f"{block}.{name}"

@@ -61,6 +61,28 @@ def module(test, name, *args, check=True, cwd=None):
     return p
 
 
+def expect_plots(test, path, plots):
+    """The figures the blocks of a CLI run file ask for, {block: kind} (attribute plot of
+    /signals/<block>): where the file has the attribute it must be the expected kind; where it
+    has not, it is written here.
+
+    The CLI writes the attribute from each block type's BlockDescription::plot, for the blocks
+    with a logged output; the descriptions of the built-in blocks gain their plot kinds in
+    another branch, and a block none of whose outputs is logged (the quickstart's err) has no
+    group until the engine declares it. Until both are in, the tests that need the figures
+    of real runs get the attribute from here."""
+    import h5py
+    with h5py.File(path, "r+") as f:
+        for block, kind in plots.items():
+            g = f.require_group(f"signals/{block}")
+            if "plot" in g.attrs:
+                got = g.attrs["plot"]
+                test.assertEqual(got.decode() if isinstance(got, bytes) else got, kind,
+                                 f"{path}: /signals/{block} attribute plot")
+            else:
+                g.attrs["plot"] = kind
+
+
 def png_size(path_or_bytes):
     """(width, height) from a PNG's IHDR chunk; fails on anything that is not a PNG."""
     if isinstance(path_or_bytes, (bytes, bytearray)):
@@ -90,12 +112,15 @@ class TempDirTest(unittest.TestCase):
 # ----------------------------------------------------------------------------------------------
 # writing run-file layout with h5py (for the sweep tests: the sweep command is written elsewhere)
 
-def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis="log"):
+def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis="log",
+                    plots=None):
     """Lay out a run in HDF5 group g as the CLI does: /time/<axis> (a dimension scale),
     /signals/<block>/<port> [rows x width] with unit, block_type, sample_period and the scale
-    attached to dim 0; /metrics/<block>/<name> scalars with unit; /meta attributes; /scenario.
+    attached to dim 0; /metrics/<block>/<name> scalars with unit; /meta attributes; /scenario;
+    the attribute plot of /signals/<block> for the blocks in plots.
 
-    signals: {'block.port': (values, unit, block_type)}; metrics: {'block.name': (value, unit)}."""
+    signals: {'block.port': (values, unit, block_type)}; metrics: {'block.name': (value, unit)};
+    plots: {block: kind} (a block with no logged signal still gets its group)."""
     import h5py
     import numpy as np
     tg = g.require_group("time")
@@ -115,6 +140,8 @@ def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis=
         ds.dims[0].attach_scale(ts)
         ds.dims[0].label = "time"
         ds.dims[1].label = "component"
+    for block, kind in (plots or {}).items():
+        sg.require_group(block).attrs["plot"] = kind
     mg = g.require_group("metrics")
     for name, (value, unit) in (metrics or {}).items():
         block, m = name.split(".")

@@ -91,17 +91,20 @@ class OpenQuickstart(TempDirTest):
         self.assertEqual(r.scenario.param("pid", "kp"), 3e5)
         self.assertIn("pid.kp", r.meta["overrides"])
 
-    def test_at_holds_discrete_and_interpolates_continuous(self):
+    def axes_run(self):
+        """The quickstart with each signal logged on its own rate's axis (no [log] period)."""
         sc = self.path("axes.toml")
         with open(QUICKSTART) as f:
             head, log = f.read().split("[log]")
-        # log each signal on its own axis: no [log] period
         log = re.sub(r"(?m)^period\s*=.*$", "", log)
         log = re.sub(r"(?m)^signals\s*=.*$", 'signals = ["ref.y", "stage.y", "pid.u", "err.e"]', log)
         text = head + "[log]" + log
         out = self.path("axes.h5")
         run_cli(self, sc, out, text=text)
-        r = piezosim.open(out)
+        return piezosim.open(out)
+
+    def test_at_holds_discrete_and_interpolates_continuous(self):
+        r = self.axes_run()
         u, y = r["pid.u"], r["stage.y"]
         self.assertGreater(u.sample_period, 0)
         self.assertTrue(u.discrete)
@@ -114,6 +117,33 @@ class OpenQuickstart(TempDirTest):
         # the tracking block's e = r - y on the continuous axis
         e = r["err.e"]
         np.testing.assert_allclose(e.values, r["ref.y"].at(e.t) - y.at(e.t), atol=1e-15)
+
+    def test_aligned_puts_two_signals_on_one_axis(self):
+        r = self.axes_run()
+        u, y = r["pid.u"], r["stage.y"]
+        self.assertNotEqual(u.axis_path, y.axis_path)
+        self.assertNotEqual(u.rows, y.rows)
+        # on the axis of the one with more rows; it as logged, the other through at()
+        al = r.aligned("pid.u", "stage.y")
+        dense = y if y.rows > u.rows else u
+        self.assertEqual(al.axis, dense.axis_path)
+        np.testing.assert_array_equal(al.t, dense.t)
+        np.testing.assert_array_equal(al.a, u.values if dense is u else u.at(dense.t))
+        np.testing.assert_array_equal(al.b, y.values if dense is y else y.at(dense.t))
+        # on the axis asked for
+        t, a, b, axis = r.aligned("pid.u", "stage.y", on="pid.u")
+        self.assertEqual(axis, u.axis_path)
+        np.testing.assert_array_equal(t, u.t)
+        np.testing.assert_array_equal(a, u.values)
+        np.testing.assert_array_equal(b, y.at(u.t))
+        with self.assertRaises(ValueError):
+            r.aligned("pid.u", "stage.y", on="ref.y")
+        # two signals on one axis: both as logged
+        q = self.run.aligned("ref.y", "stage.y")
+        self.assertEqual(q.axis, "/time/log")
+        np.testing.assert_array_equal(q.t, self.run["stage.y"].t)
+        np.testing.assert_array_equal(q.a, self.run["ref.y"].values)
+        np.testing.assert_array_equal(q.b, self.run["stage.y"].values)
 
     def test_dataframe_helper(self):
         try:

@@ -1,10 +1,12 @@
 """python3 -m piezosim.plot on real runs: the PNGs exist, are images of the expected size, and the
-plotted data equal the file's (read back with h5py)."""
+plotted data equal the file's (read back with h5py); the figures are the ones the blocks ask for
+(attribute plot of /signals/<block>)."""
 
 import os
 
 import pzutil  # noqa: F401
-from pzutil import QUICKSTART, TempDirTest, module, png_size, run_cli, write_run_group
+from pzutil import (QUICKSTART, TempDirTest, expect_plots, module, png_size, run_cli,
+                    write_run_group)
 
 import h5py
 import matplotlib.image
@@ -114,6 +116,7 @@ class Quickstart(PlotTestCase):
         super().setUp()
         self.file = self.path("q.h5")
         run_cli(self, QUICKSTART, self.file)
+        expect_plots(self, self.file, {"err": "tracking"})
         self.run = piezosim.open(self.file)
 
     def test_cli_writes_tracking_and_phase(self):
@@ -196,6 +199,7 @@ class Hysteresis(PlotTestCase):
     def test_loop(self):
         f = self.path("h.h5")
         run_cli(self, self.path("h.toml"), f, text=HYSTERESIS)
+        expect_plots(self, f, {"pi": "hysteresis"})
         out, names, written = self.plot_cli(f)
         self.assertEqual(names, {"hysteresis_pi.png"})
         self.assertPng(written[0])
@@ -223,6 +227,7 @@ class Hysteresis(PlotTestCase):
             "offset = 30.0", "offset = 10e-6")
         f = self.path("inv.h5")
         run_cli(self, self.path("inv.toml"), f, text=text)
+        expect_plots(self, f, {"pi": "hysteresis"})
         run = piezosim.open(f)
         self.assertEqual(plot.hysteresis_blocks(run), [("pi", "v.y", "pi.u")])
         fig = plot.plot_hysteresis(run, "pi")
@@ -275,46 +280,14 @@ class Bode(PlotTestCase):
         self.assertEqual(names, {"bode_u_y_to_stage_y.png"})
 
 
-class Synthetic(PlotTestCase):
-    """Figures for blocks that do not exist yet, from files written with h5py in the run layout:
-    an AFM image signal, and a robust adaptive controller's parallelogram."""
-
-    def test_afm_image(self):
-        f = self.path("afm.h5")
-        lines, px = 16, 32
-        yy, xx = np.mgrid[0:lines, 0:px]
-        topo = 1e-8 * np.sin(xx / 4.0) * np.cos(yy / 3.0)
-        t = np.arange(lines * px) * 1e-4
-        with h5py.File(f, "w") as h:
-            write_run_group(h, t, {"tip.z": (topo.ravel(), "m", "afm.cantilever"),
-                                   "scan.h": (topo.ravel(), "m", "math.gain")},
-                            scenario='[[block]]\nname = "tip"\ntype = "afm.cantilever"\n'
-                                     f"lines = {lines}\n")
-            h["signals/scan/h"].attrs["image"] = lines      # any signal can ask to be an image
-        out, names, written = self.plot_cli(f)
-        self.assertEqual(names, {"image_tip_z.png", "image_scan_h.png"})
-        for w in written:
-            self.assertPng(w)
-        run = piezosim.open(f)
-        fig = plot.plot_image(run, "tip.z")
-        np.testing.assert_array_equal(fig.axes[0].images[0].get_array(), topo)
-        self.assertEqual(fig.axes[1].get_ylabel(), "tip.z [nm]")       # the colour bar
-
-    def test_robust_adaptive_parallelogram(self):
-        f = self.path("ra.h5")
-        sigma, eta1, eta2, eps = 3000.0, 2.0, 0.05, 0.02
-        lam, beta = analysis.ultimate_bound(sigma, eta1, eta2, eps)
-        t = np.linspace(0, 0.05, 5001)
-        r = 1e-5 * np.sin(2 * np.pi * 50 * t)
-        e = beta * 0.8 * np.exp(-t / 0.01) * np.cos(2 * np.pi * 200 * t)
-        scenario = f"""
+TRACKING_SCENARIO = """
 [[block]]
-name = "ra"
-type = "control.robust_adaptive"
-sigma = {sigma}
-eta1 = {eta1}
-eta2 = {eta2}
-epsilon = {eps}
+name = "ref"
+type = "trajectory.sine"
+
+[[block]]
+name = "stage"
+type = "plant.second_order"
 
 [[block]]
 name = "err"
@@ -324,17 +297,96 @@ type = "metrics.tracking_error"
 err.r = "ref.y"
 err.y = "stage.y"
 """
+
+
+class Synthetic(PlotTestCase):
+    """Figures chosen by the blocks' attribute plot, from files written with h5py in the run
+    layout: a block's image signals, the parallelogram of given bounds, kinds this plotter does
+    not know, and no figure for a block that does not ask for one."""
+
+    def tracking_file(self, name, plots, extra_scenario=""):
+        """A tracking run written with h5py: ref.y, stage.y logged, err not logged."""
+        f = self.path(name)
+        t = np.linspace(0, 0.05, 5001)
+        r = 1e-5 * np.sin(2 * np.pi * 50 * t)
+        e = 2e-7 * np.exp(-t / 0.01) * np.cos(2 * np.pi * 200 * t)
         with h5py.File(f, "w") as h:
             write_run_group(h, t, {"ref.y": (r, "m", "trajectory.sine"),
                                    "stage.y": (r - e, "m", "plant.second_order")},
                             {"err.rms_error": (np.sqrt(np.mean(e ** 2)), "m")},
-                            scenario=scenario)
+                            scenario=TRACKING_SCENARIO + extra_scenario, plots=plots)
+        return f
+
+    def test_figures_are_chosen_by_the_attribute(self):
+        f = self.tracking_file("asked.h5", {"err": "tracking"})
         run = piezosim.open(f)
-        self.assertEqual(plot.robust_adaptive_bounds(run), (sigma, lam, beta))
-        fig = plot.plot_phase(run, "err")
+        self.assertEqual(run.plot_kinds, {"err": "tracking"})
+        self.assertEqual(plot.tracking_blocks(run), [("err", "ref.y", "stage.y")])
+        out, names, written = self.plot_cli(f)
+        self.assertEqual(names, {"tracking_err.png", "phase_err.png"})
+        # the same run without the attribute: a metrics.tracking_error block alone asks nothing
+        f = self.tracking_file("not_asked.h5", None)
+        run = piezosim.open(f)
+        self.assertEqual(run.plot_kinds, {})
+        self.assertEqual(plot.tracking_blocks(run), [])
+        out, names, written = self.plot_cli(f)
+        self.assertEqual(names, {"signal_ref_y.png", "signal_stage_y.png"})
+
+    def test_unknown_kind_warns_and_plots_the_signals(self):
+        f = self.tracking_file("unknown.h5", {"stage": "nyquist"})
+        out = self.path("fig")
+        p = module(self, "piezosim.plot", f, "-o", out)
+        self.assertEqual({os.path.basename(w) for w in p.stdout.split()},
+                         {"signal_ref_y.png", "signal_stage_y.png"})
+        self.assertIn("piezosim.plot: warning: block stage asks for a 'nyquist' figure", p.stderr)
+
+    def test_image_of_a_block_that_asks_for_images(self):
+        f = self.path("afm.h5")
+        lines, px = 16, 32
+        yy, xx = np.mgrid[0:lines, 0:px]
+        topo = 1e-8 * np.sin(xx / 4.0) * np.cos(yy / 3.0)
+        t = np.arange(lines * px) * 1e-4
+        with h5py.File(f, "w") as h:
+            write_run_group(h, t, {"tip.z": (topo.ravel(), "m", "afm.cantilever"),
+                                   "scan.h": (topo.ravel(), "m", "math.gain")},
+                            scenario='[[block]]\nname = "tip"\ntype = "afm.cantilever"\n'
+                                     f"lines = {lines}\n", plots={"tip": "image"})
+            h["signals/scan/h"].attrs["image"] = lines      # any signal can ask to be an image
+        out, names, written = self.plot_cli(f, "--lines", str(lines))
+        self.assertEqual(names, {"image_tip_z.png", "image_scan_h.png"})
+        for w in written:
+            self.assertPng(w)
+        # a 1-D scan needs its line count: --lines or the attribute image; a parameter of the
+        # block in the scenario is not read (its name would be a guess)
+        out, names, written = self.plot_cli(f)
+        self.assertEqual(names, {"image_scan_h.png"})
+        run = piezosim.open(f)
+        fig = plot.plot_image(run, "tip.z", lines=lines)
+        np.testing.assert_array_equal(fig.axes[0].images[0].get_array(), topo)
+        self.assertEqual(fig.axes[1].get_ylabel(), "tip.z [nm]")       # the colour bar
+        fig = plot.plot_image(run, "scan.h")
+        np.testing.assert_array_equal(fig.axes[0].images[0].get_array(), topo)
+
+    def test_parallelogram_of_given_bounds(self):
+        sigma, eta1, eta2, eps = 3000.0, 2.0, 0.05, 0.02
+        lam, beta = analysis.ultimate_bound(sigma, eta1, eta2, eps)
+        controller = f"""
+[[block]]
+name = "ra"
+type = "control.robust_adaptive"
+sigma = {sigma}
+eta1 = {eta1}
+eta2 = {eta2}
+epsilon = {eps}
+"""
+        f = self.tracking_file("ra.h5", {"err": "tracking"}, controller)
+        run = piezosim.open(f)
+        # no bounds are read from a controller's guessed parameters
+        self.assertEqual(len(plot.plot_phase(run, "err").axes[0].patches), 0)
+        fig = plot.plot_phase(run, "err", bounds=(sigma, lam, beta))
         np.testing.assert_allclose(fig.axes[0].patches[0].get_xy()[:4],
                                    analysis.parallelogram(sigma, lam))
-        out, names, written = self.plot_cli(f)
+        out, names, written = self.plot_cli(f, "--bounds", repr(sigma), repr(lam), repr(beta))
         self.assertEqual(names, {"tracking_err.png", "phase_err.png"})
         for w in written:
             self.assertPng(w)

@@ -6,7 +6,7 @@ import os
 import re
 
 import pzutil  # noqa: F401
-from pzutil import QUICKSTART, TempDirTest, module, png_size, run_cli
+from pzutil import QUICKSTART, TempDirTest, expect_plots, module, png_size, run_cli
 
 import h5py
 
@@ -19,6 +19,7 @@ class Report(TempDirTest):
         super().setUp()
         self.file = self.path("q.h5")
         run_cli(self, QUICKSTART, self.file)
+        expect_plots(self, self.file, {"err": "tracking"})
 
     def test_report(self):
         p = module(self, "piezosim.report", self.file)

@@ -15,7 +15,7 @@ import os
 import tempfile
 
 import pzutil  # noqa: F401
-from pzutil import QUICKSTART, module, png_size, run_cli, write_run_group
+from pzutil import QUICKSTART, expect_plots, module, png_size, run_cli, write_run_group
 
 import h5py
 import numpy as np
@@ -42,7 +42,7 @@ def copy_run(src_file, group, params):
     write_run_group(group, t,
                     {n: (s.data, s.unit, s.block_type) for n, s in r.signals.items()},
                     {n: (float(m), m.unit) for n, m in r.metrics.items()},
-                    r.meta, r.scenario_text, axis=axis)
+                    r.meta, r.scenario_text, axis=axis, plots=r.plot_kinds)
     for k, v in params.items():
         group.attrs[k] = v
     return r
@@ -61,6 +61,7 @@ class Sweep(pzutil.TempDirTest):
             out = os.path.join(d, "linked.runs", f"{i}.h5")
             run_cli(cls(), QUICKSTART, out, "--set", f"pid.kp={kp}", "--set", f"pid.ki={ki}",
                     "--set", "simulation.t_end=0.1", "--set", "err.t_from=0.05")
+            expect_plots(cls(), out, {"err": "tracking"})
             with h5py.File(out, "r") as f:
                 metrics = {f"err.{n}": float(ds[()]) for n, ds in f["metrics/err"].items()}
             cls.runs.append((out, {"pid.kp": kp, "pid.ki": ki}, metrics))
