@@ -1,13 +1,6 @@
-// The HDF5 run file.
-//
-// Layout (documented for users in docs/user-guide.md):
-//   /scenario                 string dataset: the scenario text as run (after --set overrides)
-//   /signals/<block>/<port>   float64, rows × width, chunked and extendible; attributes
-//                             unit, block_type, sample_period (s; 0 = continuous, -1 = solver
-//                             steps) and its time axis attached as an HDF5 dimension scale (dim 0)
-//   /time/<axis>              float64 time vectors (s), HDF5 dimension scales, attribute unit = "s"
-//   /meta                     group; attributes: version, status, solver settings, statistics
-//   /metrics/<block>/<name>   float64 scalars with attribute unit
+// The HDF5 run file: /scenario, /signals/<block>/<port> with their /time/<axis> scales, /meta
+// and /metrics, laid out as docs/postprocessing.md ("The HDF5 layout") states — the one
+// statement of the layout, which tests/output/python/test_layout_doc.py checks against a run.
 //
 // Crash safety: datasets are created up front, then the file is switched to SWMR write mode;
 // full chunks are written as they fill and the file is flushed at most kFlushInterval apart, so

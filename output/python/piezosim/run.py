@@ -1,17 +1,8 @@
 """Reading piezosim run files (and sweep files) into numpy.
 
-The layout, in short (docs/postprocessing.md, "The HDF5 layout", is the contract):
-
-    /scenario                 the scenario text as run
-    /signals/<block>          a group per logged block; attribute plot: the figure it asks for
-    /signals/<block>/<port>   float64 [rows x width], attributes unit, block_type, sample_period;
-                              dim 0 has an HDF5 dimension scale attached: its time axis
-    /time/<axis>              float64 [rows], s
-    /meta                     attributes: status, solver statistics, ...
-    /metrics/<block>/<name>   float64 scalars, attribute unit
-    /runs/<index>/...         (a sweep) one group per run, each laid out like a run file, with
-                              the run's parameter values as attributes of /runs/<index>
-    /summary                  (a sweep) a table of every metric against the swept parameters
+Their layout is stated in docs/postprocessing.md, section "The HDF5 layout". A sweep's
+/runs/<index> may also be a group laid out like a run file inside the sweep file, with the run's
+parameter values as its attributes.
 
 No HDF5 handle is kept open: the structure and the small values are read when the file is opened,
 the signal arrays the first time they are used (then cached). A file that is still marked as being
