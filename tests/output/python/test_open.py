@@ -122,10 +122,10 @@ class OpenQuickstart(TempDirTest):
         r = self.axes_run()
         u, y = r["pid.u"], r["stage.y"]
         self.assertNotEqual(u.axis_path, y.axis_path)
-        self.assertNotEqual(u.rows, y.rows)
-        # on the axis of the one with more rows; it as logged, the other through at()
+        # on the axis of the one with more rows (the second on a tie); it as logged, the other
+        # through at()
         al = r.aligned("pid.u", "stage.y")
-        dense = y if y.rows > u.rows else u
+        dense = y if y.rows >= u.rows else u
         self.assertEqual(al.axis, dense.axis_path)
         np.testing.assert_array_equal(al.t, dense.t)
         np.testing.assert_array_equal(al.a, u.values if dense is u else u.at(dense.t))
