@@ -68,6 +68,14 @@ class LogSink {
   virtual int add_time_axis(const std::string& name) = 0;
   /// Declares a signal on `signal.time_axis`; returns its index. Before begin() only.
   virtual int add_signal(const LoggedSignal& signal) = 0;
+  /// Declares that block `block` asks piezosim.plot for figure `plot` (its
+  /// BlockDescription::plot), whether or not any of its outputs is logged: a tracking-error
+  /// block's figure is drawn from the signals it compares. Before begin() only; sinks that
+  /// draw nothing ignore it.
+  virtual void add_plotted_block(const std::string& block, const std::string& plot) {
+    (void)block;
+    (void)plot;
+  }
   /// Every axis and signal is declared.
   virtual void begin() = 0;
   /// One row of axis `axis` at t (s) and of each of its signals: `values[k]` is the row

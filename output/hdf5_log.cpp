@@ -243,6 +243,12 @@ int Hdf5Log::add_time_axis(const std::string& name) {
   return static_cast<int>(axes_.size() - 1);
 }
 
+void Hdf5Log::add_plotted_block(const std::string& block, const std::string& plot) {
+  if (begun_ || closed_) misuse(path_, "add_plotted_block(" + block + ") after begin()");
+  check_name(block, "block", path_);
+  if (!plot.empty()) plotted_blocks_[block] = plot;
+}
+
 int Hdf5Log::add_signal(const LoggedSignal& signal) {
   const std::string where = signal_where(signal);
   if (begun_ || closed_) misuse(path_, "add_signal(" + where + ") after begin()");
@@ -329,6 +335,19 @@ void Hdf5Log::create_layout() {
           "cannot attach /time/" + axis.name + " to " + where);
     check(H5DSset_label(ds, 0, "time"), path_, "cannot label dimension 0 of " + where);
     check(H5DSset_label(ds, 1, "component"), path_, "cannot label dimension 1 of " + where);
+  }
+
+  // The figure a block asks for (docs/postprocessing.md): on its group, which a block none of
+  // whose outputs is logged gets for this attribute alone.
+  for (const auto& [block, plot] : plotted_blocks_) {
+    auto group = block_groups.find(block);
+    if (group == block_groups.end()) {
+      group = block_groups
+                  .emplace(block, create_group(signals_group.get(), block, "/signals/" + block,
+                                               gcpl.get(), path_))
+                  .first;
+    }
+    failure(path_).attribute(group->second.get(), "/signals/" + block, "plot", plot);
   }
 
   // /meta and /metrics exist from the start, since nothing can be created once in SWMR mode:

@@ -1,13 +1,6 @@
-// The HDF5 run file.
-//
-// Layout (documented for users in docs/user-guide.md):
-//   /scenario                 string dataset: the scenario text as run (after --set overrides)
-//   /signals/<block>/<port>   float64, rows × width, chunked and extendible; attributes
-//                             unit, block_type, sample_period (s; 0 = continuous, -1 = solver
-//                             steps) and its time axis attached as an HDF5 dimension scale (dim 0)
-//   /time/<axis>              float64 time vectors (s), HDF5 dimension scales, attribute unit = "s"
-//   /meta                     group; attributes: version, status, solver settings, statistics
-//   /metrics/<block>/<name>   float64 scalars with attribute unit
+// The HDF5 run file: /scenario, /signals/<block>/<port> with their /time/<axis> scales, /meta
+// and /metrics, laid out as docs/postprocessing.md ("The HDF5 layout") states — the one
+// statement of the layout, which tests/output/python/test_layout_doc.py checks against a run.
 //
 // Crash safety: datasets are created up front, then the file is switched to SWMR write mode;
 // full chunks are written as they fill and the file is flushed at most kFlushInterval apart, so
@@ -38,6 +31,8 @@ class Hdf5Log final : public LogSink {
   int add_time_axis(const std::string& name) override;
   /// Declares /signals/<block>/<port>; returns its index. Before begin() only.
   int add_signal(const LoggedSignal& signal) override;
+  /// Attribute `plot` of /signals/<block> (the group is created if no signal of it is logged).
+  void add_plotted_block(const std::string& block, const std::string& plot) override;
   /// Creates every dataset, attaches scales, enters SWMR mode.
   void begin() override;
 
@@ -131,6 +126,7 @@ class Hdf5Log final : public LogSink {
   double last_flush_ = 0.0;  ///< steady-clock seconds
   std::vector<Axis> axes_;
   std::vector<Signal> signals_;
+  std::map<std::string, std::string> plotted_blocks_;  ///< block → BlockDescription::plot
 };
 
 }  // namespace piezosim

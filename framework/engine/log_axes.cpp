@@ -25,6 +25,10 @@ void Simulator::declare_log() {
       a->sources.push_back(port.data);
     }
   }
+  for (int i = 0; i < diagram_.size(); ++i) {
+    const Block& b = diagram_.block(i);
+    if (!b.description().plot.empty()) log_->add_plotted_block(b.name(), b.description().plot);
+  }
   log_->begin();
 }
 

@@ -17,10 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "framework/error.hpp"
+#include "framework/registry.hpp"
 #include "output/hdf5_handle.hpp"
 
 namespace fs = std::filesystem;
@@ -644,6 +646,32 @@ TEST_CASE("Hdf5Log: misuse is reported as Error") {
   CHECK_NOTHROW(log.flush());
   CHECK_THROWS_AS(log.close({}, {{"m", "e", 1, "J"}, {"m", "e", 2, "J"}}),  // duplicate metric
                   piezosim::Error);
+}
+
+TEST_CASE("Hdf5Log: a block that asks for a figure gets attribute plot on its group") {
+  TempDir dir;
+  const std::string path = dir.file("plot.h5");
+  {
+    Hdf5Log log(path, kScenario);
+    const int axis = log.add_time_axis("log");
+    log.add_signal({"loop", "y", "testing.plotted", "m", 1, 0.0, axis});
+    log.add_signal({"loop", "u", "testing.plotted", "V", 1, 0.0, axis});
+    log.add_signal({"beam", "tip", "CantileverBeam", "m", 1, 0.0, axis});  // no plot kind
+    log.add_plotted_block("loop", "hysteresis");
+    log.add_plotted_block("err", "tracking");  // nothing of it logged: a group for the figure
+    log.begin();
+    log.close({}, {});
+  }
+  H5Id file = open_file(path);
+  H5Id loop(H5Gopen2(file.get(), "/signals/loop", H5P_DEFAULT), H5Gclose);
+  REQUIRE(loop.valid());
+  CHECK(string_attribute(loop.get(), "plot") == "hysteresis");
+  H5Id beam(H5Gopen2(file.get(), "/signals/beam", H5P_DEFAULT), H5Gclose);
+  REQUIRE(beam.valid());
+  CHECK(H5Aexists(beam.get(), "plot") == 0);  // no kind: no attribute
+  H5Id err(H5Gopen2(file.get(), "/signals/err", H5P_DEFAULT), H5Gclose);
+  REQUIRE(err.valid());
+  CHECK(string_attribute(err.get(), "plot") == "tracking");
 }
 
 TEST_CASE("Hdf5Log: the same data gives the same file bytes") {
