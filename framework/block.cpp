@@ -1,7 +1,5 @@
 #include "framework/block.hpp"
 
-#include <algorithm>
-
 namespace piezosim {
 
 BlockDescription& BlockDescription::input(std::string name, int width, std::string unit,
@@ -32,6 +30,11 @@ BlockDescription& BlockDescription::variadic_output(std::string pattern, std::st
 
 BlockDescription& BlockDescription::param(ParamSpec spec) {
   params.push_back(std::move(spec));
+  return *this;
+}
+
+BlockDescription& BlockDescription::plot_as(std::string kind) {
+  plot = std::move(kind);
   return *this;
 }
 
@@ -95,11 +98,6 @@ int Block::find_output(const std::string& port) const {
     if (outputs_[i].name == port) return static_cast<int>(i);
   }
   return -1;
-}
-
-bool Block::has_feedthrough() const {
-  return std::any_of(inputs_.begin(), inputs_.end(),
-                     [](const InputPort& p) { return p.feedthrough; });
 }
 
 std::string Block::numbered_port(const char* stem, std::size_t number) {

@@ -13,10 +13,13 @@
 // state is a slice of the solver's state vector (passed in through the Context, because the
 // solver evaluates trial states). Discrete state may live in members; `initialize()` resets it.
 //
-// Calls, in the order the engine makes them at one instant t (see framework/engine.hpp):
-//   on_time_event()  — a scheduled event of this block is due at t (mode switch of a source)
-//   output()         — compute outputs from t, state and inputs (pure: may be called in trial
-//                      stages with ctx.major == false; must not change the block's memory)
+// The calls a block may implement (the order in which the engine makes them at one instant,
+// and how it advances between instants, is stated once, in framework/engine.hpp):
+//   on_time_event()  — a scheduled event of this block is due (mode switch of a source)
+//   output()         — const: compute outputs from t, state and inputs. Pure: it may be called
+//                      at trial stages (ctx.major == false), twice at one instant, or not at
+//                      all; a block that caches across calls declares the cache `mutable` and
+//                      keeps it correct in all three cases (trajectory.sine, control.pid)
 //   update()         — discrete blocks at their sample hits: advance discrete state
 //   commit()         — blocks with memory but no rate of their own: accept the present input
 //   derivatives()    — continuous blocks, at every solver stage
@@ -60,6 +63,8 @@ struct BlockDescription {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
+  std::string plot;  ///< how piezosim.plot draws this block ("hysteresis", "tracking", …); empty:
+                     ///< signals only
 
   BlockDescription& input(std::string name, int width, std::string unit, std::string doc,
                           bool feedthrough = true);
@@ -69,6 +74,7 @@ struct BlockDescription {
                                    bool feedthrough = true);
   BlockDescription& variadic_output(std::string pattern, std::string unit, std::string doc);
   BlockDescription& param(ParamSpec spec);
+  BlockDescription& plot_as(std::string kind);
 
   const ParamSpec* find_param(const std::string& name) const;
 };
@@ -144,8 +150,8 @@ class Block {
   /// Resets discrete memory and writes the initial continuous state (x0 has
   /// continuous_state_size() entries). Called before every run.
   virtual void initialize(double* x0) { (void)x0; }
-  /// Computes every output from ctx.t, the state and the inputs.
-  virtual void output(const Context& ctx) = 0;
+  /// Computes every output from ctx.t, the state and the inputs; changes no state.
+  virtual void output(const Context& ctx) const = 0;
   /// Continuous blocks: writes dx/dt (continuous_state_size() entries).
   virtual void derivatives(const Context& ctx, double* dxdt) const {
     (void)ctx;
@@ -230,7 +236,6 @@ class Block {
   int zero_crossing_count() const { return zero_crossing_count_; }
   const std::vector<int>& zero_crossing_directions() const { return zero_crossing_directions_; }
   bool needs_commit() const { return needs_commit_; }
-  bool has_feedthrough() const;
   const std::vector<TimeEventSpec>& time_events() const { return time_events_; }
 
   /// Set by the engine: offset of this block's slice in the continuous state vector.

@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -11,50 +12,66 @@ constexpr int kR = 0;
 constexpr int kY = 1;
 }  // namespace
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
+const PeriodParam kOffset =
+    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const NumberParam kKp =
+    Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0);
+const NumberParam kKi =
+    Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0);
+const NumberParam kKd =
+    Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0);
+const NumberParam kDerivativeFilter =
+    Param::number("derivative_filter", "s",
+                  "time constant τ of the derivative's low-pass filter; 0 = none")
+        .non_negative()
+        .defaults_to(0.0);
+const NumberParam kUMin =
+    Param::number("u_min", "", "lower output limit (default: none)").defaults_to(-kInf);
+const NumberParam kUMax =
+    Param::number("u_max", "", "upper output limit (default: none)").defaults_to(kInf);
+const StringParam kDiscretisation =
+    Param::string("discretisation", "integral rule: backward_euler or trapezoidal")
+        .one_of({"backward_euler", "trapezoidal"})
+        .defaults_to(std::string("backward_euler"));
+}  // namespace
+
 BlockDescription Pid::description() {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  BlockDescription d;
-  d.type = "control.pid";
-  d.doc = "Discrete PID: u = kp·e + ki·I + kd·D with e = r − y, output limits and anti-windup.";
-  d.input("r", 1, "", "reference")
+  return BlockDescription{
+      "control.pid",
+      "Discrete PID: u = kp·e + ki·I + kd·D with e = r − y, output limits and anti-windup."}
+      .input("r", 1, "", "reference")
       .input("y", 1, "", "measurement")
       .output("u", 1, "", "control, held between hits")
-      .param(Param::period("period", "sample period T").positive().required())
-      .param(Param::period("offset", "time of the first hit")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0))
-      .param(Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0))
-      .param(Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0))
-      .param(Param::number("derivative_filter", "s",
-                           "time constant τ of the derivative's low-pass filter; 0 = none")
-                 .non_negative()
-                 .defaults_to(0.0))
-      .param(Param::number("u_min", "", "lower output limit (default: none)").defaults_to(-kInf))
-      .param(Param::number("u_max", "", "upper output limit (default: none)").defaults_to(kInf))
-      .param(Param::string("discretisation", "integral rule: backward_euler or trapezoidal")
-                 .one_of({"backward_euler", "trapezoidal"})
-                 .defaults_to(std::string("backward_euler")));
-  return d;
+      .param(kPeriod)
+      .param(kOffset)
+      .param(kKp)
+      .param(kKi)
+      .param(kKd)
+      .param(kDerivativeFilter)
+      .param(kUMin)
+      .param(kUMax)
+      .param(kDiscretisation);
 }
 
 Pid::Pid(const BlockArgs& args)
     : Block(args),
-      period_(args.params->period("period").to_double()),
-      kp_(args.params->number("kp")),
-      ki_(args.params->number("ki")),
-      kd_(args.params->number("kd")),
-      tau_(args.params->number("derivative_filter")),
-      u_min_(args.params->number("u_min")),
-      u_max_(args.params->number("u_max")),
-      trapezoidal_(args.params->string("discretisation") == "trapezoidal") {
+      period_(kPeriod.read(args).to_double()),
+      kp_(kKp.read(args)),
+      ki_(kKi.read(args)),
+      kd_(kKd.read(args)),
+      tau_(kDerivativeFilter.read(args)),
+      u_min_(kUMin.read(args)),
+      u_max_(kUMax.read(args)),
+      trapezoidal_(kDiscretisation.read(args) == "trapezoidal") {
   inverse_period_ = 1.0 / period_;
   inverse_tau_period_ = 1.0 / (tau_ + period_);
   if (!(u_min_ <= u_max_)) {
     throw ParameterError("u_min", "must be <= `u_max`", "swap `u_min` and `u_max`");
   }
-  set_sample_time(
-      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
 }
 
 void Pid::initialize(double* x0) {
@@ -83,9 +100,11 @@ Pid::Step Pid::compute() const {
   return s;
 }
 
-void Pid::output(const Context& ctx) {
+void Pid::output(const Context& ctx) const {
   (void)ctx;
   pending_ = compute();
+  pending_r_ = in(kR)[0];
+  pending_y_ = in(kY)[0];
   has_pending_ = true;
   out(0)[0] = pending_.u;
 }
@@ -93,8 +112,11 @@ void Pid::output(const Context& ctx) {
 void Pid::update(const Context& ctx) {
   (void)ctx;
   // The engine updates after all outputs of the hit, with the inputs output() saw, so its step
-  // is the one to store; computed afresh only when update() comes without an output().
-  const Step s = has_pending_ ? pending_ : compute();
+  // is the one to store; computed afresh when update() comes without an output() or with other
+  // inputs than the last output() saw. compute() depends only on the inputs and (I, e, D),
+  // which change only here: equal inputs give the same step.
+  const bool cached = has_pending_ && pending_r_ == in(kR)[0] && pending_y_ == in(kY)[0];
+  const Step s = cached ? pending_ : compute();
   has_pending_ = false;
   integral_ = s.integral;
   error_ = s.error;

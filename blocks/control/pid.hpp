@@ -26,7 +26,7 @@ class Pid final : public Block {
   explicit Pid(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void update(const Context& ctx) override;
 
  private:
@@ -51,8 +51,13 @@ class Pid final : public Block {
   double integral_ = 0.0;    // I_{k−1}
   double error_ = 0.0;       // e_{k−1}
   double derivative_ = 0.0;  // D_{k−1}
-  Step pending_{};           // hit k as computed by output(), stored by update()
-  bool has_pending_ = false;
+  // A cache, not state: the step output() computed, with the inputs it saw, so that update()
+  // at the same hit need not compute it again. update() uses it only when the inputs are still
+  // those (a trial-stage or repeated output() in between cannot leave a stale step behind).
+  mutable Step pending_{};
+  mutable double pending_r_ = 0.0;
+  mutable double pending_y_ = 0.0;
+  mutable bool has_pending_ = false;
 };
 
 }  // namespace piezosim::blocks

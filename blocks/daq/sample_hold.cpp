@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -84,47 +85,55 @@ double NormalGenerator::next() {
 
 }  // namespace internal
 
+namespace {
+const PeriodParam kPeriod = Param::period("period", "sample period").positive().required();
+const PeriodParam kOffset =
+    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const IntegerParam kBits =
+    Param::integer("bits", "1", "resolution: 2^bits levels over `range`; 0 = none")
+        .non_negative()
+        .at_most(52)
+        .defaults_to(std::int64_t{0});
+const NumbersParam kRange =
+    Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped").of_length(2);
+const NumberParam kNoiseRms = Param::number("noise_rms", "",
+                                            "standard deviation of additive Gaussian noise, "
+                                            "added before saturation and quantisation")
+                                  .non_negative()
+                                  .defaults_to(0.0);
+const IntegerParam kSeed =
+    Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1});
+const IntegerParam kDelay = Param::integer("delay", "1", "transport delay in whole sample periods")
+                                .non_negative()
+                                .at_most(1e9)
+                                .defaults_to(std::int64_t{0});
+}  // namespace
+
 BlockDescription SampleHold::description() {
-  BlockDescription d;
-  d.type = "daq.sample_hold";
-  d.doc =
+  return BlockDescription{
+      "daq.sample_hold",
       "Samples u every `period` with optional noise, saturation, quantisation and delay; "
-      "holds between hits.";
-  d.input("u", kInferredWidth, "", "the continuous signal (width inferred; channels in order)")
+      "holds between hits."}
+      .input("u", kInferredWidth, "", "the continuous signal (width inferred; channels in order)")
       .output("y", kInferredWidth, "", "the converted sample, held between hits")
-      .param(Param::period("period", "sample period").positive().required())
-      .param(Param::period("offset", "time of the first hit")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::integer("bits", "1", "resolution: 2^bits levels over `range`; 0 = none")
-                 .non_negative()
-                 .at_most(52)
-                 .defaults_to(std::int64_t{0}))
-      .param(Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped")
-                 .of_length(2))
-      .param(Param::number("noise_rms", "",
-                           "standard deviation of additive Gaussian noise, "
-                           "added before saturation and quantisation")
-                 .non_negative()
-                 .defaults_to(0.0))
-      .param(
-          Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1}))
-      .param(Param::integer("delay", "1", "transport delay in whole sample periods")
-                 .non_negative()
-                 .at_most(1e9)
-                 .defaults_to(std::int64_t{0}));
-  return d;
+      .param(kPeriod)
+      .param(kOffset)
+      .param(kBits)
+      .param(kRange)
+      .param(kNoiseRms)
+      .param(kSeed)
+      .param(kDelay);
 }
 
 SampleHold::SampleHold(const BlockArgs& args)
     : Block(args),
-      noise_rms_(args.params->number("noise_rms")),
-      seed_(static_cast<std::uint64_t>(args.params->integer("seed"))),
-      delay_(static_cast<std::size_t>(args.params->integer("delay"))),
+      noise_rms_(kNoiseRms.read(args)),
+      seed_(static_cast<std::uint64_t>(kSeed.read(args))),
+      delay_(static_cast<std::size_t>(kDelay.read(args))),
       normal_(seed_) {
-  const auto bits = args.params->integer("bits");
-  if (args.params->has("range")) {
-    const std::vector<double>& range = args.params->numbers("range");
+  const auto bits = kBits.read(args);
+  if (kRange.given(args)) {
+    const std::vector<double>& range = kRange.read(args);
     if (range.size() != 2) {
       throw ParameterError("range",
                            "must be [lo, hi], got " + std::to_string(range.size()) + " values");
@@ -147,8 +156,7 @@ SampleHold::SampleHold(const BlockArgs& args)
     top_level_ = levels - 1.0;
   }
   mutable_inputs()[0].feedthrough = delay_ == 0;
-  set_sample_time(
-      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
 }
 
 void SampleHold::finalize_widths() {
@@ -184,7 +192,7 @@ double SampleHold::convert(int j) const {
   return v;
 }
 
-void SampleHold::output(const Context& ctx) {
+void SampleHold::output(const Context& ctx) const {
   (void)ctx;
   double* y = out(0);
   const int w = out_width(0);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -13,43 +14,52 @@ constexpr int kY = 0;
 constexpr int kH = 1;
 }  // namespace
 
+namespace {
+const NumberParam kD =
+    Param::number("d", "m/V", "linear (piezo) gain; d·V in the output unit").required();
+const NumberParam kAlpha =
+    Param::number("alpha", "1", "α: scale of the hysteretic term").required();
+const NumberParam kBeta = Param::number("beta", "1/V", "β (per V·m^(n−1) for n ≠ 1)").required();
+const NumberParam kGamma = Param::number("gamma", "1/V", "γ (per V·m^(n−1) for n ≠ 1)").required();
+const NumberParam kN = Param::number("n", "1", "exponent n ≥ 1 (sharpness of the transition)")
+                           .at_least(1.0)
+                           .defaults_to(1.0);
+const NumberParam kH0 = Param::number("h0", "m", "initial hysteretic state h(0)").defaults_to(0.0);
+}  // namespace
+
 BlockDescription BoucWen::description() {
-  BlockDescription d;
-  d.type = "hysteresis.bouc_wen";
-  d.doc =
-      "Bouc–Wen hysteresis (continuous state): y = d·u − h, "
-      "dh/dt = α d u̇ − β|u̇||h|^(n−1) h − γ u̇ |h|^n.";
-  d.input("u", 1, "V", "input voltage")
+  return BlockDescription{"hysteresis.bouc_wen",
+                          "Bouc–Wen hysteresis (continuous state): y = d·u − h, "
+                          "dh/dt = α d u̇ − β|u̇||h|^(n−1) h − γ u̇ |h|^n."}
+      .input("u", 1, "V", "input voltage")
       .input("du", 1, "V/s", "time derivative of u (e.g. a trajectory block's `dy`)",
              /*feedthrough=*/false)
       .output("y", 1, "m", "displacement d·u − h (in the unit of d·V, e.g. µm)")
       .output("h", 1, "m", "hysteretic state h")
-      .param(Param::number("d", "m/V", "linear (piezo) gain; d·V in the output unit").required())
-      .param(Param::number("alpha", "1", "α: scale of the hysteretic term").required())
-      .param(Param::number("beta", "1/V", "β (per V·m^(n−1) for n ≠ 1)").required())
-      .param(Param::number("gamma", "1/V", "γ (per V·m^(n−1) for n ≠ 1)").required())
-      .param(Param::number("n", "1", "exponent n ≥ 1 (sharpness of the transition)")
-                 .at_least(1.0)
-                 .defaults_to(1.0))
-      .param(Param::number("h0", "m", "initial hysteretic state h(0)").defaults_to(0.0));
-  return d;
+      .param(kD)
+      .param(kAlpha)
+      .param(kBeta)
+      .param(kGamma)
+      .param(kN)
+      .param(kH0)
+      .plot_as("hysteresis");
 }
 
 BoucWen::BoucWen(const BlockArgs& args)
     : Block(args),
-      d_(args.params->number("d")),
-      alpha_(args.params->number("alpha")),
-      beta_(args.params->number("beta")),
-      gamma_(args.params->number("gamma")),
-      n_(args.params->number("n")),
-      h0_(args.params->number("h0")) {
+      d_(kD.read(args)),
+      alpha_(kAlpha.read(args)),
+      beta_(kBeta.read(args)),
+      gamma_(kGamma.read(args)),
+      n_(kN.read(args)),
+      h0_(kH0.read(args)) {
   declare_continuous_state(1);
   set_sample_time(SampleTime::continuous());
 }
 
 void BoucWen::initialize(double* x0) { x0[0] = h0_; }
 
-void BoucWen::output(const Context& ctx) {
+void BoucWen::output(const Context& ctx) const {
   const double h = state(ctx)[0];
   out(kY)[0] = d_ * in(kU)[0] - h;
   out(kH)[0] = h;

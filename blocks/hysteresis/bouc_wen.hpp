@@ -20,7 +20,7 @@ class BoucWen final : public Block {
   explicit BoucWen(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void derivatives(const Context& ctx, double* dxdt) const override;
 
  private:

@@ -1,40 +1,47 @@
 #include "blocks/hysteresis/creep.hpp"
 
 #include "framework/error.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kGain =
+    Param::number("gain", "1", "instantaneous gain (output per input unit)").defaults_to(1.0);
+const NumbersParam kCreepGains =
+    Param::numbers("creep_gains", "1", "c_k: creep amplitude of each lag (output per input unit)")
+        .non_empty()
+        .required();
+const NumbersParam kTimeConstants =
+    Param::numbers("time_constants", "s", "τ_k of each lag, one per creep gain")
+        .positive()
+        .non_empty()
+        .required();
+const NumberParam kInitialInput =
+    Param::number("initial_input", "", "the input the stage has rested at before t = 0 (z_k(0))")
+        .defaults_to(0.0);
+}  // namespace
+
 BlockDescription Creep::description() {
-  BlockDescription d;
-  d.type = "hysteresis.creep";
-  d.doc =
-      "Creep operator: instantaneous gain plus a sum of first-order lags, "
-      "y = gain·u + Σ c_k z_k, dz_k/dt = (u − z_k)/τ_k.";
-  d.input("u", 1, "", "input (a voltage, or a hysteresis operator's output)")
+  return BlockDescription{"hysteresis.creep",
+                          "Creep operator: instantaneous gain plus a sum of first-order lags, "
+                          "y = gain·u + Σ c_k z_k, dz_k/dt = (u − z_k)/τ_k."}
+      .input("u", 1, "", "input (a voltage, or a hysteresis operator's output)")
       .output("y", 1, "", "output (the unit of gain·u)")
-      .param(
-          Param::number("gain", "1", "instantaneous gain (output per input unit)").defaults_to(1.0))
-      .param(Param::numbers("creep_gains", "1",
-                            "c_k: creep amplitude of each lag (output per input unit)")
-                 .non_empty()
-                 .required())
-      .param(Param::numbers("time_constants", "s", "τ_k of each lag, one per creep gain")
-                 .positive()
-                 .non_empty()
-                 .required())
-      .param(Param::number("initial_input", "",
-                           "the input the stage has rested at before t = 0 (z_k(0))")
-                 .defaults_to(0.0));
-  return d;
+      .param(kGain)
+      .param(kCreepGains)
+      .param(kTimeConstants)
+      .param(kInitialInput)
+      .plot_as("hysteresis");
 }
 
 Creep::Creep(const BlockArgs& args)
     : Block(args),
-      gain_(args.params->number("gain")),
-      c_(args.params->numbers("creep_gains")),
-      tau_(args.params->numbers("time_constants")),
-      u0_(args.params->number("initial_input")) {
+      gain_(kGain.read(args)),
+      c_(kCreepGains.read(args)),
+      tau_(kTimeConstants.read(args)),
+      u0_(kInitialInput.read(args)) {
   if (tau_.size() != c_.size()) {
     throw ParameterError("time_constants",
                          "has " + std::to_string(tau_.size()) + " values but `creep_gains` has " +
@@ -49,7 +56,7 @@ void Creep::initialize(double* x0) {
   for (std::size_t k = 0; k < c_.size(); ++k) x0[k] = u0_;
 }
 
-void Creep::output(const Context& ctx) {
+void Creep::output(const Context& ctx) const {
   const double* z = state(ctx);
   double y = gain_ * in(0)[0];
   for (std::size_t k = 0; k < c_.size(); ++k) y += c_[k] * z[k];

@@ -22,7 +22,7 @@ class Creep final : public Block {
   explicit Creep(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void derivatives(const Context& ctx, double* dxdt) const override;
 
  private:

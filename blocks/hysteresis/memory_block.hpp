@@ -21,7 +21,9 @@ class MemoryModelBlock : public Block {
     (void)x0;
     machine_.reset();
   }
-  void output(const Context& ctx) override { out(0)[0] = machine_.evaluate(checked_input(ctx)); }
+  void output(const Context& ctx) const override {
+    out(0)[0] = machine_.evaluate(checked_input(ctx));
+  }
   void commit(const Context& ctx) override { machine_.commit(checked_input(ctx)); }
   /// Metric `peak_turning_points`: the most turning points stored at once (the memory_units
   /// an unlimited model needed on this run; with a limit, at most memory_units).

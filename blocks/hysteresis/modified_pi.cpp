@@ -5,18 +5,17 @@
 namespace piezosim::blocks {
 
 BlockDescription ModifiedPrandtlIshlinskii::description() {
-  BlockDescription d;
-  d.type = "hysteresis.modified_pi";
-  d.doc =
+  return BlockDescription{
+      "hysteresis.modified_pi",
       "Modified Prandtl–Ishlinskii operator: plays with a descending-threshold factor η_i, "
-      "Eq. (2.3)–(2.4).";
-  d.input("u", 1, "V", "operator input (voltage)")
+      "Eq. (2.3)–(2.4)."}
+      .input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
       .param(hysteresis::thresholds_param_spec())
       .param(hysteresis::weights_param_spec())
       .param(hysteresis::eta_param_spec())
-      .param(hysteresis::initial_states_param_spec());
-  return d;
+      .param(hysteresis::initial_states_param_spec())
+      .plot_as("hysteresis");
 }
 
 ModifiedPrandtlIshlinskii::ModifiedPrandtlIshlinskii(const BlockArgs& args) : Block(args) {
@@ -31,7 +30,7 @@ void ModifiedPrandtlIshlinskii::initialize(double* x0) {
   bank_.reset();
 }
 
-void ModifiedPrandtlIshlinskii::output(const Context& ctx) {
+void ModifiedPrandtlIshlinskii::output(const Context& ctx) const {
   (void)ctx;
   // Eq. (2.4) (not printed): y = Σ w_i max{u − r_i, min{u + η_i r_i, z_i}}, committed z_i.
   out(0)[0] = bank_.output(in(0)[0]);

@@ -17,7 +17,7 @@ class ModifiedPrandtlIshlinskii final : public Block {
   explicit ModifiedPrandtlIshlinskii(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void commit(const Context& ctx) override;
 
   const hysteresis::PlayBank& bank() const { return bank_; }

@@ -1,35 +1,40 @@
 #include "blocks/hysteresis/modified_pi_inverse.hpp"
 
 #include "framework/error.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const StringParam kMethod =
+    Param::string("method",
+                  "\"analytic\": Eq. (2.5) with η shared (exact on rising branches or "
+                  "for a uniform η); \"exact\": numerical inversion of the direct "
+                  "operator at each sample")
+        .one_of({"analytic", "exact"})
+        .defaults_to(std::string("exact"));
+}  // namespace
+
 BlockDescription ModifiedPrandtlIshlinskiiInverse::description() {
-  BlockDescription d;
-  d.type = "hysteresis.modified_pi_inverse";
-  d.doc =
+  return BlockDescription{
+      "hysteresis.modified_pi_inverse",
       "Inverse of the modified PI operator from the direct parameters: Eq. (2.5) "
-      "(analytic) or a per-sample exact inversion.";
-  d.input("y", 1, "m", "desired output of the direct operator (the weights' output unit)")
+      "(analytic) or a per-sample exact inversion."}
+      .input("y", 1, "m", "desired output of the direct operator (the weights' output unit)")
       .output("u", 1, "V", "input of the direct operator that produces y")
       .param(hysteresis::thresholds_param_spec())
       .param(hysteresis::weights_param_spec())
       .param(hysteresis::eta_param_spec())
       .param(hysteresis::initial_states_param_spec())
-      .param(Param::string("method",
-                           "\"analytic\": Eq. (2.5) with η shared (exact on rising branches or "
-                           "for a uniform η); \"exact\": numerical inversion of the direct "
-                           "operator at each sample")
-                 .one_of({"analytic", "exact"})
-                 .defaults_to(std::string("exact")));
-  return d;
+      .param(kMethod)
+      .plot_as("hysteresis");
 }
 
 ModifiedPrandtlIshlinskiiInverse::ModifiedPrandtlIshlinskiiInverse(const BlockArgs& args)
     : Block(args) {
   hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/true);
-  exact_ = args.params->string("method") == "exact";
+  exact_ = kMethod.read(args) == "exact";
   const std::size_t n = p.thresholds.size();
   if (p.thresholds[0] != 0.0) {
     throw ParameterError("thresholds", "must start with r_0 = 0 for the inverse",
@@ -89,7 +94,7 @@ double ModifiedPrandtlIshlinskiiInverse::solve(double y) const {
   return u;
 }
 
-void ModifiedPrandtlIshlinskiiInverse::output(const Context& ctx) {
+void ModifiedPrandtlIshlinskiiInverse::output(const Context& ctx) const {
   (void)ctx;
   out(0)[0] = solve(in(0)[0]);
 }

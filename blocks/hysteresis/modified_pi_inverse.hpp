@@ -27,7 +27,7 @@ class ModifiedPrandtlIshlinskiiInverse final : public Block {
   explicit ModifiedPrandtlIshlinskiiInverse(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void commit(const Context& ctx) override;
   void report(MetricSink& sink) const override;
 

@@ -5,17 +5,16 @@
 namespace piezosim::blocks {
 
 BlockDescription PrandtlIshlinskii::description() {
-  BlockDescription d;
-  d.type = "hysteresis.prandtl_ishlinskii";
-  d.doc =
+  return BlockDescription{
+      "hysteresis.prandtl_ishlinskii",
       "Classical Prandtl–Ishlinskii operator: weighted sum of play (backlash) operators, "
-      "Eq. (2.1)–(2.2).";
-  d.input("u", 1, "V", "operator input (voltage)")
+      "Eq. (2.1)–(2.2)."}
+      .input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
       .param(hysteresis::thresholds_param_spec())
       .param(hysteresis::weights_param_spec())
-      .param(hysteresis::initial_states_param_spec());
-  return d;
+      .param(hysteresis::initial_states_param_spec())
+      .plot_as("hysteresis");
 }
 
 PrandtlIshlinskii::PrandtlIshlinskii(const BlockArgs& args) : Block(args) {
@@ -30,7 +29,7 @@ void PrandtlIshlinskii::initialize(double* x0) {
   bank_.reset();
 }
 
-void PrandtlIshlinskii::output(const Context& ctx) {
+void PrandtlIshlinskii::output(const Context& ctx) const {
   (void)ctx;
   // Eq. (2.2) with ERRATA 1, evaluated against the committed states only.
   out(0)[0] = bank_.output(in(0)[0]);

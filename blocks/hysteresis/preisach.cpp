@@ -3,34 +3,40 @@
 #include <algorithm>
 
 #include "framework/error.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumbersParam kThresholds =
+    Param::numbers("thresholds", "V",
+                   "grid of switching values, strictly increasing: relay (i, j) "
+                   "switches on at u ≥ thresholds[i], off at u ≤ thresholds[j]")
+        .non_empty()
+        .required();
+const MatrixParam kWeights =
+    Param::matrix("weights", "m",
+                  "n×n relay weights μ_ij (row i: up threshold, column j: down "
+                  "threshold); only j ≤ i is used, the rest must be 0")
+        .non_empty()
+        .required();
+}  // namespace
+
 BlockDescription Preisach::description() {
-  BlockDescription d;
-  d.type = "hysteresis.preisach";
-  d.doc =
-      "Discretised Preisach operator: 0/1 relays on a threshold grid with a "
-      "lower-triangular weight matrix.";
-  d.input("u", 1, "V", "operator input (voltage)")
+  return BlockDescription{"hysteresis.preisach",
+                          "Discretised Preisach operator: 0/1 relays on a threshold grid with a "
+                          "lower-triangular weight matrix."}
+      .input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ μ_ij γ_ij (in the weights' unit, e.g. µm)")
-      .param(Param::numbers("thresholds", "V",
-                            "grid of switching values, strictly increasing: relay (i, j) "
-                            "switches on at u ≥ thresholds[i], off at u ≤ thresholds[j]")
-                 .non_empty()
-                 .required())
-      .param(Param::matrix("weights", "m",
-                           "n×n relay weights μ_ij (row i: up threshold, column j: down "
-                           "threshold); only j ≤ i is used, the rest must be 0")
-                 .non_empty()
-                 .required());
-  return d;
+      .param(kThresholds)
+      .param(kWeights)
+      .plot_as("hysteresis");
 }
 
 Preisach::Preisach(const BlockArgs& args) : Block(args) {
-  thresholds_ = args.params->numbers("thresholds");
-  const Eigen::MatrixXd& mu = args.params->matrix("weights");
+  thresholds_ = kThresholds.read(args);
+  const Eigen::MatrixXd& mu = kWeights.read(args);
   const int n = static_cast<int>(thresholds_.size());
   for (int i = 1; i < n; ++i) {
     if (!(thresholds_[i] > thresholds_[i - 1])) {
@@ -92,7 +98,7 @@ double Preisach::evaluate(double u, int* counts) const {
   return y;
 }
 
-void Preisach::output(const Context& ctx) {
+void Preisach::output(const Context& ctx) const {
   (void)ctx;
   out(0)[0] = evaluate(in(0)[0], scratch_.data());
 }

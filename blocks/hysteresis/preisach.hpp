@@ -24,7 +24,7 @@ class Preisach final : public Block {
   explicit Preisach(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void commit(const Context& ctx) override;
 
  private:

@@ -2,35 +2,39 @@
 
 #include <algorithm>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const PeriodParam kPeriod = Param::period("period", "sample period").positive().required();
+const PeriodParam kOffset =
+    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const IntegerParam kSamples = Param::integer("samples", "1", "delay in whole sample periods")
+                                  .at_least(1)
+                                  .defaults_to(std::int64_t{1});
+const NumberParam kInitial =
+    Param::number("initial", "", "output before `samples` hits have passed").defaults_to(0.0);
+}  // namespace
+
 BlockDescription Delay::description() {
-  BlockDescription d;
-  d.type = "math.delay";
-  d.doc = "Discrete delay: y_k = u_{k−samples} at the hits of `period` (initial before).";
-  d.input("u", kInferredWidth, "", "input, sampled at the hits (width inferred)",
-          /*feedthrough=*/false)
+  return BlockDescription{
+      "math.delay", "Discrete delay: y_k = u_{k−samples} at the hits of `period` (initial before)."}
+      .input("u", kInferredWidth, "", "input, sampled at the hits (width inferred)",
+             /*feedthrough=*/false)
       .output("y", kInferredWidth, "", "the delayed input, held between hits")
-      .param(Param::period("period", "sample period").positive().required())
-      .param(Param::period("offset", "time of the first hit")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::integer("samples", "1", "delay in whole sample periods")
-                 .at_least(1)
-                 .defaults_to(std::int64_t{1}))
-      .param(Param::number("initial", "", "output before `samples` hits have passed")
-                 .defaults_to(0.0));
-  return d;
+      .param(kPeriod)
+      .param(kOffset)
+      .param(kSamples)
+      .param(kInitial);
 }
 
 Delay::Delay(const BlockArgs& args)
     : Block(args),
-      samples_(static_cast<std::size_t>(args.params->integer("samples"))),
-      initial_(args.params->number("initial")) {
-  set_sample_time(
-      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+      samples_(static_cast<std::size_t>(kSamples.read(args))),
+      initial_(kInitial.read(args)) {
+  set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
 }
 
 void Delay::finalize_widths() {
@@ -46,7 +50,7 @@ void Delay::initialize(double* x0) {
   if (double* y = out(0)) std::fill_n(y, out_width(0), initial_);
 }
 
-void Delay::output(const Context& ctx) {
+void Delay::output(const Context& ctx) const {
   (void)ctx;
   const auto w = static_cast<std::size_t>(out_width(0));
   std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * w), w, out(0));

@@ -19,7 +19,7 @@ class Delay final : public Block {
 
   void finalize_widths() override;
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void update(const Context& ctx) override;
 
  private:

@@ -4,25 +4,29 @@
 #include <cmath>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumbersParam kWidths =
+    Param::numbers("widths", "1", "width of each output, e.g. [1, 1] for two scalars")
+        .required()
+        .non_empty()
+        .at_least(1);
+}  // namespace
+
 BlockDescription Demux::description() {
-  BlockDescription d;
-  d.type = "math.demux";
-  d.doc = "Splits u into consecutive pieces y1, y2, … of the given widths.";
-  d.input("u", kInferredWidth, "", "the vector to split (width = sum of `widths`)")
+  return BlockDescription{"math.demux",
+                          "Splits u into consecutive pieces y1, y2, … of the given widths."}
+      .input("u", kInferredWidth, "", "the vector to split (width = sum of `widths`)")
       .variadic_output("y1, y2, …", "", "the pieces, in order")
-      .param(Param::numbers("widths", "1", "width of each output, e.g. [1, 1] for two scalars")
-                 .required()
-                 .non_empty()
-                 .at_least(1));
-  return d;
+      .param(kWidths);
 }
 
 Demux::Demux(const BlockArgs& args) : Block(args) {
-  const std::vector<double>& w = args.params->numbers("widths");
+  const std::vector<double>& w = kWidths.read(args);
   int total = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
@@ -36,7 +40,7 @@ Demux::Demux(const BlockArgs& args) : Block(args) {
   set_input_width(0, total);
 }
 
-void Demux::output(const Context& ctx) {
+void Demux::output(const Context& ctx) const {
   (void)ctx;
   const double* u = in(0);
   for (int i = 0, n = static_cast<int>(outputs().size()); i < n; ++i) {

@@ -11,7 +11,7 @@ class Demux final : public Block {
   static BlockDescription description();
   explicit Demux(const BlockArgs& args);
 
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 };
 
 }  // namespace piezosim::blocks

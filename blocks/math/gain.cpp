@@ -1,23 +1,27 @@
 #include "blocks/math/gain.hpp"
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const MatrixParam kGain =
+    Param::matrix("gain", "", "a number, or a matrix written as a list of rows")
+        .required()
+        .non_empty();
+}  // namespace
+
 BlockDescription Gain::description() {
-  BlockDescription d;
-  d.type = "math.gain";
-  d.doc =
-      "y = gain·u: a number scales elementwise, an m×n matrix multiplies (u width n, y width m).";
-  d.input("u", kInferredWidth, "", "input (width inferred; n for an m×n matrix gain)")
+  return BlockDescription{
+      "math.gain",
+      "y = gain·u: a number scales elementwise, an m×n matrix multiplies (u width n, y width m)."}
+      .input("u", kInferredWidth, "", "input (width inferred; n for an m×n matrix gain)")
       .output("y", kInferredWidth, "", "output (width of u; m for an m×n matrix gain)")
-      .param(Param::matrix("gain", "", "a number, or a matrix written as a list of rows")
-                 .required()
-                 .non_empty());
-  return d;
+      .param(kGain);
 }
 
-Gain::Gain(const BlockArgs& args) : Block(args), matrix_(args.params->matrix("gain")) {
+Gain::Gain(const BlockArgs& args) : Block(args), matrix_(kGain.read(args)) {
   is_scalar_ = matrix_.rows() == 1 && matrix_.cols() == 1;
   if (is_scalar_) {
     scalar_ = matrix_(0, 0);
@@ -27,7 +31,7 @@ Gain::Gain(const BlockArgs& args) : Block(args), matrix_(args.params->matrix("ga
   }
 }
 
-void Gain::output(const Context& ctx) {
+void Gain::output(const Context& ctx) const {
   (void)ctx;
   if (is_scalar_) {
     const double* u = in(0);

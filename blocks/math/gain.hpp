@@ -15,7 +15,7 @@ class Gain final : public Block {
   static BlockDescription description();
   explicit Gain(const BlockArgs& args);
 
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   Eigen::MatrixXd matrix_;

@@ -3,25 +3,29 @@
 #include <algorithm>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const MatrixParam kInitial =
+    Param::matrix("initial", "", "initial value: a number (every entry) or a list")
+        .defaults_to(0.0)
+        .non_empty();
+}  // namespace
+
 BlockDescription Integrator::description() {
-  BlockDescription d;
-  d.type = "math.integrator";
-  d.doc = "y(t) = initial + ∫ u dt (continuous state; no feedthrough).";
-  d.input("u", kInferredWidth, "", "the rate (width inferred, or that of `initial`)",
-          /*feedthrough=*/false)
+  return BlockDescription{"math.integrator",
+                          "y(t) = initial + ∫ u dt (continuous state; no feedthrough)."}
+      .input("u", kInferredWidth, "", "the rate (width inferred, or that of `initial`)",
+             /*feedthrough=*/false)
       .output("y", kInferredWidth, "", "the integral")
-      .param(Param::matrix("initial", "", "initial value: a number (every entry) or a list")
-                 .defaults_to(0.0)
-                 .non_empty());
-  return d;
+      .param(kInitial);
 }
 
 Integrator::Integrator(const BlockArgs& args) : Block(args) {
-  const Eigen::MatrixXd& init = args.params->matrix("initial");
+  const Eigen::MatrixXd& init = kInitial.read(args);
   if (init.rows() != 1 && init.cols() != 1) {
     throw ParameterError("initial", "must be a number or a list, got a " +
                                         std::to_string(init.rows()) + "×" +
@@ -49,7 +53,7 @@ void Integrator::finalize_widths() {
 
 void Integrator::initialize(double* x0) { std::copy(initial_.begin(), initial_.end(), x0); }
 
-void Integrator::output(const Context& ctx) { std::copy_n(state(ctx), out_width(0), out(0)); }
+void Integrator::output(const Context& ctx) const { std::copy_n(state(ctx), out_width(0), out(0)); }
 
 void Integrator::derivatives(const Context& ctx, double* dxdt) const {
   (void)ctx;

@@ -17,7 +17,7 @@ class Integrator final : public Block {
 
   void finalize_widths() override;
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void derivatives(const Context& ctx, double* dxdt) const override;
 
  private:

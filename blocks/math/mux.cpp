@@ -4,28 +4,32 @@
 #include <cmath>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const IntegerParam kInputs = Param::integer("inputs", "1", "number of inputs, of inferred widths")
+                                 .at_least(1)
+                                 .defaults_to(std::int64_t{2});
+const NumbersParam kWidths =
+    Param::numbers("widths", "1", "width of each input; when given, overrides `inputs`")
+        .at_least(1);
+}  // namespace
+
 BlockDescription Mux::description() {
-  BlockDescription d;
-  d.type = "math.mux";
-  d.doc = "Concatenates the inputs u1, u2, … into y = [u1; u2; …].";
-  d.variadic_input("u1, u2, …", "", "inputs, in the order they appear in y")
+  return BlockDescription{"math.mux", "Concatenates the inputs u1, u2, … into y = [u1; u2; …]."}
+      .variadic_input("u1, u2, …", "", "inputs, in the order they appear in y")
       .output("y", kInferredWidth, "", "the concatenation (width = sum of the input widths)")
-      .param(Param::integer("inputs", "1", "number of inputs, of inferred widths")
-                 .at_least(1)
-                 .defaults_to(std::int64_t{2}))
-      .param(Param::numbers("widths", "1", "width of each input; when given, overrides `inputs`")
-                 .at_least(1));
-  return d;
+      .param(kInputs)
+      .param(kWidths);
 }
 
 Mux::Mux(const BlockArgs& args) : Block(args) {
   std::vector<int> widths;
-  if (args.params->has("widths")) {
-    const std::vector<double>& w = args.params->numbers("widths");
+  if (kWidths.given(args)) {
+    const std::vector<double>& w = kWidths.read(args);
     if (w.empty()) throw ParameterError("widths", "must not be empty", "e.g. widths = [1, 2]");
     for (std::size_t i = 0; i < w.size(); ++i) {
       if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
@@ -35,7 +39,7 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
       widths.push_back(static_cast<int>(w[i]));
     }
   } else {
-    widths.assign(static_cast<std::size_t>(args.params->integer("inputs")), kInferredWidth);
+    widths.assign(static_cast<std::size_t>(kInputs.read(args)), kInferredWidth);
   }
   for (std::size_t i = 0; i < widths.size(); ++i) {
     declare_input(numbered_port("u", i + 1), widths[i], "", true);
@@ -48,7 +52,7 @@ void Mux::finalize_widths() {
   set_output_width(0, total);
 }
 
-void Mux::output(const Context& ctx) {
+void Mux::output(const Context& ctx) const {
   (void)ctx;
   double* y = out(0);
   for (int i = 0, n = static_cast<int>(inputs().size()); i < n; ++i) {

@@ -15,7 +15,7 @@ class Mux final : public Block {
   explicit Mux(const BlockArgs& args);
 
   void finalize_widths() override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 };
 
 }  // namespace piezosim::blocks

@@ -2,23 +2,27 @@
 
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const StringParam kOps = Param::string("ops", "one '*' or '/' per input, e.g. \"*/\" for u1/u2")
+                             .defaults_to(std::string("**"));
+}  // namespace
+
 BlockDescription Product::description() {
-  BlockDescription d;
-  d.type = "math.product";
-  d.doc = "y = u1 · u2 · … elementwise; `ops` gives '*' (multiply) or '/' (divide) per input.";
-  d.variadic_input("u1, u2, …", "", "inputs, one per character of `ops` (same inferred width)")
+  return BlockDescription{
+      "math.product",
+      "y = u1 · u2 · … elementwise; `ops` gives '*' (multiply) or '/' (divide) per input."}
+      .variadic_input("u1, u2, …", "", "inputs, one per character of `ops` (same inferred width)")
       .output("y", kInferredWidth, "", "the product (width of the inputs)")
-      .param(Param::string("ops", "one '*' or '/' per input, e.g. \"*/\" for u1/u2")
-                 .defaults_to(std::string("**")));
-  return d;
+      .param(kOps);
 }
 
 Product::Product(const BlockArgs& args) : Block(args) {
-  const std::string& ops = args.params->string("ops");
+  const std::string& ops = kOps.read(args);
   if (ops.empty()) {
     throw ParameterError("ops", "must have at least one character", "write e.g. \"**\"");
   }
@@ -48,7 +52,7 @@ void Product::finalize_widths() {
   set_output_width(0, width);
 }
 
-void Product::output(const Context& ctx) {
+void Product::output(const Context& ctx) const {
   (void)ctx;
   double* y = out(0);
   const int width = out_width(0);

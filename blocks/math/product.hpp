@@ -17,7 +17,7 @@ class Product final : public Block {
   explicit Product(const BlockArgs& args);
 
   void finalize_widths() override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   std::vector<bool> divide_;  // per input: true = divide, false = multiply

@@ -2,30 +2,35 @@
 
 #include <limits>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const NumberParam kLower =
+    Param::number("lower", "", "lower limit (default: none)").defaults_to(-kInf);
+const NumberParam kUpper =
+    Param::number("upper", "", "upper limit (default: none)").defaults_to(kInf);
+}  // namespace
+
 BlockDescription Saturation::description() {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  BlockDescription d;
-  d.type = "math.saturation";
-  d.doc = "y = u clipped to [lower, upper], elementwise.";
-  d.input("u", kInferredWidth, "", "input (width inferred)")
+  return BlockDescription{"math.saturation", "y = u clipped to [lower, upper], elementwise."}
+      .input("u", kInferredWidth, "", "input (width inferred)")
       .output("y", kInferredWidth, "", "the clipped input")
-      .param(Param::number("lower", "", "lower limit (default: none)").defaults_to(-kInf))
-      .param(Param::number("upper", "", "upper limit (default: none)").defaults_to(kInf));
-  return d;
+      .param(kLower)
+      .param(kUpper);
 }
 
 Saturation::Saturation(const BlockArgs& args)
-    : Block(args), lower_(args.params->number("lower")), upper_(args.params->number("upper")) {
+    : Block(args), lower_(kLower.read(args)), upper_(kUpper.read(args)) {
   if (!(lower_ <= upper_)) {
     throw ParameterError("upper", "must be >= `lower`", "swap `lower` and `upper`");
   }
 }
 
-void Saturation::output(const Context& ctx) {
+void Saturation::output(const Context& ctx) const {
   (void)ctx;
   const double* u = in(0);
   double* y = out(0);

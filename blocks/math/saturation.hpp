@@ -10,7 +10,7 @@ class Saturation final : public Block {
   static BlockDescription description();
   explicit Saturation(const BlockArgs& args);
 
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   double lower_;

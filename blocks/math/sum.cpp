@@ -2,23 +2,27 @@
 
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const StringParam kSigns =
+    Param::string("signs", "one '+' or '-' per input, e.g. \"+-\" for u1 − u2")
+        .defaults_to(std::string("++"));
+}  // namespace
+
 BlockDescription Sum::description() {
-  BlockDescription d;
-  d.type = "math.sum";
-  d.doc = "y = ±u1 ±u2 ± …, elementwise; one input per character of `signs`.";
-  d.variadic_input("u1, u2, …", "", "inputs, one per sign (all of the same inferred width)")
+  return BlockDescription{"math.sum",
+                          "y = ±u1 ±u2 ± …, elementwise; one input per character of `signs`."}
+      .variadic_input("u1, u2, …", "", "inputs, one per sign (all of the same inferred width)")
       .output("y", kInferredWidth, "", "the signed sum (width of the inputs)")
-      .param(Param::string("signs", "one '+' or '-' per input, e.g. \"+-\" for u1 − u2")
-                 .defaults_to(std::string("++")));
-  return d;
+      .param(kSigns);
 }
 
 Sum::Sum(const BlockArgs& args) : Block(args) {
-  const std::string& signs = args.params->string("signs");
+  const std::string& signs = kSigns.read(args);
   if (signs.empty()) {
     throw ParameterError("signs", "must have at least one character", "write e.g. \"+-\"");
   }
@@ -48,7 +52,7 @@ void Sum::finalize_widths() {
   set_output_width(0, width);
 }
 
-void Sum::output(const Context& ctx) {
+void Sum::output(const Context& ctx) const {
   (void)ctx;
   if (out_width(0) != 1) {
     output_vector();
@@ -62,7 +66,7 @@ void Sum::output(const Context& ctx) {
   out(0)[0] = sum;
 }
 
-void Sum::output_vector() {
+void Sum::output_vector() const {
   double* y = out(0);
   const int width = out_width(0);
   const double* u0 = in(0);

@@ -15,11 +15,11 @@ class Sum final : public Block {
   explicit Sum(const BlockArgs& args);
 
   void finalize_widths() override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   /// Inputs wider than one: out of line, so that the scalar case needs no saved registers.
-  [[gnu::noinline]] void output_vector();
+  [[gnu::noinline]] void output_vector() const;
 
   std::vector<double> signs_;  // +1 or −1 per input
 };

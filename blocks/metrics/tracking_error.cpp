@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -12,44 +13,48 @@ constexpr int kR = 0;
 constexpr int kY = 1;
 }  // namespace
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const NumberParam kTFrom =
+    Param::number("t_from", "s", "start of the window").non_negative().defaults_to(0.0);
+const NumberParam kTTo = Param::number("t_to", "s", "end of the window (default: end of the run)")
+                             .non_negative()
+                             .defaults_to(kInf);
+const PeriodParam kPeriod = Param::period("period",
+                                          "sample the error at these hits (default: every major "
+                                          "time step)")
+                                .positive();
+const PeriodParam kOffset = Param::period("offset", "time of the first hit, with `period`")
+                                .non_negative()
+                                .defaults_to(Rational{0, 1});
+const StringParam kUnit =
+    Param::string("unit", "unit of r and y, for the reported values").defaults_to(std::string("m"));
+}  // namespace
+
 BlockDescription TrackingError::description() {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  BlockDescription d;
-  d.type = "metrics.tracking_error";
-  d.doc =
+  return BlockDescription{
+      "metrics.tracking_error",
       "Tracking metrics of e = r − y over [t_from, t_to]: max |e|, RMS e, max |e| in % of "
-      "r's range.";
-  d.input("r", 1, "", "reference")
+      "r's range."}
+      .input("r", 1, "", "reference")
       .input("y", 1, "", "measured or plant output")
       .output("e", 1, "", "the error r − y")
-      .param(Param::number("t_from", "s", "start of the window").non_negative().defaults_to(0.0))
-      .param(Param::number("t_to", "s", "end of the window (default: end of the run)")
-                 .non_negative()
-                 .defaults_to(kInf))
-      .param(Param::period("period",
-                           "sample the error at these hits (default: every major "
-                           "time step)")
-                 .positive())
-      .param(Param::period("offset", "time of the first hit, with `period`")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::string("unit", "unit of r and y, for the reported values")
-                 .defaults_to(std::string("m")));
-  return d;
+      .param(kTFrom)
+      .param(kTTo)
+      .param(kPeriod)
+      .param(kOffset)
+      .param(kUnit)
+      .plot_as("tracking");
 }
 
 TrackingError::TrackingError(const BlockArgs& args)
-    : Block(args),
-      t_from_(args.params->number("t_from")),
-      t_to_(args.params->number("t_to")),
-      unit_(args.params->string("unit")) {
+    : Block(args), t_from_(kTFrom.read(args)), t_to_(kTTo.read(args)), unit_(kUnit.read(args)) {
   if (!(t_from_ <= t_to_)) {
     throw ParameterError("t_to", "must be >= `t_from`", "the window is [t_from, t_to]");
   }
-  discrete_ = args.params->has("period");
+  discrete_ = kPeriod.given(args);
   if (discrete_) {
-    set_sample_time(
-        SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+    set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
   } else {
     set_sample_time(SampleTime::inherited());
     set_needs_commit();
@@ -72,7 +77,7 @@ void TrackingError::initialize(double* x0) {
   if (double* e = out(0); e != nullptr && discrete_) e[0] = 0.0;  // held before the first hit
 }
 
-void TrackingError::output(const Context& ctx) {
+void TrackingError::output(const Context& ctx) const {
   (void)ctx;
   if (output_needed(0)) out(0)[0] = in(kR)[0] - in(kY)[0];  // the metrics need no e signal
 }

@@ -25,7 +25,7 @@ class TrackingError final : public Block {
   explicit TrackingError(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void update(const Context& ctx) override;
   void commit(const Context& ctx) override;
   void report(MetricSink& sink) const override;

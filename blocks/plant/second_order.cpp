@@ -1,32 +1,39 @@
 #include "blocks/plant/second_order.hpp"
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kWn = Param::number("wn", "rad/s", "natural frequency ωn").positive().required();
+const NumberParam kZeta = Param::number("zeta", "1", "damping ratio ζ").non_negative().required();
+const NumberParam kGain =
+    Param::number("gain", "m/V", "static gain (y per unit u at steady state)").defaults_to(1.0);
+const NumberParam kY0 = Param::number("y0", "m", "initial displacement").defaults_to(0.0);
+const NumberParam kDy0 = Param::number("dy0", "m/s", "initial velocity").defaults_to(0.0);
+}  // namespace
+
 BlockDescription SecondOrderPlant::description() {
-  BlockDescription d;
-  d.type = "plant.second_order";
-  d.doc = "Second-order stage: x'' + 2ζωn x' + ωn² x = gain·ωn²·u (Eq. 3.4).";
-  d.input("u", 1, "V", "drive (e.g. the actuator voltage)", /*feedthrough=*/false)
+  return BlockDescription{"plant.second_order",
+                          "Second-order stage: x'' + 2ζωn x' + ωn² x = gain·ωn²·u (Eq. 3.4)."}
+      .input("u", 1, "V", "drive (e.g. the actuator voltage)", /*feedthrough=*/false)
       .output("y", 1, "m", "displacement x")
       .output("dy", 1, "m/s", "velocity x'")
-      .param(Param::number("wn", "rad/s", "natural frequency ωn").positive().required())
-      .param(Param::number("zeta", "1", "damping ratio ζ").non_negative().required())
-      .param(Param::number("gain", "m/V", "static gain (y per unit u at steady state)")
-                 .defaults_to(1.0))
-      .param(Param::number("y0", "m", "initial displacement").defaults_to(0.0))
-      .param(Param::number("dy0", "m/s", "initial velocity").defaults_to(0.0));
-  return d;
+      .param(kWn)
+      .param(kZeta)
+      .param(kGain)
+      .param(kY0)
+      .param(kDy0);
 }
 
 SecondOrderPlant::SecondOrderPlant(const BlockArgs& args)
     : Block(args),
-      wn_(args.params->number("wn")),
-      zeta_(args.params->number("zeta")),
-      gain_(args.params->number("gain")),
-      y0_(args.params->number("y0")),
-      dy0_(args.params->number("dy0")) {
+      wn_(kWn.read(args)),
+      zeta_(kZeta.read(args)),
+      gain_(kGain.read(args)),
+      y0_(kY0.read(args)),
+      dy0_(kDy0.read(args)) {
   wn2_ = wn_ * wn_;
   two_zeta_wn_ = 2.0 * zeta_ * wn_;
   declare_continuous_state(2);
@@ -38,7 +45,7 @@ void SecondOrderPlant::initialize(double* x0) {
   x0[1] = dy0_;
 }
 
-void SecondOrderPlant::output(const Context& ctx) {
+void SecondOrderPlant::output(const Context& ctx) const {
   const double* x = state(ctx);
   out(0)[0] = x[0];
   out(1)[0] = x[1];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 #include "framework/small_matvec.hpp"
 
@@ -17,30 +18,32 @@ std::string dims(Eigen::Index r, Eigen::Index c) {
 }
 }  // namespace
 
+namespace {
+const MatrixParam kA =
+    Param::matrix("A", "1/s", "state matrix, n×n, as a list of rows").required().non_empty();
+const MatrixParam kB =
+    Param::matrix("B", "", "input matrix, n×m (a single row of n values is read as a column)")
+        .required()
+        .non_empty();
+const MatrixParam kC = Param::matrix("C", "", "output matrix, p×n").required().non_empty();
+const MatrixParam kD = Param::matrix("D", "", "feedthrough matrix, p×m (default: zero)");
+const NumbersParam kX0 = Param::numbers("x0", "", "initial state, n values (default: zero)")
+                             .defaults_to(std::vector<double>{});
+}  // namespace
+
 BlockDescription StateSpacePlant::description() {
-  BlockDescription d;
-  d.type = "plant.state_space";
-  d.doc = "Linear plant x' = A x + B u, y = C x + D u.";
-  d.input("u", kInferredWidth, "", "input (width = columns of B); feeds y only when D ≠ 0")
+  return BlockDescription{"plant.state_space", "Linear plant x' = A x + B u, y = C x + D u."}
+      .input("u", kInferredWidth, "", "input (width = columns of B); feeds y only when D ≠ 0")
       .output("y", kInferredWidth, "", "output (width = rows of C)")
-      .param(
-          Param::matrix("A", "1/s", "state matrix, n×n, as a list of rows").required().non_empty())
-      .param(
-          Param::matrix("B", "", "input matrix, n×m (a single row of n values is read as a column)")
-              .required()
-              .non_empty())
-      .param(Param::matrix("C", "", "output matrix, p×n").required().non_empty())
-      .param(Param::matrix("D", "", "feedthrough matrix, p×m (default: zero)"))
-      .param(Param::numbers("x0", "", "initial state, n values (default: zero)")
-                 .defaults_to(std::vector<double>{}));
-  return d;
+      .param(kA)
+      .param(kB)
+      .param(kC)
+      .param(kD)
+      .param(kX0);
 }
 
 StateSpacePlant::StateSpacePlant(const BlockArgs& args)
-    : Block(args),
-      a_(args.params->matrix("A")),
-      b_(args.params->matrix("B")),
-      c_(args.params->matrix("C")) {
+    : Block(args), a_(kA.read(args)), b_(kB.read(args)), c_(kC.read(args)) {
   const Eigen::Index n = a_.rows();
   if (a_.cols() != n) {
     throw ParameterError("A", "must be square, got " + dims(a_),
@@ -59,8 +62,8 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
         "C is p×n: one row per output, one column per state");
   }
   const Eigen::Index p = c_.rows();
-  if (args.params->has("D")) {
-    d_ = args.params->matrix("D");
+  if (kD.given(args)) {
+    d_ = kD.read(args);
     if (d_.rows() == 1 && d_.cols() == 1 && d_(0, 0) == 0.0) d_ = Eigen::MatrixXd::Zero(p, m);
     if (d_.rows() != p || d_.cols() != m) {
       throw ParameterError("D",
@@ -73,7 +76,7 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
   }
   has_feedthrough_ = (d_.array() != 0.0).any();
 
-  x0_ = args.params->numbers("x0");
+  x0_ = kX0.read(args);
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
     throw ParameterError("x0", "must have " + std::to_string(n) + " values (A is " + dims(a_) +
@@ -92,7 +95,7 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
 
 void StateSpacePlant::initialize(double* x0) { std::copy(x0_.begin(), x0_.end(), x0); }
 
-void StateSpacePlant::output(const Context& ctx) {
+void StateSpacePlant::output(const Context& ctx) const {
   // y = C x (+ D u) as plain loops over C's columns: at plant sizes Eigen's dynamic-size
   // product costs more in dispatch than in arithmetic (W3: 1 × 8, evaluated at every row).
   const int p = static_cast<int>(c_.rows());

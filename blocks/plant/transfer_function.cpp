@@ -3,30 +3,35 @@
 #include <algorithm>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumbersParam kNum =
+    Param::numbers("num", "", "numerator coefficients, highest power of s first")
+        .required()
+        .non_empty();
+const NumbersParam kDen = Param::numbers("den", "",
+                                         "denominator coefficients, highest power of s first "
+                                         "(den[0] ≠ 0)")
+                              .required()
+                              .non_empty();
+}  // namespace
+
 BlockDescription TransferFunctionPlant::description() {
-  BlockDescription d;
-  d.type = "plant.transfer_function";
-  d.doc = "Linear plant H(s) = num(s)/den(s) (descending powers of s), proper.";
-  d.input("u", 1, "", "input; feeds y only when deg num = deg den")
+  return BlockDescription{"plant.transfer_function",
+                          "Linear plant H(s) = num(s)/den(s) (descending powers of s), proper."}
+      .input("u", 1, "", "input; feeds y only when deg num = deg den")
       .output("y", 1, "", "output")
-      .param(Param::numbers("num", "", "numerator coefficients, highest power of s first")
-                 .required()
-                 .non_empty())
-      .param(Param::numbers("den", "",
-                            "denominator coefficients, highest power of s first "
-                            "(den[0] ≠ 0)")
-                 .required()
-                 .non_empty());
-  return d;
+      .param(kNum)
+      .param(kDen);
 }
 
 TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args) {
-  std::vector<double> num = args.params->numbers("num");
-  const std::vector<double>& den = args.params->numbers("den");
+  std::vector<double> num = kNum.read(args);
+  const std::vector<double>& den = kDen.read(args);
   if (den.front() == 0.0) {
     throw ParameterError("den", "the leading coefficient den[0] must be nonzero",
                          "drop leading zeros: den lists the highest power of s first");
@@ -64,7 +69,7 @@ TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args
 
 void TransferFunctionPlant::initialize(double* x0) { std::fill_n(x0, a_.size(), 0.0); }
 
-void TransferFunctionPlant::output(const Context& ctx) {
+void TransferFunctionPlant::output(const Context& ctx) const {
   const double* x = state(ctx);
   double y = 0.0;
   for (std::size_t i = 0; i < c_.size(); ++i) y += c_[i] * x[i];

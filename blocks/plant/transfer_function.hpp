@@ -20,7 +20,7 @@ class TransferFunctionPlant final : public Block {
   explicit TransferFunctionPlant(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void derivatives(const Context& ctx, double* dxdt) const override;
   bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
 

@@ -3,42 +3,43 @@
 #include <cmath>
 #include <numbers>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kAmplitude = Param::number("amplitude", "", "peak amplitude").defaults_to(1.0);
+const NumberParam kF0 =
+    Param::number("f0", "Hz", "instantaneous frequency at t = 0").non_negative().required();
+const NumberParam kF1 =
+    Param::number("f1", "Hz", "instantaneous frequency at t = duration").non_negative().required();
+const PeriodParam kDuration =
+    Param::period("duration", "length of the sweep").positive().required();
+const NumberParam kOffset =
+    Param::number("offset", "", "value added to the sweep").defaults_to(0.0);
+}  // namespace
+
 BlockDescription ChirpTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.chirp";
-  d.doc =
-      "A linear sweep from f0 to f1 over `duration` (a sine at f1 afterwards, phase "
-      "continuous).";
-  d.output("y", 1, "", "the value")
-      .output("dy", 1, "/s", "first time derivative (analytic)")
-      .output("ddy", 1, "/s^2", "second time derivative (analytic; jumps at t = duration)")
-      .param(Param::number("amplitude", "", "peak amplitude").defaults_to(1.0))
-      .param(
-          Param::number("f0", "Hz", "instantaneous frequency at t = 0").non_negative().required())
-      .param(Param::number("f1", "Hz", "instantaneous frequency at t = duration")
-                 .non_negative()
-                 .required())
-      .param(Param::period("duration", "length of the sweep").positive().required())
-      .param(Param::number("offset", "", "value added to the sweep").defaults_to(0.0));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe("trajectory.chirp",
+                  "A linear sweep from f0 to f1 over `duration` (a sine at f1 afterwards, phase "
+                  "continuous).",
+                  {1, "the value", "first time derivative (analytic)",
+                   "second time derivative (analytic; jumps at t = duration)"},
+                  {kAmplitude, kF0, kF1, kDuration, kOffset});
 }
 
 ChirpTrajectory::ChirpTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      amplitude_(args.params->number("amplitude")),
-      f0_(args.params->number("f0")),
-      f1_(args.params->number("f1")),
-      duration_(args.params->period("duration").to_double()),
-      offset_(args.params->number("offset")) {
+      amplitude_(kAmplitude.read(args)),
+      f0_(kF0.read(args)),
+      f1_(kF1.read(args)),
+      duration_(kDuration.read(args).to_double()),
+      offset_(kOffset.read(args)) {
   sweep_rate_ = (f1_ - f0_) / duration_;
   phase_end_ = std::numbers::pi * duration_ * (f0_ + f1_);
   set_sample_time(SampleTime::continuous());
-  declare_time_event({args.params->period("duration"), Rational{0, 1}});
+  declare_time_event({kDuration.read(args), Rational{0, 1}});
 }
 
 void ChirpTrajectory::initialize(double* x0) {
@@ -46,7 +47,7 @@ void ChirpTrajectory::initialize(double* x0) {
   sweeping_ = true;  // duration > 0, so the sweep is in effect at t = 0
 }
 
-void ChirpTrajectory::output(const Context& ctx) {
+void ChirpTrajectory::output(const Context& ctx) const {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   const double t = ctx.t;
   double phase = 0.0;

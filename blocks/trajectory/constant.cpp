@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -13,22 +14,24 @@ constexpr int kDy = 1;
 constexpr int kDdy = 2;
 }  // namespace
 
+namespace {
+const MatrixParam kValue =
+    Param::matrix("value", "", "the value: a number, or a list for a vector output")
+        .required()
+        .non_empty();
+}  // namespace
+
 BlockDescription ConstantTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.constant";
-  d.doc = "A constant value (a number, or a list for a vector output); its derivatives are zero.";
-  d.output("y", kInferredWidth, "", "the value (width = number of entries of `value`)")
-      .output("dy", kInferredWidth, "/s", "first time derivative: zero")
-      .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
-      .param(Param::matrix("value", "", "the value: a number, or a list for a vector output")
-                 .required()
-                 .non_empty());
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.constant",
+      "A constant value (a number, or a list for a vector output); its derivatives are zero.",
+      {kInferredWidth, "the value (width = number of entries of `value`)",
+       "first time derivative: zero", "second time derivative: zero"},
+      {kValue});
 }
 
 ConstantTrajectory::ConstantTrajectory(const BlockArgs& args) : TrajectorySource(args) {
-  const Eigen::MatrixXd& v = args.params->matrix("value");
+  const Eigen::MatrixXd& v = kValue.read(args);
   if (v.rows() != 1 && v.cols() != 1) {
     throw ParameterError("value",
                          "must be a number or a list, got a " + std::to_string(v.rows()) + "×" +
@@ -41,7 +44,7 @@ ConstantTrajectory::ConstantTrajectory(const BlockArgs& args) : TrajectorySource
   set_sample_time(SampleTime::constant());
 }
 
-void ConstantTrajectory::output(const Context& ctx) {
+void ConstantTrajectory::output(const Context& ctx) const {
   (void)ctx;
   std::copy(value_.begin(), value_.end(), out(kY));
   std::fill_n(out(kDy), value_.size(), 0.0);

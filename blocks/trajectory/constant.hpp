@@ -13,7 +13,7 @@ class ConstantTrajectory final : public TrajectorySource {
   static BlockDescription description();
   explicit ConstantTrajectory(const BlockArgs& args);
 
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   std::vector<double> value_;

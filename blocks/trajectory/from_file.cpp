@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "blocks/trajectory/event_time.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -60,28 +61,30 @@ bool is_hdf5_path(const std::string& path) {
 
 }  // namespace
 
+namespace {
+const StringParam kFile = Param::string("file",
+                                        "path of the CSV file (time column first, then values); "
+                                        "relative to the scenario's folder")
+                              .file_path()
+                              .required();
+const StringParam kInterpolation =
+    Param::string("interpolation", "between samples: linear, or hold (zero order)")
+        .one_of({"linear", "hold"})
+        .defaults_to(std::string("linear"));
+}  // namespace
+
 BlockDescription FromFileTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.from_file";
-  d.doc = "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.";
-  d.output("y", kInferredWidth, "", "the value (width = number of value columns)")
-      .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
-      .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
-      .param(Param::string("file",
-                           "path of the CSV file (time column first, then values); "
-                           "relative to the scenario's folder")
-                 .file_path()
-                 .required())
-      .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
-                 .one_of({"linear", "hold"})
-                 .defaults_to(std::string("linear")));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.from_file",
+      "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.",
+      {kInferredWidth, "the value (width = number of value columns)",
+       "slope of the current linear segment (0 with hold)", "second time derivative: zero"},
+      {kFile, kInterpolation});
 }
 
 FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource(args) {
-  const std::string& path = args.params->string("file");
-  linear_ = args.params->string("interpolation") == "linear";
+  const std::string& path = kFile.read(args);
+  linear_ = kInterpolation.read(args) == "linear";
   if (is_hdf5_path(path)) {
     throw ParameterError("file", "'" + path + "': reading HDF5 datasets is not yet supported",
                          "export the table to CSV (header row, time in the first column)");
@@ -184,7 +187,7 @@ void FromFileTrajectory::initialize(double* x0) {
   segment_ = segment_at(0.0);
 }
 
-void FromFileTrajectory::output(const Context& ctx) {
+void FromFileTrajectory::output(const Context& ctx) const {
   const auto n = static_cast<std::int64_t>(times_.size());
   const auto w = static_cast<std::size_t>(width_);
   double* y = out(kY);

@@ -26,7 +26,7 @@ class FromFileTrajectory final : public TrajectorySource {
   explicit FromFileTrajectory(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void on_time_event(const Context& ctx) override;
 
   /// The table as read (for tests and diagnostics).

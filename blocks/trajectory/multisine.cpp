@@ -4,36 +4,38 @@
 #include <numbers>
 #include <string>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumbersParam kAmplitudes =
+    Param::numbers("amplitudes", "", "peak amplitude of each component").required().non_empty();
+const NumbersParam kFrequencies =
+    Param::numbers("frequencies", "Hz", "frequency of each component (same length)")
+        .required()
+        .non_negative();
+const NumbersParam kPhases =
+    Param::numbers("phases", "rad", "phase of each component; empty = all zero")
+        .defaults_to(std::vector<double>{});
+const NumberParam kOffset = Param::number("offset", "", "value added to the sum").defaults_to(0.0);
+}  // namespace
+
 BlockDescription MultisineTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.multisine";
-  d.doc = "A sum of sines: y = offset + Σ amplitudes[i]·sin(2π·frequencies[i]·t + phases[i]).";
-  d.output("y", 1, "", "the value")
-      .output("dy", 1, "/s", "first time derivative (analytic)")
-      .output("ddy", 1, "/s^2", "second time derivative (analytic)")
-      .param(Param::numbers("amplitudes", "", "peak amplitude of each component")
-                 .required()
-                 .non_empty())
-      .param(Param::numbers("frequencies", "Hz", "frequency of each component (same length)")
-                 .required()
-                 .non_negative())
-      .param(Param::numbers("phases", "rad", "phase of each component; empty = all zero")
-                 .defaults_to(std::vector<double>{}))
-      .param(Param::number("offset", "", "value added to the sum").defaults_to(0.0));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.multisine",
+      "A sum of sines: y = offset + Σ amplitudes[i]·sin(2π·frequencies[i]·t + phases[i]).",
+      {1, "the value", "first time derivative (analytic)", "second time derivative (analytic)"},
+      {kAmplitudes, kFrequencies, kPhases, kOffset});
 }
 
 MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      amplitudes_(args.params->numbers("amplitudes")),
-      phases_(args.params->numbers("phases")),
-      offset_(args.params->number("offset")) {
-  const std::vector<double>& f = args.params->numbers("frequencies");
+      amplitudes_(kAmplitudes.read(args)),
+      phases_(kPhases.read(args)),
+      offset_(kOffset.read(args)) {
+  const std::vector<double>& f = kFrequencies.read(args);
   const std::size_t n = amplitudes_.size();
   if (f.size() != n) {
     throw ParameterError(
@@ -54,7 +56,7 @@ MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
   set_sample_time(SampleTime::continuous());
 }
 
-void MultisineTrajectory::output(const Context& ctx) {
+void MultisineTrajectory::output(const Context& ctx) const {
   double y = offset_;
   double dy = 0.0;
   double ddy = 0.0;

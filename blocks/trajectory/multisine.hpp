@@ -12,7 +12,7 @@ class MultisineTrajectory final : public TrajectorySource {
   static BlockDescription description();
   explicit MultisineTrajectory(const BlockArgs& args);
 
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
 
  private:
   std::vector<double> amplitudes_;

@@ -3,31 +3,32 @@
 #include <cmath>
 #include <numbers>
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kAmplitude = Param::number("amplitude", "", "peak amplitude").defaults_to(1.0);
+const NumberParam kFrequency =
+    Param::number("frequency", "Hz", "frequency").non_negative().required();
+const NumberParam kPhase = Param::number("phase", "rad", "phase at t = 0").defaults_to(0.0);
+const NumberParam kOffset = Param::number("offset", "", "value added to the sine").defaults_to(0.0);
+}  // namespace
+
 BlockDescription SineTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.sine";
-  d.doc = "A sine wave: y = offset + amplitude·sin(2π·frequency·t + phase).";
-  d.output("y", 1, "", "the value")
-      .output("dy", 1, "/s", "first time derivative (analytic)")
-      .output("ddy", 1, "/s^2", "second time derivative (analytic)")
-      .param(Param::number("amplitude", "", "peak amplitude").defaults_to(1.0))
-      .param(Param::number("frequency", "Hz", "frequency").non_negative().required())
-      .param(Param::number("phase", "rad", "phase at t = 0").defaults_to(0.0))
-      .param(Param::number("offset", "", "value added to the sine").defaults_to(0.0));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.sine", "A sine wave: y = offset + amplitude·sin(2π·frequency·t + phase).",
+      {1, "the value", "first time derivative (analytic)", "second time derivative (analytic)"},
+      {kAmplitude, kFrequency, kPhase, kOffset});
 }
 
 SineTrajectory::SineTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      amplitude_(args.params->number("amplitude")),
-      omega_(2.0 * std::numbers::pi * args.params->number("frequency")),
-      phase_(args.params->number("phase")),
-      offset_(args.params->number("offset")),
+      amplitude_(kAmplitude.read(args)),
+      omega_(2.0 * std::numbers::pi * kFrequency.read(args)),
+      phase_(kPhase.read(args)),
+      offset_(kOffset.read(args)),
       // As −A·ω·ω·s and A·ω·c group from the left: the same bits, two products fewer.
       amplitude_omega_(amplitude_ * omega_),
       minus_amplitude_omega2_(-amplitude_ * omega_ * omega_) {
@@ -49,14 +50,14 @@ void SineTrajectory::initialize(double* /*x0*/) {
   candidate_ticks_ = -1;
 }
 
-void SineTrajectory::rotation_for(std::int64_t ticks, const TimeBase& time_base) {
+void SineTrajectory::rotation_for(std::int64_t ticks, const TimeBase& time_base) const {
   const double angle = omega_ * time_base.seconds(ticks);
   rotation_cos_ = std::cos(angle);
   rotation_sin_ = std::sin(angle);
   rotation_ticks_ = ticks;
 }
 
-void SineTrajectory::phase_at_instant(const Context& ctx) {
+void SineTrajectory::phase_at_instant(const Context& ctx) const {
   // At instants Δ ticks after the last, θ has grown by exactly ωΔ/ticks_per_second, so
   //   sin(θ + ωΔ) = sin θ cos ωΔ + cos θ sin ωΔ,  cos(θ + ωΔ) = cos θ cos ωΔ − sin θ sin ωΔ:
   // four products instead of a sine (W1: 20 000 instants, one Δ). Each rotation rounds by an
@@ -87,7 +88,7 @@ void SineTrajectory::phase_at_instant(const Context& ctx) {
   last_tick_ = ctx.tick;
 }
 
-void SineTrajectory::output(const Context& ctx) {
+void SineTrajectory::output(const Context& ctx) const {
   if (ctx.tick >= 0 && ctx.tick - last_tick_ == rotation_ticks_ && rotations_ < kResyncInstants &&
       cos_known_) {
     // The usual instant: one more rotation by the cached Δ (phase_at_instant() explains it).
@@ -99,7 +100,7 @@ void SineTrajectory::output(const Context& ctx) {
   output_otherwise(ctx);
 }
 
-void SineTrajectory::output_otherwise(const Context& ctx) {
+void SineTrajectory::output_otherwise(const Context& ctx) const {
   // Nothing reads the outputs when the only consumer is a plant advanced exactly with this
   // sine's generator state: then the sine is not evaluated at all.
   if (!output_needed(0) && !output_needed(1) && !output_needed(2)) return;

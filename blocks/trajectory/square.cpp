@@ -3,31 +3,31 @@
 #include <cmath>
 
 #include "blocks/trajectory/event_time.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kAmplitude =
+    Param::number("amplitude", "", "half the peak-to-peak swing").defaults_to(1.0);
+const NumberParam kFrequency = Param::number("frequency", "Hz", "frequency").positive().required();
+const NumberParam kOffset = Param::number("offset", "", "mean value").defaults_to(0.0);
+}  // namespace
+
 BlockDescription SquareTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.square";
-  d.doc =
+  return describe(
+      "trajectory.square",
       "A square wave: offset + amplitude for the first half of each period, offset − "
-      "amplitude for the second.";
-  d.output("y", 1, "", "the value (switches at every half period, a scheduled event)")
-      .output("dy", 1, "/s", "first time derivative: zero on both sides of every switch")
-      .output("ddy", 1, "/s^2", "second time derivative: zero")
-      .param(Param::number("amplitude", "", "half the peak-to-peak swing").defaults_to(1.0))
-      .param(Param::number("frequency", "Hz", "frequency").positive().required())
-      .param(Param::number("offset", "", "mean value").defaults_to(0.0));
-  d.param(TrajectorySource::unit_param());
-  return d;
+      "amplitude for the second.",
+      {1, "the value (switches at every half period, a scheduled event)",
+       "first time derivative: zero on both sides of every switch", "second time derivative: zero"},
+      {kAmplitude, kFrequency, kOffset});
 }
 
 SquareTrajectory::SquareTrajectory(const BlockArgs& args)
-    : TrajectorySource(args),
-      amplitude_(args.params->number("amplitude")),
-      offset_(args.params->number("offset")) {
-  const double f = args.params->number("frequency");
+    : TrajectorySource(args), amplitude_(kAmplitude.read(args)), offset_(kOffset.read(args)) {
+  const double f = kFrequency.read(args);
   // 1/(2f) from the fraction the user wrote (50 Hz → 1/100 s), not from the double 0.5/f.
   std::optional<Rational> half;
   if (const auto fr = Rational::from_double(f)) half = rational_div(Rational{1, 2}, *fr);
@@ -45,7 +45,7 @@ void SquareTrajectory::initialize(double* x0) {
   high_ = true;
 }
 
-void SquareTrajectory::output(const Context& ctx) {
+void SquareTrajectory::output(const Context& ctx) const {
   (void)ctx;
   out(0)[0] = high_ ? offset_ + amplitude_ : offset_ - amplitude_;
   out(1)[0] = 0.0;

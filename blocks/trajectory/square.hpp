@@ -17,7 +17,7 @@ class SquareTrajectory final : public TrajectorySource {
   explicit SquareTrajectory(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void on_time_event(const Context& ctx) override;
 
  private:

@@ -1,30 +1,32 @@
 #include "blocks/trajectory/step.hpp"
 
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const PeriodParam kTime =
+    Param::period("time", "switching instant (a number or an exact fraction \"p/q\")")
+        .non_negative()
+        .defaults_to(Rational{0, 1});
+const NumberParam kInitial = Param::number("initial", "", "value before the step").defaults_to(0.0);
+const NumberParam kFinal = Param::number("final", "", "value from the step on").defaults_to(1.0);
+}  // namespace
+
 BlockDescription StepTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.step";
-  d.doc = "A step from `initial` to `final` at t = `time` (a scheduled event).";
-  d.output("y", 1, "", "initial for t < time, final for t >= time")
-      .output("dy", 1, "/s", "first time derivative: zero on both sides of the step")
-      .output("ddy", 1, "/s^2", "second time derivative: zero")
-      .param(Param::period("time", "switching instant (a number or an exact fraction \"p/q\")")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::number("initial", "", "value before the step").defaults_to(0.0))
-      .param(Param::number("final", "", "value from the step on").defaults_to(1.0));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.step", "A step from `initial` to `final` at t = `time` (a scheduled event).",
+      {1, "initial for t < time, final for t >= time",
+       "first time derivative: zero on both sides of the step", "second time derivative: zero"},
+      {kTime, kInitial, kFinal});
 }
 
 StepTrajectory::StepTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      time_(args.params->period("time")),
-      initial_(args.params->number("initial")),
-      final_(args.params->number("final")) {
+      time_(kTime.read(args)),
+      initial_(kInitial.read(args)),
+      final_(kFinal.read(args)) {
   set_sample_time(SampleTime::continuous());
   declare_time_event({time_, Rational{0, 1}});
 }
@@ -36,7 +38,7 @@ void StepTrajectory::initialize(double* x0) {
   switched_ = time_.is_zero();
 }
 
-void StepTrajectory::output(const Context& ctx) {
+void StepTrajectory::output(const Context& ctx) const {
   (void)ctx;
   out(0)[0] = switched_ ? final_ : initial_;
   out(1)[0] = 0.0;

@@ -13,7 +13,7 @@ class StepTrajectory final : public TrajectorySource {
   explicit StepTrajectory(const BlockArgs& args);
 
   void initialize(double* x0) override;
-  void output(const Context& ctx) override;
+  void output(const Context& ctx) const override;
   void on_time_event(const Context& ctx) override;
 
  private:

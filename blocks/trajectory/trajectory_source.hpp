@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "framework/block.hpp"
 
@@ -11,10 +13,27 @@ namespace piezosim::blocks {
 
 class TrajectorySource : public Block {
  public:
-  /// Declare it in the description of every source.
-  static ParamSpec unit_param() {
-    return Param::string("unit", "SI unit of y (e.g. \"m\", \"V\"); dy and ddy are per s, per s^2")
-        .defaults_to(std::string());
+  /// The width of y, dy and ddy (all three alike; kInferredWidth when the constructor sets it)
+  /// and each one's one-line doc.
+  struct Outputs {
+    int width;
+    std::string y;
+    std::string dy;
+    std::string ddy;
+  };
+
+  /// A source's description: the shared outputs y, dy and ddy, the source's own parameters,
+  /// then the shared `unit` parameter (listed last by every source).
+  static BlockDescription describe(std::string type, std::string doc, Outputs outputs,
+                                   std::vector<ParamSpec> params) {
+    BlockDescription d{std::move(type), std::move(doc)};
+    d.output("y", outputs.width, "", std::move(outputs.y))
+        .output("dy", outputs.width, "/s", std::move(outputs.dy))
+        .output("ddy", outputs.width, "/s^2", std::move(outputs.ddy));
+    for (auto& p : params) d.param(std::move(p));
+    return d.param(
+        Param::string("unit", "SI unit of y (e.g. \"m\", \"V\"); dy and ddy are per s, per s^2")
+            .defaults_to(std::string()));
   }
 
  protected:

@@ -3,31 +3,33 @@
 #include <cmath>
 
 #include "blocks/trajectory/event_time.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+namespace {
+const NumberParam kLow =
+    Param::number("low", "", "lower corner value (the value at t = 0)").defaults_to(0.0);
+const NumberParam kHigh = Param::number("high", "", "upper corner value (> low)").required();
+const NumberParam kRate =
+    Param::number("rate", "/s", "slope magnitude, units of y per second").positive().required();
+}  // namespace
+
 BlockDescription TriangleTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.triangle";
-  d.doc = "A triangle wave between `low` and `high` at slope ±`rate`; starts at `low`, rising.";
-  d.output("y", 1, "", "the value")
-      .output("dy", 1, "/s", "first time derivative: +rate rising, −rate falling")
-      .output("ddy", 1, "/s^2", "second time derivative: zero")
-      .param(Param::number("low", "", "lower corner value (the value at t = 0)").defaults_to(0.0))
-      .param(Param::number("high", "", "upper corner value (> low)").required())
-      .param(Param::number("rate", "/s", "slope magnitude, units of y per second")
-                 .positive()
-                 .required());
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.triangle",
+      "A triangle wave between `low` and `high` at slope ±`rate`; starts at `low`, rising.",
+      {1, "the value", "first time derivative: +rate rising, −rate falling",
+       "second time derivative: zero"},
+      {kLow, kHigh, kRate});
 }
 
 TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      low_(args.params->number("low")),
-      high_(args.params->number("high")),
-      rate_(args.params->number("rate")) {
+      low_(kLow.read(args)),
+      high_(kHigh.read(args)),
+      rate_(kRate.read(args)) {
   if (!(high_ > low_)) {
     throw ParameterError("high", "must be greater than `low`",
                          "the wave runs between low and high; swap them or widen the span");
@@ -65,7 +67,7 @@ void TriangleTrajectory::initialize(double* x0) {
   segment_start_ = 0.0;
 }
 
-void TriangleTrajectory::output(const Context& ctx) {
+void TriangleTrajectory::output(const Context& ctx) const {
   const double ramp = rate_ * (ctx.t - segment_start_);
   if (segment_ % 2 == 0) {
     out(0)[0] = low_ + ramp;

@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
+#include <string>
 
 #include "framework/registry.hpp"
 #include "support/allocation_counter.hpp"
@@ -68,26 +70,41 @@ TEST_CASE("core blocks: every type is registered and documented") {
 
 #ifdef PZ_SOURCE_DIR
 TEST_CASE("core blocks: the type name is the path blocks/<family>/<name>.cpp") {
+  // Every folder of blocks/ is a family. A .cpp there that registers a block is named after its
+  // type; one that registers none is code its family shares (hysteresis/play_operator.cpp,
+  // memory_model.cpp, pi_identification.cpp) and must not look like a block's file.
+  const auto blocks_dir = std::filesystem::path(PZ_SOURCE_DIR) / "blocks";
+  std::set<std::string> families;
+  for (const auto& f : std::filesystem::directory_iterator(blocks_dir)) {
+    if (f.is_directory()) families.insert(f.path().filename().string());
+  }
+  CHECK(families.count("hysteresis") == 1);
+  for (const std::string& family : kFamilies) CHECK(families.count(family) == 1);
   std::set<std::string> registered;
   for (const auto* e : BlockRegistry::instance().sorted()) {
     const std::string& type = e->description.type;
     const std::string family = type.substr(0, type.find('.'));
-    if (kFamilies.count(family) == 0) continue;
+    if (family == "testing" || family == "custom") continue;  // test-local blocks
     registered.insert(type);
     const std::string name = type.substr(type.find('.') + 1);
     CAPTURE(type);
-    CHECK(std::filesystem::exists(std::filesystem::path(PZ_SOURCE_DIR) / "blocks" / family /
-                                  (name + ".cpp")));
+    CHECK(families.count(family) == 1);
+    CHECK(std::filesystem::exists(blocks_dir / family / (name + ".cpp")));
   }
-  for (const std::string& family : kFamilies) {
-    const auto dir = std::filesystem::path(PZ_SOURCE_DIR) / "blocks" / family;
-    if (!std::filesystem::exists(dir)) continue;
-    for (const auto& f : std::filesystem::directory_iterator(dir)) {
+  int files = 0;
+  for (const std::string& family : families) {
+    for (const auto& f : std::filesystem::directory_iterator(blocks_dir / family)) {
       if (f.path().extension() != ".cpp") continue;
       CAPTURE(f.path().string());
-      CHECK(registered.count(family + "." + f.path().stem().string()) == 1);
+      std::ifstream in(f.path());
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      const bool registers = text.find("PZ_REGISTER_BLOCK(") != std::string::npos;
+      CHECK(registered.count(family + "." + f.path().stem().string()) == (registers ? 1 : 0));
+      ++files;
     }
   }
+  CHECK(files >= 34);  // 31 blocks and the hysteresis family's 3 shared sources
 }
 #endif
 

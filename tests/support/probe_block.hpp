@@ -13,7 +13,7 @@ class Probe : public Block {
   static BlockDescription description();
   explicit Probe(const BlockArgs& args);
   void initialize(double*) override;
-  void output(const Context&) override {}
+  void output(const Context&) const override {}
   void commit(const Context& ctx) override;
 
   std::vector<double> times;

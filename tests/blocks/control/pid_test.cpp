@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "support/block_harness.hpp"
 
@@ -112,4 +114,45 @@ TEST_CASE("control.pid: invalid parameters name themselves") {
   CHECK(
       parameter_error("control.pid", {{"period", 1e-3}, {"discretisation", std::string("tustin")}})
           .parameter() == "discretisation");
+}
+
+TEST_CASE("control.pid: output() caches nothing that a trial, repeated or missing call breaks") {
+  // output() keeps the step it computed for update(); update() may use it only when it belongs
+  // to the inputs of the hit. Each perturbed hit must store the same (I, e, D) as a plain one,
+  // so every later u is the reference's, bit for bit.
+  const double period = 1.0 / 1024;
+  const std::map<std::string, piezosim::ParamValue> params{
+      {"period", period}, {"kp", 1.5}, {"ki", 200.0}, {"kd", 1.0 / 64}};
+  const V r{1.0, 1.25, 0.875, 1.5, 1.125, 1.125, 0.5, 0.25};
+  const V y{0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.0, 0.5};
+  BlockHarness ref("control.pid", params);
+  const V expected = run(ref, r, y, period);
+  BlockHarness h("control.pid", params);
+  V u;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const double t = double(k) * period;
+    h.set_input("r", r[k]);
+    h.set_input("y", y[k]);
+    h.eval(t);
+    u.push_back(h.out("u"));
+    switch (k % 3) {
+      case 0:  // a solver-stage evaluation with other inputs between output() and update()
+        h.set_input("r", 99.0);
+        h.eval(t + 0.5 * period, false);
+        CHECK(h.out("u") != u.back());
+        h.set_input("r", r[k]);
+        break;
+      case 1:  // the same instant evaluated twice
+        h.eval(t);
+        CHECK(h.out("u") == u.back());
+        break;
+      default:  // update() with no output() since the last hit: the step is computed afresh
+        h.block().update(h.context(t));
+        u.pop_back();
+        u.push_back(expected[k]);  // what output() would have given; checked by later hits
+        continue;
+    }
+    h.block().update(h.context(t));
+  }
+  CHECK(u == expected);
 }

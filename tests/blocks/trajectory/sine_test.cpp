@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -125,4 +126,37 @@ TEST_CASE(
 TEST_CASE("trajectory.sine: frequency is required and must not be negative") {
   CHECK(parameter_error("trajectory.sine", {}).parameter() == "frequency");
   CHECK(parameter_error("trajectory.sine", {{"frequency", -1.0}}).parameter() == "frequency");
+}
+
+TEST_CASE("trajectory.sine: the rotation cache survives trial stages, repeats and skipped calls") {
+  // One gap Δ, so the rotation is cached. Solver stages between the instants (tick −1,
+  // ctx.major false) and an instant evaluated twice must leave the sequence of the instants
+  // bit for bit as it is without them; an instant not evaluated at all makes the next gap 2Δ,
+  // which reads the closed form again, so the values stay the closed form's.
+  const double f = 50.0, phase = 0.3;
+  const long double w = 2 * std::numbers::pi_v<long double> * f;
+  const std::map<std::string, piezosim::ParamValue> params{{"frequency", f}, {"phase", phase}};
+  const piezosim::TimeBase tb = piezosim::TimeBase::for_times({{1, 20000}}, {1, 1});
+  const std::int64_t step = tb.ticks({1, 20000});
+  BlockHarness plain("trajectory.sine", params);
+  BlockHarness perturbed("trajectory.sine", params);
+  BlockHarness skipping("trajectory.sine", params);
+  for (std::int64_t k = 0; k < 2000; ++k) {
+    CAPTURE(k);
+    const double t = tb.seconds(k * step);
+    plain.eval_at_tick(k * step, tb);
+    if (k % 5 == 1) {
+      perturbed.eval(t - 1e-5, false);
+      CHECK(perturbed.out("y") ==
+            doctest::Approx(std::sin(2 * kPi * f * (t - 1e-5) + phase)).epsilon(1e-13));
+    }
+    perturbed.eval_at_tick(k * step, tb);
+    if (k % 4 == 2) perturbed.eval_at_tick(k * step, tb);
+    REQUIRE(perturbed.out("y") == plain.out("y"));
+    REQUIRE(perturbed.out("dy") == plain.out("dy"));
+    if (k % 7 == 3) continue;
+    skipping.eval_at_tick(k * step, tb);
+    CHECK(std::abs(skipping.out("y") - static_cast<double>(exact_sine(
+                                           w, phase, k * step, tb.ticks_per_second()))) < 3e-14);
+  }
 }

@@ -32,7 +32,7 @@ class HitRecorder : public Block {
     seen.clear();
     count_ = 0;
   }
-  void output(const Context&) override {
+  void output(const Context&) const override {
     out(0)[0] = inputs().empty() ? static_cast<double>(count_) : in(0)[0];
   }
   void update(const Context& ctx) override {

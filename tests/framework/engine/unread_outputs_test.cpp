@@ -30,7 +30,7 @@ class CallCounter : public Block {
     outputs_called = 0;
     updates = 0;
   }
-  void output(const Context&) override {
+  void output(const Context&) const override {
     ++outputs_called;
     if (!outputs().empty()) out(0)[0] = 1.0;
   }

@@ -35,7 +35,7 @@ class BouncingBall : public Block {
     x0[1] = 0.0;
     impacts.clear();
   }
-  void output(const Context& ctx) override { out(0)[0] = state(ctx)[0]; }
+  void output(const Context& ctx) const override { out(0)[0] = state(ctx)[0]; }
   void derivatives(const Context& ctx, double* dx) const override {
     dx[0] = state(ctx)[1];
     dx[1] = -g_;

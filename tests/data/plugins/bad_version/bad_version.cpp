@@ -10,6 +10,6 @@ class OtherVersionBlock : public piezosim::Block {
         .output("y", 1, "-", "zero");
   }
   explicit OtherVersionBlock(const piezosim::BlockArgs& a) : Block(a) {}
-  void output(const piezosim::Context&) override { out(0)[0] = 0.0; }
+  void output(const piezosim::Context&) const override { out(0)[0] = 0.0; }
 };
 PZ_REGISTER_BLOCK(OtherVersionBlock);
