@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "framework/registry.hpp"
-#include "framework/scenario.hpp"
 
 namespace piezosim {
 

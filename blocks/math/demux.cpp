@@ -1,13 +1,22 @@
-#include "blocks/math/demux.hpp"
-
+// math.demux: splits u into y1, y2, … of the given widths.
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// `widths = [2, 1]` declares y1 (width 2) and y2 (width 1); u must have width 3.
+class Demux final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Demux(const BlockArgs& args);
+
+  void output(const Context& ctx) const override;
+};
 
 namespace {
 const NumbersParam kWidths =

@@ -1,13 +1,25 @@
-#include "blocks/math/mux.hpp"
-
+// math.mux: concatenates u1, u2, … into one vector y.
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// `widths = [2, 1]` declares u1 (width 2) and u2 (width 1); without `widths`, `inputs`
+/// declares that many inputs of inferred width. y has the sum of the input widths.
+class Mux final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Mux(const BlockArgs& args);
+
+  void finalize_widths() override;
+  void output(const Context& ctx) const override;
+};
 
 namespace {
 const IntegerParam kInputs = Param::integer("inputs", "1", "number of inputs, of inferred widths")

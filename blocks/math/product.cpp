@@ -1,11 +1,28 @@
-#include "blocks/math/product.hpp"
-
+// math.product: elementwise product and quotient, one input per character of `ops`.
 #include <string>
+#include <vector>
 
+#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// `ops = "**/"` declares inputs u1, u2, u3 and computes y = 1·u1·u2/u3 elementwise (each
+/// character multiplies or divides the running product, which starts at 1, so "/" alone is
+/// 1/u1). Input widths are inferred and must agree. A division by zero gives ±inf or NaN,
+/// which the engine reports as a non-finite output.
+class Product final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Product(const BlockArgs& args);
+
+  void finalize_widths() override;
+  void output(const Context& ctx) const override;
+
+ private:
+  std::vector<bool> divide_;  // per input: true = divide, false = multiply
+};
 
 namespace {
 const StringParam kOps = Param::string("ops", "one '*' or '/' per input, e.g. \"*/\" for u1/u2")

@@ -1,11 +1,23 @@
-#include "blocks/math/saturation.hpp"
-
+// math.saturation: y = min(max(u, lower), upper), elementwise.
 #include <limits>
 
+#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+class Saturation final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Saturation(const BlockArgs& args);
+
+  void output(const Context& ctx) const override;
+
+ private:
+  double lower_;
+  double upper_;
+};
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();

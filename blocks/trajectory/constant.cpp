@@ -1,12 +1,25 @@
-#include "blocks/trajectory/constant.hpp"
-
+// trajectory.constant: a constant value, a number or a vector.
 #include <algorithm>
 #include <string>
+#include <vector>
 
+#include "blocks/trajectory/trajectory_source.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// y = value, dy = ddy = 0. Its sample time is constant: the engine may evaluate it once.
+class ConstantTrajectory final : public TrajectorySource {
+ public:
+  static BlockDescription description();
+  explicit ConstantTrajectory(const BlockArgs& args);
+
+  void output(const Context& ctx) const override;
+
+ private:
+  std::vector<double> value_;
+};
 
 namespace {
 constexpr int kY = 0;

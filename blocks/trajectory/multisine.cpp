@@ -1,13 +1,28 @@
-#include "blocks/trajectory/multisine.hpp"
-
+// trajectory.multisine: y = offset + Σ_i amplitudes[i]·sin(2π·frequencies[i]·t + phases[i]).
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
+#include "blocks/trajectory/trajectory_source.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+class MultisineTrajectory final : public TrajectorySource {
+ public:
+  static BlockDescription description();
+  explicit MultisineTrajectory(const BlockArgs& args);
+
+  void output(const Context& ctx) const override;
+
+ private:
+  std::vector<double> amplitudes_;
+  std::vector<double> omegas_;  // rad/s
+  std::vector<double> phases_;
+  double offset_;
+};
 
 namespace {
 const NumbersParam kAmplitudes =

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/parameter_handle.hpp"
 
 namespace piezosim::blocks {
 
@@ -31,17 +32,23 @@ class TrajectorySource : public Block {
         .output("dy", outputs.width, "/s", std::move(outputs.dy))
         .output("ddy", outputs.width, "/s^2", std::move(outputs.ddy));
     for (auto& p : params) d.param(std::move(p));
-    return d.param(
-        Param::string("unit", "SI unit of y (e.g. \"m\", \"V\"); dy and ddy are per s, per s^2")
-            .defaults_to(std::string()));
+    return d.param(unit_param());
   }
 
  protected:
   explicit TrajectorySource(const BlockArgs& args) : Block(args) {
-    const std::string unit = args.params->string("unit");
+    const std::string& unit = unit_param().read(args);
     set_output_unit(0, unit);
     set_output_unit(1, unit + "/s");
     set_output_unit(2, unit + "/s^2");
+  }
+
+ private:
+  static const StringParam& unit_param() {
+    static const StringParam kUnit =
+        Param::string("unit", "SI unit of y (e.g. \"m\", \"V\"); dy and ddy are per s, per s^2")
+            .defaults_to(std::string());
+    return kUnit;
   }
 };
 

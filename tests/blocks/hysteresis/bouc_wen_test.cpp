@@ -3,7 +3,6 @@
 
 #include <numbers>
 
-#include "blocks/hysteresis/bouc_wen.hpp"
 #include "support/hysteresis_support.hpp"
 
 using piezosim::testing::BlockHarness;

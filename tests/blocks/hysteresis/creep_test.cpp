@@ -1,7 +1,6 @@
 // hysteresis.creep: the multi-time-constant creep operator.
 #include <doctest/doctest.h>
 
-#include "blocks/hysteresis/creep.hpp"
 #include "framework/error.hpp"
 #include "support/hysteresis_support.hpp"
 

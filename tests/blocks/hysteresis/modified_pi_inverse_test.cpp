@@ -4,7 +4,6 @@
 
 #include <random>
 
-#include "blocks/hysteresis/modified_pi_inverse.hpp"
 #include "blocks/hysteresis/play_operator.hpp"
 #include "framework/error.hpp"
 #include "support/hysteresis_support.hpp"

@@ -3,7 +3,6 @@
 
 #include <random>
 
-#include "blocks/hysteresis/modified_pi.hpp"
 #include "framework/error.hpp"
 #include "support/hysteresis_support.hpp"
 

@@ -3,7 +3,6 @@
 
 #include <random>
 
-#include "blocks/hysteresis/preisach.hpp"
 #include "framework/error.hpp"
 #include "support/hysteresis_support.hpp"
 
