@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "framework/registry.hpp"
+#include "framework/scenario.hpp"
 
 namespace piezosim {
 

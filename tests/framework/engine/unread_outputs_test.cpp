@@ -35,7 +35,7 @@ class CallCounter : public Block {
     if (!outputs().empty()) out(0)[0] = 1.0;
   }
   void update(const Context&) override { ++updates; }
-  long outputs_called = 0;
+  mutable long outputs_called = 0;  // instrumentation, not state: output() stays pure
   long updates = 0;
 };
 PZ_REGISTER_BLOCK(CallCounter);
