@@ -13,14 +13,17 @@
 // state is a slice of the solver's state vector (passed in through the Context, because the
 // solver evaluates trial states). Discrete state may live in members; `initialize()` resets it.
 //
-// The calls the engine makes (their order, at an instant and between instants, is stated once,
-// in framework/engine.hpp's pseudocode):
+// The calls a block may implement (the order in which the engine makes them at one instant,
+// and how it advances between instants, is stated once, in framework/engine.hpp):
 //   on_time_event()  — a scheduled event of this block is due (mode switch of a source)
-//   output()         — outputs from t, state and inputs (pure: may be called in trial stages
-//                      with ctx.major == false; must not change the block's memory)
-//   update()         — discrete blocks at their sample hits; commit() — blocks with memory but
-//                      no rate of their own accept the present input
-//   derivatives(), zero_crossings() / on_zero_crossing() — solver stages, located state events
+//   output()         — const: compute outputs from t, state and inputs. Pure: it may be called
+//                      at trial stages (ctx.major == false), twice at one instant, or not at
+//                      all; a block that caches across calls declares the cache `mutable` and
+//                      keeps it correct in all three cases (trajectory.sine, control.pid)
+//   update()         — discrete blocks at their sample hits: advance discrete state
+//   commit()         — blocks with memory but no rate of their own: accept the present input
+//   derivatives()    — continuous blocks, at every solver stage
+//   zero_crossings() / on_zero_crossing() — state events located by the solver's root finding
 #pragma once
 
 #include <cstdint>
@@ -147,8 +150,8 @@ class Block {
   /// Resets discrete memory and writes the initial continuous state (x0 has
   /// continuous_state_size() entries). Called before every run.
   virtual void initialize(double* x0) { (void)x0; }
-  /// Computes every output from ctx.t, the state and the inputs.
-  virtual void output(const Context& ctx) = 0;
+  /// Computes every output from ctx.t, the state and the inputs; changes no state.
+  virtual void output(const Context& ctx) const = 0;
   /// Continuous blocks: writes dx/dt (continuous_state_size() entries).
   virtual void derivatives(const Context& ctx, double* dxdt) const {
     (void)ctx;
@@ -233,7 +236,6 @@ class Block {
   int zero_crossing_count() const { return zero_crossing_count_; }
   const std::vector<int>& zero_crossing_directions() const { return zero_crossing_directions_; }
   bool needs_commit() const { return needs_commit_; }
-  bool has_feedthrough() const;
   const std::vector<TimeEventSpec>& time_events() const { return time_events_; }
 
   /// Set by the engine: offset of this block's slice in the continuous state vector.

@@ -1,60 +1,132 @@
-#include "blocks/control/pid.hpp"
-
+// control.pid: a discrete PID controller with output limits and anti-windup.
 #include <limits>
 
+#include "framework/block.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// At each hit k, with T the period and e_{−1} = 0, I_{−1} = 0, D_{−1} = 0:
+///   e_k = r_k − y_k
+///   I_k = I_{k−1} + T·e_k                         (discretisation = "backward_euler")
+///   I_k = I_{k−1} + T·(e_k + e_{k−1})/2           (discretisation = "trapezoidal")
+///   D_k = (e_k − e_{k−1})/T                       (derivative_filter τ = 0)
+///   D_k = (τ·D_{k−1} + e_k − e_{k−1})/(τ + T)     (τ > 0: D(s) = s/(τs + 1)·E(s) with
+///                                                  s ≈ (1 − z⁻¹)/T, backward Euler)
+///   u_k = clamp(kp·e_k + ki·I_k + kd·D_k, u_min, u_max)
+/// Anti-windup by conditional integration (clamping): when the unclamped u_k lies above u_max
+/// and the integral's increment raised ki·I (or below u_min and lowered it), the output is the
+/// limit as above but the integral is not advanced: the stored I_k is I_{k−1}. With the
+/// defaults (no limits, no filter, backward Euler) this is exactly
+///   u_k = kp·e_k + ki·I_k + kd·(e_k − e_{k−1})/T.
+/// output() computes u_k from the inputs and the stored (I, e, D) of hit k − 1; update()
+/// stores those of hit k. Before the first hit u is 0.
+class Pid final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Pid(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void update(const Context& ctx) override;
+
+ private:
+  struct Step {
+    double error;
+    double integral;
+    double derivative;
+    double u;
+  };
+  Step compute() const;
+
+  double period_;  // T, s
+  double kp_;
+  double ki_;
+  double kd_;
+  double tau_;                       // derivative filter time constant, s
+  double inverse_period_ = 0.0;      // 1/T, 1/s
+  double inverse_tau_period_ = 0.0;  // 1/(τ + T), 1/s
+  double u_min_;
+  double u_max_;
+  bool trapezoidal_ = false;
+  double integral_ = 0.0;    // I_{k−1}
+  double error_ = 0.0;       // e_{k−1}
+  double derivative_ = 0.0;  // D_{k−1}
+  // A cache, not state: the step output() computed, with the inputs it saw, so that update()
+  // at the same hit need not compute it again. update() uses it only when the inputs are still
+  // those (a trial-stage or repeated output() in between cannot leave a stale step behind).
+  mutable Step pending_{};
+  mutable double pending_r_ = 0.0;
+  mutable double pending_y_ = 0.0;
+  mutable bool has_pending_ = false;
+};
 
 namespace {
 constexpr int kR = 0;
 constexpr int kY = 1;
 }  // namespace
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
+const PeriodParam kOffset =
+    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const NumberParam kKp =
+    Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0);
+const NumberParam kKi =
+    Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0);
+const NumberParam kKd =
+    Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0);
+const NumberParam kDerivativeFilter =
+    Param::number("derivative_filter", "s",
+                  "time constant τ of the derivative's low-pass filter; 0 = none")
+        .non_negative()
+        .defaults_to(0.0);
+const NumberParam kUMin =
+    Param::number("u_min", "", "lower output limit (default: none)").defaults_to(-kInf);
+const NumberParam kUMax =
+    Param::number("u_max", "", "upper output limit (default: none)").defaults_to(kInf);
+const StringParam kDiscretisation =
+    Param::string("discretisation", "integral rule: backward_euler or trapezoidal")
+        .one_of({"backward_euler", "trapezoidal"})
+        .defaults_to(std::string("backward_euler"));
+}  // namespace
+
 BlockDescription Pid::description() {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  BlockDescription d;
-  d.type = "control.pid";
-  d.doc = "Discrete PID: u = kp·e + ki·I + kd·D with e = r − y, output limits and anti-windup.";
-  d.input("r", 1, "", "reference")
+  return BlockDescription{
+      "control.pid",
+      "Discrete PID: u = kp·e + ki·I + kd·D with e = r − y, output limits and anti-windup."}
+      .input("r", 1, "", "reference")
       .input("y", 1, "", "measurement")
       .output("u", 1, "", "control, held between hits")
-      .param(Param::period("period", "sample period T").positive().required())
-      .param(Param::period("offset", "time of the first hit")
-                 .non_negative()
-                 .defaults_to(Rational{0, 1}))
-      .param(Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0))
-      .param(Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0))
-      .param(Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0))
-      .param(Param::number("derivative_filter", "s",
-                           "time constant τ of the derivative's low-pass filter; 0 = none")
-                 .non_negative()
-                 .defaults_to(0.0))
-      .param(Param::number("u_min", "", "lower output limit (default: none)").defaults_to(-kInf))
-      .param(Param::number("u_max", "", "upper output limit (default: none)").defaults_to(kInf))
-      .param(Param::string("discretisation", "integral rule: backward_euler or trapezoidal")
-                 .one_of({"backward_euler", "trapezoidal"})
-                 .defaults_to(std::string("backward_euler")));
-  return d;
+      .param(kPeriod)
+      .param(kOffset)
+      .param(kKp)
+      .param(kKi)
+      .param(kKd)
+      .param(kDerivativeFilter)
+      .param(kUMin)
+      .param(kUMax)
+      .param(kDiscretisation);
 }
 
 Pid::Pid(const BlockArgs& args)
     : Block(args),
-      period_(args.params->period("period").to_double()),
-      kp_(args.params->number("kp")),
-      ki_(args.params->number("ki")),
-      kd_(args.params->number("kd")),
-      tau_(args.params->number("derivative_filter")),
-      u_min_(args.params->number("u_min")),
-      u_max_(args.params->number("u_max")),
-      trapezoidal_(args.params->string("discretisation") == "trapezoidal") {
+      period_(kPeriod.read(args).to_double()),
+      kp_(kKp.read(args)),
+      ki_(kKi.read(args)),
+      kd_(kKd.read(args)),
+      tau_(kDerivativeFilter.read(args)),
+      u_min_(kUMin.read(args)),
+      u_max_(kUMax.read(args)),
+      trapezoidal_(kDiscretisation.read(args) == "trapezoidal") {
   inverse_period_ = 1.0 / period_;
   inverse_tau_period_ = 1.0 / (tau_ + period_);
   if (!(u_min_ <= u_max_)) {
     throw ParameterError("u_min", "must be <= `u_max`", "swap `u_min` and `u_max`");
   }
-  set_sample_time(
-      SampleTime::discrete(args.params->period("period"), args.params->period("offset")));
+  set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
 }
 
 void Pid::initialize(double* x0) {
@@ -83,9 +155,11 @@ Pid::Step Pid::compute() const {
   return s;
 }
 
-void Pid::output(const Context& ctx) {
+void Pid::output(const Context& ctx) const {
   (void)ctx;
   pending_ = compute();
+  pending_r_ = in(kR)[0];
+  pending_y_ = in(kY)[0];
   has_pending_ = true;
   out(0)[0] = pending_.u;
 }
@@ -93,8 +167,11 @@ void Pid::output(const Context& ctx) {
 void Pid::update(const Context& ctx) {
   (void)ctx;
   // The engine updates after all outputs of the hit, with the inputs output() saw, so its step
-  // is the one to store; computed afresh only when update() comes without an output().
-  const Step s = has_pending_ ? pending_ : compute();
+  // is the one to store; computed afresh when update() comes without an output() or with other
+  // inputs than the last output() saw. compute() depends only on the inputs and (I, e, D),
+  // which change only here: equal inputs give the same step.
+  const bool cached = has_pending_ && pending_r_ == in(kR)[0] && pending_y_ == in(kY)[0];
+  const Step s = cached ? pending_ : compute();
   has_pending_ = false;
   integral_ = s.integral;
   error_ = s.error;

@@ -1,21 +1,40 @@
-#include "blocks/hysteresis/prandtl_ishlinskii.hpp"
-
+// hysteresis.prandtl_ishlinskii: the classical Prandtl–Ishlinskii operator, Eq. (2.1)–(2.2).
+#include "blocks/hysteresis/play_operator.hpp"
+#include "framework/block.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+/// y = Σ_i w_i z_i with the classical plays z_i(k) = max{u − r_i, min{u + r_i, z_i(k−1)}}
+/// (Eq. (2.1)–(2.2) with ERRATA 1: each weight multiplies its operator's own state; the fed-back
+/// value is z_i, not the weighted output). Static and rate independent: direct feedthrough,
+/// inherited sample time; output() reads the committed states, commit() accepts the input.
+class PrandtlIshlinskii final : public Block {
+ public:
+  static BlockDescription description();
+  explicit PrandtlIshlinskii(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void commit(const Context& ctx) override;
+
+  const hysteresis::PlayBank& bank() const { return bank_; }
+
+ private:
+  hysteresis::PlayBank bank_;
+};
+
 BlockDescription PrandtlIshlinskii::description() {
-  BlockDescription d;
-  d.type = "hysteresis.prandtl_ishlinskii";
-  d.doc =
+  return BlockDescription{
+      "hysteresis.prandtl_ishlinskii",
       "Classical Prandtl–Ishlinskii operator: weighted sum of play (backlash) operators, "
-      "Eq. (2.1)–(2.2).";
-  d.input("u", 1, "V", "operator input (voltage)")
+      "Eq. (2.1)–(2.2)."}
+      .input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
       .param(hysteresis::thresholds_param_spec())
       .param(hysteresis::weights_param_spec())
-      .param(hysteresis::initial_states_param_spec());
-  return d;
+      .param(hysteresis::initial_states_param_spec())
+      .plot_as("hysteresis");
 }
 
 PrandtlIshlinskii::PrandtlIshlinskii(const BlockArgs& args) : Block(args) {
@@ -30,7 +49,7 @@ void PrandtlIshlinskii::initialize(double* x0) {
   bank_.reset();
 }
 
-void PrandtlIshlinskii::output(const Context& ctx) {
+void PrandtlIshlinskii::output(const Context& ctx) const {
   (void)ctx;
   // Eq. (2.2) with ERRATA 1, evaluated against the committed states only.
   out(0)[0] = bank_.output(in(0)[0]);

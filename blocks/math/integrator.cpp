@@ -1,27 +1,50 @@
-#include "blocks/math/integrator.hpp"
-
+// math.integrator: y = x, dx/dt = u.
 #include <algorithm>
 #include <string>
+#include <vector>
 
+#include "framework/block.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+/// A continuous integrator, one state per input entry. A scalar `initial` leaves the width
+/// inferred (the state size is then declared in finalize_widths()); a list fixes the width.
+/// The output is the state: no feedthrough from u.
+class Integrator final : public Block {
+ public:
+  static BlockDescription description();
+  explicit Integrator(const BlockArgs& args);
+
+  void finalize_widths() override;
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void derivatives(const Context& ctx, double* dxdt) const override;
+
+ private:
+  std::vector<double> initial_;
+  bool broadcast_ = false;  // scalar initial, width inferred
+};
+
+namespace {
+const MatrixParam kInitial =
+    Param::matrix("initial", "", "initial value: a number (every entry) or a list")
+        .defaults_to(0.0)
+        .non_empty();
+}  // namespace
+
 BlockDescription Integrator::description() {
-  BlockDescription d;
-  d.type = "math.integrator";
-  d.doc = "y(t) = initial + ∫ u dt (continuous state; no feedthrough).";
-  d.input("u", kInferredWidth, "", "the rate (width inferred, or that of `initial`)",
-          /*feedthrough=*/false)
+  return BlockDescription{"math.integrator",
+                          "y(t) = initial + ∫ u dt (continuous state; no feedthrough)."}
+      .input("u", kInferredWidth, "", "the rate (width inferred, or that of `initial`)",
+             /*feedthrough=*/false)
       .output("y", kInferredWidth, "", "the integral")
-      .param(Param::matrix("initial", "", "initial value: a number (every entry) or a list")
-                 .defaults_to(0.0)
-                 .non_empty());
-  return d;
+      .param(kInitial);
 }
 
 Integrator::Integrator(const BlockArgs& args) : Block(args) {
-  const Eigen::MatrixXd& init = args.params->matrix("initial");
+  const Eigen::MatrixXd& init = kInitial.read(args);
   if (init.rows() != 1 && init.cols() != 1) {
     throw ParameterError("initial", "must be a number or a list, got a " +
                                         std::to_string(init.rows()) + "×" +
@@ -49,7 +72,7 @@ void Integrator::finalize_widths() {
 
 void Integrator::initialize(double* x0) { std::copy(initial_.begin(), initial_.end(), x0); }
 
-void Integrator::output(const Context& ctx) { std::copy_n(state(ctx), out_width(0), out(0)); }
+void Integrator::output(const Context& ctx) const { std::copy_n(state(ctx), out_width(0), out(0)); }
 
 void Integrator::derivatives(const Context& ctx, double* dxdt) const {
   (void)ctx;

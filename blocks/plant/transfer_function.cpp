@@ -1,32 +1,61 @@
-#include "blocks/plant/transfer_function.hpp"
-
+// plant.transfer_function: H(s) = num(s)/den(s), realised in controllable canonical form.
 #include <algorithm>
 #include <string>
+#include <vector>
 
+#include "framework/block.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+/// num and den list coefficients in descending powers of s. After dividing by den[0]:
+///   H(s) = (b0 sⁿ + b1 sⁿ⁻¹ + … + bn) / (sⁿ + a1 sⁿ⁻¹ + … + an),
+/// with num padded on the left to n + 1 coefficients. The controllable canonical form is
+///   x1' = x2, …, x(n−1)' = xn,   xn' = u − (an x1 + a(n−1) x2 + … + a1 xn),
+///   y = Σ_i (b(n+1−i) − b0·a(n+1−i))·x_i + b0·u,
+/// since (sI − A)⁻¹B = [1, s, …, sⁿ⁻¹]ᵀ/den(s) and num(s) − b0·den(s) is the strictly proper
+/// remainder. u feeds y through only when deg num = deg den (b0 ≠ 0). The state starts at 0.
+class TransferFunctionPlant final : public Block {
+ public:
+  static BlockDescription description();
+  explicit TransferFunctionPlant(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void derivatives(const Context& ctx, double* dxdt) const override;
+  bool linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const override;
+
+ private:
+  std::vector<double> a_;  // a_[i] multiplies x_{i+1} in xn': a(n−i)
+  std::vector<double> c_;  // c_[i] multiplies x_{i+1} in y
+  double d_ = 0.0;         // b0
+};
+
+namespace {
+const NumbersParam kNum =
+    Param::numbers("num", "", "numerator coefficients, highest power of s first")
+        .required()
+        .non_empty();
+const NumbersParam kDen = Param::numbers("den", "",
+                                         "denominator coefficients, highest power of s first "
+                                         "(den[0] ≠ 0)")
+                              .required()
+                              .non_empty();
+}  // namespace
+
 BlockDescription TransferFunctionPlant::description() {
-  BlockDescription d;
-  d.type = "plant.transfer_function";
-  d.doc = "Linear plant H(s) = num(s)/den(s) (descending powers of s), proper.";
-  d.input("u", 1, "", "input; feeds y only when deg num = deg den")
+  return BlockDescription{"plant.transfer_function",
+                          "Linear plant H(s) = num(s)/den(s) (descending powers of s), proper."}
+      .input("u", 1, "", "input; feeds y only when deg num = deg den")
       .output("y", 1, "", "output")
-      .param(Param::numbers("num", "", "numerator coefficients, highest power of s first")
-                 .required()
-                 .non_empty())
-      .param(Param::numbers("den", "",
-                            "denominator coefficients, highest power of s first "
-                            "(den[0] ≠ 0)")
-                 .required()
-                 .non_empty());
-  return d;
+      .param(kNum)
+      .param(kDen);
 }
 
 TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args) {
-  std::vector<double> num = args.params->numbers("num");
-  const std::vector<double>& den = args.params->numbers("den");
+  std::vector<double> num = kNum.read(args);
+  const std::vector<double>& den = kDen.read(args);
   if (den.front() == 0.0) {
     throw ParameterError("den", "the leading coefficient den[0] must be nonzero",
                          "drop leading zeros: den lists the highest power of s first");
@@ -64,7 +93,7 @@ TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args
 
 void TransferFunctionPlant::initialize(double* x0) { std::fill_n(x0, a_.size(), 0.0); }
 
-void TransferFunctionPlant::output(const Context& ctx) {
+void TransferFunctionPlant::output(const Context& ctx) const {
   const double* x = state(ctx);
   double y = 0.0;
   for (std::size_t i = 0; i < c_.size(); ++i) y += c_[i] * x[i];

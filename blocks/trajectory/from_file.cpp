@@ -1,16 +1,55 @@
-#include "blocks/trajectory/from_file.hpp"
-
+// trajectory.from_file: a table of samples read from a CSV file, interpolated in time.
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "blocks/trajectory/event_time.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
+
+/// The CSV has a header row, then one row per sample: time in the first column (s, strictly
+/// increasing), one value column per output entry. Blank lines and lines starting with `#`
+/// are skipped; fields are separated by commas and may be padded with spaces.
+///
+/// Every sample time t_i ≥ 0 is a scheduled event (with "hold" the value jumps there, with
+/// "linear" the slope dy does); a uniformly spaced table declares one periodic event. The
+/// stored segment index s (t_s ≤ t < t_{s+1}) is set by the events, so output() never
+/// compares t with the table. Before t_0 and after the last sample the end values are held
+/// (dy = 0).
+///
+/// HDF5 input ("file.h5:/path/to/dataset") is not supported yet: it is a ParameterError.
+class FromFileTrajectory final : public TrajectorySource {
+ public:
+  static BlockDescription description();
+  explicit FromFileTrajectory(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void on_time_event(const Context& ctx) override;
+
+  /// The table as read (for tests and diagnostics).
+  const std::vector<double>& times() const { return times_; }
+
+ private:
+  /// s such that t_s ≤ t < t_{s+1} (−1 before t_0), snapping t onto a sample time within
+  /// rounding so that an event at t_i always selects segment i.
+  std::int64_t segment_at(double t) const;
+
+  std::vector<double> times_;   // n sample times, s
+  std::vector<double> values_;  // n × width, row-major
+  int width_ = 1;
+  bool linear_ = true;
+  std::int64_t segment_ = -1;
+};
 
 namespace {
 
@@ -60,28 +99,30 @@ bool is_hdf5_path(const std::string& path) {
 
 }  // namespace
 
+namespace {
+const StringParam kFile = Param::string("file",
+                                        "path of the CSV file (time column first, then values); "
+                                        "relative to the scenario's folder")
+                              .file_path()
+                              .required();
+const StringParam kInterpolation =
+    Param::string("interpolation", "between samples: linear, or hold (zero order)")
+        .one_of({"linear", "hold"})
+        .defaults_to(std::string("linear"));
+}  // namespace
+
 BlockDescription FromFileTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.from_file";
-  d.doc = "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.";
-  d.output("y", kInferredWidth, "", "the value (width = number of value columns)")
-      .output("dy", kInferredWidth, "/s", "slope of the current linear segment (0 with hold)")
-      .output("ddy", kInferredWidth, "/s^2", "second time derivative: zero")
-      .param(Param::string("file",
-                           "path of the CSV file (time column first, then values); "
-                           "relative to the scenario's folder")
-                 .file_path()
-                 .required())
-      .param(Param::string("interpolation", "between samples: linear, or hold (zero order)")
-                 .one_of({"linear", "hold"})
-                 .defaults_to(std::string("linear")));
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.from_file",
+      "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.",
+      {kInferredWidth, "the value (width = number of value columns)",
+       "slope of the current linear segment (0 with hold)", "second time derivative: zero"},
+      {kFile, kInterpolation});
 }
 
 FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource(args) {
-  const std::string& path = args.params->string("file");
-  linear_ = args.params->string("interpolation") == "linear";
+  const std::string& path = kFile.read(args);
+  linear_ = kInterpolation.read(args) == "linear";
   if (is_hdf5_path(path)) {
     throw ParameterError("file", "'" + path + "': reading HDF5 datasets is not yet supported",
                          "export the table to CSV (header row, time in the first column)");
@@ -184,7 +225,7 @@ void FromFileTrajectory::initialize(double* x0) {
   segment_ = segment_at(0.0);
 }
 
-void FromFileTrajectory::output(const Context& ctx) {
+void FromFileTrajectory::output(const Context& ctx) const {
   const auto n = static_cast<std::int64_t>(times_.size());
   const auto w = static_cast<std::size_t>(width_);
   double* y = out(kY);

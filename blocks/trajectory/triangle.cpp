@@ -1,33 +1,59 @@
-#include "blocks/trajectory/triangle.hpp"
-
+// trajectory.triangle: starts at `low`, rises at `rate` to `high`, falls back at `rate`, …
 #include <cmath>
+#include <cstdint>
 
 #include "blocks/trajectory/event_time.hpp"
+#include "blocks/trajectory/trajectory_source.hpp"
+#include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
 
+/// Corners at t_k = k·(high − low)/rate (k = 1, 2, …) are scheduled events. Between corners
+/// k and k+1 the output is the ramp of segment k, taken from the stored segment index, so the
+/// solver stage at exactly t_{k+1} still sees segment k (it reaches the corner value) and the
+/// next output after the event starts the opposite ramp.
+class TriangleTrajectory final : public TrajectorySource {
+ public:
+  static BlockDescription description();
+  explicit TriangleTrajectory(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void on_time_event(const Context& ctx) override;
+
+ private:
+  double low_;
+  double high_;
+  double rate_;                 // units/s
+  Rational half_;               // (high − low)/rate exactly, s
+  double half_seconds_;         // half_ as a double
+  std::int64_t segment_ = 0;    // even: rising, odd: falling
+  double segment_start_ = 0.0;  // t_segment, s
+};
+
+namespace {
+const NumberParam kLow =
+    Param::number("low", "", "lower corner value (the value at t = 0)").defaults_to(0.0);
+const NumberParam kHigh = Param::number("high", "", "upper corner value (> low)").required();
+const NumberParam kRate =
+    Param::number("rate", "/s", "slope magnitude, units of y per second").positive().required();
+}  // namespace
+
 BlockDescription TriangleTrajectory::description() {
-  BlockDescription d;
-  d.type = "trajectory.triangle";
-  d.doc = "A triangle wave between `low` and `high` at slope ±`rate`; starts at `low`, rising.";
-  d.output("y", 1, "", "the value")
-      .output("dy", 1, "/s", "first time derivative: +rate rising, −rate falling")
-      .output("ddy", 1, "/s^2", "second time derivative: zero")
-      .param(Param::number("low", "", "lower corner value (the value at t = 0)").defaults_to(0.0))
-      .param(Param::number("high", "", "upper corner value (> low)").required())
-      .param(Param::number("rate", "/s", "slope magnitude, units of y per second")
-                 .positive()
-                 .required());
-  d.param(TrajectorySource::unit_param());
-  return d;
+  return describe(
+      "trajectory.triangle",
+      "A triangle wave between `low` and `high` at slope ±`rate`; starts at `low`, rising.",
+      {1, "the value", "first time derivative: +rate rising, −rate falling",
+       "second time derivative: zero"},
+      {kLow, kHigh, kRate});
 }
 
 TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
     : TrajectorySource(args),
-      low_(args.params->number("low")),
-      high_(args.params->number("high")),
-      rate_(args.params->number("rate")) {
+      low_(kLow.read(args)),
+      high_(kHigh.read(args)),
+      rate_(kRate.read(args)) {
   if (!(high_ > low_)) {
     throw ParameterError("high", "must be greater than `low`",
                          "the wave runs between low and high; swap them or widen the span");
@@ -65,7 +91,7 @@ void TriangleTrajectory::initialize(double* x0) {
   segment_start_ = 0.0;
 }
 
-void TriangleTrajectory::output(const Context& ctx) {
+void TriangleTrajectory::output(const Context& ctx) const {
   const double ramp = rate_ * (ctx.t - segment_start_);
   if (segment_ % 2 == 0) {
     out(0)[0] = low_ + ramp;
