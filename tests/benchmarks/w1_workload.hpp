@@ -12,6 +12,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "support/pid_loop_fixture.hpp"
+
 namespace piezosim::bench {
 
 constexpr double kWn = 2700, kZeta = 0.3, kA = 1e-6, kTs = 5e-5, kAr = 15e-6, kFr = 50;
@@ -27,48 +29,16 @@ inline double median(std::vector<double> v) {
 /// `connections` to [connections], `rest` after [log].
 inline std::string w1_scenario(const std::string& solver, const std::string& blocks = "",
                                const std::string& connections = "", const std::string& rest = "") {
-  return R"(
-[simulation]
-t_end = 1.0
-[solver]
-)" + solver +
-         R"(
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2e5
-ki = 5e8
-kd = 20.0
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-[[block]]
-name = "e"
-type = "math.sum"
-signs = "+-"
-)" + blocks +
-         R"(
-[connections]
-pid.r = "ref.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-e.u1 = "ref.y"
-e.u2 = "stage.y"
-)" + connections +
-         R"(
-[log]
-signals = ["stage.y", "pid.u", "e.y"]
-period = 50e-6
-)" + rest;
+  return testing::PidLoop{
+      .t_end = "1.0",
+      .solver = solver,
+      .reference = "amplitude = 15e-6\nfrequency = 50.0",
+      .gains = "kp = 2e5\nki = 5e8\nkd = 20.0",
+      .stage = "wn = 2700.0\nzeta = 0.3\ngain = 1e-6",
+      .blocks = testing::pid_loop_block("e", "math.sum", "signs = \"+-\"") + blocks,
+      .connections = "e.u1 = \"ref.y\"\ne.u2 = \"stage.y\"\n" + connections,
+      .log = "signals = [\"stage.y\", \"pid.u\", \"e.y\"]\nperiod = 50e-6\n" + rest}
+      .text();
 }
 
 /// The stage over one sample with the input held: x ← [a11 a12; a21 a22] x + [b1; b2] u.

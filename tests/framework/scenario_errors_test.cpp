@@ -4,46 +4,18 @@
 #include <string>
 
 #include "support/compare.hpp"
+#include "support/pid_loop_fixture.hpp"
 #include "support/run_scenario.hpp"
 
 namespace {
 
 using namespace piezosim;
+using piezosim::testing::PidLoop;
 using piezosim::testing::replace;
 
 // A valid scenario; each test breaks one thing in it.
-const std::string kValid = R"([simulation]
-t_end = 0.01
-
-[solver]
-method = "erk"
-
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 1e-6
-frequency = 50.0
-
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 1.0
-
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-
-[connections]
-pid.r = "ref.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-
-[log]
-signals = ["stage.y"]
-)";
+const std::string kValid =
+    PidLoop{.solver = "method = \"erk\"", .log = "signals = [\"stage.y\"]"}.text();
 
 /// Builds `text` (parse + diagram + simulator) and checks it fails with `message` at `line`.
 void scenario_should_fail(const std::string& text, const std::string& message, int line) {

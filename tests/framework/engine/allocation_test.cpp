@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "support/allocation_counter.hpp"
+#include "support/pid_loop_fixture.hpp"
 #include "support/run_scenario.hpp"
 
 using namespace piezosim;
@@ -23,56 +24,20 @@ std::int64_t run_allocations(const std::string& text, const std::string& t_end) 
   return count;
 }
 
-const char* const kLoop = R"(
-[simulation]
-t_end = 0.01
-[solver]
-%SOLVER%
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-[[block]]
-name = "slow"
-type = "trajectory.step"
-time = 2e-3
-final = 1e-6
-[[block]]
-name = "r"
-type = "math.sum"
-signs = "++"
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2e5
-ki = 5e8
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-[[block]]
-name = "err"
-type = "metrics.tracking_error"
-[connections]
-r.u1 = "ref.y"
-r.u2 = "slow.y"
-pid.r = "r.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-err.r = "r.y"
-err.y = "stage.y"
-[log]
-period = 1e-5
-)";
-
 std::string loop(const std::string& solver) {
-  std::string text = kLoop;
-  text.replace(text.find("%SOLVER%"), 8, solver);
-  return text;
+  using testing::pid_loop_block;
+  return testing::PidLoop{
+      .solver = solver,
+      .reference = "amplitude = 15e-6\nfrequency = 50.0",
+      .gains = "kp = 2e5\nki = 5e8",
+      .stage = "wn = 2700.0\nzeta = 0.3\ngain = 1e-6",
+      .blocks = pid_loop_block("slow", "trajectory.step", "time = 2e-3\nfinal = 1e-6") +
+                pid_loop_block("r", "math.sum", "signs = \"++\"") +
+                pid_loop_block("err", "metrics.tracking_error"),
+      .setpoint = "r.y",
+      .connections = "r.u1 = \"ref.y\"\nr.u2 = \"slow.y\"\nerr.r = \"r.y\"\nerr.y = \"stage.y\"",
+      .log = "period = 1e-5"}
+      .text();
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "framework/sweep.hpp"
+#include "support/pid_loop_fixture.hpp"
 #include "support/run_scenario.hpp"
 
 namespace {
@@ -18,32 +19,7 @@ namespace {
 using namespace piezosim;
 
 // A small valid loop; the tests append a [sweep] table to it.
-const std::string kBase = R"([simulation]
-t_end = 0.01
-
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 1e-6
-frequency = 50.0
-
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 1.0
-
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-
-[connections]
-pid.r = "ref.y"
-pid.y = "stage.y"
-stage.u = "pid.u"
-)";
+const std::string kBase = piezosim::testing::PidLoop{}.text();
 
 /// The line of "[sweep]" when it is appended to kBase.
 const int kSweepLine = [] {
