@@ -12,7 +12,10 @@ target_compile_definitions(piezosim_tests PRIVATE
 add_dependencies(piezosim_tests piezosim)
 
 include(doctest)
-doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A case whose tool is missing exits with 77, reported as Skipped, never as passed
+# (tests/support/skip.hpp).
+doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT PZ_SKIP_RETURN_CODE=77)
 
 # Benchmarks are programs, not tests.
 file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
@@ -36,4 +39,15 @@ foreach(py ${PZ_PY_TESTS})
   add_test(NAME python:${name} COMMAND /usr/bin/python3 ${py})
   set_tests_properties(python:${name} PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_SOURCE_DIR}/output/python;PIEZOSIM=$<TARGET_FILE:piezosim>;PZ_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  # unittest ends "OK (skipped=N)" when every test passed but some skipped (a missing module).
+  set_tests_properties(python:${name} PROPERTIES SKIP_REGULAR_EXPRESSION "OK \\(skipped=")
 endforeach()
+
+# Lint, inside the README's test command (so .ci/run checks it): formatting (.clang-format) and
+# clang-tidy (.clang-tidy, over compile_commands.json, 2 jobs) of the project's own sources.
+add_test(NAME lint:clang-format
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_format.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME lint:clang-tidy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_tidy.py ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR} 2)
+set_tests_properties(lint:clang-tidy PROPERTIES PROCESSORS 2)

@@ -22,6 +22,7 @@
 
 #include "framework/error.hpp"
 #include "output/hdf5_handle.hpp"
+#include "support/skip.hpp"
 
 namespace fs = std::filesystem;
 using piezosim::H5Id;
@@ -528,7 +529,7 @@ TEST_CASE("Hdf5Log: a process killed after flush() leaves exactly the flushed ro
     H5Id cleared = open_file(copy);
     check_signal_values(cleared.get(), "/signals/a/q", 1, 2, kFlushedRows);
   } else {
-    MESSAGE("h5clear not available: plain-open check skipped");
+    piezosim::testing::skip("h5clear not available: plain-open check not run");
   }
 }
 
@@ -673,7 +674,7 @@ TEST_CASE("Hdf5Log: h5py sees the time axis as dims[0][0] (skipped without h5py)
     }
   }
   if (python.empty()) {
-    MESSAGE("python3 with h5py not available: skipped");
+    piezosim::testing::skip("python3 with h5py not available");
     return;
   }
   TempDir dir;

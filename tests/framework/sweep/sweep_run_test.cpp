@@ -15,6 +15,7 @@
 #include "support/cli.hpp"
 #include "support/compare.hpp"
 #include "support/h5_read.hpp"
+#include "support/skip.hpp"
 
 namespace {
 
@@ -459,7 +460,7 @@ TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
   const auto which = run_shell("command -v mpirun");
   const auto help = run_cli("sweep --help");
   if (which.status != 0 || help.output.find("MPI: yes") == std::string::npos) {
-    MESSAGE("skipped: " << (which.status != 0 ? "no mpirun" : "piezosim built without MPI"));
+    testing::skip(which.status != 0 ? "no mpirun" : "piezosim built without MPI");
     return;
   }
   TempDir dir;
