@@ -21,13 +21,13 @@ inline Pair splat(double value) { return Pair{value, value}; }
 template <int P>
 void combine_pairs(int nvec, const sunrealtype* c, const double* const* x, double* z) {
   Pair sum[P];
-  for (int p = 0; p < P; ++p) sum[p] = splat(c[0]) * load(x[0] + 2 * p);
+  for (int p = 0; p < P; ++p) sum[p] = splat(c[0]) * load(x[0] + std::ptrdiff_t{2} * p);
   for (int i = 1; i < nvec; ++i) {
     const Pair ci = splat(c[i]);
     const double* xi = x[i];
-    for (int p = 0; p < P; ++p) sum[p] += ci * load(xi + 2 * p);
+    for (int p = 0; p < P; ++p) sum[p] += ci * load(xi + std::ptrdiff_t{2} * p);
   }
-  for (int p = 0; p < P; ++p) store(z + 2 * p, sum[p]);
+  for (int p = 0; p < P; ++p) store(z + std::ptrdiff_t{2} * p, sum[p]);
 }
 
 // Any length: entry pairs in the outer loop.

@@ -342,7 +342,7 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
 
   SUBCASE("boundedness by the reference curves (unlimited memory, and closed allocation)") {
     std::vector<std::optional<std::int64_t>> sizes = {std::nullopt};
-    for (std::int64_t n : m.closed_band_units) sizes.push_back(n);
+    for (std::int64_t n : m.closed_band_units) sizes.emplace_back(n);
     for (std::optional<std::int64_t> units : sizes) {
       for (unsigned seed : {1u, 2u, 3u, 4u}) {
         BlockHarness h = m.make(units, "closed");

@@ -107,7 +107,9 @@ TEST_CASE("memory_exponential: open allocation, one unit, extrapolates past its 
 }
 
 TEST_CASE("memory_exponential: parameter errors") {
-  const auto make = [](Values v) { return BlockHarness("hysteresis.memory_exponential", v); };
+  const auto make = [](const Values& v) {
+    return BlockHarness("hysteresis.memory_exponential", v);
+  };
   Values ok = exponential_model().params;
   CHECK_NOTHROW(make(ok));
   Values bad = ok;

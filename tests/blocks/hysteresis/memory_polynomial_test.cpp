@@ -116,7 +116,7 @@ TEST_CASE("memory_polynomial: closed allocation, one unit (traced by hand)") {
 }
 
 TEST_CASE("memory_polynomial: parameter errors") {
-  const auto make = [](Values v) { return BlockHarness("hysteresis.memory_polynomial", v); };
+  const auto make = [](const Values& v) { return BlockHarness("hysteresis.memory_polynomial", v); };
   Values ok = polynomial_model().params;
   CHECK_NOTHROW(make(ok));
   Values bad = ok;

@@ -69,7 +69,7 @@ TEST_CASE("modified_pi: Table 2.1 on the 0 -> 60 -> 0 V triangle (reference valu
   // Reference values (zero initial state), rising 10..60 V, then falling 50..0 V.
   const double rising[] = {1.1258, 2.4064, 3.7856, 5.3061, 6.8891, 8.5186};
   const double falling[] = {7.51377, 6.31824, 4.98400, 3.55141, 1.98647, 0.41007};
-  for (int k = 0; k < 6; ++k) {
+  for (std::size_t k = 0; k < 6; ++k) {
     CHECK(std::abs(y[10 * (k + 1)] - rising[k]) < 6e-5);        // printed to 4 decimals
     CHECK(std::abs(y[60 + 10 * (k + 1)] - falling[k]) < 6e-6);  // printed to 5 decimals
   }

@@ -54,6 +54,7 @@ TEST_CASE("preisach: a diagonal weight band equals the one-sided-play PI operato
 TEST_CASE("preisach: wiping-out, and output() is pure") {
   const int n = 30;
   std::vector<double> thresholds;
+  thresholds.reserve(n);
   for (int k = 0; k < n; ++k) thresholds.push_back(k * 2.0 + 1.0);
   Eigen::MatrixXd mu = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
