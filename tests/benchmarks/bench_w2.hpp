@@ -1,6 +1,6 @@
 // W2 of bench/peers (RESULTS.md): the W1 loop swept over kp = linspace(1e5, 3e5, 1000) through
-// the sweep machinery (framework/sweep/sweep.hpp), on 1 and 2 threads, next to a hand-written loop of
-// the same 1000 copies. Part of piezosim-bench.
+// the sweep machinery (framework/sweep/sweep.hpp), on 1 and 2 threads, next to a hand-written loop
+// of the same 1000 copies. Part of piezosim-bench.
 #pragma once
 
 #include "benchmarks/core_pinning.hpp"

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <map>
 
-#include "support/block_harness.hpp"
 #include "output/hdf5_log.hpp"
+#include "support/block_harness.hpp"
 #include "support/cli.hpp"
 #include "support/h5_read.hpp"
 #include "support/run_scenario.hpp"
