@@ -25,39 +25,24 @@ using internal::toml_type_name;
 // ---------------------------------------------------------------------------------------------
 // Locations and messages
 
-struct Reader {
-  std::string path;
+/// The scenario reader: a TomlReader whose nodes set by --set are located at the override.
+struct Reader : internal::TomlReader {
+  Reader(std::string p, std::map<const toml::node*, std::string> o)
+      : TomlReader{std::move(p), "docs/user-guide.md describes the scenario format"},
+        override_of(std::move(o)) {}
   /// Keys set by --set have no source in the file; messages name the override instead.
   std::map<const toml::node*, std::string> override_of;
 
+  using TomlReader::at;
   SourceLocation at(const toml::node& node) const {
     const auto it = override_of.find(&node);
     if (it != override_of.end()) return SourceLocation{"--set " + it->second, 0, 0};
-    const auto& src = node.source();
-    return SourceLocation{path, src.begin.line, src.begin.column};
-  }
-  SourceLocation at(const toml::key& key) const {
-    const auto& src = key.source();
-    return SourceLocation{path, src.begin.line, src.begin.column};
-  }
-  SourceLocation file_only() const { return SourceLocation{path, 0, 0}; }
-
-  [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
-                         const std::string& hint = {}) const {
-    throw ScenarioError(where, what,
-                        hint.empty() ? "docs/user-guide.md describes the scenario format" : hint);
+    return TomlReader::at(node);
   }
 };
 
 toml::table parse_root(const std::string& text, const std::string& path) {
-  try {
-    return toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& src = e.source();
-    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
-                        "TOML syntax: " + std::string(e.description()),
-                        "see https://toml.io for the syntax; strings need double quotes");
-  }
+  return internal::parse_toml(text, path);
 }
 
 std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {
@@ -546,13 +531,13 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
   const SourceLocation where{"--set " + text, 0, 0};
   const auto eq = text.find('=');
   const std::string path = eq == std::string::npos ? text : text.substr(0, eq);
-  const auto dot = path.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == path.size()) {
+  const auto target_name = split_target(path);
+  if (eq == std::string::npos || !target_name) {
     throw ScenarioError(where, "override '" + text + "' is not block.param=value",
                         "write e.g. --set pid.kp=3e5 or --set solver.rtol=1e-9");
   }
-  const std::string owner = path.substr(0, dot);
-  const std::string key = path.substr(dot + 1);
+  const std::string& owner = target_name->owner;
+  const std::string& key = target_name->key;
   toml::table parsed = parse_override_value(text.substr(eq + 1));
   toml::node& value = *parsed.get("v");
 
@@ -565,7 +550,7 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
       if (n != nullptr && n->get() == owner) target = t;
     }
   }
-  if (target == nullptr && (owner == "simulation" || owner == "solver" || owner == "log")) {
+  if (target == nullptr && is_section_name(owner)) {
     if (root.get(owner) == nullptr) root.insert(owner, toml::table{});
     target = root.get_as<toml::table>(owner);
   }
@@ -578,6 +563,16 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
 }
 
 }  // namespace
+
+std::optional<ParameterTarget> split_target(const std::string& path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == path.size()) return std::nullopt;
+  return ParameterTarget{path.substr(0, dot), path.substr(dot + 1)};
+}
+
+bool is_section_name(const std::string& owner) {
+  return owner == "simulation" || owner == "solver" || owner == "log";
+}
 
 const BlockEntry* Scenario::find_block(const std::string& name) const {
   for (const auto& b : blocks) {
@@ -649,7 +644,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   }
   if (const auto* t = root.get_as<toml::table>("connections")) read_connections(r, *t, sc);
   if (const auto* t = root.get_as<toml::table>("log")) read_log(r, *t, sc);
-  // [sweep] is read by framework/sweep.cpp; a single run ignores it.
+  // [sweep] is read by framework/sweep/spec_parsing.cpp; a single run ignores it.
   sc.has_sweep = root.get("sweep") != nullptr;
   for (const auto& f : sc.solver.fast_blocks) {
     if (sc.find_block(f.block) == nullptr) {
@@ -687,11 +682,9 @@ std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides)
 bool apply_parameter_override(BlockEntry& entry, const std::string& override_text) {
   const auto eq = override_text.find('=');
   const std::string path = override_text.substr(0, std::min(eq, override_text.size()));
-  const auto dot = path.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || path.substr(0, dot) != entry.name) {
-    return false;
-  }
-  const std::string key = path.substr(dot + 1);
+  const auto target = split_target(path);
+  if (eq == std::string::npos || !target || target->owner != entry.name) return false;
+  const std::string& key = target->key;
   if (key == "name" || key == "type") return false;
   const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
   const ParamSpec* spec = reg == nullptr ? nullptr : reg->description.find_param(key);
@@ -710,7 +703,7 @@ bool apply_parameter_override(BlockEntry& entry, const std::string& override_tex
   return true;
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_scenario_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ScenarioError(SourceLocation{path, 0, 0}, "cannot open the scenario file",
@@ -718,7 +711,21 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   }
   std::ostringstream os;
   os << in.rdbuf();
-  return parse_scenario(os.str(), path, overrides);
+  return os.str();
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scenario(read_scenario_file(path), path, overrides);
+}
+
+std::string default_output(const Scenario& sc) {
+  if (!sc.log.file.empty()) return sc.log.file;
+  std::string stem = sc.path;
+  const auto slash = stem.find_last_of('/');
+  if (slash != std::string::npos) stem = stem.substr(slash + 1);
+  const auto dot = stem.find_last_of('.');
+  if (dot != std::string::npos) stem = stem.substr(0, dot);
+  return stem + ".h5";
 }
 
 }  // namespace piezosim
