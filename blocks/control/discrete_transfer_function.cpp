@@ -1,0 +1,90 @@
+// control.discrete_transfer_function: y = H(z)·u with H given by its coefficients in z⁻¹.
+#include <string>
+#include <vector>
+
+#include "blocks/control/direct_form_filter.hpp"
+#include "framework/block.hpp"
+#include "framework/parameter_handle.hpp"
+#include "framework/registry.hpp"
+
+namespace piezosim::blocks {
+
+/// H(z) = (num_0 + num_1 z⁻¹ + …)/(den_0 + den_1 z⁻¹ + …), normalised by den_0 ≠ 0, realised
+/// in direct form II transposed (blocks/control/direct_form_filter.hpp) at the hits of
+/// `period`, held in between, at rest (zero state) at the start. E.g. num = [b], den = [1, −a]
+/// is y_k = a·y_{k−1} + b·u_k. With num_0 = 0 the output does not depend on the present input
+/// (no feedthrough), so such a block breaks an algebraic loop.
+class DiscreteTransferFunction final : public Block {
+ public:
+  static BlockDescription description();
+  explicit DiscreteTransferFunction(const BlockArgs& args);
+
+  void initialize(double* x0) override;
+  void output(const Context& ctx) const override;
+  void update(const Context& ctx) override;
+
+ private:
+  DirectFormFilter filter_;
+};
+
+namespace {
+const NumbersParam kNum =
+    Param::numbers("num", "", "numerator coefficients, in powers of z⁻¹ from z⁰")
+        .required()
+        .non_empty();
+const NumbersParam kDen = Param::numbers("den", "",
+                                         "denominator coefficients, in powers of z⁻¹ "
+                                         "from z⁰ (den[0] ≠ 0)")
+                              .required()
+                              .non_empty();
+const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
+const PeriodParam kOffset =
+    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+}  // namespace
+
+BlockDescription DiscreteTransferFunction::description() {
+  return BlockDescription{"control.discrete_transfer_function",
+                          "y = H(z)·u, H = num(z⁻¹)/den(z⁻¹), direct form II transposed at "
+                          "`period`; held between hits."}
+      .input("u", 1, "", "input, sampled at the hits")
+      .output("y", 1, "", "filtered output, held between hits")
+      .param(kNum)
+      .param(kDen)
+      .param(kPeriod)
+      .param(kOffset);
+}
+
+DiscreteTransferFunction::DiscreteTransferFunction(const BlockArgs& args) : Block(args) {
+  std::vector<double> b = kNum.read(args);
+  std::vector<double> a = kDen.read(args);
+  if (a.empty() || a[0] == 0.0) {
+    throw ParameterError("den", "den[0] must not be 0 (H would not be causal)",
+                         "e.g. den = [1.0, -0.5]");
+  }
+  const double a0 = a[0];
+  for (double& v : b) v /= a0;
+  for (double& v : a) v /= a0;
+  filter_ = DirectFormFilter(std::move(b), std::move(a));
+  mutable_inputs()[0].feedthrough = filter_.numerator()[0] != 0.0;
+  set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
+}
+
+void DiscreteTransferFunction::initialize(double* x0) {
+  (void)x0;
+  filter_.reset();
+  if (double* y = out(0)) y[0] = 0.0;  // held before the first hit
+}
+
+void DiscreteTransferFunction::output(const Context& ctx) const {
+  (void)ctx;
+  out(0)[0] = filter_.output(in(0)[0]);
+}
+
+void DiscreteTransferFunction::update(const Context& ctx) {
+  (void)ctx;
+  filter_.advance(in(0)[0]);
+}
+
+}  // namespace piezosim::blocks
+
+PZ_REGISTER_BLOCK(piezosim::blocks::DiscreteTransferFunction);
