@@ -29,9 +29,14 @@ target_compile_definitions(piezosim_headers INTERFACE PIEZOSIM_VERSION="${PROJEC
 target_compile_features(piezosim_headers INTERFACE cxx_std_20)
 target_link_libraries(piezosim_headers INTERFACE Eigen3::Eigen)
 
+# muparser (Debian's libmuparser-dev) parses math.expression's formulas.
+find_path(MUPARSER_INCLUDE_DIR muParser.h REQUIRED)
+find_library(MUPARSER_LIBRARY muparser REQUIRED)
+
 set(PZ_PRIVATE_DEPS
   SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+  SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus ${MUPARSER_LIBRARY}
+  ${CMAKE_DL_LIBS})
 # HDF5 is linked into the executables, not into libpiezosim.so (cmake/piezosim_hdf5.cmake).
 include(cmake/piezosim_hdf5.cmake)
 
@@ -39,7 +44,7 @@ include(cmake/piezosim_hdf5.cmake)
 file(GLOB_RECURSE PZ_BLOCK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/blocks/*.cpp)
 add_library(piezosim_blocks OBJECT ${PZ_BLOCK_SOURCES})
 target_link_libraries(piezosim_blocks PUBLIC piezosim_headers PRIVATE ${PZ_PRIVATE_DEPS})
-target_include_directories(piezosim_blocks PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(piezosim_blocks PRIVATE ${HDF5_INCLUDE_DIRS} ${MUPARSER_INCLUDE_DIR})
 set_target_properties(piezosim_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # libpiezosim.so: framework (block API, registry, loader, graph, engine), solvers, output and
