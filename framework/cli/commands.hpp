@@ -10,6 +10,9 @@ namespace piezosim::cli {
 /// `piezosim identify pi|memory_polynomial RUN.h5 …` (framework/cli/identify_command.cpp).
 int command_identify(const std::vector<std::string>& args);
 
+/// Prints a warning of the library (a Simulator's WarningCallback) on stderr (main.cpp).
+void print_warning(const std::string& text);
+
 /// `piezosim sweep FILE …` (framework/cli/sweep_command.cpp).
 int command_sweep(const std::vector<std::string>& args);
 

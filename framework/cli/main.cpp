@@ -43,11 +43,6 @@ using cli::kExitUser;
 
 std::atomic<bool> g_interrupted{false};
 
-/// The library's warnings (Simulator's WarningCallback), on stderr.
-void print_warning(const std::string& text) {
-  std::fprintf(stderr, "piezosim: warning: %s\n", text.c_str());
-}
-
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 const char* kUsage =
@@ -159,7 +154,7 @@ int command_run(const Args& a, bool validate_only) {
       return cli::command_sweep(args);
     }
     auto diagram = Diagram::build(sc);
-    Simulator sim(*diagram, sc, print_warning);
+    Simulator sim(*diagram, sc, cli::print_warning);
     if (validate_only) {
       std::printf("%s: ok — %d blocks, %zu connections, %d continuous states, base tick 1/%lld s\n",
                   a.file.c_str(), diagram->size(), sc.connections.size(), diagram->state_size(),
@@ -231,6 +226,10 @@ int command_describe(const Args& a) {
 }
 
 }  // namespace
+
+void piezosim::cli::print_warning(const std::string& text) {
+  std::fprintf(stderr, "piezosim: warning: %s\n", text.c_str());
+}
 
 int main(int argc, char** argv) {
   // Memory freed is kept for reuse instead of being returned to the kernel at once. A run frees

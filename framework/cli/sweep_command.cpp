@@ -363,7 +363,8 @@ int command_sweep(const std::vector<std::string>& args) {
     return kExitUser;
   }
   try {
-    const SweepPlan plan = load_sweep(a.file, a.sets);
+    const SweepPlan plan =
+        load_sweep(a.file, a.sets, speaker ? WarningCallback(print_warning) : WarningCallback());
     SweepOptions opt;
     opt.output = a.output;
     opt.threads = a.threads;

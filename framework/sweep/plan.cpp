@@ -18,7 +18,7 @@ std::vector<std::string> SweepPlan::run_overrides(std::size_t i) const {
 }
 
 SweepPlan plan_sweep(const std::string& text, const std::string& path,
-                     const std::vector<std::string>& sets) {
+                     const std::vector<std::string>& sets, const WarningCallback& warn) {
   SweepPlan p;
   p.text = text;
   p.path = path;
@@ -41,7 +41,7 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
   try {
     const Scenario sc = parse_scenario(text, path, overrides);
     auto diagram = Diagram::build(sc);
-    Simulator sim(*diagram, sc);
+    Simulator sim(*diagram, sc, warn);
   } catch (const UserError& e) {
     throw ScenarioError(
         e.where(), "run 0 of the sweep (" + join(p.spec.overrides(0), " ") + "): " + e.message(),
@@ -50,8 +50,9 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
   return p;
 }
 
-SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets) {
-  return plan_sweep(read_scenario_file(path), path, sets);
+SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets,
+                     const WarningCallback& warn) {
+  return plan_sweep(read_scenario_file(path), path, sets, warn);
 }
 
 }  // namespace piezosim

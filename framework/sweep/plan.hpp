@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "framework/sweep/spec.hpp"
 
@@ -24,10 +25,13 @@ struct SweepPlan {
 };
 
 /// Parses the scenario (with `sets`) and its [sweep]; checks that a --set does not also name a
-/// swept parameter, and that run 0 parses and builds. @throws ScenarioError / UserError.
+/// swept parameter, and that run 0 parses and builds; `warn` receives run 0's warnings (the
+/// time base's rounding, the same for every run unless a period is swept).
+/// @throws ScenarioError / UserError.
 SweepPlan plan_sweep(const std::string& text, const std::string& path,
-                     const std::vector<std::string>& sets = {});
+                     const std::vector<std::string>& sets = {}, const WarningCallback& warn = {});
 /// Reads `path` and plans it. @throws ScenarioError (also when the file cannot be read).
-SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets = {});
+SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets = {},
+                     const WarningCallback& warn = {});
 
 }  // namespace piezosim
