@@ -50,4 +50,4 @@ add_test(NAME lint:clang-format
 add_test(NAME lint:clang-tidy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_tidy.py ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} 2)
-set_tests_properties(lint:clang-tidy PROPERTIES PROCESSORS 2)
+set_tests_properties(lint:clang-tidy PROPERTIES PROCESSORS 2 TIMEOUT 1800)

@@ -2,8 +2,7 @@
 """ctest lint:clang-tidy: clang-tidy-14 with the root .clang-tidy over the project's own .cpp files.
 
 Usage: clang_tidy.py SOURCE_DIR BUILD_DIR [JOBS=2]. The files are those of the build's
-compile_commands.json under framework/ blocks/ solvers/ output/ tests/ (not the peers' code in
-tests/benchmarks/peers), run JOBS at a time; any warning fails the test. A file whose
+compile_commands.json under framework/ blocks/ solvers/ output/, run JOBS at a time; any warning fails the test. A file whose
 preprocessed text, compile command and .clang-tidy are unchanged since it last passed is not
 checked again (a stamp per file in BUILD_DIR/lint-clang-tidy/), so a rerun checks only what changed.
 """
@@ -16,7 +15,9 @@ import subprocess
 import sys
 
 TIDY = "clang-tidy-14"
-OWN = ("framework/", "blocks/", "solvers/", "output/", "tests/")
+# The library, the blocks and the CLI; tests are formatted (lint:clang-format) but not tidied:
+# a cold tidy of all ~190 files would take most of CI's time on two cores.
+OWN = ("framework/", "blocks/", "solvers/", "output/")
 NOT_OWN = ("tests/benchmarks/peers/",)
 
 
