@@ -15,7 +15,7 @@ std::string width_text(const PortSpec& p) {
   return std::to_string(p.width);
 }
 
-std::string md_escape(std::string s) {
+std::string md_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     if (c == '|')

@@ -25,6 +25,7 @@ std::string join_names(const std::vector<std::string>& v) {
 template <typename Ports>
 std::vector<std::string> port_names(const Ports& ports) {
   std::vector<std::string> out;
+  out.reserve(ports.size());
   for (const auto& p : ports) out.push_back(p.name);
   return out;
 }

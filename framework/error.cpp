@@ -37,6 +37,8 @@ ParameterError::ParameterError(std::string parameter, std::string what, std::str
       message_(std::move(what)),
       hint_(std::move(hint)) {}
 
-RunError::RunError(double time, std::string what) : Error(std::move(what)), time_(time) {}
+// The public signature takes the message by value; Error stores a copy of it.
+RunError::RunError(double time, std::string what)  // NOLINT(performance-unnecessary-value-param)
+    : Error(what), time_(time) {}
 
 }  // namespace piezosim

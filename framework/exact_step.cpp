@@ -135,9 +135,11 @@ const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t tick
   // instead of kept (slower, still exact, memory bounded).
   Transition& tr = cache_.size() < kMaxCached ? cache_.emplace_back() : uncached_;
   tr.ticks = ticks;
-  tr.rows.resize(static_cast<std::size_t>(n_ * cols_));
+  tr.rows.resize(static_cast<std::size_t>(n_) * static_cast<std::size_t>(cols_));
   for (int j = 0; j < cols_; ++j) {
-    for (int i = 0; i < n_; ++i) tr.rows[static_cast<std::size_t>(j * n_ + i)] = e(i, j);
+    for (int i = 0; i < n_; ++i)
+      tr.rows[static_cast<std::size_t>(j) * static_cast<std::size_t>(n_) +
+              static_cast<std::size_t>(i)] = e(i, j);
   }
   tr.generator_rows.clear();
   for (const auto& g : generators_) {
@@ -231,7 +233,7 @@ void ExactLinearStep::apply_general(const Transition& tr, double* state, std::in
     double* z = z_.data();
     for (const auto& g : generators_) {
       propagate(g.size, e, xu + g.offset, z);
-      e += g.size * g.size;
+      e += static_cast<std::ptrdiff_t>(g.size) * g.size;
       z += g.size;
     }
     z_tick_ = from_tick + tr.ticks;

@@ -272,7 +272,7 @@ std::string range_violation(const ParamSpec& spec, const ParamValue& value) {
   if (const auto* list = std::get_if<std::vector<std::string>>(&value)) {
     if (!spec.allow_empty && list->empty()) return "must not be empty";
     for (const auto& s : *list) {
-      const std::string e = check_choice(spec, s);
+      std::string e = check_choice(spec, s);
       if (!e.empty()) return e;
     }
   }

@@ -18,9 +18,11 @@ void multiply_rows(int cols, const double* __restrict columns, const double* __r
     for (int j = 0; j < cols; ++j) {
       const Pair u = {v[j], v[j]};
       const double* column = columns + static_cast<std::ptrdiff_t>(j) * N;
-      for (int p = 0; p < N / 2; ++p) sum[p] += *reinterpret_cast<const Pair*>(column + 2 * p) * u;
+      for (int p = 0; p < N / 2; ++p)
+        sum[p] += *reinterpret_cast<const Pair*>(column + 2 * static_cast<std::ptrdiff_t>(p)) * u;
     }
-    for (int p = 0; p < N / 2; ++p) *reinterpret_cast<Pair*>(y + 2 * p) = sum[p];
+    for (int p = 0; p < N / 2; ++p)
+      *reinterpret_cast<Pair*>(y + 2 * static_cast<std::ptrdiff_t>(p)) = sum[p];
   } else {
     double sum[N] = {};
     for (int j = 0; j < cols; ++j) {

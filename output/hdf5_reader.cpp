@@ -212,7 +212,7 @@ std::string Hdf5Reader::string_attribute(const std::string& object, const std::s
     if (H5Aread(attr.get(), type.get(), buf.data()) < 0) {
       fail(path_, object, "cannot read attribute '" + name + "'");
     }
-    out = buf.c_str();
+    out = buf.substr(0, buf.find('\0'));  // a fixed-length string ends at its first NUL
   }
   return out;
 }

@@ -182,7 +182,8 @@ void SweepFile::write_summary(const SweepSummary& s) {
         if (!c.numeric) {
           std::vector<char> cells(width * table.rows, '\0');  // null-terminated, padded
           for (std::size_t i = 0; i < table.rows; ++i) {
-            std::copy(c.texts[i].begin(), c.texts[i].end(), cells.begin() + i * width);
+            std::copy(c.texts[i].begin(), c.texts[i].end(),
+                      cells.begin() + static_cast<std::ptrdiff_t>(i * width));
           }
           st = H5Dwrite(ds.get(), fixed_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
         } else if (c.integer) {

@@ -451,7 +451,7 @@ int identify_memory_polynomial(const Options& o, const std::vector<double>& u,
     if (m != 0 && last != 0 && m != last) ++reversals;
     if (m != 0) last = m;
   }
-  const auto need = static_cast<std::size_t>(degree + 1);
+  const auto need = static_cast<std::size_t>(degree) + 1;
   if (rising < need || falling < need) {
     user_error("the input " + o.input + " has " + std::to_string(rising) + " rising and " +
                    std::to_string(falling) + " falling samples; a degree-" +

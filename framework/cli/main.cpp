@@ -150,7 +150,7 @@ int command_run(const Args& a, bool validate_only) {
       std::vector<std::string> args{a.file};
       if (!a.output.empty()) args.insert(args.end(), {"-o", a.output});
       for (const auto& o : a.overrides) args.insert(args.end(), {"--set", o});
-      if (a.quiet) args.push_back("--quiet");
+      if (a.quiet) args.emplace_back("--quiet");
       return cli::command_sweep(args);
     }
     auto diagram = Diagram::build(sc);

@@ -55,7 +55,8 @@ std::string Simulator::failure_culprit() {
   for (int v : diagram_.state_blocks()) {
     const Block& b = diagram_.block(v);
     for (int k = 0; k < b.continuous_state_size(); ++k) {
-      const double d = dxdt[static_cast<std::size_t>(b.state_offset() + k)];
+      const double d =
+          dxdt[static_cast<std::size_t>(b.state_offset()) + static_cast<std::size_t>(k)];
       if (!std::isfinite(d)) {
         return "first non-finite value: block '" + b.name() + "' (" + b.type() +
                "): derivative of state " + std::to_string(k) + " = " + seconds_text(d);

@@ -189,7 +189,8 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
       const int count = b.zero_crossing_count();
       bool fired = false;
       for (int i = 0; i < count; ++i)
-        fired = fired || root_fired_[static_cast<std::size_t>(k + i)] != 0;
+        fired =
+            fired || root_fired_[static_cast<std::size_t>(k) + static_cast<std::size_t>(i)] != 0;
       if (fired) {
         b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
         ++stats_.zero_crossings;

@@ -89,7 +89,7 @@ inline void add_finiteness(const double* v, std::size_t n, FinitePair& sums, dou
   std::size_t k = 0;
   for (; k + 2 <= n; k += 2) {
     const FinitePair a = *reinterpret_cast<const FinitePair*>(v + k);
-    sums += a - a;
+    sums += a - a;  // NOLINT(misc-redundant-expression): NaN exactly where a is inf or NaN
   }
   if (k < n) tail += v[k] - v[k];
 }

@@ -148,7 +148,9 @@ void Simulator::partition_mri() {
     if (fast[static_cast<std::size_t>(v)]) {
       fast_blocks_.push_back(v);
       for (int k = 0; k < b.continuous_state_size(); ++k) {
-        settings_.fast_mask[static_cast<std::size_t>(b.state_offset() + k)] = true;
+        settings_
+            .fast_mask[static_cast<std::size_t>(b.state_offset()) + static_cast<std::size_t>(k)] =
+            true;
       }
     } else {
       slow_blocks_.push_back(v);
@@ -169,6 +171,7 @@ std::vector<std::pair<int, int>> Simulator::resolve_log_signals() const {
     }
   } else {
     std::vector<std::string> names;
+    names.reserve(static_cast<std::size_t>(n));
     for (int v = 0; v < n; ++v) names.push_back(diagram_.block(v).name());
     for (const PortRef& ref : log.signals) {
       const int v = diagram_.find(ref.block);

@@ -58,7 +58,9 @@ bool SweepValue::operator==(const SweepValue& o) const {
   if (kind != o.kind) return false;
   switch (kind) {
     case Kind::kNumber:
-      return std::memcmp(&number, &o.number, sizeof number) == 0;
+      // Bit for bit on purpose: -0.0 and 0.0 are different swept values, NaN equals itself.
+      return std::memcmp(&number, &o.number, sizeof number) ==
+             0;  // NOLINT(bugprone-suspicious-memory-comparison)
     case Kind::kInteger:
     case Kind::kBool:
       return integer == o.integer;
