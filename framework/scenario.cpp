@@ -337,7 +337,7 @@ void read_solver(const Reader& r, const toml::table& t, Scenario& sc) {
   sc.solver.where = r.at(t);
   std::vector<std::string> names;
   names.reserve(solver_keys().size());
-  for (const auto& k : solver_keys()) names.push_back(k.doc.key);
+  for (const auto& k : solver_keys()) names.emplace_back(k.doc.key);
   for (auto&& [key, node] : t) {
     const std::string k(key.str());
     const SolverKey* found = nullptr;

@@ -59,8 +59,8 @@ bool SweepValue::operator==(const SweepValue& o) const {
   switch (kind) {
     case Kind::kNumber:
       // Bit for bit on purpose: -0.0 and 0.0 are different swept values, NaN equals itself.
-      return std::memcmp(&number, &o.number, sizeof number) ==
-             0;  // NOLINT(bugprone-suspicious-memory-comparison)
+      // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
+      return std::memcmp(&number, &o.number, sizeof number) == 0;
     case Kind::kInteger:
     case Kind::kBool:
       return integer == o.integer;
