@@ -1,10 +1,13 @@
-// A scalar discrete filter in direct form II transposed, the one realisation shared by
-// control.discrete_transfer_function and control.notch.
+// A scalar discrete filter in direct form II transposed, and the block around it, the one
+// realisation shared by control.discrete_transfer_function and control.notch.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
+
+#include "framework/block.hpp"
 
 namespace piezosim::blocks {
 
@@ -42,6 +45,31 @@ class DirectFormFilter {
   std::vector<double> b_{0.0};
   std::vector<double> a_{1.0};
   std::vector<double> s_;
+};
+
+/// A discrete block whose input `u` passes through `filter_` at its hits, its output `y` held
+/// in between and 0 before the first hit. A derived block sets `filter_` and its sample time in
+/// its constructor.
+class DirectFormFilterBlock : public Block {
+ public:
+  using Block::Block;
+
+  void initialize(double* x0) override {
+    (void)x0;
+    filter_.reset();
+    if (double* y = out(0)) y[0] = 0.0;  // held before the first hit
+  }
+  void output(const Context& ctx) const override {
+    (void)ctx;
+    out(0)[0] = filter_.output(in(0)[0]);
+  }
+  void update(const Context& ctx) override {
+    (void)ctx;
+    filter_.advance(in(0)[0]);
+  }
+
+ protected:
+  DirectFormFilter filter_;
 };
 
 }  // namespace piezosim::blocks

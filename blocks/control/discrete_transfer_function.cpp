@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "blocks/control/direct_form_filter.hpp"
-#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
@@ -14,17 +13,10 @@ namespace piezosim::blocks {
 /// `period`, held in between, at rest (zero state) at the start. E.g. num = [b], den = [1, −a]
 /// is y_k = a·y_{k−1} + b·u_k. With num_0 = 0 the output does not depend on the present input
 /// (no feedthrough), so such a block breaks an algebraic loop.
-class DiscreteTransferFunction final : public Block {
+class DiscreteTransferFunction final : public DirectFormFilterBlock {
  public:
   static BlockDescription description();
   explicit DiscreteTransferFunction(const BlockArgs& args);
-
-  void initialize(double* x0) override;
-  void output(const Context& ctx) const override;
-  void update(const Context& ctx) override;
-
- private:
-  DirectFormFilter filter_;
 };
 
 namespace {
@@ -54,7 +46,8 @@ BlockDescription DiscreteTransferFunction::description() {
       .param(kOffset);
 }
 
-DiscreteTransferFunction::DiscreteTransferFunction(const BlockArgs& args) : Block(args) {
+DiscreteTransferFunction::DiscreteTransferFunction(const BlockArgs& args)
+    : DirectFormFilterBlock(args) {
   std::vector<double> b = kNum.read(args);
   std::vector<double> a = kDen.read(args);
   if (a.empty() || a[0] == 0.0) {
@@ -67,22 +60,6 @@ DiscreteTransferFunction::DiscreteTransferFunction(const BlockArgs& args) : Bloc
   filter_ = DirectFormFilter(std::move(b), std::move(a));
   mutable_inputs()[0].feedthrough = filter_.numerator()[0] != 0.0;
   set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
-}
-
-void DiscreteTransferFunction::initialize(double* x0) {
-  (void)x0;
-  filter_.reset();
-  if (double* y = out(0)) y[0] = 0.0;  // held before the first hit
-}
-
-void DiscreteTransferFunction::output(const Context& ctx) const {
-  (void)ctx;
-  out(0)[0] = filter_.output(in(0)[0]);
-}
-
-void DiscreteTransferFunction::update(const Context& ctx) {
-  (void)ctx;
-  filter_.advance(in(0)[0]);
 }
 
 }  // namespace piezosim::blocks

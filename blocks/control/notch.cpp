@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "blocks/control/direct_form_filter.hpp"
-#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
@@ -28,17 +27,10 @@ namespace piezosim::blocks {
 ///   b = [1 + d·tan β, −2 cos ω_0T, 1 − d·tan β]/(1 + tan β)
 ///   a = [1, −2 cos ω_0T/(1 + tan β), (1 − tan β)/(1 + tan β)]
 /// realised in direct form II transposed at the hits of `period`, held between them.
-class Notch final : public Block {
+class Notch final : public DirectFormFilterBlock {
  public:
   static BlockDescription description();
   explicit Notch(const BlockArgs& args);
-
-  void initialize(double* x0) override;
-  void output(const Context& ctx) const override;
-  void update(const Context& ctx) override;
-
- private:
-  DirectFormFilter filter_;
 };
 
 namespace {
@@ -73,7 +65,7 @@ BlockDescription Notch::description() {
       .param(kOffset);
 }
 
-Notch::Notch(const BlockArgs& args) : Block(args) {
+Notch::Notch(const BlockArgs& args) : DirectFormFilterBlock(args) {
   const double period = kPeriod.read(args).to_double();
   const double f0 = kFrequency.read(args);
   const double width = kWidth.read(args);
@@ -92,22 +84,6 @@ Notch::Notch(const BlockArgs& args) : Block(args) {
       DirectFormFilter({(1.0 + depth * tb) * scale, -2.0 * c * scale, (1.0 - depth * tb) * scale},
                        {1.0, -2.0 * c * scale, (1.0 - tb) * scale});
   set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
-}
-
-void Notch::initialize(double* x0) {
-  (void)x0;
-  filter_.reset();
-  if (double* y = out(0)) y[0] = 0.0;  // held before the first hit
-}
-
-void Notch::output(const Context& ctx) const {
-  (void)ctx;
-  out(0)[0] = filter_.output(in(0)[0]);
-}
-
-void Notch::update(const Context& ctx) {
-  (void)ctx;
-  filter_.advance(in(0)[0]);
 }
 
 }  // namespace piezosim::blocks
