@@ -7,6 +7,13 @@
 namespace piezosim::hysteresis {
 
 namespace {
+// The shared parameters' names, typed once: the specs below declare them, and
+// read_memory_parameters reads and names them in its errors.
+constexpr const char* kRange = "range";
+constexpr const char* kOutputRange = "output_range";
+constexpr const char* kMemoryUnits = "memory_units";
+constexpr const char* kAllocation = "allocation";
+
 std::string num(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -16,22 +23,22 @@ std::string num(double v) {
 }  // namespace
 
 ParamSpec range_param_spec(const std::string& unit, const std::string& doc) {
-  return Param::numbers("range", unit, doc).of_length(2).required();
+  return Param::numbers(kRange, unit, doc).of_length(2).required();
 }
 
 ParamSpec output_range_param_spec(const std::string& unit, const std::string& doc) {
-  return Param::numbers("output_range", unit, doc).of_length(2).required();
+  return Param::numbers(kOutputRange, unit, doc).of_length(2).required();
 }
 
 ParamSpec memory_units_param_spec() {
-  return Param::integer("memory_units", "1",
+  return Param::integer(kMemoryUnits, "1",
                         "turning points the memory can store (threshold points not counted); "
                         "omitted = unlimited")
       .at_least(1);
 }
 
 ParamSpec allocation_param_spec() {
-  return Param::string("allocation",
+  return Param::string(kAllocation,
                        "when the memory is full: \"open\" drops the most distant target, "
                        "\"closed\" refuses the new turning point (§2.3.4)")
       .one_of({"open", "closed"})
@@ -40,31 +47,31 @@ ParamSpec allocation_param_spec() {
 
 MemoryParameters read_memory_parameters(const Parameters& params, bool has_output_range) {
   MemoryParameters p;
-  const std::vector<double>& range = params.numbers("range");
+  const std::vector<double>& range = params.numbers(kRange);
   p.v_min = range[0];
   p.v_max = range[1];
   if (!(p.v_min < p.v_max)) {
-    throw ParameterError("range", "must be [min, max] with min < max, got [" + num(p.v_min) + ", " +
-                                      num(p.v_max) + "]");
+    throw ParameterError(kRange, "must be [min, max] with min < max, got [" + num(p.v_min) + ", " +
+                                     num(p.v_max) + "]");
   }
   if (has_output_range) {
-    const std::vector<double>& out = params.numbers("output_range");
+    const std::vector<double>& out = params.numbers(kOutputRange);
     p.x_min = out[0];
     p.x_max = out[1];
     if (!(p.x_min < p.x_max)) {
-      throw ParameterError("output_range", "must be [min, max] with min < max, got [" +
-                                               num(p.x_min) + ", " + num(p.x_max) + "]");
+      throw ParameterError(kOutputRange, "must be [min, max] with min < max, got [" + num(p.x_min) +
+                                             ", " + num(p.x_max) + "]");
     }
   }
-  if (params.has("memory_units")) {
-    const std::int64_t n = params.integer("memory_units");
+  if (params.has(kMemoryUnits)) {
+    const std::int64_t n = params.integer(kMemoryUnits);
     if (n < 1 || n > 1000000) {
-      throw ParameterError("memory_units",
+      throw ParameterError(kMemoryUnits,
                            "must be a whole number in [1, 1000000], got " + std::to_string(n));
     }
     p.units = static_cast<int>(n);
   }
-  p.allocation = params.string("allocation") == "open" ? Allocation::kOpen : Allocation::kClosed;
+  p.allocation = params.string(kAllocation) == "open" ? Allocation::kOpen : Allocation::kClosed;
   return p;
 }
 

@@ -32,10 +32,10 @@ BlockDescription ModifiedPrandtlIshlinskii::description() {
       "Eq. (2.3)–(2.4)."}
       .input("u", 1, "V", "operator input (voltage)")
       .output("y", 1, "m", "Σ w_i z_i (in the weights' output unit, e.g. µm)")
-      .param(hysteresis::thresholds_param_spec())
-      .param(hysteresis::weights_param_spec())
-      .param(hysteresis::eta_param_spec())
-      .param(hysteresis::initial_states_param_spec())
+      .param(hysteresis::thresholds_param())
+      .param(hysteresis::weights_param())
+      .param(hysteresis::eta_param())
+      .param(hysteresis::initial_states_param())
       .plot_as("hysteresis");
 }
 

@@ -66,10 +66,10 @@ BlockDescription ModifiedPrandtlIshlinskiiInverse::description() {
       "(analytic) or a per-sample exact inversion."}
       .input("y", 1, "m", "desired output of the direct operator (the weights' output unit)")
       .output("u", 1, "V", "input of the direct operator that produces y")
-      .param(hysteresis::thresholds_param_spec())
-      .param(hysteresis::weights_param_spec())
-      .param(hysteresis::eta_param_spec())
-      .param(hysteresis::initial_states_param_spec())
+      .param(hysteresis::thresholds_param())
+      .param(hysteresis::weights_param())
+      .param(hysteresis::eta_param())
+      .param(hysteresis::initial_states_param())
       .param(kMethod)
       .plot_as("hysteresis");
 }
@@ -80,31 +80,35 @@ ModifiedPrandtlIshlinskiiInverse::ModifiedPrandtlIshlinskiiInverse(const BlockAr
   exact_ = kMethod.read(args) == "exact";
   const std::size_t n = p.thresholds.size();
   if (p.thresholds[0] != 0.0) {
-    throw ParameterError("thresholds", "must start with r_0 = 0 for the inverse",
+    throw ParameterError(hysteresis::thresholds_param().name,
+                         "must start with r_0 = 0 for the inverse",
                          "the inverse of Eq. (2.5) needs an operator without play "
                          "(w'_0 = 1/w_0); add a threshold 0");
   }
   for (std::size_t i = 1; i < n; ++i) {
     if (!(p.thresholds[i] > p.thresholds[i - 1])) {
-      throw ParameterError("thresholds", "must be strictly increasing for the inverse",
+      throw ParameterError(hysteresis::thresholds_param().name,
+                           "must be strictly increasing for the inverse",
                            "sort the operators by threshold (element " + std::to_string(i) +
                                " is not larger than element " + std::to_string(i - 1) + ")");
     }
   }
   if (!(p.weights[0] > 0.0)) {
-    throw ParameterError("weights", "w_0 must be > 0 for the inverse",
+    throw ParameterError(hysteresis::weights_param().name, "w_0 must be > 0 for the inverse",
                          "the zero-threshold operator's weight is the initial slope");
   }
   double partial = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     partial += p.weights[i];
     if (exact_ && p.weights[i] < 0.0) {
-      throw ParameterError("weights", "must be non-negative for method = \"exact\"",
+      throw ParameterError(hysteresis::weights_param().name,
+                           "must be non-negative for method = \"exact\"",
                            "element " + std::to_string(i) +
                                " is negative: the direct operator would not be monotone");
     }
     if (!exact_ && !(partial > 0.0)) {
-      throw ParameterError("weights", "every partial sum Σ_{j≤i} w_j must be > 0",
+      throw ParameterError(hysteresis::weights_param().name,
+                           "every partial sum Σ_{j≤i} w_j must be > 0",
                            "the partial sum up to element " + std::to_string(i) +
                                " is not positive: the virgin curve is not increasing");
     }

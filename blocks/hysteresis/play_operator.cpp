@@ -98,43 +98,52 @@ double PlayBank::solve_input(double y) const {
   return breaks_[lo] + (y - f_lo) * (breaks_[hi] - breaks_[lo]) / (f_hi - f_lo);
 }
 
-ParamSpec thresholds_param_spec() {
-  return Param::numbers("thresholds", "V", "operator thresholds r_i (input units)")
-      .non_negative()
-      .non_empty()
-      .required();
+const NumbersParam& thresholds_param() {
+  static const NumbersParam handle =
+      Param::numbers("thresholds", "V", "operator thresholds r_i (input units)")
+          .non_negative()
+          .non_empty()
+          .required();
+  return handle;
 }
 
-ParamSpec weights_param_spec() {
-  return Param::numbers("weights", "m/V",
-                        "operator weights w_i (output unit per input unit; the paper's µm/V "
-                        "give y in µm)")
-      .non_empty()
-      .required();
+const NumbersParam& weights_param() {
+  static const NumbersParam handle =
+      Param::numbers("weights", "m/V",
+                     "operator weights w_i (output unit per input unit; the paper's µm/V "
+                     "give y in µm)")
+          .non_empty()
+          .required();
+  return handle;
 }
 
-ParamSpec eta_param_spec() {
-  return Param::numbers("eta", "1",
-                        "descending-threshold factors η_i, one per operator or one common value "
-                        "(η = 1: classical play; η = 0: one-sided play)")
-      .non_negative()
-      .non_empty()
-      .required();
+const NumbersParam& eta_param() {
+  static const NumbersParam handle =
+      Param::numbers("eta", "1",
+                     "descending-threshold factors η_i, one per operator or one common value "
+                     "(η = 1: classical play; η = 0: one-sided play)")
+          .non_negative()
+          .non_empty()
+          .required();
+  return handle;
 }
 
-ParamSpec initial_states_param_spec() {
-  return Param::numbers("initial_states", "V",
-                        "initial operator states z_i(0), one per operator or one common value "
-                        "(omitted: 0)")
-      .non_empty();
+const NumbersParam& initial_states_param() {
+  static const NumbersParam handle =
+      Param::numbers("initial_states", "V",
+                     "initial operator states z_i(0), one per operator or one common value "
+                     "(omitted: 0)")
+          .non_empty();
+  return handle;
 }
 
 namespace {
 
-std::vector<double> broadcast(const Parameters& params, const std::string& name, std::size_t n,
+std::vector<double> broadcast(const Parameters& params, const NumbersParam& param, std::size_t n,
                               double fallback) {
+  const std::string& name = param.name;
   if (!params.has(name)) return std::vector<double>(n, fallback);
-  const std::vector<double>& v = params.numbers(name);
+  const std::vector<double>& v = param.read(params);
   if (v.size() == 1) return std::vector<double>(n, v[0]);
   if (v.size() != n) {
     throw ParameterError(
@@ -149,17 +158,17 @@ std::vector<double> broadcast(const Parameters& params, const std::string& name,
 
 PiParameters read_pi_parameters(const Parameters& params, bool has_eta) {
   PiParameters p;
-  p.thresholds = params.numbers("thresholds");
-  p.weights = params.numbers("weights");
+  p.thresholds = thresholds_param().read(params);
+  p.weights = weights_param().read(params);
   const std::size_t n = p.thresholds.size();
   if (p.weights.size() != n) {
-    throw ParameterError("weights",
+    throw ParameterError(weights_param().name,
                          "has " + std::to_string(p.weights.size()) +
                              " values but `thresholds` has " + std::to_string(n),
                          "give one weight per threshold");
   }
-  p.eta = has_eta ? broadcast(params, "eta", n, 1.0) : std::vector<double>(n, 1.0);
-  p.initial_states = broadcast(params, "initial_states", n, 0.0);
+  p.eta = has_eta ? broadcast(params, eta_param(), n, 1.0) : std::vector<double>(n, 1.0);
+  p.initial_states = broadcast(params, initial_states_param(), n, 0.0);
   return p;
 }
 

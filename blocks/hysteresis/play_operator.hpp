@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "framework/parameter.hpp"
+#include "framework/parameter_handle.hpp"
 
 namespace piezosim::hysteresis {
 
@@ -91,10 +92,11 @@ struct PiParameters {
 };
 PiParameters read_pi_parameters(const Parameters& params, bool has_eta);
 
-/// Shared parameter specs, so that every PI block documents them identically.
-ParamSpec thresholds_param_spec();
-ParamSpec weights_param_spec();
-ParamSpec eta_param_spec();
-ParamSpec initial_states_param_spec();
+/// Shared parameter handles, so that every PI block documents them identically and
+/// read_pi_parameters reads them through the same handles.
+const NumbersParam& thresholds_param();
+const NumbersParam& weights_param();
+const NumbersParam& eta_param();
+const NumbersParam& initial_states_param();
 
 }  // namespace piezosim::hysteresis
