@@ -284,6 +284,44 @@ inline void check_memory_properties(const MemoryModelUnderTest& m) {
     }
   }
 
+  SUBCASE("the output cache: output() twice, at trial inputs, or not at all changes nothing") {
+    // The blocks cache the curve of the last output() call (mutable members); the engine may
+    // call output() at a solver trial stage with another input, twice at one instant, or not
+    // at all before commit(). Every way must give the outputs of the plain one.
+    const std::vector<double> u = random_input(m, 11, 600);
+    BlockHarness plain = m.make(6);
+    const std::vector<double> reference = m.run(plain, u);
+    BlockHarness twice = m.make(6), trial = m.make(6), never = m.make(6);
+    double worst_twice = 0.0, worst_trial = 0.0, worst_never = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double t = static_cast<double>(k);
+      twice.set_input(m.in, u[k]);
+      twice.eval(t);
+      twice.hit(t);
+      worst_twice = std::max(worst_twice, std::abs(twice.out(m.out) - reference[k]));
+
+      // A trial stage sees an input on the far side of the range, then the real one.
+      trial.set_input(m.in, u[k] < m.at(0.5) ? m.at(0.95) : m.at(0.05));
+      trial.eval(t, /*major=*/false);
+      trial.set_input(m.in, u[k]);
+      trial.hit(t);
+      worst_trial = std::max(worst_trial, std::abs(trial.out(m.out) - reference[k]));
+
+      // Only every 7th instant is evaluated; the others are committed without an output().
+      never.set_input(m.in, u[k]);
+      if (k % 7 == 0) {
+        never.hit(t);
+        worst_never = std::max(worst_never, std::abs(never.out(m.out) - reference[k]));
+      } else {
+        never.block().update(never.context(t));
+        never.block().commit(never.context(t));
+      }
+    }
+    CHECK(worst_twice == 0.0);
+    CHECK(worst_trial == 0.0);
+    CHECK(worst_never == 0.0);
+  }
+
   SUBCASE("targeting: a branch from a turning point reaches the previous one exactly") {
     BlockHarness h = m.make();
     // 0 → 0.8 → 0.2 → 0.8: back at the first turning point.

@@ -170,6 +170,31 @@ TEST_CASE("modified_pi_inverse: output() is pure") {
   CHECK(drive(ref, {0.0, 5.0, 3.0}, "y", "u").back() == inv.out("u"));
 }
 
+TEST_CASE("modified_pi_inverse: output() twice or not at all before commit changes nothing") {
+  const std::vector<double> y = path({0, 6, 1, 4, 2, 7, 0}, 0.25);
+  for (const char* method : {"analytic", "exact"}) {
+    CAPTURE(method);
+    BlockHarness plain("hysteresis.modified_pi_inverse", with_method(table21_values(), method));
+    const std::vector<double> reference = drive(plain, y, "y", "u");
+    BlockHarness twice("hysteresis.modified_pi_inverse", with_method(table21_values(), method));
+    BlockHarness never("hysteresis.modified_pi_inverse", with_method(table21_values(), method));
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      const double t = static_cast<double>(k);
+      twice.set_input("y", y[k]);
+      twice.eval(t);
+      twice.hit(t);
+      CHECK(twice.out("u") == reference[k]);
+      never.set_input("y", y[k]);
+      if (k % 5 == 0) {
+        never.hit(t);
+        CHECK(never.out("u") == reference[k]);
+      } else {
+        never.block().commit(never.context(t));
+      }
+    }
+  }
+}
+
 TEST_CASE("modified_pi_inverse: parameter errors") {
   const auto make = [](std::vector<double> r, std::vector<double> w, const char* method) {
     return BlockHarness("hysteresis.modified_pi_inverse", {{"thresholds", r},
