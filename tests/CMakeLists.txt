@@ -10,6 +10,8 @@ target_compile_definitions(piezosim_tests PRIVATE
   PZ_CLI_PATH="$<TARGET_FILE:piezosim>"
   PZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(piezosim_tests piezosim)
+# The CLI's pure helpers that have unit tests of their own (the rest is tested by running it).
+target_sources(piezosim_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli/progress_bar.cpp)
 
 include(doctest)
 # A case whose tool is missing exits with 77, reported as Skipped, never as passed

@@ -180,7 +180,10 @@ int command_run(const Args& a, bool validate_only) {
     std::signal(SIGINT, on_sigint);
     const bool show_progress = !a.quiet && isatty(STDERR_FILENO);
     ProgressBar bar({}, std::chrono::seconds(1));  // a run shorter than 1 s shows no bar
-    if (show_progress) sim.set_progress_callback([&bar](double f) { bar.draw_fraction(f); });
+    const double t_end = sc.t_end.to_double();
+    if (show_progress) {
+      sim.set_progress_callback([&bar, t_end](double f) { bar.draw_run(f, t_end); });
+    }
     const RunResult r = sim.run(log.get(), &g_interrupted);
     if (show_progress) bar.clear();
     log->close(run_meta(sc, sim, r), r.metrics);

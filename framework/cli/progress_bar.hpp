@@ -14,8 +14,13 @@ class ProgressBar {
   /// (a short run shows no bar).
   explicit ProgressBar(std::string label = {},
                        std::chrono::milliseconds delay = std::chrono::milliseconds(0));
-  /// "[####      ]  40%": the fraction `f` in [0, 1] done.
-  void draw_fraction(double f);
+  /// "[####      ]  40%  t 0.400/1 s  12× real time  0:03 elapsed  0:05 left": the fraction
+  /// `f` in [0, 1] of a run of `t_end` simulated seconds done, as tqdm shows a loop.
+  void draw_run(double f, double t_end);
+  /// The text draw_run draws after `elapsed_s` wall seconds (no bar cells, no carriage return).
+  static std::string run_status(double f, double t_end, double elapsed_s);
+  /// "1:05", "12:00:07": a wall-clock duration; "?" when it is not finite.
+  static std::string clock_text(double seconds);
   /// "[####      ] 4/10  done 3  failed 1  left 6", at most every 200 ms unless `force`.
   void draw_counts(std::size_t completed, std::size_t failed, std::size_t total,
                    bool force = false);
