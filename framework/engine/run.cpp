@@ -88,8 +88,18 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
                                                  : "none (every state advanced exactly)";
     }
     if (!exact_steps_.empty()) {
+      // A big diagram has hundreds of them: the count and the first few names stay readable.
+      const std::vector<std::string> all = exact_block_names();
+      constexpr std::size_t kNamesShown = 4;
       std::string names;
-      for (const auto& n : exact_block_names()) names += (names.empty() ? "" : ", ") + n;
+      for (std::size_t i = 0; i < std::min(all.size(), kNamesShown); ++i) {
+        if (i > 0) names += ", ";
+        names += all[i];
+      }
+      if (all.size() > kNamesShown) {
+        names += " and " + std::to_string(all.size() - kNamesShown) + " more (" +
+                 std::to_string(all.size()) + " blocks)";
+      }
       solver_description_ += "; exact discretisation: " + names;
     }
     std::int64_t tick = 0;
