@@ -15,9 +15,16 @@ from .run import open as open_run
 USER_ERROR = 2      # the exit status of a user error (argparse's own, for a bad option)
 
 
+def program(command):
+    """How the user started the command: `piezosim-plot` (the installed console script, see
+    output/python/pyproject.toml) or `python3 -m piezosim.plot`."""
+    started = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else ""
+    return started if started == f"piezosim-{command}" else f"python3 -m piezosim.{command}"
+
+
 def parser(command, description):
-    """An ArgumentParser for `python3 -m piezosim.<command>` with the positional run file."""
-    p = argparse.ArgumentParser(prog=f"python3 -m piezosim.{command}", description=description)
+    """An ArgumentParser for the command, with the positional run file."""
+    p = argparse.ArgumentParser(prog=program(command), description=description)
     p.add_argument("run", help="the run file (.h5) or a sweep file")
     return p
 
