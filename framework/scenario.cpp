@@ -472,7 +472,11 @@ void read_connections(const Reader& r, const toml::table& t, Scenario& sc) {
 void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
   LogSpec& log = sc.log;
   log.where = r.at(t);
-  static const std::vector<std::string> keys = {"file", "signals", "period", "t_from", "t_to"};
+  static const std::vector<std::string> keys = {"file", "signals",     "period", "t_from",
+                                                "t_to", "compression", "level"};
+  constexpr int kDefaultGzipLevel = 4;  // h5py's default: most of the gain, a fraction of 9's time
+  std::string compression = "none";
+  const toml::node* level = nullptr;
   for (auto&& [key, node] : t) {
     const std::string k(key.str());
     if (k == "file") {
@@ -496,9 +500,32 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
       log.t_from = read_time(r, node, k, true);
     } else if (k == "t_to") {
       log.t_to = read_time(r, node, k, true);
+    } else if (k == "compression") {
+      compression = read_string(r, node, k);
+      if (compression != "none" && compression != "gzip") {
+        r.fail(r.at(node),
+               "'compression' must be \"none\" or \"gzip\", got \"" + compression + "\"",
+               "write compression = \"gzip\" (with level = 1 … 9) to compress the signals");
+      }
+    } else if (k == "level") {
+      level = &node;
     } else {
       r.fail(r.at(key), "unknown key '" + k + "' in [log]", unknown_key_hint(k, keys));
     }
+  }
+  if (compression == "gzip") {
+    log.gzip_level = kDefaultGzipLevel;
+    if (level != nullptr) {
+      const auto* i = level->as_integer();
+      if (i == nullptr || i->get() < 1 || i->get() > 9) {
+        r.fail(r.at(*level), "'level' must be a whole number from 1 to 9",
+               "1 is fastest, 9 smallest; the default is 4");
+      }
+      log.gzip_level = static_cast<int>(i->get());
+    }
+  } else if (level != nullptr) {
+    r.fail(r.at(*level), "'level' needs compression = \"gzip\"",
+           "add compression = \"gzip\", or drop 'level'");
   }
 }
 

@@ -52,6 +52,9 @@ struct LogSpec {
   Rational period{0, 1};
   Rational t_from{0, 1};
   std::optional<Rational> t_to;  ///< absent = t_end
+  /// compression = "gzip" (with the shuffle filter) at `level` 1–9; 0 = "none", the default:
+  /// the fast path stays fast.
+  int gzip_level = 0;
   SourceLocation where;
 };
 

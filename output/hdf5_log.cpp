@@ -116,9 +116,18 @@ hsize_t chunk_rows_for(int width) {
 /// Dataset creation for an appendable float64 dataset: chunked, no times, NaN fill. The NaN fill
 /// makes a row that was counted in the extent but whose data never reached the disk (a kill in
 /// the middle of a flush) read as NaN instead of a plausible-looking 0.
-H5Id make_append_dcpl(int rank, const hsize_t* chunk, const std::string& path) {
+///
+/// `gzip_level` 1–9 ([log] compression = "gzip"): the shuffle filter, then deflate. Shuffling
+/// the bytes of the doubles by significance first puts the slowly changing sign and exponent
+/// bytes of neighbouring samples side by side, which is what makes float data compress.
+H5Id make_append_dcpl(int rank, const hsize_t* chunk, int gzip_level, const std::string& path) {
   H5Id dcpl = failure(path).untimed_plist(H5P_DATASET_CREATE);
   check(H5Pset_chunk(dcpl.get(), rank, chunk), path, "cannot set the chunk size");
+  if (gzip_level > 0) {
+    check(H5Pset_shuffle(dcpl.get()), path, "cannot set the shuffle filter");
+    check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level)), path,
+          "cannot set the gzip (deflate) filter");
+  }
   const double fill = std::numeric_limits<double>::quiet_NaN();
   check(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &fill), path, "cannot set fill value");
   return dcpl;
@@ -158,14 +167,19 @@ void write_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std
 /// allocate each new chunk in its cache, fill it with the NaN fill value and copy the rows in: a
 /// fifth of W1's writing time. The bytes are the same, since the datasets are IEEE little-endian
 /// doubles, as doubles are in memory here. Rows before the first chunk boundary (after an
-/// explicit flush()) and after the last (a chunk still filling) take the ordinary path.
+/// explicit flush()) and after the last (a chunk still filling) take the ordinary path, and so
+/// does everything of a compressed dataset (`filtered`): a direct write would bypass its filters.
 void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
-                 hsize_t chunk_rows, const double* data, const std::string& where,
+                 hsize_t chunk_rows, bool filtered, const double* data, const std::string& where,
                  const std::string& path) {
   static_assert(std::endian::native == std::endian::little,
                 "direct chunk writes assume that doubles are IEEE little-endian in memory");
   const hsize_t new_dims[2] = {first + rows, width};
   check(H5Dset_extent(dataset, new_dims), path, "cannot extend " + where);
+  if (filtered) {
+    write_rows(dataset, rank, width, first, rows, data, where, path);
+    return;
+  }
   const std::size_t row_values = rank == 1 ? 1 : static_cast<std::size_t>(width);
   const std::size_t head =
       std::min<std::size_t>(rows, (chunk_rows - first % chunk_rows) % chunk_rows);
@@ -243,6 +257,17 @@ int Hdf5Log::add_time_axis(const std::string& name) {
   return static_cast<int>(axes_.size() - 1);
 }
 
+void Hdf5Log::set_compression(int gzip_level) {
+  if (begun_ || closed_) misuse(path_, "set_compression() after begin()");
+  if (gzip_level < 0 || gzip_level > 9) {
+    misuse(path_, "gzip level " + std::to_string(gzip_level) + " (must be 0 to 9)");
+  }
+  if (gzip_level > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) {
+    throw Error(path_ + ": this HDF5 library has no gzip (deflate) filter");
+  }
+  gzip_level_ = gzip_level;
+}
+
 void Hdf5Log::add_plotted_block(const std::string& block, const std::string& plot) {
   if (begun_ || closed_) misuse(path_, "add_plotted_block(" + block + ") after begin()");
   check_name(block, "block", path_);
@@ -293,7 +318,7 @@ void Hdf5Log::create_layout() {
     const hsize_t chunk[1] = {kChunkRows};
     H5Id space = own(H5Screate_simple(1, dims, max_dims), H5Sclose, path_,
                      "cannot create the dataspace of " + where);
-    H5Id dcpl = make_append_dcpl(1, chunk, path_);
+    H5Id dcpl = make_append_dcpl(1, chunk, gzip_level_, path_);
     H5Id dapl = make_append_dapl(kChunkRows * sizeof(double), path_);
     axis.dataset = own(H5Dcreate2(time_group.get(), axis.name.c_str(), H5T_IEEE_F64LE, space.get(),
                                   H5P_DEFAULT, dcpl.get(), dapl.get()),
@@ -321,7 +346,7 @@ void Hdf5Log::create_layout() {
     const hsize_t chunk[2] = {chunk_rows_for(info.width), width};
     H5Id space = own(H5Screate_simple(2, dims, max_dims), H5Sclose, path_,
                      "cannot create the dataspace of " + where);
-    H5Id dcpl = make_append_dcpl(2, chunk, path_);
+    H5Id dcpl = make_append_dcpl(2, chunk, gzip_level_, path_);
     H5Id dapl = make_append_dapl(chunk[0] * chunk[1] * sizeof(double), path_);
     signal.dataset = own(H5Dcreate2(group->second.get(), info.port.c_str(), H5T_IEEE_F64LE,
                                     space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
@@ -431,16 +456,16 @@ void Hdf5Log::write_buffers() {
     const auto width = static_cast<std::size_t>(signal.info.width);
     const std::size_t rows = signal.buffer.size() / width;
     append_rows(signal.dataset.get(), 2, width, signal.rows_written, rows,
-                chunk_rows_for(signal.info.width), signal.buffer.data(), signal_where(signal.info),
-                path_);
+                chunk_rows_for(signal.info.width), gzip_level_ > 0, signal.buffer.data(),
+                signal_where(signal.info), path_);
     signal.rows_written += rows;
     signal.buffer.clear();  // keeps the capacity
   }
   for (auto& axis : axes_) {
     if (axis.buffer.empty()) continue;
     const std::size_t rows = axis.buffer.size();
-    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, kChunkRows, axis.buffer.data(),
-                "/time/" + axis.name, path_);
+    append_rows(axis.dataset.get(), 1, 0, axis.rows_written, rows, kChunkRows, gzip_level_ > 0,
+                axis.buffer.data(), "/time/" + axis.name, path_);
     axis.rows_written += rows;
     axis.buffer.clear();
   }

@@ -27,6 +27,10 @@ class Hdf5Log final : public LogSink {
   Hdf5Log(const Hdf5Log&) = delete;
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
+  /// Compresses every dataset with the shuffle filter and gzip at `gzip_level` (1–9; 0, the
+  /// default, writes them uncompressed and fastest). Before begin() only. HDF5 records the
+  /// filters in each dataset, so readers (h5py, h5dump) need nothing to read it.
+  void set_compression(int gzip_level);
   /// Declares /time/<name>; returns its index. Before begin() only.
   int add_time_axis(const std::string& name) override;
   /// Declares /signals/<block>/<port>; returns its index. Before begin() only.
@@ -120,7 +124,8 @@ class Hdf5Log final : public LogSink {
 
   std::string path_;
   std::string scenario_text_;
-  H5Id file_;  // declared before axes_/signals_, so it is destroyed after their datasets
+  H5Id file_;           // declared before axes_/signals_, so it is destroyed after their datasets
+  int gzip_level_ = 0;  ///< set_compression(); 0 = none
   bool begun_ = false;
   bool closed_ = false;
   double last_flush_ = 0.0;  ///< steady-clock seconds

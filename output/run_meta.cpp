@@ -43,6 +43,9 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
   m["dense_rows"] = MetaValue::of(static_cast<std::int64_t>(s.dense_rows));
   m["cycle_instants"] = MetaValue::of(static_cast<std::int64_t>(s.cycle_instants));
   m["wall_time"] = MetaValue::of(s.wall_time);
+  m["compression"] = MetaValue::of(sc.log.gzip_level > 0
+                                       ? "gzip " + std::to_string(sc.log.gzip_level) + ", shuffle"
+                                       : std::string("none"));
   return m;
 }
 

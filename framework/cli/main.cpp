@@ -172,6 +172,7 @@ int command_run(const Args& a, bool validate_only) {
     std::unique_ptr<Hdf5Log> log;
     try {
       log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
+      log->set_compression(sc.log.gzip_level);
     } catch (const Error& e) {
       std::cerr << "piezosim: error: cannot create the output file '" << out << "': " << e.what()
                 << "\n  hint: check that the folder exists and is writable, or pass -o\n";

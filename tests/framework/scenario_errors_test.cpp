@@ -103,6 +103,21 @@ TEST_CASE("user errors: unknown block or port in connections and [log]") {
                        "unknown block 'stg'", 31);
 }
 
+TEST_CASE("[log] compression: gzip with a level, or none; anything else is refused") {
+  const auto log = [](const std::string& keys) {
+    return replace(kValid, "signals = [\"stage.y\"]", "signals = [\"stage.y\"]\n" + keys);
+  };
+  CHECK(parse_scenario(kValid, "test.toml").log.gzip_level == 0);
+  CHECK(parse_scenario(log("compression = \"gzip\""), "test.toml").log.gzip_level == 4);
+  CHECK(parse_scenario(log("compression = \"gzip\"\nlevel = 9"), "test.toml").log.gzip_level == 9);
+  CHECK(parse_scenario(log("compression = \"none\""), "test.toml").log.gzip_level == 0);
+  scenario_should_fail(log("compression = \"zip\""), "'compression' must be \"none\" or \"gzip\"",
+                       32);
+  scenario_should_fail(log("compression = \"gzip\"\nlevel = 12"), "'level' must be a whole number",
+                       33);
+  scenario_should_fail(log("level = 3"), "'level' needs compression = \"gzip\"", 32);
+}
+
 TEST_CASE("user errors: input driven twice, input unconnected") {
   scenario_should_fail(
       replace(kValid, "pid.r = \"ref.y\"", "pid.r = \"ref.y\"\n\"pid.r\" = \"ref.y\""),

@@ -735,3 +735,63 @@ TEST_CASE("Hdf5Log: h5py sees the time axis as dims[0][0] (skipped without h5py)
   CHECK_MESSAGE(status == 0, output);
   CHECK(output.rfind(std::to_string(kFastRows) + " ", 0) == 0);
 }
+
+TEST_CASE("Hdf5Log: gzip compression stores the same values in fewer bytes, filters recorded") {
+  TempDir dir;
+  // A smooth signal, as a logged position is, over 2.5 chunks, with an explicit flush that
+  // leaves the chunks unaligned (both write paths of append_rows).
+  const std::size_t rows = 2 * Hdf5Log::kChunkRows + Hdf5Log::kChunkRows / 2;
+  std::vector<double> y(rows);
+  for (std::size_t k = 0; k < rows; ++k) y[k] = 1e-5 * std::sin(2e-3 * static_cast<double>(k));
+  const auto write = [&](const std::string& path, int level) {
+    Hdf5Log log(path, "");
+    log.set_compression(level);
+    const int axis = log.add_time_axis("t");
+    log.add_signal({"stage", "y", "plant.second_order", "m", 1, 0.0, axis});
+    log.begin();
+    CHECK_THROWS_AS(log.set_compression(1), piezosim::Error);  // only before begin()
+    for (std::size_t k = 0; k < rows; ++k) {
+      log.append_time(axis, 1e-4 * static_cast<double>(k));
+      log.append_row(0, &y[k]);
+      if (k == 1000) log.flush();
+      log.flush_if_full();
+    }
+    log.close({}, {});
+  };
+  write(dir.file("plain.h5"), 0);
+  write(dir.file("gzip.h5"), 6);
+  H5Id plain = open_file(dir.file("plain.h5"));
+  H5Id gzip = open_file(dir.file("gzip.h5"));
+  H5Id yp = open_dataset(plain.get(), "/signals/stage/y");
+  H5Id yg = open_dataset(gzip.get(), "/signals/stage/y");
+  const std::vector<double> back = read_doubles(yg.get());
+  REQUIRE(back.size() == rows);
+  CHECK(back == y);
+  CHECK(read_doubles(yp.get()) == y);
+  H5Id tg = open_dataset(gzip.get(), "/time/t");
+  CHECK(read_doubles(tg.get()).size() == rows);
+  // The filters are in the dataset's creation properties: shuffle, then deflate at level 6.
+  H5Id dcpl(H5Dget_create_plist(yg.get()), H5Pclose);
+  REQUIRE(H5Pget_nfilters(dcpl.get()) == 2);
+  unsigned flags = 0;
+  std::size_t nvalues = 1;
+  unsigned level = 0;
+  unsigned config = 0;
+  CHECK(H5Pget_filter2(dcpl.get(), 0, &flags, &nvalues, &level, 0, nullptr, &config) ==
+        H5Z_FILTER_SHUFFLE);
+  nvalues = 1;
+  CHECK(H5Pget_filter2(dcpl.get(), 1, &flags, &nvalues, &level, 0, nullptr, &config) ==
+        H5Z_FILTER_DEFLATE);
+  CHECK(level == 6);
+  H5Id plain_dcpl(H5Dget_create_plist(yp.get()), H5Pclose);
+  CHECK(H5Pget_nfilters(plain_dcpl.get()) == 0);
+  // And it is smaller on disk.
+  CHECK(H5Dget_storage_size(yg.get()) < H5Dget_storage_size(yp.get()) * 0.9);
+}
+
+TEST_CASE("Hdf5Log: a gzip level outside 0..9 is refused") {
+  TempDir dir;
+  Hdf5Log log(dir.file("bad.h5"), "");
+  CHECK_THROWS_AS(log.set_compression(10), piezosim::Error);
+  CHECK_THROWS_AS(log.set_compression(-1), piezosim::Error);
+}

@@ -91,6 +91,19 @@ class OpenQuickstart(TempDirTest):
         self.assertEqual(r.scenario.param("pid", "kp"), 3e5)
         self.assertIn("pid.kp", r.meta["overrides"])
 
+    def test_a_gzip_log_reads_the_same(self):
+        out = self.path("gzip.h5")
+        run_cli(self, QUICKSTART, out, "--set", "log.compression=gzip", "--set", "log.level=6")
+        r = piezosim.open(out)
+        self.assertEqual(r.meta["compression"], "gzip 6, shuffle")
+        self.assertEqual(self.run.meta["compression"], "none")
+        for name in self.run.signals:
+            np.testing.assert_array_equal(r[name].values, self.run[name].values)
+            np.testing.assert_array_equal(r[name].t, self.run[name].t)
+        with h5py.File(out, "r") as f:
+            self.assertEqual(f["signals/stage/y"].compression, "gzip")
+            self.assertTrue(f["signals/stage/y"].shuffle)
+
     def axes_run(self):
         """The quickstart with each signal logged on its own rate's axis (no [log] period)."""
         sc = self.path("axes.toml")
