@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include <hdf5_hl.h>
+
 #include "framework/error.hpp"
 #include "output/hdf5_support.hpp"
 
@@ -172,6 +174,29 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
   if (space.reset() < 0) fail(path_, dataset, "cannot close the dataspace");
   if (ds.reset() < 0) fail(path_, dataset, "cannot close the dataset");
   return m;
+}
+
+std::string Hdf5Reader::dimension_scale(const std::string& dataset, unsigned dim) const {
+  hdf5::silence_errors();
+  if (!path_exists(file_.get(), path_, dataset)) fail(path_, dataset, "no such dataset", false);
+  H5Id ds = own(H5Dopen2(file_.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose, path_, dataset,
+                "cannot open the dataset");
+  const int count = H5DSget_num_scales(ds.get(), dim);
+  if (count <= 0) return {};  // none attached (or the dataset has no such dimension)
+  std::string name;
+  const auto first_scale = [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
+    const ssize_t n = H5Iget_name(scale, nullptr, 0);
+    if (n <= 0) return -1;
+    std::string& text = *static_cast<std::string*>(out);
+    text.assign(static_cast<std::size_t>(n) + 1, '\0');
+    if (H5Iget_name(scale, text.data(), text.size()) < 0) return -1;
+    text.resize(static_cast<std::size_t>(n));
+    return 1;  // the first one is enough: stop iterating
+  };
+  if (H5DSiterate_scales(ds.get(), dim, nullptr, first_scale, &name) < 0) {
+    fail(path_, dataset, "cannot read its dimension scales");
+  }
+  return name;
 }
 
 std::string Hdf5Reader::string_attribute(const std::string& object, const std::string& name) const {

@@ -43,6 +43,11 @@ class Hdf5Reader {
   /// or cannot be read.
   Hdf5Matrix read(const std::string& dataset) const;
 
+  /// The absolute path of the dimension scale attached to dimension `dim` of `dataset` (a run
+  /// file's signal has its /time/<axis> on dimension 0); "" when none is attached.
+  /// @throws Error when the dataset is absent or its scales cannot be read.
+  std::string dimension_scale(const std::string& dataset, unsigned dim) const;
+
   /// A string attribute of an object ("" when the attribute is absent).
   std::string string_attribute(const std::string& object, const std::string& name) const;
 

@@ -1,4 +1,5 @@
-// trajectory.from_file: a table of samples read from a CSV file, interpolated in time.
+// trajectory.from_file: a table of samples read from a CSV file or an HDF5 dataset (a signal of
+// a run file), interpolated in time.
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "blocks/trajectory/trajectory_source.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
+#include "output/hdf5_reader.hpp"
 
 namespace piezosim::blocks {
 
@@ -26,7 +28,10 @@ namespace piezosim::blocks {
 /// compares t with the table. Before t_0 and after the last sample the end values are held
 /// (dy = 0).
 ///
-/// HDF5 input ("file.h5:/path/to/dataset") is not supported yet: it is a ParameterError.
+/// With `dataset`, `file` is an HDF5 file and the table is that dataset: one row per sample
+/// (rank 1: one value; rank 2: a row of values), times from the dimension scale attached to its
+/// first dimension — a run file's /signals/<block>/<port> with its /time/<axis>, so a logged or
+/// measured signal drives a new run — or from `time_dataset` when it has none.
 class FromFileTrajectory final : public TrajectorySource {
  public:
   static BlockDescription description();
@@ -43,6 +48,11 @@ class FromFileTrajectory final : public TrajectorySource {
   /// s such that t_s ≤ t < t_{s+1} (−1 before t_0), snapping t onto a sample time within
   /// rounding so that an event at t_i always selects segment i.
   std::int64_t segment_at(double t) const;
+  /// Fills times_ and values_ from a CSV table; returns the number of value columns.
+  std::size_t read_csv(const std::string& path);
+  /// The same from an HDF5 dataset and its time axis.
+  std::size_t read_hdf5(const std::string& path, const std::string& dataset,
+                        const std::string& time_dataset);
 
   std::vector<double> times_;   // n sample times, s
   std::vector<double> values_;  // n × width, row-major
@@ -100,11 +110,20 @@ bool is_hdf5_path(const std::string& path) {
 }  // namespace
 
 namespace {
-const StringParam kFile = Param::string("file",
-                                        "path of the CSV file (time column first, then values); "
-                                        "relative to the scenario's folder")
-                              .file_path()
-                              .required();
+const StringParam kFile =
+    Param::string("file",
+                  "path of the CSV file (time column first, then values), or of the HDF5 file "
+                  "that holds `dataset`; relative to the scenario's folder")
+        .file_path()
+        .required();
+const StringParam kDataset =
+    Param::string("dataset",
+                  "HDF5 dataset of `file` (e.g. \"/signals/stage/y\"): one row per sample; "
+                  "omitted: `file` is CSV");
+const StringParam kTimeDataset =
+    Param::string("time_dataset",
+                  "HDF5 dataset of the sample times, s (omitted: the dimension scale attached "
+                  "to the first dimension of `dataset`, a run file's time axis)");
 const StringParam kInterpolation =
     Param::string("interpolation", "between samples: linear, or hold (zero order)")
         .one_of({"linear", "hold"})
@@ -114,19 +133,59 @@ const StringParam kInterpolation =
 BlockDescription FromFileTrajectory::description() {
   return describe(
       "trajectory.from_file",
-      "Samples from a CSV file (header row, time in column 1), interpolated linearly or held.",
+      "Samples from a CSV file (header row, time in column 1) or an HDF5 dataset with its time "
+      "axis, interpolated linearly or held.",
       {kInferredWidth, "the value (width = number of value columns)",
        "slope of the current linear segment (0 with hold)", "second time derivative: zero"},
-      {kFile, kInterpolation});
+      {kFile, kDataset, kTimeDataset, kInterpolation});
 }
 
 FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource(args) {
   const std::string& path = kFile.read(args);
   linear_ = kInterpolation.read(args) == "linear";
-  if (is_hdf5_path(path)) {
-    throw ParameterError("file", "'" + path + "': reading HDF5 datasets is not yet supported",
-                         "export the table to CSV (header row, time in the first column)");
+  std::size_t value_columns = 0;
+  if (kDataset.given(args)) {
+    value_columns = read_hdf5(path, kDataset.read(args),
+                              kTimeDataset.given(args) ? kTimeDataset.read(args) : std::string());
+  } else {
+    if (kTimeDataset.given(args)) {
+      throw ParameterError(kTimeDataset.name, "applies to an HDF5 `dataset` only",
+                           "name the dataset, or drop time_dataset for a CSV file");
+    }
+    if (is_hdf5_path(path)) {
+      throw ParameterError(kFile.name, "'" + path + "' is an HDF5 file, but no `dataset` is named",
+                           "add dataset = \"/signals/<block>/<port>\" (or the path of any "
+                           "numeric dataset)");
+    }
+    value_columns = read_csv(path);
   }
+  width_ = static_cast<int>(value_columns);
+  for (int port : {kY, kDy, kDdy}) set_output_width(port, width_);
+  set_sample_time(SampleTime::continuous());
+
+  // Events at every sample time t_i ≥ 0; one periodic event when they are evenly spaced.
+  std::vector<Rational> instants;
+  for (double t : times_) {
+    if (t >= 0.0) instants.push_back(event_time(t));
+  }
+  bool uniform = instants.size() >= 3;
+  std::optional<Rational> step;
+  if (uniform) {
+    step = rational_sub(instants[1], instants[0]);
+    uniform = step.has_value() && !step->is_zero();
+  }
+  for (std::size_t i = 2; uniform && i < instants.size(); ++i) {
+    const auto d = rational_sub(instants[i], instants[i - 1]);
+    uniform = d.has_value() && *d == *step;
+  }
+  if (uniform) {
+    declare_time_event({instants.front(), *step});
+  } else {
+    for (const Rational& r : instants) declare_time_event({r, Rational{0, 1}});
+  }
+}
+
+std::size_t FromFileTrajectory::read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
     throw ParameterError(
@@ -186,29 +245,61 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource
   }
   if (columns == 0) fail(line_no, "the file is empty", "write a header row and data rows");
   if (times_.empty()) fail(line_no, "the file has a header but no data rows", "add data rows");
-  width_ = static_cast<int>(columns) - 1;
-  for (int port : {kY, kDy, kDdy}) set_output_width(port, width_);
-  set_sample_time(SampleTime::continuous());
+  return columns - 1;
+}
 
-  // Events at every sample time t_i ≥ 0; one periodic event when they are evenly spaced.
-  std::vector<Rational> instants;
-  for (double t : times_) {
-    if (t >= 0.0) instants.push_back(event_time(t));
-  }
-  bool uniform = instants.size() >= 3;
-  std::optional<Rational> step;
-  if (uniform) {
-    step = rational_sub(instants[1], instants[0]);
-    uniform = step.has_value() && !step->is_zero();
-  }
-  for (std::size_t i = 2; uniform && i < instants.size(); ++i) {
-    const auto d = rational_sub(instants[i], instants[i - 1]);
-    uniform = d.has_value() && *d == *step;
-  }
-  if (uniform) {
-    declare_time_event({instants.front(), *step});
-  } else {
-    for (const Rational& r : instants) declare_time_event({r, Rational{0, 1}});
+std::size_t FromFileTrajectory::read_hdf5(const std::string& path, const std::string& dataset,
+                                          const std::string& time_dataset) {
+  const std::string where = path + ":" + dataset;
+  try {
+    const Hdf5Reader file(path);
+    const Hdf5Matrix values = file.read(dataset);
+    std::string times_at = time_dataset;
+    if (times_at.empty()) {
+      times_at = file.dimension_scale(dataset, 0);
+      if (times_at.empty()) {
+        throw ParameterError(kTimeDataset.name,
+                             "'" + where + "' has no time axis attached to its first dimension",
+                             "name the dataset of its sample times with time_dataset");
+      }
+    }
+    const Hdf5Matrix times = file.read(times_at);
+    if (times.cols != 1 || times.rows != values.rows) {
+      throw ParameterError(kDataset.name,
+                           "'" + where + "' has " + std::to_string(values.rows) +
+                               " rows, its time axis " + times_at + " " +
+                               std::to_string(times.rows * times.cols) + " values",
+                           "the time axis needs one time per row");
+    }
+    if (values.rows == 0) {
+      throw ParameterError(kDataset.name, "'" + where + "' holds no samples",
+                           "a run that logged nothing cannot drive another");
+    }
+    for (std::size_t i = 0; i < times.rows; ++i) {
+      const double t = times.data[i];
+      if (!std::isfinite(t) || (i > 0 && !(t > times.data[i - 1]))) {
+        throw ParameterError(kTimeDataset.name,
+                             times_at + "[" + std::to_string(i) + "] = " + std::to_string(t) +
+                                 " does not increase strictly",
+                             "sample times must be finite and strictly increasing");
+      }
+    }
+    for (std::size_t i = 0; i < values.data.size(); ++i) {
+      if (!std::isfinite(values.data[i])) {
+        throw ParameterError(kDataset.name,
+                             "'" + where + "' row " + std::to_string(i / values.cols) +
+                                 " is not finite (a run that failed there?)",
+                             "cut the table before the first NaN, or log a shorter window");
+      }
+    }
+    times_ = times.data;
+    values_ = values.data;
+    return values.cols;
+  } catch (const ParameterError&) {
+    throw;
+  } catch (const Error& e) {
+    throw ParameterError(kDataset.name, e.what(),
+                         "check the file and the dataset path (h5ls -r FILE lists them)");
   }
 }
 

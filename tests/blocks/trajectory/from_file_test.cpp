@@ -1,9 +1,11 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "framework/sweep/sweep.hpp"
+#include "output/hdf5_log.hpp"
 #include "support/block_harness.hpp"
 #include "support/run_scenario.hpp"
 
@@ -106,9 +108,12 @@ TEST_CASE("trajectory.from_file: malformed files are ParameterErrors naming the 
   auto e = parameter_error("trajectory.from_file", {{"file", std::string("/nonexistent/ref.csv")}});
   CHECK(e.parameter() == "file");
   CHECK(e.message().find("/nonexistent/ref.csv") != std::string::npos);
-  e = parameter_error("trajectory.from_file", {{"file", std::string("data.h5:/ref/y")}});
+  e = parameter_error("trajectory.from_file", {{"file", std::string("data.h5")}});
   CHECK(e.parameter() == "file");
-  CHECK(e.message().find("not yet supported") != std::string::npos);
+  CHECK(e.message().find("no `dataset` is named") != std::string::npos);
+  e = parameter_error("trajectory.from_file", {{"file", write_file("ok.csv", "t,y\n0,1\n")},
+                                               {"time_dataset", std::string("/time/t")}});
+  CHECK(e.parameter() == "time_dataset");
   e = parameter_error("trajectory.from_file", {{"file", write_file("ok.csv", "t,y\n0,1\n")},
                                                {"interpolation", std::string("cubic")}});
   CHECK(e.parameter() == "interpolation");
@@ -184,4 +189,75 @@ period = 0.5
   }
   // The summary keeps the value as written.
   CHECK(plan.spec.values[1][0].display() == "three.csv");
+}
+
+namespace {
+/// A run file as piezosim writes it: /signals/stage/y (width 2) on the time axis /time/t.
+std::string write_run_file(const std::string& name, const std::vector<double>& times,
+                           const std::vector<double>& rows) {
+  const fs::path dir = fs::temp_directory_path() / "piezosim_from_file_test";
+  fs::create_directories(dir);
+  const std::string path = (dir / name).string();
+  piezosim::Hdf5Log log(path, "");
+  const int axis = log.add_time_axis("t");
+  log.add_signal({"stage", "y", "plant.state_space", "m", 2, 0.0, axis});
+  log.begin();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    log.append_time(axis, times[k]);
+    log.append_row(0, &rows[2 * k]);
+  }
+  log.close({}, {});
+  return path;
+}
+}  // namespace
+
+TEST_CASE("trajectory.from_file: an HDF5 signal of a run file, with its attached time axis") {
+  const std::string path =
+      write_run_file("run.h5", {0.0, 0.5, 1.5}, {1.0, 10.0, 2.0, 20.0, 0.0, 0.0});
+  BlockHarness h("trajectory.from_file",
+                 {{"file", path}, {"dataset", std::string("/signals/stage/y")}}, {});
+  REQUIRE(h.output("y").size() == 2);
+  REQUIRE(h.block().time_events().size() == 3);
+  h.advance(0.0);
+  CHECK(h.output("y") == std::vector<double>{1.0, 10.0});
+  CHECK(h.output("dy") == std::vector<double>{2.0, 20.0});
+  h.advance(0.25);
+  CHECK(h.output("y")[0] == doctest::Approx(1.5).epsilon(1e-15));
+  CHECK(h.output("y")[1] == doctest::Approx(15.0).epsilon(1e-15));
+  h.advance(1.0);
+  CHECK(h.output("y")[1] == doctest::Approx(10.0).epsilon(1e-15));
+  CHECK(h.output("dy")[1] == -20.0);
+  h.advance(2.0);
+  CHECK(h.output("y") == std::vector<double>{0.0, 0.0});
+
+  // An explicit time axis gives the same table.
+  BlockHarness g("trajectory.from_file", {{"file", path},
+                                          {"dataset", std::string("/signals/stage/y")},
+                                          {"time_dataset", std::string("/time/t")}});
+  g.advance(0.0);
+  g.advance(0.25);
+  CHECK(g.output("y")[0] == doctest::Approx(1.5).epsilon(1e-15));
+  CHECK(g.output("y")[1] == doctest::Approx(15.0).epsilon(1e-15));
+}
+
+TEST_CASE("trajectory.from_file: HDF5 errors name the dataset and say how to fix it") {
+  const std::string path = write_run_file("errors.h5", {0.0, 1.0}, {1.0, 2.0, NAN, 4.0});
+  auto e = parameter_error("trajectory.from_file",
+                           {{"file", path}, {"dataset", std::string("/signals/stage/z")}});
+  CHECK(e.parameter() == "dataset");
+  CHECK(e.message().find("/signals/stage/z") != std::string::npos);
+  CHECK(e.message().find("no such dataset") != std::string::npos);
+  // The time axis itself has no time axis attached.
+  e = parameter_error("trajectory.from_file",
+                      {{"file", path}, {"dataset", std::string("/time/t")}});
+  CHECK(e.parameter() == "time_dataset");
+  CHECK(e.message().find("no time axis") != std::string::npos);
+  // A NaN row (a failed run's tail) is refused rather than driving the run with NaN.
+  e = parameter_error("trajectory.from_file",
+                      {{"file", path}, {"dataset", std::string("/signals/stage/y")}});
+  CHECK(e.parameter() == "dataset");
+  CHECK(e.message().find("row 1 is not finite") != std::string::npos);
+  e = parameter_error("trajectory.from_file", {{"file", std::string("/nonexistent/run.h5")},
+                                               {"dataset", std::string("/signals/stage/y")}});
+  CHECK(e.message().find("no such file") != std::string::npos);
 }
