@@ -1,16 +1,58 @@
 #include "framework/block.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace piezosim {
 
 BlockDescription& BlockDescription::input(std::string name, int width, std::string unit,
                                           std::string doc, bool feedthrough) {
-  inputs.push_back({std::move(name), width, std::move(unit), std::move(doc), feedthrough, false});
+  PortSpec p;
+  p.name = std::move(name);
+  p.width = width;
+  p.unit = std::move(unit);
+  p.doc = std::move(doc);
+  p.feedthrough = feedthrough;
+  inputs.push_back(std::move(p));
+  return *this;
+}
+
+BlockDescription& BlockDescription::optional_input(std::string name, int width, std::string unit,
+                                                   std::string doc, double default_value,
+                                                   bool feedthrough) {
+  input(std::move(name), width, std::move(unit), std::move(doc), feedthrough);
+  inputs.back().optional = true;
+  inputs.back().default_value = default_value;
   return *this;
 }
 
 BlockDescription& BlockDescription::output(std::string name, int width, std::string unit,
                                            std::string doc) {
-  outputs.push_back({std::move(name), width, std::move(unit), std::move(doc), false, false});
+  PortSpec p;
+  p.name = std::move(name);
+  p.width = width;
+  p.unit = std::move(unit);
+  p.doc = std::move(doc);
+  p.feedthrough = false;
+  outputs.push_back(std::move(p));
+  return *this;
+}
+
+BlockDescription& BlockDescription::reads(std::vector<std::string> read_inputs) {
+  // A description is built once, at registration: a wrong one is the block author's mistake.
+  if (outputs.empty()) {
+    throw std::logic_error(type + ": reads() applies to the output declared last; declare one");
+  }
+  for (const auto& name : read_inputs) {
+    const bool known = std::any_of(inputs.begin(), inputs.end(),
+                                   [&](const PortSpec& in) { return in.name == name; });
+    if (!known) {
+      throw std::logic_error(type + ": output '" + outputs.back().name + "' reads input '" + name +
+                             "', which the description does not declare before it");
+    }
+  }
+  outputs.back().reads = std::move(read_inputs);
+  outputs.back().reads_declared = true;
   return *this;
 }
 
@@ -47,10 +89,27 @@ const ParamSpec* BlockDescription::find_param(const std::string& name) const {
 
 Block::Block(const BlockArgs& args) : name_(args.name), description_(args.description) {
   for (const auto& p : description_->inputs) {
-    if (!p.declared_by_block) declare_input(p.name, p.width, p.unit, p.feedthrough);
+    if (p.declared_by_block) continue;
+    if (p.optional) {
+      declare_optional_input(p.name, p.width, p.unit, p.default_value, p.feedthrough);
+    } else {
+      declare_input(p.name, p.width, p.unit, p.feedthrough);
+    }
   }
   for (const auto& p : description_->outputs) {
-    if (!p.declared_by_block) declare_output(p.name, p.width, p.unit);
+    if (p.declared_by_block) continue;
+    const int port = declare_output(p.name, p.width, p.unit);
+    if (!p.reads_declared) continue;
+    std::vector<int> read_ports;
+    for (const auto& name : p.reads) {
+      const int in = find_input(name);
+      if (in < 0) {
+        throw std::logic_error(type() + ": output '" + p.name + "' reads input '" + name +
+                               "', which the constructor declares: use declare_output_reads");
+      }
+      read_ports.push_back(in);
+    }
+    declare_output_reads(port, std::move(read_ports));
   }
 }
 
@@ -75,9 +134,43 @@ int Block::declare_input(std::string name, int width, std::string unit, bool fee
   return static_cast<int>(inputs_.size()) - 1;
 }
 
+int Block::declare_optional_input(std::string name, int width, std::string unit,
+                                  double default_value, bool feedthrough) {
+  const int port = declare_input(std::move(name), width, std::move(unit), feedthrough);
+  inputs_.back().optional = true;
+  inputs_.back().default_value = default_value;
+  return port;
+}
+
 int Block::declare_output(std::string name, int width, std::string unit) {
-  outputs_.push_back({std::move(name), width, std::move(unit), nullptr});
+  OutputPort port;
+  port.name = std::move(name);
+  port.width = width;
+  port.unit = std::move(unit);
+  outputs_.push_back(std::move(port));
   return static_cast<int>(outputs_.size()) - 1;
+}
+
+void Block::declare_output_reads(int output, std::vector<int> read_inputs) {
+  for (const int in : read_inputs) {
+    if (in < 0 || in >= static_cast<int>(inputs_.size())) {
+      throw std::logic_error(
+          type() + ": output '" + outputs_.at(static_cast<std::size_t>(output)).name +
+          "' reads input port " + std::to_string(in) + ", which is not declared");
+    }
+  }
+  std::sort(read_inputs.begin(), read_inputs.end());
+  read_inputs.erase(std::unique(read_inputs.begin(), read_inputs.end()), read_inputs.end());
+  OutputPort& port = outputs_.at(static_cast<std::size_t>(output));
+  port.reads = std::move(read_inputs);
+  port.reads_declared = true;
+}
+
+bool Block::output_reads(int output, int input) const {
+  const InputPort& in = inputs_[static_cast<std::size_t>(input)];
+  if (!in.feedthrough) return false;
+  const OutputPort& out = outputs_[static_cast<std::size_t>(output)];
+  return !out.reads_declared || std::binary_search(out.reads.begin(), out.reads.end(), input);
 }
 
 void Block::declare_zero_crossings(int count, std::vector<int> directions) {

@@ -50,6 +50,13 @@ struct PortSpec {
   std::string doc;          ///< one line
   bool feedthrough = true;  ///< inputs only: the outputs depend on this input at the same instant
   bool declared_by_block = false;  ///< doc only; the constructor declares it (variadic ports)
+  /// Inputs only: may be left unconnected; it then reads `default_value` (every element).
+  bool optional = false;
+  double default_value = 0.0;
+  /// Outputs only, when `reads_declared`: the inputs this output reads at the same instant
+  /// (a subset of the feedthrough inputs). Undeclared: it reads every feedthrough input.
+  std::vector<std::string> reads;
+  bool reads_declared = false;
 };
 
 /// The static description of a block type.
@@ -68,7 +75,16 @@ struct BlockDescription {
 
   BlockDescription& input(std::string name, int width, std::string unit, std::string doc,
                           bool feedthrough = true);
+  /// An input that may be left unconnected: it then reads `default_value`, with its declared
+  /// width (width 1 if the width is inferred).
+  BlockDescription& optional_input(std::string name, int width, std::string unit, std::string doc,
+                                   double default_value = 0.0, bool feedthrough = true);
   BlockDescription& output(std::string name, int width, std::string unit, std::string doc);
+  /// Per-output feedthrough, for the output declared last:
+  /// `.output("mode", 1, "", "…").reads({"r", "y"})` — that output reads only these inputs at
+  /// the same instant (ordering and algebraic loops then follow output → input pairs).
+  /// Without reads(), an output reads every feedthrough input.
+  BlockDescription& reads(std::vector<std::string> inputs);
   /// A family of ports the constructor declares itself (math.sum's u1, u2, …).
   BlockDescription& variadic_input(std::string pattern, std::string unit, std::string doc,
                                    bool feedthrough = true);
@@ -213,6 +229,11 @@ class Block {
     bool feedthrough;
     std::string unit;
     const double* data = nullptr;  ///< set by the engine to the driving output's values
+    bool optional = false;         ///< may be left unconnected
+    double default_value = 0.0;    ///< what an unconnected optional input reads
+    /// Set by the engine: false for an optional input nothing drives (data then points at
+    /// width copies of default_value).
+    bool connected = true;
   };
   struct OutputPort {
     std::string name;
@@ -222,6 +243,10 @@ class Block {
     /// Set by the engine: false when nothing reads this port (no connection, not logged), so
     /// that a block may skip computing it; its value is then unspecified.
     bool needed = true;
+    /// When `reads_declared`: the input ports this output reads at the same instant.
+    /// Otherwise it reads every feedthrough input.
+    std::vector<int> reads;
+    bool reads_declared = false;
   };
 
   const std::vector<InputPort>& inputs() const { return inputs_; }
@@ -230,6 +255,9 @@ class Block {
   std::vector<OutputPort>& mutable_outputs() { return outputs_; }
   int find_input(const std::string& port) const;   ///< −1 if absent
   int find_output(const std::string& port) const;  ///< −1 if absent
+  /// Whether output `output` reads input `input` at the same instant: the input has
+  /// feedthrough and, where the output declares what it reads, is one of those.
+  bool output_reads(int output, int input) const;
 
   const SampleTime& sample_time() const { return sample_time_; }
   int continuous_state_size() const { return continuous_state_size_; }
@@ -247,7 +275,13 @@ class Block {
   int declare_input(std::string name, int width, std::string unit = {}, bool feedthrough = true);
   /// "u1", "y2", …: the name of the `number`-th of a block's numbered ports.
   static std::string numbered_port(const char* stem, std::size_t number);
+  /// An input that may be left unconnected (see BlockDescription::optional_input).
+  int declare_optional_input(std::string name, int width, std::string unit,
+                             double default_value = 0.0, bool feedthrough = true);
   int declare_output(std::string name, int width, std::string unit = {});
+  /// Per-output feedthrough (see BlockDescription::reads): output `output` reads only the
+  /// input ports `inputs` at the same instant.
+  void declare_output_reads(int output, std::vector<int> inputs);
   void set_input_width(int port, int width) { inputs_[port].width = width; }
   void set_output_width(int port, int width) { outputs_[port].width = width; }
   /// A unit fixed by a parameter rather than by the description (trajectory sources' `unit`).
@@ -263,6 +297,8 @@ class Block {
   const double* in(int port) const { return inputs_[port].data; }
   double* out(int port) const { return outputs_[port].data; }
   int in_width(int port) const { return inputs_[port].width; }
+  /// Whether something drives input `port` (false only for an unconnected optional input).
+  bool input_connected(int port) const { return inputs_[port].connected; }
   int out_width(int port) const { return outputs_[port].width; }
   /// Whether anything reads output `port` (see OutputPort::needed).
   bool output_needed(int port) const { return outputs_[port].needed; }

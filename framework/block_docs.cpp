@@ -15,6 +15,21 @@ std::string width_text(const PortSpec& p) {
   return std::to_string(p.width);
 }
 
+/// "reads r, y" / "reads no input" for an output that declares what it reads, else "".
+std::string reads_text(const PortSpec& p) {
+  if (!p.reads_declared) return {};
+  if (p.reads.empty()) return "reads no input";
+  std::string s = "reads ";
+  for (std::size_t i = 0; i < p.reads.size(); ++i) s += (i ? ", " : "") + p.reads[i];
+  return s;
+}
+
+/// "optional, default 0.0" for an optional input, else "".
+std::string optional_text(const PortSpec& p) {
+  if (!p.optional) return {};
+  return "optional, default " + to_toml_text(p.default_value);
+}
+
 std::string md_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -50,6 +65,8 @@ std::string describe_text(const BlockDescription& d) {
       os << "  " << p.name << "  [" << (p.unit.empty() ? "-" : p.unit) << "]  width "
          << width_text(p);
       if (inputs) os << (p.feedthrough ? ", direct feedthrough" : ", no feedthrough");
+      const std::string extra = inputs ? optional_text(p) : reads_text(p);
+      if (!extra.empty()) os << ", " << extra;
       os << "\n      " << p.doc << "\n";
     }
   };
@@ -106,6 +123,8 @@ std::string blocks_markdown() {
         os << "| `" << p.name << "` | " << (p.unit.empty() ? "–" : p.unit) << " | " << width_text(p)
            << " | ";
         if (inputs) os << (p.feedthrough ? "yes" : "no") << " | ";
+        const std::string extra = inputs ? optional_text(p) : reads_text(p);
+        if (!extra.empty()) os << "*" << extra << ".* ";
         os << md_escape(p.doc) << " |\n";
       }
       os << "\n";

@@ -135,14 +135,18 @@ bool Diagram::replace_block(int i, const BlockEntry& entry) {
     const auto& ni = b.inputs()[p];
     const auto& oi = old.inputs()[p];
     if (ni.name != oi.name || ni.feedthrough != oi.feedthrough || ni.unit != oi.unit ||
-        (ni.width != kInferredWidth && ni.width != oi.width)) {
+        (ni.width != kInferredWidth && ni.width != oi.width) || ni.optional != oi.optional ||
+        (!oi.connected && ni.default_value != oi.default_value)) {
       return false;
     }
   }
   for (std::size_t p = 0; p < b.outputs().size(); ++p) {
     const auto& no = b.outputs()[p];
     const auto& oo = old.outputs()[p];
-    if (no.name != oo.name || no.unit != oo.unit) return false;
+    if (no.name != oo.name || no.unit != oo.unit || no.reads_declared != oo.reads_declared ||
+        no.reads != oo.reads) {
+      return false;
+    }
   }
   if (!same_sample_time(b.sample_time(), old.sample_time()) ||
       b.continuous_state_size() != old.continuous_state_size() ||
@@ -163,6 +167,7 @@ bool Diagram::replace_block(int i, const BlockEntry& entry) {
   // The same slices of the signal buffer and of the state vector as the old block.
   for (std::size_t p = 0; p < b.inputs().size(); ++p) {
     b.mutable_inputs()[p].data = old.inputs()[p].data;
+    b.mutable_inputs()[p].connected = old.inputs()[p].connected;
   }
   for (std::size_t p = 0; p < b.outputs().size(); ++p) {
     b.mutable_outputs()[p].data = old.outputs()[p].data;
@@ -225,9 +230,10 @@ void Diagram::connect(const Scenario& sc) {
     nodes_[to].driver_ports[in] = out;
   }
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    const Block& b = *nodes_[i].block;
+    Block& b = *nodes_[i].block;
     for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-      if (nodes_[i].drivers[p] < 0) {
+      b.mutable_inputs()[p].connected = nodes_[i].drivers[p] >= 0;
+      if (nodes_[i].drivers[p] < 0 && !b.inputs()[p].optional) {
         throw ScenarioError(
             nodes_[i].entry->where,
             "input '" + b.name() + "." + b.inputs()[p].name + "' is not connected",
@@ -245,6 +251,11 @@ void Diagram::infer_widths(const Scenario&) {
   std::vector<bool> done(nodes_.size(), false);
   const auto driver_width = [&](std::size_t i, std::size_t p) {
     const auto& node = nodes_[i];
+    if (node.drivers[p] < 0) {
+      // An unconnected optional input: its declared width, or one value.
+      const int w = node.block->inputs()[p].width;
+      return w == kInferredWidth ? 1 : w;
+    }
     return nodes_[static_cast<std::size_t>(node.drivers[p])]
         .block->outputs()[static_cast<std::size_t>(node.driver_ports[p])]
         .width;
@@ -314,6 +325,7 @@ void Diagram::infer_widths(const Scenario&) {
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Block& b = *nodes_[i].block;
     for (std::size_t p = 0; p < b.inputs().size(); ++p) {
+      if (nodes_[i].drivers[p] < 0) continue;
       const int w = driver_width(i, p);
       if (b.inputs()[p].width != w) {
         const Connection* c = input_connections_[i][p];
@@ -328,61 +340,116 @@ void Diagram::infer_widths(const Scenario&) {
   }
 }
 
+namespace {
+
+/// A block's outputs grouped by the inputs they read at the same instant (per-output
+/// feedthrough): one group for an ordinary block, whose outputs all read every feedthrough
+/// input, and for a block without outputs (a sink).
+struct OutputGroups {
+  std::vector<std::vector<int>> reads;  ///< per group: the input ports it reads, ascending
+  std::vector<std::size_t> of_output;   ///< per output port: its group
+};
+
+OutputGroups output_groups(const Block& b) {
+  OutputGroups groups;
+  const int inputs = static_cast<int>(b.inputs().size());
+  const auto read_set = [&](int output) {
+    std::vector<int> read;
+    for (int p = 0; p < inputs; ++p) {
+      const bool reads = output < 0 ? b.inputs()[static_cast<std::size_t>(p)].feedthrough
+                                    : b.output_reads(output, p);
+      if (reads) read.push_back(p);
+    }
+    return read;
+  };
+  if (b.outputs().empty()) {
+    groups.reads.push_back(read_set(-1));
+    return groups;
+  }
+  for (int o = 0; o < static_cast<int>(b.outputs().size()); ++o) {
+    std::vector<int> read = read_set(o);
+    const auto it = std::find(groups.reads.begin(), groups.reads.end(), read);
+    groups.of_output.push_back(static_cast<std::size_t>(it - groups.reads.begin()));
+    if (it == groups.reads.end()) groups.reads.push_back(std::move(read));
+  }
+  return groups;
+}
+
+}  // namespace
+
 void Diagram::order_blocks(const Scenario&) {
   const std::size_t n = nodes_.size();
-  Graph g(n);
-  // Edge driver → block for every feedthrough input (per input port, as declared).
+  // The graph's vertices are output groups, numbered block by block: for a diagram of
+  // ordinary blocks, vertex i is block i and everything below is the per-block ordering.
+  std::vector<OutputGroups> groups(n);
+  std::vector<std::size_t> first(n + 1, 0);  // block i's groups are first[i] … first[i+1] − 1
   for (std::size_t i = 0; i < n; ++i) {
-    const Block& b = *nodes_[i].block;
-    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-      if (b.inputs()[p].feedthrough) {
-        boost::add_edge(static_cast<std::size_t>(nodes_[i].drivers[p]), i, g);
+    groups[i] = output_groups(*nodes_[i].block);
+    first[i + 1] = first[i] + groups[i].reads.size();
+  }
+  const std::size_t vertices = first[n];
+  std::vector<std::size_t> block_of(vertices);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t v = first[i]; v < first[i + 1]; ++v) block_of[v] = i;
+  }
+  // Edge G → H for every input read by H's outputs, from the group of the output driving it.
+  struct InEdge {
+    std::size_t from;  ///< the driving output's group
+    std::size_t port;  ///< the input port of H's block
+  };
+  std::vector<std::vector<InEdge>> in_edges(vertices);
+  Graph g(vertices);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < groups[i].reads.size(); ++k) {
+      for (const int p : groups[i].reads[k]) {
+        const int drv = nodes_[i].drivers[static_cast<std::size_t>(p)];
+        if (drv < 0) continue;  // an unconnected optional input: a constant
+        const auto d = static_cast<std::size_t>(drv);
+        const auto port =
+            static_cast<std::size_t>(nodes_[i].driver_ports[static_cast<std::size_t>(p)]);
+        const std::size_t from = first[d] + groups[d].of_output[port];
+        boost::add_edge(from, first[i] + k, g);
+        in_edges[first[i] + k].push_back({from, static_cast<std::size_t>(p)});
       }
     }
   }
-  std::vector<int> component(n);
+  std::vector<int> component(vertices);
   const int count = boost::strong_components(
       g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
   std::vector<int> members(static_cast<std::size_t>(count), 0);
   for (int c : component) ++members[static_cast<std::size_t>(c)];
-  for (std::size_t i = 0; i < n; ++i) {
-    bool self_loop = false;
-    const Block& b = *nodes_[i].block;
-    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-      self_loop =
-          self_loop || (b.inputs()[p].feedthrough && nodes_[i].drivers[p] == static_cast<int>(i));
-    }
-    if (members[static_cast<std::size_t>(component[i])] < 2 && !self_loop) continue;
-    // Walk the cycle inside the component: from block i, follow a feedthrough input whose
-    // driver is in the same component until a block repeats.
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const bool self_loop = std::any_of(in_edges[v].begin(), in_edges[v].end(),
+                                       [&](const InEdge& e) { return e.from == v; });
+    if (members[static_cast<std::size_t>(component[v])] < 2 && !self_loop) continue;
+    // Walk the cycle inside the component: from group v, follow an input it reads whose
+    // driving group is in the same component until a group repeats.
     std::vector<std::size_t> path;
-    std::vector<int> via;
-    std::vector<int> seen(n, -1);
-    std::size_t cur = i;
+    std::vector<std::size_t> via;
+    std::vector<int> seen(vertices, -1);
+    std::size_t cur = v;
     while (seen[cur] < 0) {
       seen[cur] = static_cast<int>(path.size());
       path.push_back(cur);
-      const Block& cb = *nodes_[cur].block;
-      for (std::size_t p = 0; p < cb.inputs().size(); ++p) {
-        const auto drv = static_cast<std::size_t>(nodes_[cur].drivers[p]);
-        if (cb.inputs()[p].feedthrough && component[drv] == component[cur]) {
-          via.push_back(static_cast<int>(p));
-          cur = drv;
+      for (const InEdge& e : in_edges[cur]) {
+        if (component[e.from] == component[cur]) {
+          via.push_back(e.port);
+          cur = e.from;
           break;
         }
       }
     }
     // path[seen[cur]..] is the cycle, walked against the signal flow; print it with the flow.
     std::vector<std::string> hops;
-    const Connection* first = nullptr;
+    const Connection* first_hop = nullptr;
     for (std::size_t k = path.size(); k-- > static_cast<std::size_t>(seen[cur]);) {
-      const Connection* c = input_connections_[path[k]][static_cast<std::size_t>(via[k])];
-      if (first == nullptr) first = c;
+      const Connection* c = input_connections_[block_of[path[k]]][via[k]];
+      if (first_hop == nullptr) first_hop = c;
       hops.push_back(c->output.str() + " → " + c->input.str());
     }
     std::string cycle;
     for (const auto& h : hops) cycle += "\n    " + h;
-    throw ScenarioError(first->input.where,
+    throw ScenarioError(first_hop->input.where,
                         "algebraic loop: every block on this cycle feeds its input straight "
                         "through to its output:" +
                             cycle,
@@ -391,25 +458,56 @@ void Diagram::order_blocks(const Scenario&) {
   }
   std::vector<std::size_t> reversed;
   boost::topological_sort(g, std::back_inserter(reversed));
-  order_.assign(reversed.rbegin(), reversed.rend());
   // Keep unrelated blocks in scenario order, for readable listings: a stable sort by depth.
-  std::vector<int> depth(n, 0);
-  for (int v : order_) {
-    const Block& b = *nodes_[static_cast<std::size_t>(v)].block;
-    for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-      if (b.inputs()[p].feedthrough) {
-        const int drv = nodes_[static_cast<std::size_t>(v)].drivers[p];
-        depth[static_cast<std::size_t>(v)] =
-            std::max(depth[static_cast<std::size_t>(v)], depth[static_cast<std::size_t>(drv)] + 1);
-      }
+  std::vector<int> depth(vertices, 0);
+  for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
+    for (const InEdge& e : in_edges[*it]) depth[*it] = std::max(depth[*it], depth[e.from] + 1);
+  }
+  std::vector<std::size_t> by_depth(vertices);
+  for (std::size_t v = 0; v < vertices; ++v) by_depth[v] = v;
+  std::stable_sort(by_depth.begin(), by_depth.end(),
+                   [&](std::size_t a, std::size_t b) { return depth[a] < depth[b]; });
+  // One output() call for several groups of a block where nothing between them reads the
+  // earlier ones: a group's call is put off to the block's next group while no vertex before
+  // that one reads what the group computes (its values are final from its own position on, so
+  // the later call computes them alike). An ordinary block, one group, is called once, where
+  // it stands.
+  const std::size_t kNever = vertices;
+  std::vector<std::size_t> position(vertices);
+  for (std::size_t k = 0; k < vertices; ++k) position[by_depth[k]] = k;
+  std::vector<std::size_t> first_reader(vertices, kNever);  // earliest position reading v
+  for (std::size_t w = 0; w < vertices; ++w) {
+    for (const InEdge& e : in_edges[w]) {
+      first_reader[e.from] = std::min(first_reader[e.from], position[w]);
     }
   }
-  std::vector<int> by_depth(n);
-  for (std::size_t i = 0; i < n; ++i) by_depth[i] = static_cast<int>(i);
-  std::stable_sort(by_depth.begin(), by_depth.end(), [&](int a, int b) {
-    return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)];
-  });
-  order_ = by_depth;
+  std::vector<std::size_t> next_group(vertices, kNever);  // the block's next group, by position
+  std::vector<std::size_t> last_seen(n, kNever);
+  for (std::size_t k = vertices; k-- > 0;) {
+    const std::size_t b = block_of[by_depth[k]];
+    next_group[by_depth[k]] = last_seen[b];
+    last_seen[b] = k;
+  }
+  std::vector<std::size_t> deadline(n, kNever);  // earliest reader of the block's put-off groups
+  output_order_.clear();
+  for (std::size_t k = 0; k < vertices; ++k) {
+    const std::size_t v = by_depth[k];
+    const std::size_t b = block_of[v];
+    deadline[b] = std::min(deadline[b], first_reader[v]);
+    if (next_group[v] != kNever && next_group[v] < deadline[b]) continue;  // put off
+    output_order_.push_back(static_cast<int>(b));
+    deadline[b] = kNever;
+  }
+  // Every block once, where its last call is.
+  std::vector<std::size_t> last_call(n, 0);
+  for (std::size_t k = 0; k < output_order_.size(); ++k) {
+    last_call[static_cast<std::size_t>(output_order_[k])] = k;
+  }
+  order_.clear();
+  for (std::size_t k = 0; k < output_order_.size(); ++k) {
+    if (last_call[static_cast<std::size_t>(output_order_[k])] == k)
+      order_.push_back(output_order_[k]);
+  }
 }
 
 void Diagram::propagate_rates() {
@@ -438,6 +536,7 @@ void Diagram::propagate_rates() {
         rate = {K::kConstant, {}, {}};
         for (std::size_t p = 0; p < b.inputs().size(); ++p) {
           if (!b.inputs()[p].feedthrough && !b.needs_commit()) continue;
+          if (node.drivers[p] < 0) continue;  // an unconnected optional input: a constant
           const SignalRate& dr = nodes_[static_cast<std::size_t>(node.drivers[p])].rate;
           if (rank(dr) > rank(rate) && !(rate.kind == K::kDiscrete && dr.kind == K::kDiscrete)) {
             rate = dr;
@@ -473,19 +572,21 @@ void Diagram::make_lists() {
       if (nodes_[static_cast<std::size_t>(v)].rate.kind != K::kContinuous) return;
       const Block& b = *nodes_[static_cast<std::size_t>(v)].block;
       for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-        if (b.inputs()[p].feedthrough) need(nodes_[static_cast<std::size_t>(v)].drivers[p]);
+        const int drv = nodes_[static_cast<std::size_t>(v)].drivers[p];
+        if (b.inputs()[p].feedthrough && drv >= 0) need(drv);
       }
     };
     for (int r : roots) {
       const Block& b = *nodes_[static_cast<std::size_t>(r)].block;
       for (std::size_t p = 0; p < b.inputs().size(); ++p) {
-        need(nodes_[static_cast<std::size_t>(r)].drivers[p]);
+        const int drv = nodes_[static_cast<std::size_t>(r)].drivers[p];
+        if (drv >= 0) need(drv);
       }
       // Zero-crossing functions may read the block's own outputs.
       if (b.zero_crossing_count() > 0) need(r);
     }
     std::vector<int> list;
-    for (int v : order_) {
+    for (int v : output_order_) {
       if (needed[static_cast<std::size_t>(v)] &&
           nodes_[static_cast<std::size_t>(v)].rate.kind == K::kContinuous) {
         list.push_back(v);
@@ -509,7 +610,7 @@ void Diagram::make_lists() {
   }
   rhs_outputs_ = closure(state_blocks_);
   root_outputs_ = closure(root_blocks_);
-  for (int v : order_) {
+  for (int v : output_order_) {
     if (nodes_[static_cast<std::size_t>(v)].rate.kind == K::kContinuous) {
       continuous_outputs_.push_back(v);
     }
@@ -529,9 +630,25 @@ void Diagram::allocate() {
       offset += static_cast<std::size_t>(o.width);
     }
   }
+  // Unconnected optional inputs read their default from a buffer of their own.
+  std::size_t defaults = 0;
+  for (const auto& node : nodes_) {
+    for (const auto& in : node.block->inputs()) {
+      if (!in.connected) defaults += static_cast<std::size_t>(in.width);
+    }
+  }
+  input_defaults_.assign(defaults, 0.0);
+  std::size_t at = 0;
   for (auto& node : nodes_) {
     auto& ins = node.block->mutable_inputs();
     for (std::size_t p = 0; p < ins.size(); ++p) {
+      if (!ins[p].connected) {
+        double* values = input_defaults_.data() + at;
+        std::fill_n(values, ins[p].width, ins[p].default_value);
+        ins[p].data = values;
+        at += static_cast<std::size_t>(ins[p].width);
+        continue;
+      }
       const Block& drv = *nodes_[static_cast<std::size_t>(node.drivers[p])].block;
       ins[p].data = drv.outputs()[static_cast<std::size_t>(node.driver_ports[p])].data;
     }

@@ -3,11 +3,16 @@
 //
 // Build steps, each failing with a ScenarioError located in the scenario:
 //   1. create every block (make_block: defaults, ranges, the block's own checks);
-//   2. resolve connections (unknown block or port, unconnected input);
+//   2. resolve connections (unknown block or port, unconnected required input; an unconnected
+//      optional input reads its default from a buffer of the diagram);
 //   3. infer widths along connections and check them (width mismatch);
-//   4. order: a Boost.Graph digraph with an edge A → B when an output of A drives an input of B
-//      that has direct feedthrough; a strongly connected component of it is an algebraic loop,
-//      reported with every block.port on the cycle; otherwise a topological sort gives the order;
+//   4. order: a Boost.Graph digraph over output groups — a block's outputs grouped by the
+//      inputs they read at the same instant (one group for an ordinary block) — with an edge
+//      G → H when an output of G drives an input that an output of H reads; a strongly
+//      connected component of it is an algebraic loop, reported with every block.port on the
+//      cycle; otherwise a topological sort gives the order, in which a block's output() is
+//      called once per group position it needs (output() is pure: a second call rewrites the
+//      values of the first);
 //   5. rates: each block's outputs are constant, discrete (period, offset), piecewise constant
 //      with several discrete rates, or continuous — inherited blocks take the rate of their
 //      feedthrough drivers, as Simulink propagates sample times;
@@ -54,8 +59,8 @@ class Diagram {
     std::unique_ptr<Block> block;
     const BlockEntry* entry = nullptr;
     SignalRate rate;
-    std::vector<int> drivers;  ///< per input: index of the driving block
-    std::vector<int> driver_ports;
+    std::vector<int> drivers;       ///< per input: index of the driving block, −1 if unconnected
+    std::vector<int> driver_ports;  ///< per input: the driver's output port, −1 if unconnected
   };
 
   const std::vector<Node>& nodes() const { return nodes_; }
@@ -64,8 +69,12 @@ class Diagram {
   /// Index of the block named `name`, or −1.
   int find(const std::string& name) const;
 
-  /// Every block in evaluation (topological) order.
+  /// Every block once, in evaluation (topological) order: where its last output() call is.
   const std::vector<int>& order() const { return order_; }
+  /// The output() calls of an instant, in order. The same as order() unless a block's outputs
+  /// read different inputs (BlockDescription::reads) and the order needs the block evaluated
+  /// at more than one position: such a block appears once per position.
+  const std::vector<int>& output_order() const { return output_order_; }
   /// Blocks whose output() the solver's RHS must call, in order.
   const std::vector<int>& rhs_outputs() const { return rhs_outputs_; }
   /// Blocks with continuous state.
@@ -96,6 +105,8 @@ class Diagram {
   std::vector<Node> nodes_;
   std::vector<std::vector<const Connection*>> input_connections_;
   std::vector<int> order_;
+  std::vector<int> output_order_;
+  std::vector<double> input_defaults_;  ///< what unconnected optional inputs read
   std::vector<int> rhs_outputs_, state_blocks_, root_outputs_, root_blocks_, continuous_outputs_;
   int state_size_ = 0;
   int root_count_ = 0;

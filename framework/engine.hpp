@@ -12,8 +12,8 @@
 //     ── the instant t (all of it happens at the same t, in this order) ──
 //     1. the continuous state has been advanced exactly to t (or is x0)
 //     2. blocks with a time event due at t switch mode            (on_time_event)
-//     3. outputs are evaluated in the sorted order; a discrete block that hits at t computes
-//        its new output from its state and current inputs; one that does not hit holds
+//     3. outputs are evaluated in the sorted order (Diagram::output_order: per-output reads may
+//        place a block twice); a discrete block that hits at t computes its new output; else holds
 //     4. the values at t are logged (a logged zero-order-hold output at a hit is the new value)
 //     5. discrete blocks that hit update their state                (update)
 //        blocks with memory and no rate of their own accept the inputs (commit)

@@ -104,6 +104,13 @@ std::string ParamSpec::range_text() const {
   } else if (has_max) {
     s = std::string(max_exclusive ? "< " : "<= ") + number_text(max);
   }
+  // The infinities a spec admits outright (an infinite default is shown as the default).
+  const bool plus = admits_inf && !std::isfinite(max);
+  const bool minus = admits_minus_inf && !std::isfinite(min);
+  if (plus || minus) {
+    s += std::string(s.empty() ? "finite" : "") + " or " +
+         (plus && minus ? "±inf" : (plus ? "inf" : "-inf"));
+  }
   if (length >= 0) s += std::string(s.empty() ? "" : ", ") + std::to_string(length) + " values";
   return s;
 }
@@ -209,9 +216,27 @@ bool is_unlimited_default(const ParamSpec& spec, double v) {
   return d != nullptr && *d == v;
 }
 
+/// Whether the spec admits this infinity as a value (admits_infinity(), admits_minus_infinity()).
+bool admits(const ParamSpec& spec, double v) {
+  return (v > 0 && spec.admits_inf) || (v < 0 && spec.admits_minus_inf);
+}
+
 std::string check_number(const ParamSpec& spec, double v) {
   if (is_unlimited_default(spec, v)) return {};
+  if (std::isinf(v) && admits(spec, v)) {
+    // The range still applies (−inf is below a positive() rate's range).
+    const bool low = spec.min_exclusive ? v <= spec.min : v < spec.min;
+    const bool high = spec.max_exclusive ? v >= spec.max : v > spec.max;
+    if (low || high) return "must be " + spec.range_text() + ", got " + number_text(v);
+    return {};
+  }
   if (!std::isfinite(v)) {
+    if (spec.admits_inf || spec.admits_minus_inf) {
+      const std::string which = spec.admits_inf && spec.admits_minus_inf
+                                    ? "inf or -inf"
+                                    : (spec.admits_inf ? "inf" : "-inf");
+      return "must be a finite number or " + which + " (no limit), got " + number_text(v);
+    }
     if (spec.default_value && std::holds_alternative<double>(*spec.default_value) &&
         std::isinf(std::get<double>(*spec.default_value))) {
       return "must be a finite number or " + number_text(std::get<double>(*spec.default_value)) +

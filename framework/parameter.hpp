@@ -47,6 +47,11 @@ struct ParamSpec {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   bool max_exclusive = false;
+  /// Whether TOML's `inf` / `-inf` is a value ("no limit"); the range still applies (a
+  /// positive() rate admits inf but not -inf). An infinite default admits its own infinity
+  /// too. NaN is never a value.
+  bool admits_inf = false;
+  bool admits_minus_inf = false;
   std::vector<std::string> choices;  ///< allowed strings (kString, kStringList)
   int length = -1;                   ///< exact list length, -1 = any (kNumberList)
   bool allow_empty = true;           ///< whether a list may be empty
@@ -82,6 +87,16 @@ struct ParamSpec {
     max_exclusive = true;
     return *this;
   }
+  /// `inf` is a value: no upper limit (saturation's upper, a rate limit, a window's end).
+  ParamSpec& admits_infinity() {
+    admits_inf = true;
+    return *this;
+  }
+  /// `-inf` is a value: no lower limit.
+  ParamSpec& admits_minus_infinity() {
+    admits_minus_inf = true;
+    return *this;
+  }
   ParamSpec& one_of(std::vector<std::string> c) {
     choices = std::move(c);
     return *this;
@@ -105,7 +120,7 @@ struct ParamSpec {
     return *this;
   }
 
-  /// "> 0", "in [0, 1]", "one of: a, b" — empty when unconstrained.
+  /// "> 0", "in [0, 1]", "one of: a, b", "> 0 or inf" — empty when unconstrained.
   std::string range_text() const;
   /// The default as TOML-like text, "required" or "(none)".
   std::string default_text() const;

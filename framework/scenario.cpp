@@ -495,7 +495,9 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
     } else if (k == "t_from") {
       log.t_from = read_time(r, node, k, true);
     } else if (k == "t_to") {
-      log.t_to = read_time(r, node, k, true);
+      // inf: no end (the default); every other non-finite time is refused by read_time.
+      const auto v = as_number(node);
+      if (!(v && std::isinf(*v) && *v > 0)) log.t_to = read_time(r, node, k, true);
     } else {
       r.fail(r.at(key), "unknown key '" + k + "' in [log]", unknown_key_hint(k, keys));
     }

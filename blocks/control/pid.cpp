@@ -83,10 +83,12 @@ const NumberParam kDerivativeFilter =
                   "time constant τ of the derivative's low-pass filter; 0 = none")
         .non_negative()
         .defaults_to(0.0);
-const NumberParam kUMin =
-    Param::number("u_min", "", "lower output limit (default: none)").defaults_to(-kInf);
-const NumberParam kUMax =
-    Param::number("u_max", "", "upper output limit (default: none)").defaults_to(kInf);
+const NumberParam kUMin = Param::number("u_min", "", "lower output limit (default: none)")
+                              .admits_minus_infinity()
+                              .defaults_to(-kInf);
+const NumberParam kUMax = Param::number("u_max", "", "upper output limit (default: none)")
+                              .admits_infinity()
+                              .defaults_to(kInf);
 const StringParam kDiscretisation =
     Param::string("discretisation", "integral rule: backward_euler or trapezoidal")
         .one_of({"backward_euler", "trapezoidal"})

@@ -18,7 +18,10 @@ const IntegerParam kBits =
         .at_most(52)
         .defaults_to(std::int64_t{0});
 const NumbersParam kRange =
-    Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped").of_length(2);
+    Param::numbers("range", "", "[lo, hi]: input span; values outside are clipped (±inf: no limit)")
+        .of_length(2)
+        .admits_minus_infinity()
+        .admits_infinity();
 const NumberParam kNoiseRms = Param::number("noise_rms", "",
                                             "standard deviation of additive Gaussian noise, "
                                             "added before saturation and quantisation")
@@ -72,6 +75,11 @@ SampleHold::SampleHold(const BlockArgs& args)
     if (!saturate_) {
       throw ParameterError("bits", "quantisation needs the converter's span `range`",
                            "add range = [lo, hi], or set bits = 0");
+    }
+    if (!std::isfinite(lo_) || !std::isfinite(hi_)) {
+      throw ParameterError(
+          "range", "must be finite for quantisation (bits > 0)",
+          "give the converter's span, e.g. range = [-10.0, 10.0], or set bits = 0");
     }
     quantise_ = true;
     const double levels = std::ldexp(1.0, static_cast<int>(bits));

@@ -20,8 +20,11 @@ class DeadZone final : public Block {
 };
 
 namespace {
-const NumberParam kLower = Param::number("lower", "", "start of the dead zone").required();
-const NumberParam kUpper = Param::number("upper", "", "end of the dead zone").required();
+// An infinite bound makes the zone one-sided (-inf: y = max(u − upper, 0)).
+const NumberParam kLower =
+    Param::number("lower", "", "start of the dead zone").admits_minus_infinity().required();
+const NumberParam kUpper =
+    Param::number("upper", "", "end of the dead zone").admits_infinity().required();
 }  // namespace
 
 BlockDescription DeadZone::description() {

@@ -49,11 +49,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const NumberParam kRising =
     Param::number("rising", "/s", "largest rate of increase, units of u per s (default: none)")
         .positive()
+        .admits_infinity()
         .defaults_to(kInf);
 const NumberParam kFalling =
     Param::number("falling", "/s",
                   "largest rate of decrease, units of u per s, positive (default: none)")
         .positive()
+        .admits_infinity()
         .defaults_to(kInf);
 const PeriodParam kPeriod =
     Param::period("period", "sample period T of the discrete limiter (default: continuous)")

@@ -21,10 +21,11 @@ class Saturation final : public Block {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-const NumberParam kLower =
-    Param::number("lower", "", "lower limit (default: none)").defaults_to(-kInf);
+const NumberParam kLower = Param::number("lower", "", "lower limit (default: none)")
+                               .admits_minus_infinity()
+                               .defaults_to(-kInf);
 const NumberParam kUpper =
-    Param::number("upper", "", "upper limit (default: none)").defaults_to(kInf);
+    Param::number("upper", "", "upper limit (default: none)").admits_infinity().defaults_to(kInf);
 }  // namespace
 
 BlockDescription Saturation::description() {

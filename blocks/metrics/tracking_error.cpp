@@ -65,6 +65,7 @@ const NumberParam kTFrom =
     Param::number("t_from", "s", "start of the window").non_negative().defaults_to(0.0);
 const NumberParam kTTo = Param::number("t_to", "s", "end of the window (default: end of the run)")
                              .non_negative()
+                             .admits_infinity()
                              .defaults_to(kInf);
 const PeriodParam kPeriod = Param::period("period",
                                           "sample the error at these hits (default: every major "

@@ -81,13 +81,16 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
   plan.hit_mask = hit_mask;
   plan.changed = changed;
   const auto& nodes = diagram_.nodes();
-  for (int v : diagram_.order()) {
-    const auto& node = nodes[static_cast<std::size_t>(v)];
+  const auto hits_now = [&](int v) {
     const int group = group_of_block_[static_cast<std::size_t>(v)];
-    const bool hits = group >= 0 && groups_[static_cast<std::size_t>(group)]->hit_now;
+    return group >= 0 && groups_[static_cast<std::size_t>(group)]->hit_now;
+  };
+  // output() in the sorted order: once per position the order needs (Diagram::output_order).
+  for (int v : diagram_.output_order()) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
     // A discrete block between hits holds its output; a constant one is computed once.
-    const bool held =
-        (group >= 0 && !hits) || (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
+    const bool held = (group_of_block_[static_cast<std::size_t>(v)] >= 0 && !hits_now(v)) ||
+                      (node.rate.kind == SignalRate::Kind::kConstant && !first_instant_);
     // output() changes nothing but the outputs (the block contract): when nothing reads or
     // logs any of them (a metric's error signal) it is not called. A block without outputs
     // (a sink) keeps its calls.
@@ -96,6 +99,11 @@ const Simulator::InstantPlan& Simulator::plan_for(std::uint64_t hit_mask, bool c
         !outputs.empty() && std::none_of(outputs.begin(), outputs.end(),
                                          [](const Block::OutputPort& port) { return port.needed; });
     if (!held && !unread) plan.outputs.push_back(node.block.get());
+  }
+  // update() and commit() once per block, in the sorted order.
+  for (int v : diagram_.order()) {
+    const auto& node = nodes[static_cast<std::size_t>(v)];
+    const bool hits = hits_now(v);
     bool commit = false;
     if (node.block->needs_commit()) {
       // Commit when this block's inputs may have changed: always for continuous ones, at a hit

@@ -267,6 +267,7 @@ void Simulator::mark_needed_outputs(const std::vector<std::pair<int, int>>& logg
   for (int v = 0; v < diagram_.size(); ++v) {
     const auto& node = nodes[static_cast<std::size_t>(v)];
     for (std::size_t p = 0; p < node.drivers.size(); ++p) {
+      if (node.drivers[p] < 0) continue;  // an unconnected optional input
       const auto& driver_node = nodes[static_cast<std::size_t>(node.drivers[p])];
       // An exact block takes a continuous input from its generator's state, not the port; it
       // reads the port only if its output depends on the input directly.
@@ -303,6 +304,7 @@ void Simulator::select_exact_blocks() {
               !in_list(diagram_.rhs_outputs(), v) && !in_list(diagram_.root_outputs(), v);
     std::vector<ExactLinearStep::InputSource> src(b.inputs().size());
     for (std::size_t p = 0; ok && p < b.inputs().size(); ++p) {
+      if (node.drivers[p] < 0) continue;  // an unconnected optional input: held
       const auto& driver = nodes[static_cast<std::size_t>(node.drivers[p])];
       if (driver.rate.kind != SignalRate::Kind::kContinuous) continue;
       Eigen::MatrixXd s, h;
