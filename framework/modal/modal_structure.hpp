@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "framework/modal/modal_state_space.hpp"
+#include "framework/modal/stepped_beam.hpp"
 
 namespace piezosim::modal {
 
@@ -22,6 +23,10 @@ class ModalStructure {
   virtual ModeTable mode_table(int points) const = 0;
   /// The k-mode model the block integrates.
   virtual const ModalModel& modal_model() const = 0;
+  /// A stepped beam's modes (nullptr for other structures), for `mass-from-shift`.
+  virtual const SteppedBeamModes* beam_modes() const { return nullptr; }
+  /// Whether the masses are absolute (kg/m) or only relative (a ratio-form stepped beam).
+  virtual bool absolute_masses() const { return true; }
 };
 
 }  // namespace piezosim::modal

@@ -114,7 +114,7 @@ SteppedBeamModes::SteppedBeamModes(SteppedBeamProperties beam, int count) : beam
   for (double s : phase_) {
     omega_.push_back(omega_at(s));
     // Mode shape: the null vector of J(s), the last right singular vector.
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(characteristic_matrix(s), Eigen::ComputeFullV);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(equilibrated_matrix(s), Eigen::ComputeFullV);
     coefficients_.push_back(svd.matrixV().col(svd.matrixV().cols() - 1));
     const int r = static_cast<int>(coefficients_.size()) - 1;
     // (B.34) / (6.20): ∫ m φ² dx + m_e φ(L)² = 1.
@@ -196,12 +196,16 @@ Eigen::MatrixXd SteppedBeamModes::characteristic_matrix(double phase) const {
   return j;
 }
 
-double SteppedBeamModes::scaled_determinant(double phase) const {
+Eigen::MatrixXd SteppedBeamModes::equilibrated_matrix(double phase) const {
   Eigen::MatrixXd j = characteristic_matrix(phase);
-  // Row equilibration by positive, continuous factors keeps the sign and the roots of det J
-  // while the raw entries span β^0…β^3 and the rigidity ratios (ERRATA 17).
+  // Row equilibration by positive, continuous factors keeps the sign, the roots and the null
+  // vectors of J while its raw entries span β^0…β^3 and the rigidity ratios (ERRATA 17).
   for (Eigen::Index i = 0; i < j.rows(); ++i) j.row(i) /= j.row(i).cwiseAbs().maxCoeff();
-  return j.partialPivLu().determinant();
+  return j;
+}
+
+double SteppedBeamModes::scaled_determinant(double phase) const {
+  return equilibrated_matrix(phase).partialPivLu().determinant();
 }
 
 int SteppedBeamModes::segment_at(double x) const {

@@ -65,6 +65,7 @@ class SteppedBeamModes {
     double rigidity;
   };
   Eigen::MatrixXd characteristic_matrix(double phase) const;
+  Eigen::MatrixXd equilibrated_matrix(double phase) const;
   int segment_at(double x) const;
   double omega_at(double phase) const;
 
