@@ -16,4 +16,10 @@ void print_warning(const std::string& text);
 /// `piezosim sweep FILE …` (framework/cli/sweep_command.cpp).
 int command_sweep(const std::vector<std::string>& args);
 
+/// `piezosim modal FILE …` (framework/cli/modal_command.cpp).
+int command_modal(const std::vector<std::string>& args);
+
+/// `piezosim mass-from-shift FILE --block NAME …` (framework/cli/mass_from_shift_command.cpp).
+int command_mass_from_shift(const std::vector<std::string>& args);
+
 }  // namespace piezosim::cli

@@ -62,6 +62,10 @@ const char* kUsage =
     "                       fit hysteresis parameters to logged data (identify --help)\n"
     "  sweep FILE [-o OUT] [--threads N]\n"
     "                       run the [sweep] of a scenario on every core (sweep --help)\n"
+    "  modal FILE [-o OUT.h5]\n"
+    "                       natural frequencies and mode shapes of rods and beams (modal --help)\n"
+    "  mass-from-shift FILE --block NAME --before F,... --after F,...\n"
+    "                       tip mass from resonance shifts (mass-from-shift --help)\n"
     "  --help, --version\n"
     "\n"
     "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted\n";
@@ -252,6 +256,12 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(argv + 2, argv + argc);
     return std::strcmp(argv[1], "identify") == 0 ? cli::command_identify(rest)
                                                  : cli::command_sweep(rest);
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "modal") == 0) {
+    return cli::command_modal(std::vector<std::string>(argv + 2, argv + argc));
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "mass-from-shift") == 0) {
+    return cli::command_mass_from_shift(std::vector<std::string>(argv + 2, argv + argc));
   }
   const Args a = parse_args(argc, argv);
   try {
