@@ -162,7 +162,7 @@ BeamInput read_beam(const BlockArgs& args) {
     positive_entries(kRigidity, b.flexural_rigidity);
   }
 
-  const std::string ends = kEnds.read(args);
+  const std::string& ends = kEnds.read(args);
   const std::size_t dash = ends.find('-');
   try {
     if (dash == std::string::npos) throw std::invalid_argument("no '-'");

@@ -115,7 +115,7 @@ SteppedBeamModes::SteppedBeamModes(SteppedBeamProperties beam, int count) : beam
     omega_.push_back(omega_at(s));
     // Mode shape: the null vector of J(s), the last right singular vector.
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(equilibrated_matrix(s), Eigen::ComputeFullV);
-    coefficients_.push_back(svd.matrixV().col(svd.matrixV().cols() - 1));
+    coefficients_.emplace_back(svd.matrixV().col(svd.matrixV().cols() - 1));
     const int r = static_cast<int>(coefficients_.size()) - 1;
     // (B.34) / (6.20): ∫ m φ² dx + m_e φ(L)² = 1.
     const double tip = shape(r, l);
@@ -138,7 +138,7 @@ double SteppedBeamModes::beta(int r) const {
 }
 
 Eigen::MatrixXd SteppedBeamModes::characteristic_matrix(double phase) const {
-  const int n = segments();
+  const Eigen::Index n = segments();
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(kColumns * n, kColumns * n);
   int row = 0;
   // One condition: weight · d^order φ_n at ξ into segment n's four columns.
@@ -181,7 +181,7 @@ Eigen::MatrixXd SteppedBeamModes::characteristic_matrix(double phase) const {
     }
   }
 
-  const int last = n - 1;
+  const int last = segments() - 1;
   const Segment& tip = segments_.back();
   const auto [right_a, right_b] = end_orders(beam_.right);
   put(last, tip.length, right_a, 1.0);
