@@ -12,43 +12,36 @@
 
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
-#include "framework/toml_reading.hpp"
+#include "framework/scenario_reading.hpp"
 
 namespace piezosim {
 
-namespace {
-
-using internal::as_number;
-using internal::join;
-using internal::toml_type_name;
+namespace internal {
 
 // ---------------------------------------------------------------------------------------------
-// Locations and messages
-
-/// The scenario reader: a TomlReader whose nodes set by --set are located at the override.
-struct Reader : internal::TomlReader {
-  Reader(std::string p, std::map<const toml::node*, std::string> o)
-      : TomlReader{std::move(p), "docs/user-guide.md describes the scenario format"},
-        override_of(std::move(o)) {}
-  /// Keys set by --set have no source in the file; messages name the override instead.
-  std::map<const toml::node*, std::string> override_of;
-
-  using TomlReader::at;
-  SourceLocation at(const toml::node& node) const {
-    const auto it = override_of.find(&node);
-    if (it != override_of.end()) return SourceLocation{"--set " + it->second, 0, 0};
-    return TomlReader::at(node);
-  }
-};
-
-toml::table parse_root(const std::string& text, const std::string& path) {
-  return internal::parse_toml(text, path);
-}
+// Messages
 
 std::string unknown_key_hint(const std::string& key, const std::vector<std::string>& valid) {
   const std::string near = nearest_name(key, valid);
   std::string hint = near.empty() ? std::string() : "did you mean '" + near + "'? ";
   return hint + "valid keys: " + join(valid);
+}
+
+}  // namespace internal
+
+namespace {
+
+using internal::as_number;
+using internal::is_identifier;
+using internal::join;
+using internal::read_param;
+using internal::read_string;
+using internal::Reader;
+using internal::toml_type_name;
+using internal::unknown_key_hint;
+
+toml::table parse_root(const std::string& text, const std::string& path) {
+  return internal::parse_toml(text, path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -100,6 +93,22 @@ Rational read_time(const Reader& r, const toml::node& n, const std::string& key,
   return *value;
 }
 
+/// "block.port" written as one string; the block may be an inner one ("x_axis.stage.y"): the
+/// port is what follows the last dot.
+PortRef read_signal_ref(const Reader& r, const toml::node& n, const std::string& key) {
+  const std::string text = read_string(r, n, key);
+  const auto target = split_target(text);
+  if (!target || text.find("..") != std::string::npos) {
+    r.fail(r.at(n), "'" + text + "' is not a port reference",
+           "write \"block.port\", e.g. \"stage.y\" (\"x_axis.stage.y\" inside a subsystem)");
+  }
+  return PortRef{target->owner, target->key, r.at(n)};
+}
+
+}  // namespace
+
+namespace internal {
+
 std::string read_string(const Reader& r, const toml::node& n, const std::string& key) {
   const auto* s = n.as_string();
   if (s == nullptr) {
@@ -107,18 +116,6 @@ std::string read_string(const Reader& r, const toml::node& n, const std::string&
            "write it in double quotes");
   }
   return s->get();
-}
-
-/// "block.port" written as one string.
-PortRef read_port_ref(const Reader& r, const toml::node& n, const std::string& key) {
-  const std::string text = read_string(r, n, key);
-  const auto dot = text.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
-      text.find('.', dot + 1) != std::string::npos) {
-    r.fail(r.at(n), "'" + text + "' is not a port reference",
-           "write \"block.port\", e.g. \"stage.y\"");
-  }
-  return PortRef{text.substr(0, dot), text.substr(dot + 1), r.at(n)};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -161,7 +158,7 @@ ParamValue read_param(const Reader& r, const ParamSpec& spec, const toml::node& 
         const std::filesystem::path value(s->get());
         const std::filesystem::path folder = std::filesystem::path(r.path).parent_path();
         if (spec.is_file_path && value.is_relative() && !value.empty() && !folder.empty() &&
-            r.override_of.count(&n) == 0) {
+            r.located_at.count(&n) == 0) {
           return (folder / value).lexically_normal().string();
         }
         return s->get();
@@ -232,6 +229,10 @@ bool is_identifier(const std::string& s) {
   }
   return true;
 }
+
+}  // namespace internal
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Sections
@@ -367,108 +368,6 @@ void read_solver(const Reader& r, const toml::table& t, Scenario& sc) {
   }
 }
 
-void read_blocks(const Reader& r, const toml::node& node, Scenario& sc) {
-  const auto* arr = node.as_array();
-  if (arr == nullptr || !arr->is_array_of_tables()) {
-    r.fail(r.at(node), "'block' must be an array of tables", "write each block as [[block]]");
-  }
-  std::map<std::string, SourceLocation> seen;
-  for (const auto& el : *arr) {
-    const toml::table& t = *el.as_table();
-    BlockEntry entry;
-    entry.where = r.at(t);
-    const toml::node* name = t.get("name");
-    const toml::node* type = t.get("type");
-    if (name == nullptr) {
-      r.fail(entry.where, "a [[block]] has no 'name'", "add `name = \"stage\"` to the block");
-    }
-    entry.name = read_string(r, *name, "name");
-    if (!is_identifier(entry.name)) {
-      r.fail(r.at(*name), "block name '" + entry.name + "' is not a plain identifier",
-             "use letters, digits and '_', starting with a letter (e.g. \"stage_x\")");
-    }
-    if (type == nullptr) {
-      r.fail(entry.where, "block '" + entry.name + "' has no 'type'",
-             "add `type = \"...\"`; `piezosim blocks` lists the types");
-    }
-    entry.type = read_string(r, *type, "type");
-    entry.type_where = r.at(*type);
-    if (const auto it = seen.find(entry.name); it != seen.end()) {
-      r.fail(
-          r.at(*name),
-          "duplicate block name '" + entry.name + "' (first defined at " + it->second.str() + ")",
-          "give every block a unique name");
-    }
-    seen.emplace(entry.name, r.at(*name));
-    const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
-    if (reg == nullptr) {
-      const std::string near = BlockRegistry::instance().nearest(entry.type);
-      r.fail(entry.type_where, "unknown block type '" + entry.type + "'",
-             (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                 "`piezosim blocks` lists every type");
-    }
-    std::vector<std::string> valid;
-    for (const auto& p : reg->description.params) valid.push_back(p.name);
-    for (auto&& [key, value] : t) {
-      const std::string k(key.str());
-      if (k == "name" || k == "type") continue;
-      const ParamSpec* spec = reg->description.find_param(k);
-      if (spec == nullptr) {
-        const std::string near = nearest_name(k, valid);
-        r.fail(r.at(key),
-               "unknown parameter '" + k + "' for block '" + entry.name + "' (" + entry.type + ")",
-               (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                   (valid.empty() ? std::string("this type has no parameters")
-                                  : "parameters: " + join(valid)) +
-                   "; `piezosim describe " + entry.type + "` documents them");
-      }
-      entry.params.set(k, read_param(r, *spec, value, entry.name), r.at(value));
-    }
-    for (const auto& p : reg->description.params) {
-      if (p.is_required && !entry.params.has(p.name)) {
-        r.fail(entry.where,
-               "block '" + entry.name + "' (" + entry.type + ") is missing required parameter '" +
-                   p.name + "'",
-               "add `" + p.name + " = …`: " + p.doc + (p.unit.empty() ? "" : " [" + p.unit + "]"));
-      }
-    }
-    sc.blocks.push_back(std::move(entry));
-  }
-}
-
-void read_connections(const Reader& r, const toml::table& t, Scenario& sc) {
-  std::map<std::string, SourceLocation> driven;
-  const auto add = [&](PortRef input, const toml::node& value) {
-    const std::string key = input.str();
-    if (const auto it = driven.find(key); it != driven.end()) {
-      r.fail(input.where, "input '" + key + "' is driven twice (also at " + it->second.str() + ")",
-             "an input has exactly one driver; use math.sum to add signals");
-    }
-    driven.emplace(key, input.where);
-    sc.connections.push_back(Connection{std::move(input), read_port_ref(r, value, key)});
-  };
-  for (auto&& [key, node] : t) {
-    const std::string k(key.str());
-    if (const auto* sub = node.as_table()) {
-      // `pid.r = "ref.y"` is a dotted key: table pid, key r.
-      for (auto&& [port, value] : *sub) {
-        if (value.is_table()) {
-          r.fail(r.at(port), "'" + k + "." + std::string(port.str()) + "' is not a port",
-                 "write `block.port = \"block.port\"`");
-        }
-        add(PortRef{k, std::string(port.str()), r.at(port)}, value);
-      }
-    } else {
-      const auto dot = k.find('.');
-      if (dot == std::string::npos) {
-        r.fail(r.at(key), "connection key '" + k + "' is not a port",
-               "write `block.port = \"block.port\"`, e.g. `stage.u = \"pid.u\"`");
-      }
-      add(PortRef{k.substr(0, dot), k.substr(dot + 1), r.at(key)}, node);
-    }
-  }
-}
-
 void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
   LogSpec& log = sc.log;
   log.where = r.at(t);
@@ -484,7 +383,7 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
         r.fail(r.at(node), "'signals' must be a list of \"block.port\" strings",
                "write signals = [\"stage.y\", \"pid.u\"]");
       }
-      for (const auto& el : *a) log.signals.push_back(read_port_ref(r, el, "signals"));
+      for (const auto& el : *a) log.signals.push_back(read_signal_ref(r, el, "signals"));
     } else if (k == "period") {
       if (const auto* s = node.as_string(); s != nullptr && s->get() == "step") {
         log.mode = LogSpec::Mode::kEveryStep;
@@ -540,28 +439,83 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
   const std::string& owner = target_name->owner;
   const std::string& key = target_name->key;
   toml::table parsed = parse_override_value(text.substr(eq + 1));
-  toml::node& value = *parsed.get("v");
+  const toml::node& value = *parsed.get("v");
+  if (internal::assign_block_key(r, root, owner, key, value, where)) return;
+  if (!is_section_name(owner)) {
+    throw ScenarioError(where, "override '" + text + "': no block named '" + owner + "'",
+                        "name a block of the scenario (\"x_axis.pid\" inside subsystem x_axis), "
+                        "or simulation / solver / log");
+  }
+  if (root.get(owner) == nullptr) root.insert(owner, toml::table{});
+  toml::table& section = *root.get_as<toml::table>(owner);
+  section.insert_or_assign(key, value);
+  r.located_at[section.get(key)] = where;
+}
 
+}  // namespace
+
+namespace internal {
+
+bool assign_block_key(Reader& r, toml::table& root, const std::string& owner,
+                      const std::string& key, const toml::node& value,
+                      const SourceLocation& where) {
+  const auto dot = owner.find('.');
+  const std::string head = owner.substr(0, dot);
   toml::table* target = nullptr;
+  toml::table* subsystem = nullptr;
   if (auto* blocks = root.get_as<toml::array>("block")) {
     for (auto& el : *blocks) {
       auto* t = el.as_table();
       if (t == nullptr) continue;
       const auto* n = t->get_as<std::string>("name");
-      if (n != nullptr && n->get() == owner) target = t;
+      if (n == nullptr) continue;
+      if (n->get() == owner) target = t;
+      const auto* type = t->get_as<std::string>("type");
+      if (dot != std::string::npos && n->get() == head && type != nullptr &&
+          type->get() == kSubsystemType) {
+        subsystem = t;
+      }
     }
   }
-  if (target == nullptr && is_section_name(owner)) {
-    if (root.get(owner) == nullptr) root.insert(owner, toml::table{});
-    target = root.get_as<toml::table>(owner);
+  std::string name = key;
+  if (target == nullptr && subsystem != nullptr) {
+    // "x_axis.pid" "kp": key "pid.kp" of x_axis' `set`, which the subsystem file reads in turn.
+    if (subsystem->get("set") == nullptr) subsystem->insert("set", toml::table{});
+    const toml::node& set = *subsystem->get("set");
+    if (!set.is_table()) {
+      r.fail(r.at(set), "'set' of subsystem '" + head + "' must be a table",
+             "write set = { \"pid.kp\" = 2.0e5 }");
+    }
+    target = subsystem->get_as<toml::table>("set");
+    name = owner.substr(dot + 1) + "." + key;
   }
-  if (target == nullptr) {
-    throw ScenarioError(where, "override '" + text + "': no block named '" + owner + "'",
-                        "name a block of the scenario, or simulation / solver / log");
-  }
-  target->insert_or_assign(key, value);
-  r.override_of[target->get(key)] = text;
+  if (target == nullptr) return false;
+  target->insert_or_assign(name, value);
+  r.located_at[target->get(name)] = where;
+  return true;
 }
+
+void load_plugins(const Reader& r, const toml::table& root, Scenario& sc) {
+  const toml::node* plugins = root.get("plugins");
+  if (plugins == nullptr) return;
+  const auto* list = plugins->as_array();
+  if (list == nullptr) {
+    r.fail(r.at(*plugins), "'plugins' must be a list of paths",
+           "write plugins = [\"build/libmyblocks.so\"] before the first table");
+  }
+  const std::filesystem::path folder = std::filesystem::path(r.path).parent_path();
+  for (const auto& el : *list) {
+    const std::string p = read_string(r, el, "plugins");
+    const std::filesystem::path resolved =
+        std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : folder / p;
+    load_plugin(resolved.string(), r.at(el));
+    sc.plugins.push_back(resolved.string());
+  }
+}
+
+}  // namespace internal
+
+namespace {
 
 }  // namespace
 
@@ -582,6 +536,13 @@ const BlockEntry* Scenario::find_block(const std::string& name) const {
   return nullptr;
 }
 
+const SubsystemEntry* Scenario::find_subsystem(const std::string& name) const {
+  for (const auto& s : subsystems) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
 const std::vector<SolverKeyDoc>& solver_key_docs() {
   static const std::vector<SolverKeyDoc> docs = [] {
     std::vector<SolverKeyDoc> out;
@@ -593,7 +554,7 @@ const std::vector<SolverKeyDoc>& solver_key_docs() {
 
 Scenario parse_scenario(const std::string& text, const std::string& path,
                         const std::vector<std::string>& overrides) {
-  Reader r{path, {}};
+  Reader r{path};
   toml::table root = parse_root(text, path);
   Scenario sc;
   sc.path = path;
@@ -617,21 +578,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
     }
   }
   // Plugins first: their block types must be known when the blocks are read.
-  if (const toml::node* plugins = root.get("plugins")) {
-    const auto* list = plugins->as_array();
-    if (list == nullptr) {
-      r.fail(r.at(*plugins), "'plugins' must be a list of paths",
-             "write plugins = [\"build/libmyblocks.so\"] before the first table");
-    }
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    for (const auto& el : *list) {
-      const std::string p = read_string(r, el, "plugins");
-      const std::filesystem::path resolved =
-          std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : folder / p;
-      load_plugin(resolved.string(), r.at(el));
-      sc.plugins.push_back(resolved.string());
-    }
-  }
+  internal::load_plugins(r, root, sc);
   const toml::table* sim = root.get_as<toml::table>("simulation");
   if (sim == nullptr) {
     r.fail(r.file_only(), "the scenario has no [simulation] table",
@@ -639,12 +586,12 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   }
   read_simulation(r, *sim, sc);
   if (const auto* t = root.get_as<toml::table>("solver")) read_solver(r, *t, sc);
-  if (const toml::node* b = root.get("block")) read_blocks(r, *b, sc);
+  internal::read_diagram(r, root, sc);
   if (sc.blocks.empty()) {
     r.fail(r.file_only(), "the scenario has no blocks", "add a [[block]] with name and type");
   }
-  if (const auto* t = root.get_as<toml::table>("connections")) read_connections(r, *t, sc);
   if (const auto* t = root.get_as<toml::table>("log")) read_log(r, *t, sc);
+  internal::resolve_log_aliases(sc);
   // [sweep] is read by framework/sweep/spec_parsing.cpp; a single run ignores it.
   sc.has_sweep = root.get("sweep") != nullptr;
   for (const auto& f : sc.solver.fast_blocks) {
@@ -675,7 +622,7 @@ std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides)
   if (overrides.empty()) return impl_->text;
   // The copy costs a fraction of a parse: no lexing, no source regions to compute.
   toml::table root = impl_->root;
-  Reader r{impl_->path, {}};
+  Reader r{impl_->path};
   for (const auto& o : overrides) apply_override(r, root, o);
   return text_as_run_of(impl_->text, impl_->path, overrides, root);
 }
@@ -698,8 +645,8 @@ bool apply_parameter_override(BlockEntry& entry, const std::string& override_tex
   toml::table holder;
   holder.insert_or_assign(key, *parsed.get("v"));
   const toml::node& value = *holder.get(key);
-  Reader r{entry.where.file, {}};
-  r.override_of[&value] = override_text;
+  Reader r{entry.where.file};
+  r.located_at[&value] = SourceLocation{"--set " + override_text, 0, 0};
   entry.params.set(key, read_param(r, *spec, value, entry.name), r.at(value));
   return true;
 }

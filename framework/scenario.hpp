@@ -6,12 +6,18 @@
 //   [connections] input = "output", e.g. `pid.r = "ref.y"`
 //   [log]         file, signals, period, t_from, t_to
 //
+// A [[block]] of type "subsystem" (file, set) includes a subsystem file ([ports], [[block]]s,
+// [connections], plugins) and is flattened here (framework/scenario_diagram.cpp): its blocks
+// join `blocks` under dotted names ("x_axis.pid"), the connections to its exposed ports join
+// `connections` as connections of the inner ports, so the diagram and the engine never see it.
+//
 // Every problem a user can make is a ScenarioError with file:line:column and a hint. Block
 // parameters are converted to their declared kinds here (value_exact semantics: no silent
 // conversion), but ranges and cross-parameter checks are left to make_block(), which the
 // diagram builder calls; it maps a ParameterError back to the location recorded here.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +50,15 @@ struct Connection {
   PortRef output;  ///< driver (the value)
 };
 
+/// A logged exposed output of a subsystem ("x_axis.y"): the engine logs `inner`, the log file
+/// names it `subsystem`/`port` as well (or only, when the inner signal is not listed itself).
+struct LogAlias {
+  PortRef inner;          ///< the inner block output it is ("x_axis.stage", "y")
+  std::string subsystem;  ///< "x_axis"
+  std::string port;       ///< "y"
+  bool inner_listed = true;  ///< the inner signal is logged under its own name too
+};
+
 struct LogSpec {
   enum class Mode { kOwnRate, kPeriod, kEveryStep };
   std::string file;              ///< empty = <scenario stem>.h5
@@ -53,6 +68,19 @@ struct LogSpec {
   Rational t_from{0, 1};
   std::optional<Rational> t_to;  ///< absent = t_end
   SourceLocation where;
+  std::vector<LogAlias> aliases;  ///< exposed outputs of subsystems among the logged signals
+};
+
+/// A subsystem of the scenario after flattening: its blocks are the BlockEntrys whose names
+/// start with `name` + "." (those of nested subsystems too).
+struct SubsystemEntry {
+  std::string name;      ///< full dotted name: "x_axis", or "xy.x_axis" when nested
+  std::string file;      ///< the subsystem file, resolved from the including file's folder
+  SourceLocation where;  ///< its [[block]] in the including file
+  /// Exposed input → the inner block inputs it drives (full names).
+  std::map<std::string, std::vector<PortRef>> inputs;
+  /// Exposed output → the inner block output it is (full names).
+  std::map<std::string, PortRef> outputs;
 };
 
 struct SolverSpec {
@@ -73,8 +101,11 @@ struct Scenario {
   LogSpec log;
   std::vector<std::string> plugins;  ///< loaded plugin paths, resolved
   bool has_sweep = false;  ///< the file has a [sweep] table (see framework/sweep/sweep.hpp)
+  std::vector<SubsystemEntry> subsystems;  ///< including ones before the ones they include
 
   const BlockEntry* find_block(const std::string& name) const;
+  /// The subsystem of full name `name`, or nullptr.
+  const SubsystemEntry* find_subsystem(const std::string& name) const;
 };
 
 /// Parses and checks a scenario text. `path` names it in messages; `overrides` are

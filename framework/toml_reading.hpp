@@ -13,13 +13,15 @@
 
 namespace piezosim::internal {
 
-/// `text` parsed as TOML; a syntax error is a ScenarioError at its line and column in `path`.
-inline toml::table parse_toml(const std::string& text, const std::string& path) {
+/// `text` parsed as TOML; a syntax error is a ScenarioError at its line and column in `path`
+/// (behind `via`, the includes that led to the file: TomlReader::via).
+inline toml::table parse_toml(const std::string& text, const std::string& path,
+                              const std::string& via = {}) {
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
-    throw ScenarioError(SourceLocation{path, src.begin.line, src.begin.column},
+    throw ScenarioError(SourceLocation{via + path, src.begin.line, src.begin.column},
                         "TOML syntax: " + std::string(e.description()),
                         "see https://toml.io for the syntax; strings need double quotes");
   }
@@ -30,14 +32,17 @@ inline toml::table parse_toml(const std::string& text, const std::string& path) 
 struct TomlReader {
   std::string path;
   const char* default_hint = "";
+  /// The includes that led to this file (a subsystem's): "scenario.toml:12 → ". Its locations
+  /// name the file behind them, "scenario.toml:12 → axis.toml:7:9".
+  std::string via{};
 
   SourceLocation at(const toml::node& n) const {
-    return SourceLocation{path, n.source().begin.line, n.source().begin.column};
+    return SourceLocation{via + path, n.source().begin.line, n.source().begin.column};
   }
   SourceLocation at(const toml::key& k) const {
-    return SourceLocation{path, k.source().begin.line, k.source().begin.column};
+    return SourceLocation{via + path, k.source().begin.line, k.source().begin.column};
   }
-  SourceLocation file_only() const { return SourceLocation{path, 0, 0}; }
+  SourceLocation file_only() const { return SourceLocation{via + path, 0, 0}; }
   [[noreturn]] void fail(const SourceLocation& where, const std::string& what,
                          const std::string& hint = {}) const {
     throw ScenarioError(where, what, hint.empty() ? std::string(default_hint) : hint);

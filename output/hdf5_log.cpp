@@ -243,6 +243,15 @@ int Hdf5Log::add_time_axis(const std::string& name) {
   return static_cast<int>(axes_.size() - 1);
 }
 
+void Hdf5Log::add_signal_alias(const std::string& block, const std::string& port,
+                               const std::string& alias_block, const std::string& alias_port,
+                               bool keep_own_name) {
+  if (begun_ || closed_) misuse(path_, "add_signal_alias(" + alias_block + ") after begin()");
+  check_name(alias_block, "block", path_);
+  check_name(alias_port, "port", path_);
+  aliases_.push_back(Alias{block, port, alias_block, alias_port, keep_own_name});
+}
+
 void Hdf5Log::add_plotted_block(const std::string& block, const std::string& plot) {
   if (begun_ || closed_) misuse(path_, "add_plotted_block(" + block + ") after begin()");
   check_name(block, "block", path_);
@@ -305,16 +314,38 @@ void Hdf5Log::create_layout() {
 
   H5Id signals_group = create_group(file, "signals", "/signals", gcpl.get(), path_);
   std::map<std::string, H5Id> block_groups;
-  for (auto& signal : signals_) {
-    const LoggedSignal& info = signal.info;
-    const std::string where = signal_where(info);
-    auto group = block_groups.find(info.block);
+  const auto group_of = [&](const std::string& block) {
+    auto group = block_groups.find(block);
     if (group == block_groups.end()) {
       group = block_groups
-                  .emplace(info.block, create_group(signals_group.get(), info.block,
-                                                    "/signals/" + info.block, gcpl.get(), path_))
+                  .emplace(block, create_group(signals_group.get(), block, "/signals/" + block,
+                                               gcpl.get(), path_))
                   .first;
     }
+    return group->second.get();
+  };
+  for (const Alias& a : aliases_) {
+    const bool declared = std::any_of(signals_.begin(), signals_.end(), [&](const Signal& s) {
+      return s.info.block == a.block && s.info.port == a.port;
+    });
+    if (!declared) {
+      misuse(path_, "alias /signals/" + a.alias_block + "/" + a.alias_port + " of /signals/" +
+                        a.block + "/" + a.port + ", which is not logged");
+    }
+  }
+  for (auto& signal : signals_) {
+    const LoggedSignal& info = signal.info;
+    // The names of the dataset: its own unless an alias replaces it, then its aliases.
+    std::vector<std::pair<std::string, std::string>> names{{info.block, info.port}};
+    bool own_name = true;
+    for (const Alias& a : aliases_) {
+      if (a.block != info.block || a.port != info.port) continue;
+      names.emplace_back(a.alias_block, a.alias_port);
+      own_name = own_name && a.keep_own_name;
+    }
+    if (!own_name) names.erase(names.begin());
+    const std::string where = "/signals/" + names.front().first + "/" + names.front().second;
+    const hid_t group = group_of(names.front().first);
     const auto width = static_cast<hsize_t>(info.width);
     const hsize_t dims[2] = {0, width};
     const hsize_t max_dims[2] = {H5S_UNLIMITED, width};
@@ -323,10 +354,15 @@ void Hdf5Log::create_layout() {
                      "cannot create the dataspace of " + where);
     H5Id dcpl = make_append_dcpl(2, chunk, path_);
     H5Id dapl = make_append_dapl(chunk[0] * chunk[1] * sizeof(double), path_);
-    signal.dataset = own(H5Dcreate2(group->second.get(), info.port.c_str(), H5T_IEEE_F64LE,
+    signal.dataset = own(H5Dcreate2(group, names.front().second.c_str(), H5T_IEEE_F64LE,
                                     space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
                          H5Dclose, path_, "cannot create " + where);
     const hid_t ds = signal.dataset.get();
+    for (std::size_t k = 1; k < names.size(); ++k) {
+      check(H5Lcreate_hard(ds, ".", group_of(names[k].first), names[k].second.c_str(),
+                           H5P_DEFAULT, H5P_DEFAULT),
+            path_, "cannot name " + where + " /signals/" + names[k].first + "/" + names[k].second);
+    }
     failure(path_).attribute(ds, where, "unit", info.unit);
     failure(path_).attribute(ds, where, "block_type", info.block_type);
     failure(path_).attribute(ds, where, "sample_period", info.sample_period);

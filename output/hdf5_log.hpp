@@ -31,6 +31,13 @@ class Hdf5Log final : public LogSink {
   int add_time_axis(const std::string& name) override;
   /// Declares /signals/<block>/<port>; returns its index. Before begin() only.
   int add_signal(const LoggedSignal& signal) override;
+  /// Names the signal /signals/<block>/<port> (declared by add_signal(), before or after) also
+  /// /signals/<alias_block>/<alias_port>: a subsystem's exposed output under the subsystem's
+  /// name (Scenario's LogSpec::aliases). A hard link to the one dataset: no copy, nothing per
+  /// row. With `keep_own_name` false the dataset is under the alias only. Before begin() only.
+  void add_signal_alias(const std::string& block, const std::string& port,
+                        const std::string& alias_block, const std::string& alias_port,
+                        bool keep_own_name);
   /// Attribute `plot` of /signals/<block> (the group is created if no signal of it is logged).
   void add_plotted_block(const std::string& block, const std::string& plot) override;
   /// Creates every dataset, attaches scales, enters SWMR mode.
@@ -127,6 +134,11 @@ class Hdf5Log final : public LogSink {
   std::vector<Axis> axes_;
   std::vector<Signal> signals_;
   std::map<std::string, std::string> plotted_blocks_;  ///< block → BlockDescription::plot
+  struct Alias {
+    std::string block, port, alias_block, alias_port;
+    bool keep_own_name = true;
+  };
+  std::vector<Alias> aliases_;
 };
 
 }  // namespace piezosim

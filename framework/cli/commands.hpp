@@ -5,7 +5,15 @@
 #include <string>
 #include <vector>
 
+namespace piezosim {
+struct Scenario;
+}
+
 namespace piezosim::cli {
+
+/// `validate FILE --flat`: the flattened blocks (with the subsystem each comes from) and the
+/// connections, one per line (framework/cli/flat_listing.cpp).
+std::string flat_listing(const Scenario& sc);
 
 /// `piezosim identify pi|memory_polynomial RUN.h5 …` (framework/cli/identify_command.cpp).
 int command_identify(const std::vector<std::string>& args);

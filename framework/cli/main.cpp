@@ -1,7 +1,7 @@
 // piezosim — the command line.
 //
 //   piezosim run FILE [-o OUT] [--set block.param=value]... [--quiet]
-//   piezosim validate FILE [--set …] [--rates]
+//   piezosim validate FILE [--set …] [--rates] [--flat]
 //   piezosim blocks | describe TYPE | docs | --help | --version
 //
 // Exit status: 0 success, 2 user error (scenario, command line), 3 run failure (solver,
@@ -51,8 +51,9 @@ const char* kUsage =
     "commands:\n"
     "  run FILE [-o OUT.h5] [--set block.param=value]... [--quiet]\n"
     "                       run a scenario and write its HDF5 log\n"
-    "  validate FILE [--set …] [--rates]\n"
-    "                       check a scenario without running it; --rates prints each block's rate\n"
+    "  validate FILE [--set …] [--rates] [--flat]\n"
+    "                       check a scenario without running it; --rates prints each block's rate,\n"
+    "                       --flat the blocks and connections with subsystems flattened\n"
     "  blocks [--plugin LIB.so]...\n"
     "                       list every block type (with those of the plugins)\n"
     "  describe TYPE [--plugin LIB.so]...\n"
@@ -73,6 +74,7 @@ struct Args {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool rates = false;
+  bool flat = false;
   std::string type;
   std::vector<std::string> plugins;
 };
@@ -107,6 +109,8 @@ Args parse_args(int argc, char** argv) {
       a.plugins.push_back(value("--plugin"));
     } else if (arg == "--rates") {
       a.rates = true;
+    } else if (arg == "--flat") {
+      a.flat = true;
     } else if (!arg.empty() && arg[0] == '-') {
       usage_error("unknown option '" + arg + "'");
     } else if (a.command == "describe" && a.type.empty()) {
@@ -166,12 +170,18 @@ int command_run(const Args& a, bool validate_only) {
                       node.rate.str().c_str());
         }
       }
+      if (a.flat) std::cout << cli::flat_listing(sc);
       return kExitOk;
     }
     const std::string out = a.output.empty() ? default_output(sc) : a.output;
     std::unique_ptr<Hdf5Log> log;
     try {
       log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
+      // A logged exposed output of a subsystem is /signals/<subsystem>/<port> (issue #12).
+      for (const LogAlias& alias : sc.log.aliases) {
+        log->add_signal_alias(alias.inner.block, alias.inner.port, alias.subsystem, alias.port,
+                              alias.inner_listed);
+      }
     } catch (const Error& e) {
       std::cerr << "piezosim: error: cannot create the output file '" << out << "': " << e.what()
                 << "\n  hint: check that the folder exists and is writable, or pass -o\n";

@@ -1,0 +1,67 @@
+// scenarios/two_axis_subsystem.toml: an XY stage made of one axis subsystem used twice with
+// different gains gives, bit for bit, what the same diagram written flat
+// (scenarios/two_axis_flat.toml) gives: a subsystem is flattened when the scenario is loaded.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "support/scenario_support.hpp"
+
+namespace {
+
+using namespace piezosim::testing;
+using piezosim::testing::scen::ScenarioRun;
+
+/// /signals/<group>/<port> of a run, whole (every column, every row); REQUIREs it exists.
+std::vector<double> whole(const ScenarioRun& run, const std::string& group, const std::string& port) {
+  const Dataset2 d = read_dataset(run.file(), "/signals/" + group + "/" + port);
+  INFO(run.file() << ": /signals/" << group << "/" << port);
+  REQUIRE(d.ok);
+  REQUIRE(d.rows > 1000);
+  return d.data;
+}
+
+bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("two_axis_subsystem: bit-identical to the same diagram written flat") {
+  const ScenarioRun sub("two_axis_subsystem");
+  const ScenarioRun flat("two_axis_flat");
+  // Exposed outputs are logged under the subsystem's name, inner ones under their full name.
+  CHECK(bit_identical(whole(sub, "x_axis", "y"), whole(flat, "x_stage", "y")));
+  CHECK(bit_identical(whole(sub, "y_axis", "y"), whole(flat, "y_stage", "y")));
+  CHECK(bit_identical(whole(sub, "x_axis", "u"), whole(flat, "x_pid", "u")));
+  CHECK(bit_identical(whole(sub, "y_axis", "u"), whole(flat, "y_pid", "u")));
+  CHECK(bit_identical(whole(sub, "x_axis.drive", "y"), whole(flat, "x_drive", "y")));
+  CHECK(bit_identical(whole(sub, "y_axis.drive", "y"), whole(flat, "y_drive", "y")));
+  CHECK(bit_identical(whole(sub, "ref_y", "y"), whole(flat, "ref_y", "y")));
+  for (const char* m : {"rms_error", "max_abs_error"}) {
+    CAPTURE(m);
+    const double a = sub.metric("x_axis.err", m);
+    const double b = flat.metric("x_err", m);
+    CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+    const double c = sub.metric("y_axis.err", m);
+    const double d = flat.metric("y_err", m);
+    CHECK(std::memcmp(&c, &d, sizeof c) == 0);
+  }
+  // The two uses differ (other gains and stage), and each tracks its reference.
+  CHECK_FALSE(bit_identical(whole(sub, "x_axis", "u"), whole(sub, "y_axis", "u")));
+  CHECK(sub.metric("x_axis.err", "rms_error") < 0.25 * 10e-6);
+  CHECK(sub.metric("y_axis.err", "rms_error") < 0.25 * 10e-6);
+  // The inner stage output is logged only as the exposed y: no second copy under its own name.
+  CHECK_FALSE(read_dataset(sub.file(), "/signals/x_axis.stage/y").ok);
+}
+
+TEST_CASE("two_axis_subsystem: --set with a dotted name equals the flat file's --set") {
+  const ScenarioRun sub("two_axis_subsystem",
+                        "--set x_axis.pid.kd=5 --set simulation.t_end=0.06");
+  const ScenarioRun flat("two_axis_flat", "--set x_pid.kd=5 --set simulation.t_end=0.06");
+  CHECK(bit_identical(whole(sub, "x_axis", "y"), whole(flat, "x_stage", "y")));
+  CHECK(bit_identical(whole(sub, "y_axis", "y"), whole(flat, "y_stage", "y")));
+}
