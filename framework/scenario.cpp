@@ -515,10 +515,6 @@ void load_plugins(const Reader& r, const toml::table& root, Scenario& sc) {
 
 }  // namespace internal
 
-namespace {
-
-}  // namespace
-
 std::optional<ParameterTarget> split_target(const std::string& path) {
   const auto dot = path.rfind('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == path.size()) return std::nullopt;

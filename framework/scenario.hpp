@@ -53,9 +53,9 @@ struct Connection {
 /// A logged exposed output of a subsystem ("x_axis.y"): the engine logs `inner`, the log file
 /// names it `subsystem`/`port` as well (or only, when the inner signal is not listed itself).
 struct LogAlias {
-  PortRef inner;          ///< the inner block output it is ("x_axis.stage", "y")
-  std::string subsystem;  ///< "x_axis"
-  std::string port;       ///< "y"
+  PortRef inner;             ///< the inner block output it is ("x_axis.stage", "y")
+  std::string subsystem;     ///< "x_axis"
+  std::string port;          ///< "y"
   bool inner_listed = true;  ///< the inner signal is logged under its own name too
 };
 

@@ -121,8 +121,8 @@ class Flattener {
   void read_connections(const Level& lv, const toml::table& t);
   void read_ports(const Level& lv, const toml::node& node, std::size_t self);
   /// The inner block inputs that the local input `block`.`port` stands for.
-  std::vector<PortRef> inputs_of(const Level& lv, const std::string& block,
-                                 const std::string& port, const SourceLocation& where) const;
+  std::vector<PortRef> inputs_of(const Level& lv, const std::string& block, const std::string& port,
+                                 const SourceLocation& where) const;
   /// The inner block output that the local output `block`.`port` stands for.
   PortRef output_of(const Level& lv, const std::string& block, const std::string& port,
                     const SourceLocation& where) const;
@@ -224,10 +224,9 @@ void Flattener::include(Level& lv, const toml::table& t, const std::string& loca
   }
   const std::string written = read_string(r, *file_node, "file");
   const std::filesystem::path folder = std::filesystem::path(r.path).parent_path();
-  const std::filesystem::path resolved =
-      std::filesystem::path(written).is_absolute()
-          ? std::filesystem::path(written).lexically_normal()
-          : (folder / written).lexically_normal();
+  const std::filesystem::path resolved = std::filesystem::path(written).is_absolute()
+                                             ? std::filesystem::path(written).lexically_normal()
+                                             : (folder / written).lexically_normal();
   std::error_code ec;
   const std::string canonical = std::filesystem::weakly_canonical(resolved, ec).string();
   const SourceLocation file_where = r.at(*file_node);
@@ -296,12 +295,12 @@ void Flattener::include(Level& lv, const toml::table& t, const std::string& loca
           }
         }
         const std::string near = nearest_name(target->owner, inner);
-        r.fail(where,
-               "'set' of subsystem '" + full + "': " + sub.path + " has no block named '" +
-                   target->owner + "'",
-               (near.empty() ? std::string() : "did you mean '" + near + "." + target->key +
-                                                    "'? ") +
-                   "its blocks: " + join(inner));
+        r.fail(
+            where,
+            "'set' of subsystem '" + full + "': " + sub.path + " has no block named '" +
+                target->owner + "'",
+            (near.empty() ? std::string() : "did you mean '" + near + "." + target->key + "'? ") +
+                "its blocks: " + join(inner));
       }
     }
   }
@@ -352,11 +351,10 @@ std::vector<PortRef> Flattener::inputs_of(const Level& lv, const std::string& bl
   const auto found = s.inputs.find(port);
   if (found == s.inputs.end()) {
     const std::string near = nearest_name(port, names);
-    throw ScenarioError(where,
-                        "subsystem '" + s.name + "' (" + s.file + ") has no exposed input '" +
-                            port + "'",
-                        (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
-                            listed("inputs", names) + "; inner ports cannot be wired from outside");
+    throw ScenarioError(
+        where, "subsystem '" + s.name + "' (" + s.file + ") has no exposed input '" + port + "'",
+        (near.empty() ? std::string() : "did you mean '" + near + "'? ") + listed("inputs", names) +
+            "; inner ports cannot be wired from outside");
   }
   std::vector<PortRef> out = found->second;
   for (auto& ref : out) ref.where = where;
@@ -385,8 +383,7 @@ PortRef Flattener::output_of(const Level& lv, const std::string& block, const st
   if (found == s.outputs.end()) {
     const std::string near = nearest_name(port, names);
     throw ScenarioError(
-        where,
-        "subsystem '" + s.name + "' (" + s.file + ") has no exposed output '" + port + "'",
+        where, "subsystem '" + s.name + "' (" + s.file + ") has no exposed output '" + port + "'",
         (near.empty() ? std::string() : "did you mean '" + near + "'? ") +
             listed("outputs", names) + "; inner ports cannot be wired from outside");
   }

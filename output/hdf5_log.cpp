@@ -359,8 +359,8 @@ void Hdf5Log::create_layout() {
                          H5Dclose, path_, "cannot create " + where);
     const hid_t ds = signal.dataset.get();
     for (std::size_t k = 1; k < names.size(); ++k) {
-      check(H5Lcreate_hard(ds, ".", group_of(names[k].first), names[k].second.c_str(),
-                           H5P_DEFAULT, H5P_DEFAULT),
+      check(H5Lcreate_hard(ds, ".", group_of(names[k].first), names[k].second.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
             path_, "cannot name " + where + " /signals/" + names[k].first + "/" + names[k].second);
     }
     failure(path_).attribute(ds, where, "unit", info.unit);

@@ -15,6 +15,11 @@ namespace piezosim::cli {
 /// connections, one per line (framework/cli/flat_listing.cpp).
 std::string flat_listing(const Scenario& sc);
 
+/// `piezosim graph FILE [-o OUT.dot|OUT.svg|OUT.png]` with the --set `overrides`: the diagram
+/// as Graphviz DOT, on stdout without -o (framework/cli/graph_command.cpp).
+int command_graph(const std::string& file, const std::string& output,
+                  const std::vector<std::string>& overrides);
+
 /// `piezosim identify pi|memory_polynomial RUN.h5 …` (framework/cli/identify_command.cpp).
 int command_identify(const std::vector<std::string>& args);
 

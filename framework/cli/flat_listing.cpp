@@ -17,7 +17,8 @@ std::string flat_listing(const Scenario& sc) {
     // The innermost subsystem a block belongs to: the longest name that prefixes it.
     const SubsystemEntry* from = nullptr;
     for (const auto& s : sc.subsystems) {
-      const bool inside = b.name.size() > s.name.size() && b.name.compare(0, s.name.size(), s.name) == 0 &&
+      const bool inside = b.name.size() > s.name.size() &&
+                          b.name.compare(0, s.name.size(), s.name) == 0 &&
                           b.name[s.name.size()] == '.';
       if (inside && (from == nullptr || s.name.size() > from->name.size())) from = &s;
     }

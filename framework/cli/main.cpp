@@ -2,6 +2,7 @@
 //
 //   piezosim run FILE [-o OUT] [--set block.param=value]... [--quiet]
 //   piezosim validate FILE [--set …] [--rates] [--flat]
+//   piezosim graph FILE [-o OUT.dot|OUT.svg|OUT.png] [--set …]
 //   piezosim blocks | describe TYPE | docs | --help | --version
 //
 // Exit status: 0 success, 2 user error (scenario, command line), 3 run failure (solver,
@@ -52,8 +53,12 @@ const char* kUsage =
     "  run FILE [-o OUT.h5] [--set block.param=value]... [--quiet]\n"
     "                       run a scenario and write its HDF5 log\n"
     "  validate FILE [--set …] [--rates] [--flat]\n"
-    "                       check a scenario without running it; --rates prints each block's rate,\n"
+    "                       check a scenario without running it; --rates prints each block's "
+    "rate,\n"
     "                       --flat the blocks and connections with subsystems flattened\n"
+    "  graph FILE [-o OUT.dot|OUT.svg|OUT.png] [--set …]\n"
+    "                       the block diagram as Graphviz DOT (stdout without -o); .svg and .png\n"
+    "                       are rendered by Graphviz's dot\n"
     "  blocks [--plugin LIB.so]...\n"
     "                       list every block type (with those of the plugins)\n"
     "  describe TYPE [--plugin LIB.so]...\n"
@@ -272,6 +277,7 @@ int main(int argc, char** argv) {
   }
   if (a.command == "run") return command_run(a, false);
   if (a.command == "validate") return command_run(a, true);
+  if (a.command == "graph") return cli::command_graph(a.file, a.output, a.overrides);
   if (a.command == "blocks") {
     std::cout << block_list_text();
     return kExitOk;

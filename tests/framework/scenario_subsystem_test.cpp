@@ -95,7 +95,7 @@ const Connection* driver_of(const Scenario& sc, const std::string& input) {
 double number(const Scenario& sc, const std::string& block, const std::string& param) {
   const BlockEntry* b = sc.find_block(block);
   REQUIRE(b != nullptr);
-  return std::get<double>(b->params.get(param));
+  return b->params.number(param);
 }
 
 }  // namespace
@@ -134,7 +134,7 @@ TEST_CASE("subsystem: set overrides inner parameters, --set with the dotted name
   CHECK(number(over, "x.stage", "wn") == 1500.0);
   CHECK(number(over, "y.stage", "wn") == 3000.0);
   // The run file's /scenario records the override in the subsystem's `set`.
-  CHECK(over.text_as_run.find("\"pid.kp\" = 7.5") != std::string::npos);
+  CHECK(over.text_as_run.find("'pid.kp' = 7.5") != std::string::npos);
   // A value of the wrong kind is located at the override.
   const std::string e = f.error({"y.pid.kp=\"big\""});
   CHECK(e.find("--set y.pid.kp=\"big\"") == 0);
@@ -143,8 +143,9 @@ TEST_CASE("subsystem: set overrides inner parameters, --set with the dotted name
 
 TEST_CASE("subsystem: a file that includes itself is refused with the chain") {
   SUBCASE("directly") {
-    const Files f(kTwoAxes, kAxis + "\n[[block]]\nname = \"again\"\ntype = \"subsystem\"\n"
-                                    "file = \"axis.toml\"\n");
+    const Files f(kTwoAxes, kAxis +
+                                "\n[[block]]\nname = \"again\"\ntype = \"subsystem\"\n"
+                                "file = \"axis.toml\"\n");
     const std::string e = f.error();
     CAPTURE(e);
     CHECK(e.find("includes itself") != std::string::npos);
@@ -152,8 +153,9 @@ TEST_CASE("subsystem: a file that includes itself is refused with the chain") {
                  f.dir.file("models/axis.toml")) != std::string::npos);
   }
   SUBCASE("through another file") {
-    Files f(kTwoAxes, kAxis + "\n[[block]]\nname = \"inner\"\ntype = \"subsystem\"\n"
-                              "file = \"other.toml\"\n");
+    Files f(kTwoAxes, kAxis +
+                          "\n[[block]]\nname = \"inner\"\ntype = \"subsystem\"\n"
+                          "file = \"other.toml\"\n");
     f.dir.write("models/other.toml",
                 "[[block]]\nname = \"back\"\ntype = \"subsystem\"\nfile = \"axis.toml\"\n");
     const std::string e = f.error();
@@ -179,27 +181,28 @@ TEST_CASE("subsystem: [simulation], [solver], [log], [sweep] in a subsystem file
 
 TEST_CASE("subsystem: an inner port wired from outside is refused, listing the exposed ones") {
   SUBCASE("an inner input") {
-    const Files f(scenario(
-        "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
-        "x.r = \"ref.y\"\nx.pid.y = \"ref.y\"\n"));
+    const Files f(
+        scenario("[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
+                 "x.r = \"ref.y\"\nx.pid.y = \"ref.y\"\n"));
     const std::string e = f.error();
     CAPTURE(e);
     CHECK(e.find("'x.pid.y' is inside subsystem 'x'") != std::string::npos);
     CHECK(e.find("exposed inputs: r") != std::string::npos);
   }
   SUBCASE("an inner output") {
-    const Files f(scenario("[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = "
-                           "\"models/axis.toml\"\n\n[[block]]\nname = \"g\"\ntype = \"math.gain\"\n",
-                           "x.r = \"ref.y\"\ng.u = \"x.drive.y\"\n"));
+    const Files f(scenario(
+        "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = "
+        "\"models/axis.toml\"\n\n[[block]]\nname = \"g\"\ntype = \"math.gain\"\ngain = 1.0\n",
+        "x.r = \"ref.y\"\ng.u = \"x.drive.y\"\n"));
     const std::string e = f.error();
     CAPTURE(e);
     CHECK(e.find("'x.drive.y' is inside subsystem 'x'") != std::string::npos);
     CHECK(e.find("exposed outputs: u, y") != std::string::npos);
   }
   SUBCASE("a port the subsystem does not expose") {
-    const Files f(scenario(
-        "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
-        "x.rr = \"ref.y\"\n"));
+    const Files f(
+        scenario("[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
+                 "x.rr = \"ref.y\"\n"));
     const std::string e = f.error();
     CHECK(e.find("has no exposed input 'rr'") != std::string::npos);
     CHECK(e.find("did you mean 'r'?") != std::string::npos);
@@ -219,10 +222,11 @@ TEST_CASE("subsystem: an error inside names the subsystem file's line:column and
 
 TEST_CASE("subsystem: a bad `set` target is an error at the set entry") {
   const auto with_set = [](const std::string& set) {
-    return scenario("[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n"
-                    "set = { " +
-                        set + " }\n",
-                    "x.r = \"ref.y\"\n");
+    return scenario(
+        "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n"
+        "set = { " +
+            set + " }\n",
+        "x.r = \"ref.y\"\n");
   };
   SUBCASE("no such block") {
     const Files f(with_set("\"pdi.kp\" = 2.0"));
@@ -252,9 +256,10 @@ TEST_CASE("subsystem: a bad `set` target is an error at the set entry") {
 }
 
 TEST_CASE("subsystem: subsystems nest, names and ports pass through every level") {
-  Files f(scenario("[[block]]\nname = \"xy\"\ntype = \"subsystem\"\nfile = \"models/xy.toml\"\n"
-                   "set = { \"b.pid.kp\" = 4.0 }\n",
-                   "xy.r = \"ref.y\"\n"));
+  Files f(
+      scenario("[[block]]\nname = \"xy\"\ntype = \"subsystem\"\nfile = \"models/xy.toml\"\n"
+               "set = { \"b.pid.kp\" = 4.0 }\n",
+               "xy.r = \"ref.y\"\n"));
   f.dir.write("models/xy.toml", R"([ports]
 inputs = { r = ["a.r", "b.r"] }
 outputs = { ya = "a.y", yb = "b.y" }
@@ -294,9 +299,9 @@ TEST_CASE("subsystem: [log] names exposed outputs by the subsystem's name") {
   CHECK(sc.log.aliases[0].port == "y");
   CHECK(sc.log.aliases[0].inner_listed);
 
-  const Files bad(scenario(
-      "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
-      "x.r = \"ref.y\"\n", "[log]\nsignals = [\"x.z\"]\n"));
+  const Files bad(
+      scenario("[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n",
+               "x.r = \"ref.y\"\n", "[log]\nsignals = [\"x.z\"]\n"));
   const std::string e = bad.error();
   CHECK(e.find("subsystem 'x'") != std::string::npos);
   CHECK(e.find("has no exposed output 'z'") != std::string::npos);

@@ -16,7 +16,8 @@ using namespace piezosim::testing;
 using piezosim::testing::scen::ScenarioRun;
 
 /// /signals/<group>/<port> of a run, whole (every column, every row); REQUIREs it exists.
-std::vector<double> whole(const ScenarioRun& run, const std::string& group, const std::string& port) {
+std::vector<double> whole(const ScenarioRun& run, const std::string& group,
+                          const std::string& port) {
   const Dataset2 d = read_dataset(run.file(), "/signals/" + group + "/" + port);
   INFO(run.file() << ": /signals/" << group << "/" << port);
   REQUIRE(d.ok);
@@ -59,8 +60,7 @@ TEST_CASE("two_axis_subsystem: bit-identical to the same diagram written flat") 
 }
 
 TEST_CASE("two_axis_subsystem: --set with a dotted name equals the flat file's --set") {
-  const ScenarioRun sub("two_axis_subsystem",
-                        "--set x_axis.pid.kd=5 --set simulation.t_end=0.06");
+  const ScenarioRun sub("two_axis_subsystem", "--set x_axis.pid.kd=5 --set simulation.t_end=0.06");
   const ScenarioRun flat("two_axis_flat", "--set x_pid.kd=5 --set simulation.t_end=0.06");
   CHECK(bit_identical(whole(sub, "x_axis", "y"), whole(flat, "x_stage", "y")));
   CHECK(bit_identical(whole(sub, "y_axis", "y"), whole(flat, "y_stage", "y")));
