@@ -62,7 +62,7 @@ class RobustAdaptive final : public Block {
   double eta1_;
   double eta2_;
   bool hard_switching_;
-  double filter_alpha_;  // weight of the new backward difference; 1 = plain difference
+  double filter_alpha_;     // weight of the new backward difference; 1 = plain difference
   Estimates rate_scale_{};  // T/kᵢ
   Estimates initial_{};
   Estimates lower_{};
@@ -101,8 +101,9 @@ const NumberParam kEpsilon =
     Param::number("epsilon", "m/s", "boundary layer ε of sat(s/ε) (Eq. 3.22)")
         .positive()
         .defaults_to(0.01);
-const NumberParam kEta1 =
-    Param::number("eta1", "V·s/m", "gain η₁ of the linear term η₁s").non_negative().defaults_to(300.0);
+const NumberParam kEta1 = Param::number("eta1", "V·s/m", "gain η₁ of the linear term η₁s")
+                              .non_negative()
+                              .defaults_to(300.0);
 const NumberParam kEta2 =
     Param::number("eta2", "V", "gain η₂ of the switching term; bounds |p̃| (Eq. 3.21)")
         .non_negative()
@@ -124,7 +125,8 @@ const NumbersParam kInitialEstimates =
         .of_length(RobustAdaptive::kEstimates);
 const NumberParam kWn =
     Param::number("wn", "rad/s", "ωn of the stage, for Eq. (3.11) (with zeta, gain)").positive();
-const NumberParam kZeta = Param::number("zeta", "1", "ζ of the stage, for Eq. (3.11)").non_negative();
+const NumberParam kZeta =
+    Param::number("zeta", "1", "ζ of the stage, for Eq. (3.11)").non_negative();
 const NumberParam kGain =
     Param::number("gain", "m/V", "a of the stage, for Eq. (3.11): k = 1/a").positive();
 const NumberParam kCouplingGain =
@@ -174,8 +176,8 @@ BlockDescription RobustAdaptive::description() {
 }
 
 RobustAdaptive::Estimates RobustAdaptive::initial_estimates(const BlockArgs& args) {
-  const bool any_stage = kWn.given(args) || kZeta.given(args) || kGain.given(args) ||
-                         kCouplingGain.given(args);
+  const bool any_stage =
+      kWn.given(args) || kZeta.given(args) || kGain.given(args) || kCouplingGain.given(args);
   if (kInitialEstimates.given(args)) {
     if (any_stage) {
       throw ParameterError("initial_estimates", "is given together with wn/zeta/gain/coupling_gain",
@@ -209,10 +211,13 @@ RobustAdaptive::RobustAdaptive(const BlockArgs& args)
       hard_switching_(kSwitching.read(args) == "sgn"),
       initial_(initial_estimates(args)) {
   const std::vector<double>& gains = kAdaptationGains.read(args);
+  const std::vector<double> unbounded(kEstimates, kInf);
+  const std::vector<double>& lower = kLowerBounds.given(args) ? kLowerBounds.read(args) : unbounded;
+  const std::vector<double>& upper = kUpperBounds.given(args) ? kUpperBounds.read(args) : unbounded;
   for (int i = 0; i < kEstimates; ++i) {
     rate_scale_[i] = period_ / gains[i];
-    lower_[i] = kLowerBounds.given(args) ? kLowerBounds.read(args)[i] : -kInf;
-    upper_[i] = kUpperBounds.given(args) ? kUpperBounds.read(args)[i] : kInf;
+    lower_[i] = kLowerBounds.given(args) ? lower[i] : -kInf;
+    upper_[i] = upper[i];
     if (!(lower_[i] <= upper_[i])) {
       throw ParameterError("lower_bounds",
                            "element " + std::to_string(i) + " (" + kEstimateNames[i] +
@@ -314,8 +319,8 @@ void RobustAdaptive::update(const Context& ctx) {
 void RobustAdaptive::report(MetricSink& sink) const {
   if (!hard_switching_) {
     // Eq. (3.36): β = λ/σ with λ = η₂ε/(η₁ε + η₂).
-    sink.metric(name(), "ultimate_bound",
-                eta2_ * epsilon_ / (sigma_ * (eta1_ * epsilon_ + eta2_)), "m");
+    sink.metric(name(), "ultimate_bound", eta2_ * epsilon_ / (sigma_ * (eta1_ * epsilon_ + eta2_)),
+                "m");
   }
   const double layer_gain = hard_switching_ ? eta1_ : eta1_ + eta2_ * inverse_epsilon_;
   sink.metric(name(), "boundary_layer_gain", layer_gain * period_ / initial_[0], "1");

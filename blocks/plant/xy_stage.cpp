@@ -53,8 +53,9 @@ const MatrixParam kGain =
     Param::matrix("gain", "m/V", "static gain a of the drive: one number for both axes, or [x, y]")
         .defaults_to(Eigen::MatrixXd::Constant(1, 1, 1e-6));
 const NumbersParam kCoupling =
-    Param::numbers("coupling", "1",
-                   "[b_yx, b_xy]: y's share in x's equation, x's share in y's (about 0.003, §3.4.2)")
+    Param::numbers(
+        "coupling", "1",
+        "[b_yx, b_xy]: y's share in x's equation, x's share in y's (about 0.003, §3.4.2)")
         .of_length(2)
         .defaults_to(std::vector<double>{0.0, 0.0});
 const NumberParam kX0 = Param::number("x0", "m", "initial position x").defaults_to(0.0);
@@ -65,10 +66,9 @@ double per_axis(const MatrixParam& param, const BlockArgs& args, int axis) {
   const Eigen::MatrixXd& m = param.read(args);
   if (m.size() == 1) return m(0, 0);
   if (m.size() == 2) return m(axis);
-  throw ParameterError(param.name, "must be one number or [x, y], got " +
-                                       std::to_string(m.size()) + " values",
-                       "write `" + param.name + " = 2700.0` or `" + param.name +
-                           " = [2700.0, 2800.0]`");
+  throw ParameterError(
+      param.name, "must be one number or [x, y], got " + std::to_string(m.size()) + " values",
+      "write `" + param.name + " = 2700.0` or `" + param.name + " = [2700.0, 2800.0]`");
 }
 }  // namespace
 
@@ -94,14 +94,13 @@ BlockDescription XyStage::description() {
       .param(kY0);
 }
 
-XyStage::XyStage(const BlockArgs& args)
-    : Block(args), x0_(kX0.read(args)), y0_(kY0.read(args)) {
+XyStage::XyStage(const BlockArgs& args) : Block(args), x0_(kX0.read(args)), y0_(kY0.read(args)) {
   const std::vector<double>& coupling = kCoupling.read(args);
   for (int i = 0; i < 2; ++i) {
     const double wn = per_axis(kWn, args, i);
-    axes_[static_cast<std::size_t>(i)] = Axis{wn * wn, 2.0 * per_axis(kZeta, args, i) * wn,
-                                              per_axis(kGain, args, i),
-                                              coupling[static_cast<std::size_t>(i)]};
+    axes_[static_cast<std::size_t>(i)] =
+        Axis{wn * wn, 2.0 * per_axis(kZeta, args, i) * wn, per_axis(kGain, args, i),
+             coupling[static_cast<std::size_t>(i)]};
   }
   declare_continuous_state(4);
   set_sample_time(SampleTime::continuous());

@@ -21,8 +21,7 @@ TEST_CASE("scenario ch3_feedforward_multisine: inverse stays at a few %, proport
     CHECK(inv < 3.0);
     CHECK(prop > 3.0 * inv);
     CHECK(prop > previous_prop);  // the proportional error grows with the frequencies
-    CHECK(run.metric("err_prop_" + t, "rms_error") >
-          run.metric("err_inv_" + t, "rms_error"));
+    CHECK(run.metric("err_prop_" + t, "rms_error") > run.metric("err_inv_" + t, "rms_error"));
     previous_prop = prop;
   }
 }

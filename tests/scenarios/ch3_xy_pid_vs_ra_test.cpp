@@ -20,9 +20,9 @@ TEST_CASE("scenario ch3_xy_pid_vs_ra: PID good on x, poor on y; robust adaptive 
   // Paper (steady state, max in % of 60 µm): PID 1 % / 20 %, robust adaptive 1.67 % / 1.71 %.
   MESSAGE("PID x " << pid_x << " %, y " << pid_y << " %; RA x " << ra_x << " %, y " << ra_y
                    << " %");
-  CHECK(pid_x < 2.0);       // the low-frequency axis: PID tracks well …
-  CHECK(pid_y > 10.0);      // … the 50 Hz one it cannot
-  CHECK(ra_x < 2.0);        // the robust adaptive controller tracks both
+  CHECK(pid_x < 2.0);   // the low-frequency axis: PID tracks well …
+  CHECK(pid_y > 10.0);  // … the 50 Hz one it cannot
+  CHECK(ra_x < 2.0);    // the robust adaptive controller tracks both
   CHECK(ra_y < 2.0);
   CHECK(ra_y < pid_y / 5);  // and beats PID by far at 50 Hz
   // Its steady error stays within the ultimate bound (3.36) of its gains (Table 3.4: 17.4 µm).

@@ -28,8 +28,8 @@ TEST_CASE("control.feedforward: w = r + 2ζ·dr/ωn + ddr/ωn² (Eq. 3.6)") {
   h.set_input("dr", 1e-3);
   h.set_input("ddr", 20.0);
   h.eval(0.0);
-  CHECK(h.out("w") == doctest::Approx(3e-6 + 2 * 0.3 * 1e-3 / 2700.0 + 20.0 / (2700.0 * 2700.0))
-                          .epsilon(1e-15));
+  CHECK(h.out("w") ==
+        doctest::Approx(3e-6 + 2 * 0.3 * 1e-3 / 2700.0 + 20.0 / (2700.0 * 2700.0)).epsilon(1e-15));
   // ωn → ∞: the dynamic terms vanish, w = r: with a gain 1/a the "proportional" feedforward.
   BlockHarness stiff("control.feedforward", {{"wn", 1e12}, {"zeta", 0.3}});
   stiff.set_input("r", 3e-6);

@@ -63,8 +63,8 @@ struct Hand {
   double u;
   std::array<double, 5> next;
 };
-Hand hand_step(const std::array<double, 5>& th, const Inputs& in, double x, double dx,
-               double sigma, double epsilon, double eta1, double eta2, const V& gains) {
+Hand hand_step(const std::array<double, 5>& th, const Inputs& in, double x, double dx, double sigma,
+               double epsilon, double eta1, double eta2, const V& gains) {
   const double e = in.r - x, de = in.dr - dx, s = de + sigma * e, nu = in.ddr + sigma * de;
   const double sat = std::clamp(s / epsilon, -1.0, 1.0);
   Hand h{};
@@ -89,8 +89,8 @@ TEST_CASE("control.robust_adaptive: Table 3.3 gives m, c, k, r of Eq. (3.11) as 
 
 TEST_CASE("control.robust_adaptive: the ultimate bound (3.36) for the paper's gain sets") {
   // VALUES.md, in SI: Table 3.4 → 1.7391e-5 m; Table 4.1 chirp → 1.0404e-6 m, step → 2.6525e-6 m.
-  const auto table_3_4 = metrics_of(
-      table_3_3({{"sigma", 500.0}, {"epsilon", 0.01}, {"eta1", 300.0}, {"eta2", 20.0}}));
+  const auto table_3_4 =
+      metrics_of(table_3_3({{"sigma", 500.0}, {"epsilon", 0.01}, {"eta1", 300.0}, {"eta2", 20.0}}));
   CHECK(table_3_4.at("ultimate_bound") == doctest::Approx(1.7391e-5).epsilon(1e-4));
   const auto chirp = metrics_of(
       table_3_3({{"sigma", 5800.0}, {"epsilon", 0.007}, {"eta1", 800.0}, {"eta2", 35.0}}));
@@ -302,7 +302,8 @@ sigma = 500.0
 epsilon = 0.01
 eta1 = 300.0
 eta2 = 20.0
-)" + ra_model + R"(
+)" + ra_model +
+         R"(
 
 [[block]]
 name = "sum"

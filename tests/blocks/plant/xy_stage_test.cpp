@@ -25,8 +25,9 @@ Eigen::MatrixXd row(const V& v) {
 // Step response of q̈ + 2ζω q̇ + ω² q = ω² K (ζ < 1) from rest.
 double step_response(double k, double wn, double zeta, double t) {
   const double wd = wn * std::sqrt(1.0 - zeta * zeta);
-  return k * (1.0 - std::exp(-zeta * wn * t) *
-                        (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t)));
+  return k *
+         (1.0 - std::exp(-zeta * wn * t) *
+                    (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t)));
 }
 
 // A constant drive on x (and `uy` on y); x and y logged every 0.1 ms over 20 ms.
@@ -75,8 +76,8 @@ TEST_CASE("plant.xy_stage: linear_dynamics is the derivative it integrates (Eq. 
 
 TEST_CASE("plant.xy_stage: a decoupled axis follows the closed-form step response") {
   RecordingLogSink sink;
-  piezosim::testing::run_text(stage_run("wn = 2700.0\nzeta = 0.3\ngain = 1e-6\ny0 = 2e-6", 10.0, 0.0),
-                              &sink);
+  piezosim::testing::run_text(
+      stage_run("wn = 2700.0\nzeta = 0.3\ngain = 1e-6\ny0 = 2e-6", 10.0, 0.0), &sink);
   const auto& x = sink.signal("stage", "x");
   const auto& y = sink.signal("stage", "y");
   const auto& t = sink.axis_of(x).times;
@@ -85,8 +86,8 @@ TEST_CASE("plant.xy_stage: a decoupled axis follows the closed-form step respons
   for (std::size_t k = 0; k < t.size(); ++k) {
     worst = std::max(worst, std::abs(x.values[k] - step_response(1e-5, 2700.0, 0.3, t[k])));
     // y starts at y0 = 2 µm and decays with no drive: the step response of −2 µm, shifted.
-    worst_y = std::max(worst_y,
-                       std::abs(y.values[k] - (2e-6 - step_response(2e-6, 2700.0, 0.3, t[k]))));
+    worst_y =
+        std::max(worst_y, std::abs(y.values[k] - (2e-6 - step_response(2e-6, 2700.0, 0.3, t[k]))));
   }
   CHECK(worst < 1e-9 * 1e-5);
   CHECK(worst_y < 1e-9 * 2e-6);
@@ -98,9 +99,8 @@ TEST_CASE("plant.xy_stage: symmetric coupling splits into the modes x ± y (clos
   // second-order steps with ω' = ω√(1 ∓ b), ζ' = ζ/√(1 ∓ b), K = a(ux ± uy)/(1 ∓ b).
   const double wn = 2700.0, zeta = 0.3, a = 1e-6, b = 0.3, ux = 10.0, uy = 4.0;
   RecordingLogSink sink;
-  piezosim::testing::run_text(stage_run("wn = 2700.0\nzeta = 0.3\ngain = 1e-6\ncoupling = [0.3, 0.3]",
-                                        ux, uy),
-                              &sink);
+  piezosim::testing::run_text(
+      stage_run("wn = 2700.0\nzeta = 0.3\ngain = 1e-6\ncoupling = [0.3, 0.3]", ux, uy), &sink);
   const auto& x = sink.signal("stage", "x");
   const auto& y = sink.signal("stage", "y");
   const auto& t = sink.axis_of(x).times;
@@ -110,7 +110,8 @@ TEST_CASE("plant.xy_stage: symmetric coupling splits into the modes x ± y (clos
                                    zeta / std::sqrt(1 - b), t[k]);
     const double q = step_response(a * (ux - uy) / (1 + b), wn * std::sqrt(1 + b),
                                    zeta / std::sqrt(1 + b), t[k]);
-    worst = std::max({worst, std::abs(x.values[k] - (p + q) / 2), std::abs(y.values[k] - (p - q) / 2)});
+    worst =
+        std::max({worst, std::abs(x.values[k] - (p + q) / 2), std::abs(y.values[k] - (p - q) / 2)});
   }
   CHECK(worst < 1e-9 * 1e-5);
   // And the static coupling: x = (a ux + b a uy)/(1 − b²) once settled.
