@@ -391,3 +391,24 @@ TEST_CASE("control.robust_adaptive: p̂0 adapts to a constant disturbance above 
   const double p0 = adapted->block("ra").outputs()[2].data[4];
   CHECK(p0 == doctest::Approx(40.0).epsilon(0.02));
 }
+
+TEST_CASE("control.robust_adaptive: velocity_filter low-passes the backward difference") {
+  // A ramp y = v·t: the plain difference is v from the second hit on; the filter of cutoff f_c
+  // approaches it as v(1 − (1 − α)^k), α = 1 − exp(−2π f_c T) (ẋ_0 = 0 at the first hit).
+  const double v = 1e-3, fc = 500.0, alpha = 1.0 - std::exp(-2.0 * M_PI * fc * kT);
+  BlockHarness plain("control.robust_adaptive", table_3_3());
+  BlockHarness filtered("control.robust_adaptive", table_3_3({{"velocity_filter", fc}}));
+  for (int k = 0; k < 30; ++k) {
+    Inputs in{};
+    in.y = v * k * kT;
+    in.r = in.y;  // e = 0: s = −ẋ
+    set(plain, in);
+    set(filtered, in);
+    plain.hit(k * kT);
+    filtered.hit(k * kT);
+    CAPTURE(k);
+    CHECK(-plain.out("s") == doctest::Approx(k == 0 ? 0.0 : v).epsilon(1e-9));
+    CHECK(-filtered.out("s") ==
+          doctest::Approx(v * (1.0 - std::pow(1.0 - alpha, k))).epsilon(1e-9));
+  }
+}
