@@ -152,8 +152,9 @@ BlockDescription RobustAdaptive::description() {
       .input("dr", 1, "m/s", "desired velocity")
       .input("ddr", 1, "m/s^2", "desired acceleration")
       .input("y", 1, "m", "measured position x")
-      .input("coupling", 1, "m", "the other axis' position y_c, for the r̂ term")
-      .input("active", 1, "1", "rising edge: restart (Eq. 4.7–4.8); 0: output not in use")
+      .optional_input("coupling", 1, "m", "the other axis' position y_c, for the r̂ term")
+      .optional_input("active", 1, "1",
+                      "rising edge: restart (Eq. 4.7–4.8); 0: output not in use (default 1)", 1.0)
       .output("u", 1, "V", "control voltage, held between hits")
       .output("s", 1, "m/s", "sliding variable s = ė + σe")
       .output("estimates", kEstimates, "", "m̂, ĉ, k̂, r̂, p̂₀ in use at this hit")

@@ -78,10 +78,12 @@ BlockDescription XyStage::description() {
       "Parallel-kinematics XY stage of Eq. (3.9): two second-order axes with cross-coupling."}
       .input("ux", 1, "V", "x drive: volts, or a hysteresis block's output", /*feedthrough=*/false)
       .input("uy", 1, "V", "y drive: volts, or a hysteresis block's output", /*feedthrough=*/false)
-      .input("wx", 1, "m", "added to x's excitation: a coupling operator's output or a disturbance",
-             /*feedthrough=*/false)
-      .input("wy", 1, "m", "added to y's excitation: a coupling operator's output or a disturbance",
-             /*feedthrough=*/false)
+      .optional_input("wx", 1, "m",
+                      "added to x's excitation: a coupling operator's output or a disturbance", 0.0,
+                      /*feedthrough=*/false)
+      .optional_input("wy", 1, "m",
+                      "added to y's excitation: a coupling operator's output or a disturbance", 0.0,
+                      /*feedthrough=*/false)
       .output("x", 1, "m", "position x")
       .output("y", 1, "m", "position y")
       .output("dx", 1, "m/s", "velocity ẋ")

@@ -264,6 +264,7 @@ TEST_CASE("control.robust_adaptive: parameter errors") {
 namespace {
 // The sampled loop of the issue's check: a stage that matches the initial estimates exactly,
 // a disturbance d (V) added to its input, the controller at 20 kHz through daq.sample_hold.
+// `coupling` and `active` are left unconnected: y_c = 0, always active.
 std::string bound_loop(const std::string& disturbance, const std::string& ra_model) {
   return R"([simulation]
 t_end = 0.3
@@ -278,16 +279,6 @@ frequency = 10.0
 name = "dist"
 )" + disturbance +
          R"(
-
-[[block]]
-name = "zero"
-type = "trajectory.constant"
-value = 0.0
-
-[[block]]
-name = "one"
-type = "trajectory.constant"
-value = 1.0
 
 [[block]]
 name = "adc"
@@ -327,8 +318,6 @@ ra.r = "ref.y"
 ra.dr = "ref.dy"
 ra.ddr = "ref.ddy"
 ra.y = "adc.y"
-ra.coupling = "zero.y"
-ra.active = "one.y"
 sum.u1 = "ra.u"
 sum.u2 = "dist.y"
 stage.u = "sum.y"

@@ -30,18 +30,16 @@ double step_response(double k, double wn, double zeta, double t) {
                     (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t)));
 }
 
-// A constant drive on x (and `uy` on y); x and y logged every 0.1 ms over 20 ms.
+// A constant drive on x (and `uy` on y), wx and wy unconnected (0); x and y logged every
+// 0.1 ms over 20 ms.
 std::string stage_run(const std::string& stage, double ux, double uy) {
   return "[simulation]\nt_end = 0.02\n\n"
          "[[block]]\nname = \"ux\"\ntype = \"trajectory.constant\"\nvalue = " +
          std::to_string(ux) +
          "\n\n[[block]]\nname = \"uy\"\ntype = \"trajectory.constant\"\nvalue = " +
-         std::to_string(uy) +
-         "\n\n[[block]]\nname = \"zero\"\ntype = \"trajectory.constant\"\nvalue = 0.0\n\n"
-         "[[block]]\nname = \"stage\"\ntype = \"plant.xy_stage\"\n" +
+         std::to_string(uy) + "\n\n[[block]]\nname = \"stage\"\ntype = \"plant.xy_stage\"\n" +
          stage +
-         "\n\n[connections]\nstage.ux = \"ux.y\"\nstage.uy = \"uy.y\"\n"
-         "stage.wx = \"zero.y\"\nstage.wy = \"zero.y\"\n\n"
+         "\n\n[connections]\nstage.ux = \"ux.y\"\nstage.uy = \"uy.y\"\n\n"
          "[log]\nsignals = [\"stage.x\", \"stage.y\"]\nperiod = 1e-4\n";
 }
 }  // namespace
