@@ -26,7 +26,7 @@ TEST_CASE("scenario ch3_xy_pid_vs_ra: PID good on x, poor on y; robust adaptive 
   CHECK(ra_y < 2.0);
   CHECK(ra_y < pid_y / 5);  // and beats PID by far at 50 Hz
   // Its steady error stays within the ultimate bound (3.36) of its gains (Table 3.4: 17.4 µm).
-  const double beta = run.metric("ra_x", "ultimate_bound");
+  const double beta = run.metric("ra_x.ra", "ultimate_bound");
   CHECK(beta == doctest::Approx(1.7391e-5).epsilon(1e-4));
   CHECK(run.metric("err_ra_x", "max_abs_error") < beta);
   CHECK(run.metric("err_ra_y", "max_abs_error") < beta);
@@ -45,5 +45,5 @@ TEST_CASE("scenario ch3_xy_pid_vs_ra: PID good on x, poor on y; robust adaptive 
   CHECK(pid_overshoot > 5e-6);
   CHECK(ra_overshoot < pid_overshoot / 5);
   // The sampled s-loop is inside its stability limit of 2 (docs/control.md).
-  CHECK(run.metric("ra_y", "boundary_layer_gain") < 1.0);
+  CHECK(run.metric("ra_y.ra", "boundary_layer_gain") < 1.0);
 }
