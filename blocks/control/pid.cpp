@@ -22,6 +22,18 @@ namespace piezosim::blocks {
 ///   u_k = kp·e_k + ki·I_k + kd·(e_k − e_{k−1})/T.
 /// output() computes u_k from the inputs and the stored (I, e, D) of hit k − 1; update()
 /// stores those of hit k. Before the first hit u is 0.
+///
+/// The optional `active` input (connected to supervisor.switching's active1/active2) is the
+/// restart of Chapter 4. Unconnected, the controller is always active in the original
+/// coordinates: the recursion above, unchanged. Connected:
+///   - while active < 0.5 the output is 0 and not used: the integral stands still, e and D
+///     keep following the measurement so that ė is the true ė(t) at the restart (Eq. 4.3);
+///   - at the rising edge (hit t_si) I restarts from 0 and the output is the increment
+///     v_i(0) = 0 of Eq. (4.5): u is continuous under the supervisor's held v(t_si);
+///   - after it u_k = kp·e_k + ki·I_k + kd·D_k with I = ∫_{t_si}^t e dτ (Eq. 4.4, 4.6).
+/// The new position origin x(t_si) of (4.2) leaves e = x_d − x unchanged (both shift), so the
+/// PID's increment needs no origin of its own. A block already active at its first hit (the
+/// one in charge at t = 0) does not restart.
 class Pid final : public Block {
  public:
   static BlockDescription description();
@@ -37,8 +49,11 @@ class Pid final : public Block {
     double integral;
     double derivative;
     double u;
+    bool active;
   };
   Step compute() const;
+  /// Whether `active` reads as in charge at this hit (always, when it is unconnected).
+  bool active_now() const;
 
   double period_;  // T, s
   double kp_;
@@ -53,18 +68,21 @@ class Pid final : public Block {
   double integral_ = 0.0;    // I_{k−1}
   double error_ = 0.0;       // e_{k−1}
   double derivative_ = 0.0;  // D_{k−1}
+  bool was_active_ = true;   // `active` at hit k − 1 (true before the first: no restart there)
   // A cache, not state: the step output() computed, with the inputs it saw, so that update()
   // at the same hit need not compute it again. update() uses it only when the inputs are still
   // those (a trial-stage or repeated output() in between cannot leave a stale step behind).
   mutable Step pending_{};
   mutable double pending_r_ = 0.0;
   mutable double pending_y_ = 0.0;
+  mutable bool pending_active_ = true;
   mutable bool has_pending_ = false;
 };
 
 namespace {
 constexpr int kR = 0;
 constexpr int kY = 1;
+constexpr int kActive = 2;
 }  // namespace
 
 namespace {
@@ -99,6 +117,10 @@ BlockDescription Pid::description() {
       "Discrete PID: u = kp·e + ki·I + kd·D with e = r − y, output limits and anti-windup."}
       .input("r", 1, "", "reference")
       .input("y", 1, "", "measurement")
+      .optional_input("active", 1, "1",
+                      "1 = in charge, 0 = standing by; its rising edge restarts the integral "
+                      "and u from 0 (Eq. 4.4–4.6); unconnected: always active",
+                      1.0)
       .output("u", 1, "", "control, held between hits")
       .param(kPeriod)
       .param(kOffset)
@@ -134,17 +156,28 @@ void Pid::initialize(double* x0) {
   integral_ = 0.0;
   error_ = 0.0;
   derivative_ = 0.0;
+  was_active_ = true;
   has_pending_ = false;
   if (double* u = out(0)) u[0] = 0.0;  // held before the first hit, also after an earlier run
 }
 
+bool Pid::active_now() const { return !input_connected(kActive) || in(kActive)[0] > 0.5; }
+
 Pid::Step Pid::compute() const {
   Step s{};
+  s.active = active_now();
   s.error = in(kR)[0] - in(kY)[0];
   const double increment = trapezoidal_ ? period_ * (s.error + error_) * 0.5 : period_ * s.error;
   // Reciprocals precomputed: a division would sit on the path from e to u of every hit.
   s.derivative = tau_ > 0.0 ? (tau_ * derivative_ + s.error - error_) * inverse_tau_period_
                             : (s.error - error_) * inverse_period_;
+  if (!s.active || !was_active_) {
+    // Standing by, or the restart at t_si: Eq. (4.4) integrates from t_si, and the increment
+    // of (4.5) is 0 at the switch itself.
+    s.integral = s.active ? 0.0 : integral_;
+    s.u = 0.0;
+    return s;
+  }
   s.integral = integral_ + increment;
   const double u = kp_ * s.error + ki_ * s.integral + kd_ * s.derivative;
   // Clamping anti-windup: integrating would only drive a saturated output further, so the
@@ -160,6 +193,7 @@ void Pid::output(const Context& ctx) const {
   pending_ = compute();
   pending_r_ = in(kR)[0];
   pending_y_ = in(kY)[0];
+  pending_active_ = pending_.active;
   has_pending_ = true;
   out(0)[0] = pending_.u;
 }
@@ -170,12 +204,14 @@ void Pid::update(const Context& ctx) {
   // is the one to store; computed afresh when update() comes without an output() or with other
   // inputs than the last output() saw. compute() depends only on the inputs and (I, e, D),
   // which change only here: equal inputs give the same step.
-  const bool cached = has_pending_ && pending_r_ == in(kR)[0] && pending_y_ == in(kY)[0];
+  const bool cached = has_pending_ && pending_r_ == in(kR)[0] && pending_y_ == in(kY)[0] &&
+                      pending_active_ == active_now();
   const Step s = cached ? pending_ : compute();
   has_pending_ = false;
   integral_ = s.integral;
   error_ = s.error;
   derivative_ = s.derivative;
+  was_active_ = s.active;
 }
 
 }  // namespace piezosim::blocks

@@ -1,0 +1,164 @@
+// supervisor.switching: the switching rule (4.1), the hold of v(t_si) and the bumpless restart
+// (4.5)–(4.7), driven by hand.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "support/block_harness.hpp"
+
+namespace {
+using piezosim::ParamValue;
+using piezosim::Rational;
+using piezosim::SampleTime;
+using piezosim::testing::BlockHarness;
+using piezosim::testing::parameter_error;
+
+// T = 2⁻¹⁰ s and thresholds that are powers of two: every e, ė below is exact in binary, so
+// the comparisons at the thresholds are tested exactly.
+constexpr double kT = 1.0 / 1024;
+
+struct Hit {
+  double u;
+  double mode;
+  double active1;
+  double active2;
+};
+
+Hit hit(BlockHarness& h, int k, double r, double y, double u1, double u2) {
+  h.set_input("r", r);
+  h.set_input("y", y);
+  h.set_input("u1", u1);
+  h.set_input("u2", u2);
+  h.hit(double(k) * kT);
+  return Hit{h.out("u"), h.out("mode"), h.out("active1"), h.out("active2")};
+}
+
+BlockHarness supervisor(std::map<std::string, ParamValue> extra = {}) {
+  std::map<std::string, ParamValue> p{{"period", kT}, {"e_tr", 0.25}, {"e_dtr", 64.0}};
+  for (auto& [k, v] : extra) p[k] = v;
+  return BlockHarness("supervisor.switching", p);
+}
+}  // namespace
+
+TEST_CASE("supervisor.switching: description, rate and the outputs before the first hit") {
+  BlockHarness h = supervisor();
+  CHECK(h.block().sample_time().kind == SampleTime::Kind::kDiscrete);
+  CHECK(h.block().sample_time().period == Rational{1, 1024});
+  CHECK(h.out("u") == 0.0);
+  CHECK(h.out("mode") == 1.0);
+  CHECK(h.out("active1") == 1.0);
+  CHECK(h.out("active2") == 0.0);
+  // mode and active read r and y only; u reads the controllers too.
+  const auto& outs = h.block().description().outputs;
+  REQUIRE(outs.size() == 4);
+  CHECK(outs[0].name == "u");
+  CHECK(outs[0].reads == std::vector<std::string>{"r", "y", "u1", "u2"});
+  for (std::size_t i = 1; i < 4; ++i) {
+    CAPTURE(outs[i].name);
+    CHECK(outs[i].reads_declared);
+    CHECK(outs[i].reads == std::vector<std::string>{"r", "y"});
+  }
+}
+
+TEST_CASE("supervisor.switching: ė = 0 at the first hit, so a large initial error stays in mode 1") {
+  BlockHarness h = supervisor();
+  // e_0 = 100 m: any difference from e_{−1} = 0 would exceed e_dtr = 64 m/s by far.
+  const Hit first = hit(h, 0, 100.0, 0.0, 3.0, -7.0);
+  CHECK(first.mode == 1.0);
+  CHECK(first.u == 3.0);  // v = 0 held at t = 0, plus controller 1
+  // Same error at the next hit: ė = 0 again, still mode 1.
+  CHECK(hit(h, 1, 100.0, 0.0, 4.0, -7.0).mode == 1.0);
+}
+
+TEST_CASE("supervisor.switching: 1 → 2 when |ė| > e_dtr, strictly; 2 → 1 when |e| ≤ e_tr") {
+  BlockHarness h = supervisor();
+  hit(h, 0, 0.0, 0.0, 0.0, 0.0);
+  // ė = (e_k − e_{k−1})/T: e = 1/16 → ė = 64 = e_dtr exactly: no switch (the rule is >).
+  CHECK(hit(h, 1, 0.0625, 0.0, 0.0, 0.0).mode == 1.0);
+  // Falling as fast is a jump as well: |ė| counts.
+  CHECK(hit(h, 2, 0.0, 0.0, 0.0, 0.0).mode == 1.0);  // ė = −64: not > 64
+  const Hit jump = hit(h, 3, -0.125, 0.0, 0.0, 0.0);  // ė = −128
+  CHECK(jump.mode == 2.0);
+  CHECK(jump.active1 == 0.0);
+  CHECK(jump.active2 == 1.0);
+  // In mode 2 only |e| matters: a fast change does not switch, a large error keeps mode 2.
+  CHECK(hit(h, 4, 1.0, 0.0, 0.0, 0.0).mode == 2.0);
+  CHECK(hit(h, 5, 0.5, 0.0, 0.0, 0.0).mode == 2.0);
+  // |e| = e_tr exactly: back to 1 (the rule is ≤), whatever ė is.
+  const Hit back = hit(h, 6, 0.0, 0.25, 0.0, 0.0);
+  CHECK(back.mode == 1.0);
+  CHECK(back.active1 == 1.0);
+  CHECK(back.active2 == 0.0);
+  // In mode 1 a small |e| changes nothing, and the rate is measured from the last hit.
+  CHECK(hit(h, 7, 0.0, 0.25, 0.0, 0.0).mode == 1.0);
+}
+
+TEST_CASE("supervisor.switching: holds v(t_si), is continuous at a switch, adds the increment") {
+  BlockHarness h = supervisor();
+  // Mode 1, controller 1 drives: u = 0 + u1.
+  CHECK(hit(h, 0, 0.0, 0.0, 1.5, 100.0).u == 1.5);
+  CHECK(hit(h, 1, 0.0, 0.0, 2.5, 100.0).u == 2.5);
+  // A jump: at the switch u is the last output, v(t_si) = 2.5, whatever u1, u2 say.
+  const Hit at_switch = hit(h, 2, 1.0, 0.0, 7.0, 100.0);
+  CHECK(at_switch.mode == 2.0);
+  CHECK(at_switch.u == 2.5);
+  // After it: v(t_si) + controller 2's increment; controller 1 is ignored.
+  CHECK(hit(h, 3, 1.0, 0.5, 7.0, 0.75).u == 3.25);
+  CHECK(hit(h, 4, 1.0, 0.875, -9.0, 1.25).u == 3.75);
+  // Back to mode 1: again continuous, now holding 3.75 …
+  const Hit back = hit(h, 5, 1.0, 1.0, -9.0, 50.0);
+  CHECK(back.mode == 1.0);
+  CHECK(back.u == 3.75);
+  // … and adding controller 1's increment since its restart.
+  CHECK(hit(h, 6, 1.0, 1.0, 0.5, 50.0).u == 4.25);
+}
+
+TEST_CASE("supervisor.switching: initial_mode = 2 starts with the step controller in charge") {
+  BlockHarness h = supervisor({{"initial_mode", std::int64_t{2}}});
+  CHECK(h.out("mode") == 2.0);
+  CHECK(h.out("active2") == 1.0);
+  const Hit first = hit(h, 0, 1.0, 0.0, 5.0, -2.0);  // |e| = 1 > e_tr: stays 2
+  CHECK(first.mode == 2.0);
+  CHECK(first.u == -2.0);  // v = 0 held at t = 0, original coordinates
+  const Hit settled = hit(h, 1, 1.0, 0.875, 5.0, -2.0);  // |e| = 1/8 ≤ 1/4
+  CHECK(settled.mode == 1.0);
+  CHECK(settled.u == -2.0);
+  // A new run starts over in the initial mode with v = 0.
+  h.initialize();
+  CHECK(h.out("mode") == 2.0);
+  CHECK(h.out("u") == 0.0);
+  CHECK(hit(h, 0, 1.0, 0.0, 5.0, -2.0).u == -2.0);
+}
+
+TEST_CASE("supervisor.switching: output() is pure; the state advances only in update()") {
+  BlockHarness h = supervisor();
+  hit(h, 0, 0.0, 0.0, 1.0, 0.0);
+  h.set_input("r", 1.0);  // ė = 1024 > 64: this hit switches
+  h.set_input("u2", 9.0);
+  for (int call = 0; call < 3; ++call) {
+    h.eval(kT);
+    CHECK(h.out("mode") == 2.0);
+    CHECK(h.out("u") == 1.0);
+  }
+  // As the engine does: (mode, active) first with stale controller outputs, then u again with
+  // the fresh ones; the decision does not change in between.
+  h.set_input("u1", -4.0);
+  h.eval(kT);
+  CHECK(h.out("mode") == 2.0);
+  CHECK(h.out("u") == 1.0);
+  h.block().update(h.context(kT));
+  CHECK(hit(h, 2, 1.0, 0.0, -4.0, 9.0).u == 10.0);
+}
+
+TEST_CASE("supervisor.switching: invalid parameters name themselves") {
+  CHECK(parameter_error("supervisor.switching", {{"period", kT}, {"initial_mode", std::int64_t{3}}})
+            .parameter() == "initial_mode");
+  CHECK(parameter_error("supervisor.switching", {{"period", kT}, {"e_tr", -1e-9}}).parameter() ==
+        "e_tr");
+  CHECK(parameter_error("supervisor.switching", {{"period", kT}, {"e_dtr", -1.0}}).parameter() ==
+        "e_dtr");
+  CHECK(parameter_error("supervisor.switching", {{"e_tr", 1e-9}}).parameter() == "period");
+}
