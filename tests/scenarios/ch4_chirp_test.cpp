@@ -1,7 +1,7 @@
 // scenarios/ch4_chirp.toml (Fig. 4.4, 4.7): a 1 µm chirp from 0 to 300 Hz. The robust adaptive
 // controller stays accurate over the sweep, the PID's error grows with frequency, and the
-// step-tuned gains track it worse than the chirp-tuned ones. Run on a 3 s sweep (the file's is
-// 30 s): the frequency still rises slowly against the loops' bandwidths (100 Hz/s).
+// step-tuned gains track it worse than the chirp-tuned ones. The whole 30 s sweep (the stages
+// are advanced exactly: well under a second).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -16,8 +16,7 @@ using namespace piezosim::testing::scen;
 namespace {
 
 constexpr double kAmplitude = 1e-6;  // m
-constexpr double kSweep = 3.0;       // s, 0 → 300 Hz
-const char* kShortSweep = "--set ref.duration=3.0 --set simulation.t_end=3.0";
+constexpr double kSweep = 30.0;      // s, 0 → 300 Hz
 
 /// max |e| in % of the amplitude while the instantaneous frequency is within f ± 10 Hz.
 double max_percent_near(const std::vector<double>& t, const std::vector<double>& e, double f) {
@@ -33,7 +32,7 @@ double max_percent_near(const std::vector<double>& t, const std::vector<double>&
 }  // namespace
 
 TEST_CASE("scenario ch4_chirp: RA accurate over the sweep, PID error grows with frequency") {
-  const ScenarioRun run("ch4_chirp", kShortSweep);
+  const ScenarioRun run("ch4_chirp");
   const std::vector<double> t = run.time();
   struct Loop {
     const char* name;

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "support/block_harness.hpp"
+#include "support/recording_log_sink.hpp"
+#include "support/run_scenario.hpp"
 
 namespace {
 using piezosim::ParamValue;
@@ -161,4 +163,112 @@ TEST_CASE("supervisor.switching: invalid parameters name themselves") {
   CHECK(parameter_error("supervisor.switching", {{"period", kT}, {"e_dtr", -1.0}}).parameter() ==
         "e_dtr");
   CHECK(parameter_error("supervisor.switching", {{"e_tr", 1e-9}}).parameter() == "period");
+}
+
+namespace {
+// Two PIDs under the supervisor, wired as the issue gives it for the robust adaptive one: the
+// loop pid → sup.u → … → pid.active passes the supervisor on its two independent paths. pid1
+// is a slow integral controller (in charge while tracking), pid2 a fast PD-like step
+// controller; the reference jumps by 1 µm at 5 ms on the Table 3.3 stage.
+const char* kTwoPids = R"(
+[simulation]
+t_end = 0.02
+
+[[block]]
+name = "ref"
+type = "trajectory.step"
+time = 5e-3
+final = 1e-6
+
+[[block]]
+name = "pid1"
+type = "control.pid"
+period = 50e-6
+ki = 2e8
+
+[[block]]
+name = "pid2"
+type = "control.pid"
+period = 50e-6
+kp = 1.296e7
+ki = 5.832e9
+kd = 800.0
+
+[[block]]
+name = "sup"
+type = "supervisor.switching"
+period = 50e-6
+e_tr = 5e-9
+e_dtr = 5e-4
+
+[[block]]
+name = "stage"
+type = "plant.second_order"
+wn = 2700.0
+zeta = 3.0
+gain = 1e-6
+
+[[block]]
+name = "adc"
+type = "daq.sample_hold"
+period = 50e-6
+
+[connections]
+pid1.r = "ref.y"
+pid1.y = "adc.y"
+pid1.active = "sup.active1"
+pid2.r = "ref.y"
+pid2.y = "adc.y"
+pid2.active = "sup.active2"
+sup.r = "ref.y"
+sup.y = "adc.y"
+sup.u1 = "pid1.u"
+sup.u2 = "pid2.u"
+stage.u = "sup.u"
+adc.u = "stage.y"
+
+[log]
+signals = ["sup.u", "sup.mode", "pid1.u", "pid2.u", "stage.y"]
+period = 50e-6
+)";
+}  // namespace
+
+TEST_CASE("supervisor.switching in a loop: two PIDs, the step handed to the fast one and back") {
+  piezosim::testing::RecordingLogSink sink;
+  auto run = piezosim::testing::run_text(kTwoPids, &sink);
+  REQUIRE(run->result.status == piezosim::RunResult::Status::kCompleted);
+  const auto& times = sink.axis_of(sink.signal("sup", "u")).times;
+  const auto& u = sink.signal("sup", "u").values;
+  const auto& mode = sink.signal("sup", "mode").values;
+  const auto& u1 = sink.signal("pid1", "u").values;
+  const auto& u2 = sink.signal("pid2", "u").values;
+  const auto& y = sink.signal("stage", "y").values;
+  REQUIRE(u.size() == times.size());
+  std::size_t up = 0, down = 0;
+  double held = 0.0;  // v(t_si), reconstructed from the log
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    CAPTURE(times[k]);
+    const bool switched = k > 0 && mode[k] != mode[k - 1];
+    if (switched) {
+      held = u[k - 1];
+      CHECK(u[k] == u[k - 1]);  // bumpless
+      (mode[k] == 2.0 ? up : down) = k;
+    } else {
+      // u = v(t_si) + the increment of the one in charge, exactly.
+      CHECK(u[k] == held + (mode[k] == 1.0 ? u1[k] : u2[k]));
+    }
+    // The one standing by outputs 0; the one restarting outputs v_i(0) = 0.
+    if (mode[k] == 1.0) CHECK(u2[k] == 0.0);
+    if (mode[k] == 2.0) CHECK(u1[k] == 0.0);
+    if (switched) CHECK((mode[k] == 1.0 ? u1[k] : u2[k]) == 0.0);
+  }
+  // The jump at 5 ms hands over at once (ė = 1 µm / 50 µs = 0.02 m/s > e_dtr) …
+  REQUIRE(up > 0);
+  CHECK(times[up] == doctest::Approx(5e-3).epsilon(1e-9));
+  // … and the fast controller brings the stage within e_tr, which hands it back.
+  REQUIRE(down > up);
+  CHECK(std::abs(1e-6 - y[down]) < 1e-8);
+  CHECK(times[down] < 8e-3);
+  // The slow one holds the position from there on: no restart of the integral pulls it away.
+  CHECK(std::abs(1e-6 - y.back()) < 2e-8);
 }
