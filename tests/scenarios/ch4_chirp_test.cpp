@@ -41,9 +41,8 @@ TEST_CASE("scenario ch4_chirp: RA accurate over the sweep, PID error grows with 
   auto measure = [&](const char* name) {
     const std::vector<double> e = run.signal(std::string(name) + "_error", "e");
     Loop l{name, max_percent_near(t, e, 25.0), max_percent_near(t, e, 100.0),
-           max_percent_near(t, e, 250.0), 100.0 * run.metric(std::string(name) + "_error",
-                                                              "max_abs_error") /
-                                              kAmplitude};
+           max_percent_near(t, e, 250.0),
+           100.0 * run.metric(std::string(name) + "_error", "max_abs_error") / kAmplitude};
     CAPTURE(l.name);
     CAPTURE(l.at25);
     CAPTURE(l.at100);

@@ -26,8 +26,8 @@ bool just_after_jump(double t) {
 }
 
 struct Stats {
-  double rms = 0.0;  ///< m
-  double max = 0.0;  ///< m
+  double rms = 0.0;      ///< m
+  double max = 0.0;      ///< m
   double rms_all = 0.0;  ///< m, over everything after the start-up, jumps included
 };
 
@@ -60,8 +60,8 @@ TEST_CASE("scenario ch4_switching: the supervisor beats each controller alone") 
   MESSAGE("RMS / max |e| outside the first ms after each jump (nm): RA alone "
           << ra.rms * 1e9 << " / " << ra.max * 1e9 << ", PID alone " << pid.rms * 1e9 << " / "
           << pid.max * 1e9 << ", switching " << sw.rms * 1e9 << " / " << sw.max * 1e9
-          << "; RMS with the jumps (nm): " << ra.rms_all * 1e9 << ", " << pid.rms_all * 1e9
-          << ", " << sw.rms_all * 1e9);
+          << "; RMS with the jumps (nm): " << ra.rms_all * 1e9 << ", " << pid.rms_all * 1e9 << ", "
+          << sw.rms_all * 1e9);
   // Fig. 4.8: the RA rings after each jump, the PID tracks the harmonic poorly; Fig. 4.11: the
   // switching controller does both, better than either alone, in RMS and in maximum error.
   CHECK(sw.rms < 0.7 * ra.rms);

@@ -52,7 +52,8 @@ TEST_CASE("control.pid: unconnected `active` is today's PID, whatever its buffer
   CHECK(u == V{2.0, 2.0, 4.5});
 }
 
-TEST_CASE("control.pid: stand-by outputs 0; the rising edge restarts I and u from 0; ė stays true") {
+TEST_CASE(
+    "control.pid: stand-by outputs 0; the rising edge restarts I and u from 0; ė stays true") {
   // T = 0.5, kp = 1, ki = 1, kd = 0.25; e = 1, 1, 2, 2, 3, 3, 3; active 1, 1, 0, 0, 1, 1, 1.
   //   k = 0, 1: in charge from t = 0 (no restart): I = 0.5, 1.0; D = 2, 0 → u = 2, 2
   //   k = 2, 3: standing by: u = 0, I not advanced; D = (e_k − e_{k−1})/T still = 2, 0
@@ -72,8 +73,8 @@ TEST_CASE("control.pid: stand-by outputs 0; the rising edge restarts I and u fro
 TEST_CASE("control.pid: the restart with the trapezoidal rule integrates from t_si") {
   // I after the edge at k = 1: T·(e_2 + e_1)/2 = 0.5·(3 + 1)/2 = 1 — the trapezoid over
   // [t_si, t_2], nothing from before the switch.
-  BlockHarness h = wired_pid(
-      {{"period", 0.5}, {"ki", 1.0}, {"discretisation", std::string("trapezoidal")}});
+  BlockHarness h =
+      wired_pid({{"period", 0.5}, {"ki", 1.0}, {"discretisation", std::string("trapezoidal")}});
   CHECK(run(h, V{5, 1, 3}, V{0, 1, 1}, 0.5) == V{0.0, 0.0, 1.0});
 }
 

@@ -65,7 +65,8 @@ TEST_CASE("supervisor.switching: description, rate and the outputs before the fi
   }
 }
 
-TEST_CASE("supervisor.switching: ė = 0 at the first hit, so a large initial error stays in mode 1") {
+TEST_CASE(
+    "supervisor.switching: ė = 0 at the first hit, so a large initial error stays in mode 1") {
   BlockHarness h = supervisor();
   // e_0 = 100 m: any difference from e_{−1} = 0 would exceed e_dtr = 64 m/s by far.
   const Hit first = hit(h, 0, 100.0, 0.0, 3.0, -7.0);
@@ -81,7 +82,7 @@ TEST_CASE("supervisor.switching: 1 → 2 when |ė| > e_dtr, strictly; 2 → 1 wh
   // ė = (e_k − e_{k−1})/T: e = 1/16 → ė = 64 = e_dtr exactly: no switch (the rule is >).
   CHECK(hit(h, 1, 0.0625, 0.0, 0.0, 0.0).mode == 1.0);
   // Falling as fast is a jump as well: |ė| counts.
-  CHECK(hit(h, 2, 0.0, 0.0, 0.0, 0.0).mode == 1.0);  // ė = −64: not > 64
+  CHECK(hit(h, 2, 0.0, 0.0, 0.0, 0.0).mode == 1.0);   // ė = −64: not > 64
   const Hit jump = hit(h, 3, -0.125, 0.0, 0.0, 0.0);  // ė = −128
   CHECK(jump.mode == 2.0);
   CHECK(jump.active1 == 0.0);
