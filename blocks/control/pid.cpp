@@ -91,11 +91,15 @@ const PeriodParam kPeriod = Param::period("period", "sample period T").positive(
 const PeriodParam kOffset =
     Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
 const NumberParam kKp =
-    Param::number("kp", "", "proportional gain (u per unit e)").defaults_to(0.0);
+    Param::number("kp", "", "proportional gain (u per unit e); Table 4.2: 28e6 V/m chirp, 9e6 step")
+        .defaults_to(0.0);
 const NumberParam kKi =
-    Param::number("ki", "/s", "integral gain (u per unit e per second)").defaults_to(0.0);
+    Param::number("ki", "/s",
+                  "integral gain (u per unit e per second); Table 4.2: 11.5e10, 2.25e10 V/(m·s)")
+        .defaults_to(0.0);
 const NumberParam kKd =
-    Param::number("kd", "s", "derivative gain (u per unit de/dt)").defaults_to(0.0);
+    Param::number("kd", "s", "derivative gain (u per unit de/dt); Table 4.2: 1500, 500 V·s/m")
+        .defaults_to(0.0);
 const NumberParam kDerivativeFilter =
     Param::number("derivative_filter", "s",
                   "time constant τ of the derivative's low-pass filter; 0 = none")
