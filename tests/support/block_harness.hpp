@@ -35,7 +35,9 @@ class BlockHarness {
     block_->finalize_widths();
     inputs_.resize(ins.size());
     for (std::size_t i = 0; i < ins.size(); ++i) {
-      inputs_[i].assign(static_cast<std::size_t>(ins[i].width), 0.0);
+      // An optional input starts at what it reads unconnected in a diagram.
+      inputs_[i].assign(static_cast<std::size_t>(ins[i].width),
+                        ins[i].optional ? ins[i].default_value : 0.0);
       ins[i].data = inputs_[i].data();
     }
     auto& outs = block_->mutable_outputs();

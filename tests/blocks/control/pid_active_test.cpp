@@ -11,11 +11,11 @@ namespace {
 using piezosim::testing::BlockHarness;
 using V = std::vector<double>;
 
-/// A PID whose `active` input is wired (as the engine marks a connected input).
-BlockHarness wired_pid(std::map<std::string, piezosim::ParamValue> params) {
+/// A PID with `active` connected (or not, as the engine marks an input nothing drives).
+BlockHarness pid_with(std::map<std::string, piezosim::ParamValue> params, bool connected = true) {
   BlockHarness h("control.pid", std::move(params));
   auto& inputs = h.block().mutable_inputs();
-  inputs.at(static_cast<std::size_t>(h.block().find_input("active"))).connected = true;
+  inputs.at(static_cast<std::size_t>(h.block().find_input("active"))).connected = connected;
   return h;
 }
 
@@ -45,8 +45,8 @@ TEST_CASE("control.pid: `active` is optional, 1 by default, and read at the same
 TEST_CASE("control.pid: unconnected `active` is today's PID, whatever its buffer holds") {
   const std::map<std::string, piezosim::ParamValue> params{
       {"period", 0.5}, {"kp", 1.0}, {"ki", 1.0}, {"kd", 0.25}};
-  BlockHarness h("control.pid", params);
-  // The harness leaves the input unconnected; 0 in its buffer must not stand the PID by.
+  BlockHarness h = pid_with(params, false);
+  // Unconnected, whatever its buffer holds (here 0) must not stand the PID by.
   const V u = run(h, V{1, 1, 2}, V{0, 0, 0}, 0.5);
   // u_k = kp·e_k + ki·I_k + kd·(e_k − e_{k−1})/T with I = 0.5, 1.0, 2.0.
   CHECK(u == V{2.0, 2.0, 4.5});
@@ -61,7 +61,7 @@ TEST_CASE(
   //   k = 5: I = T·e_5 = 1.5, D = (3 − 3)/T = 0 → u = 3 + 1.5 = 4.5 (no derivative kick: e_4
   //          was followed while standing by, Eq. 4.3: ė_i = ė)
   //   k = 6: I = 3 → u = 6
-  BlockHarness h = wired_pid({{"period", 0.5}, {"kp", 1.0}, {"ki", 1.0}, {"kd", 0.25}});
+  BlockHarness h = pid_with({{"period", 0.5}, {"kp", 1.0}, {"ki", 1.0}, {"kd", 0.25}});
   const V u = run(h, V{1, 1, 2, 2, 3, 3, 3}, V{1, 1, 0, 0, 1, 1, 1}, 0.5);
   CHECK(u == V{2.0, 2.0, 0.0, 0.0, 0.0, 4.5, 6.0});
 
@@ -74,12 +74,12 @@ TEST_CASE("control.pid: the restart with the trapezoidal rule integrates from t_
   // I after the edge at k = 1: T·(e_2 + e_1)/2 = 0.5·(3 + 1)/2 = 1 — the trapezoid over
   // [t_si, t_2], nothing from before the switch.
   BlockHarness h =
-      wired_pid({{"period", 0.5}, {"ki", 1.0}, {"discretisation", std::string("trapezoidal")}});
+      pid_with({{"period", 0.5}, {"ki", 1.0}, {"discretisation", std::string("trapezoidal")}});
   CHECK(run(h, V{5, 1, 3}, V{0, 1, 1}, 0.5) == V{0.0, 0.0, 1.0});
 }
 
 TEST_CASE("control.pid: a change of `active` between output() and update() is not cached away") {
-  BlockHarness h = wired_pid({{"period", 1.0}, {"ki", 1.0}});
+  BlockHarness h = pid_with({{"period", 1.0}, {"ki", 1.0}});
   h.set_input("r", 1.0);
   h.set_input("active", 1.0);
   h.hit(0.0);  // I = 1, u = 1

@@ -110,7 +110,7 @@ TEST_CASE("supervisor.switching: holds v(t_si), is continuous at a switch, adds 
   CHECK(at_switch.u == 2.5);
   // After it: v(t_si) + controller 2's increment; controller 1 is ignored.
   CHECK(hit(h, 3, 1.0, 0.5, 7.0, 0.75).u == 3.25);
-  CHECK(hit(h, 4, 1.0, 0.875, -9.0, 1.25).u == 3.75);
+  CHECK(hit(h, 4, 1.0, 0.625, -9.0, 1.25).u == 3.75);
   // Back to mode 1: again continuous, now holding 3.75 …
   const Hit back = hit(h, 5, 1.0, 1.0, -9.0, 50.0);
   CHECK(back.mode == 1.0);
