@@ -63,8 +63,8 @@ struct Hand {
   double u;
   std::array<double, 5> next;
 };
-Hand hand_step(const std::array<double, 5>& th, const Inputs& in, double x, double dx,
-               double sigma, double epsilon, double eta1, double eta2, const V& gains) {
+Hand hand_step(const std::array<double, 5>& th, const Inputs& in, double x, double dx, double sigma,
+               double epsilon, double eta1, double eta2, const V& gains) {
   const double e = in.r - x, de = in.dr - dx, s = de + sigma * e, nu = in.ddr + sigma * de;
   const double sat = std::clamp(s / epsilon, -1.0, 1.0);
   Hand h{};
@@ -89,8 +89,8 @@ TEST_CASE("control.robust_adaptive: Table 3.3 gives m, c, k, r of Eq. (3.11) as 
 
 TEST_CASE("control.robust_adaptive: the ultimate bound (3.36) for the paper's gain sets") {
   // VALUES.md, in SI: Table 3.4 → 1.7391e-5 m; Table 4.1 chirp → 1.0404e-6 m, step → 2.6525e-6 m.
-  const auto table_3_4 = metrics_of(
-      table_3_3({{"sigma", 500.0}, {"epsilon", 0.01}, {"eta1", 300.0}, {"eta2", 20.0}}));
+  const auto table_3_4 =
+      metrics_of(table_3_3({{"sigma", 500.0}, {"epsilon", 0.01}, {"eta1", 300.0}, {"eta2", 20.0}}));
   CHECK(table_3_4.at("ultimate_bound") == doctest::Approx(1.7391e-5).epsilon(1e-4));
   const auto chirp = metrics_of(
       table_3_3({{"sigma", 5800.0}, {"epsilon", 0.007}, {"eta1", 800.0}, {"eta2", 35.0}}));
@@ -264,6 +264,7 @@ TEST_CASE("control.robust_adaptive: parameter errors") {
 namespace {
 // The sampled loop of the issue's check: a stage that matches the initial estimates exactly,
 // a disturbance d (V) added to its input, the controller at 20 kHz through daq.sample_hold.
+// `coupling` and `active` are left unconnected: y_c = 0, always active.
 std::string bound_loop(const std::string& disturbance, const std::string& ra_model) {
   return R"([simulation]
 t_end = 0.3
@@ -280,16 +281,6 @@ name = "dist"
          R"(
 
 [[block]]
-name = "zero"
-type = "trajectory.constant"
-value = 0.0
-
-[[block]]
-name = "one"
-type = "trajectory.constant"
-value = 1.0
-
-[[block]]
 name = "adc"
 type = "daq.sample_hold"
 period = 50e-6
@@ -302,7 +293,8 @@ sigma = 500.0
 epsilon = 0.01
 eta1 = 300.0
 eta2 = 20.0
-)" + ra_model + R"(
+)" + ra_model +
+         R"(
 
 [[block]]
 name = "sum"
@@ -326,8 +318,6 @@ ra.r = "ref.y"
 ra.dr = "ref.dy"
 ra.ddr = "ref.ddy"
 ra.y = "adc.y"
-ra.coupling = "zero.y"
-ra.active = "one.y"
 sum.u1 = "ra.u"
 sum.u2 = "dist.y"
 stage.u = "sum.y"
@@ -389,4 +379,25 @@ TEST_CASE("control.robust_adaptive: p̂0 adapts to a constant disturbance above 
   // The last estimates the block wrote: p̂₀ has found the disturbance.
   const double p0 = adapted->block("ra").outputs()[2].data[4];
   CHECK(p0 == doctest::Approx(40.0).epsilon(0.02));
+}
+
+TEST_CASE("control.robust_adaptive: velocity_filter low-passes the backward difference") {
+  // A ramp y = v·t: the plain difference is v from the second hit on; the filter of cutoff f_c
+  // approaches it as v(1 − (1 − α)^k), α = 1 − exp(−2π f_c T) (ẋ_0 = 0 at the first hit).
+  const double v = 1e-3, fc = 500.0, alpha = 1.0 - std::exp(-2.0 * M_PI * fc * kT);
+  BlockHarness plain("control.robust_adaptive", table_3_3());
+  BlockHarness filtered("control.robust_adaptive", table_3_3({{"velocity_filter", fc}}));
+  for (int k = 0; k < 30; ++k) {
+    Inputs in{};
+    in.y = v * k * kT;
+    in.r = in.y;  // e = 0: s = −ẋ
+    set(plain, in);
+    set(filtered, in);
+    plain.hit(k * kT);
+    filtered.hit(k * kT);
+    CAPTURE(k);
+    CHECK(-plain.out("s") == doctest::Approx(k == 0 ? 0.0 : v).epsilon(1e-9));
+    CHECK(-filtered.out("s") ==
+          doctest::Approx(v * (1.0 - std::pow(1.0 - alpha, k))).epsilon(1e-9));
+  }
 }
