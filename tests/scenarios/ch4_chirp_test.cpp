@@ -35,7 +35,7 @@ TEST_CASE("scenario ch4_chirp: RA accurate over the sweep, PID error grows with 
   const ScenarioRun run("ch4_chirp");
   const std::vector<double> t = run.time();
   struct Loop {
-    const char* name;
+    std::string name;
     double at25, at100, at250, max_percent;
   };
   auto measure = [&](const char* name) {

@@ -96,13 +96,15 @@ TEST_CASE("scenario ch4_switching: mode 2 at every jump, back to 1 once tracked,
       ++to_tracking;
     }
   }
-  // The jumps at t = 0.1, 0.2, 0.3, 0.4 s: each handed to the PID and back, nothing else.
-  CHECK(to_step == 4);
+  // The jumps at t = 0.1, 0.2, 0.3, 0.4 s and the one at t_end = 0.5 s: each handed to the PID,
+  // each but the last (at the final row) back, and nothing else.
+  CHECK(to_step == 5);
   CHECK(to_tracking == 4);
+  CHECK(mode.back() == 2.0);
   // Back to the RA within 2 ms of each jump: the step controller is there only for steps.
   double in_mode2 = 0.0;
   for (std::size_t k = 0; k + 1 < t.size(); ++k) {
     if (t[k] >= kStartUp && mode[k] == 2.0) in_mode2 += t[k + 1] - t[k];
   }
-  CHECK(in_mode2 < 2e-3 * to_step);
+  CHECK(in_mode2 < 2e-3 * to_tracking);
 }
