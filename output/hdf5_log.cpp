@@ -10,7 +10,8 @@
 //                metadata writes so that the file on disk is consistent after every flush.
 //   flush_if_full()  the same for each full chunk, except that H5Fflush waits until the last
 //                one is kFlushInterval old.
-//   close()      flush, H5Fclose (clears the SWMR marks), reopen normally, /meta and /metrics.
+//   close()      flush, H5Fclose (clears the SWMR marks), reopen normally, /meta, /metrics and
+//                /images (output/hdf5_images.cpp).
 #include "output/hdf5_log.hpp"
 
 #include <chrono>
@@ -27,6 +28,7 @@
 #include <utility>
 
 #include "framework/error.hpp"
+#include "output/hdf5_images.hpp"
 #include "output/hdf5_support.hpp"
 
 namespace piezosim {
@@ -544,6 +546,7 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
     check(dataset.reset(), path_, "cannot close " + where);
   }
   check(metrics_group.reset(), path_, "cannot close /metrics");
+  hdf5::write_images(file.get(), images_, failure(path_));
   check(file.reset(), path_, "cannot close file after writing /meta and /metrics");
 }
 

@@ -5,7 +5,7 @@
 // Crash safety: datasets are created up front, then the file is switched to SWMR write mode;
 // full chunks are written as they fill and the file is flushed at most kFlushInterval apart, so
 // a killed process leaves a file readable up to its last flush.
-// close() reopens the file normally to add /meta and /metrics.
+// close() reopens the file normally to add /meta, /metrics and /images.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +35,9 @@ class Hdf5Log final : public LogSink {
   void add_plotted_block(const std::string& block, const std::string& plot) override;
   /// Creates every dataset, attaches scales, enters SWMR mode.
   void begin() override;
+  /// Keeps an image for /images/<block>/, written when the file is closed (by close() or, for a
+  /// run that stopped early without one, the destructor).
+  void add_image(const ImageValue& image) override { images_.push_back(image); }
 
   /// Appends one time value to an axis. Every signal on the axis must get exactly one row per
   /// time value.
@@ -127,6 +130,7 @@ class Hdf5Log final : public LogSink {
   std::vector<Axis> axes_;
   std::vector<Signal> signals_;
   std::map<std::string, std::string> plotted_blocks_;  ///< block → BlockDescription::plot
+  std::vector<ImageValue> images_;
 };
 
 }  // namespace piezosim

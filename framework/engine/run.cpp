@@ -14,14 +14,17 @@ using engine_detail::seconds_text;
 
 class CollectingSink final : public MetricSink {
  public:
-  explicit CollectingSink(std::vector<MetricValue>& out) : out_(out) {}
+  CollectingSink(std::vector<MetricValue>& metrics, std::vector<ImageValue>& images)
+      : metrics_(metrics), images_(images) {}
   void metric(const std::string& block, const std::string& name, double value,
               const std::string& unit) override {
-    out_.push_back(MetricValue{block, name, value, unit});
+    metrics_.push_back(MetricValue{block, name, value, unit});
   }
+  void image(const ImageValue& image) override { images_.push_back(image); }
 
  private:
-  std::vector<MetricValue>& out_;
+  std::vector<MetricValue>& metrics_;
+  std::vector<ImageValue>& images_;
 };
 
 }  // namespace
@@ -155,8 +158,11 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
     stats_.t_reached = e.time();
   }
   if (integrator_) stats_.solver = integrator_->stats();
-  CollectingSink sink(result.metrics);
+  CollectingSink sink(result.metrics, result.images);
   for (int v = 0; v < n; ++v) diagram_.block(v).report(sink);
+  if (log_ != nullptr) {
+    for (const auto& image : result.images) log_->add_image(image);
+  }
   stats_.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.stats = stats_;
   log_ = nullptr;
