@@ -5,7 +5,7 @@
 // Crash safety: datasets are created up front, then the file is switched to SWMR write mode;
 // full chunks are written as they fill and the file is flushed at most kFlushInterval apart, so
 // a killed process leaves a file readable up to its last flush.
-// close() reopens the file normally to add /meta and /metrics.
+// close() reopens the file normally to add /meta, /metrics and /images.
 #pragma once
 
 #include <cstdint>
@@ -46,6 +46,9 @@ class Hdf5Log final : public LogSink {
   void add_plotted_block(const std::string& block, const std::string& plot) override;
   /// Creates every dataset, attaches scales, enters SWMR mode.
   void begin() override;
+  /// Keeps an image for /images/<block>/, written when the file is closed (by close() or, for a
+  /// run that stopped early without one, the destructor).
+  void add_image(const ImageValue& image) override { images_.push_back(image); }
 
   /// Appends one time value to an axis. Every signal on the axis must get exactly one row per
   /// time value.
@@ -144,6 +147,7 @@ class Hdf5Log final : public LogSink {
     bool keep_own_name = true;
   };
   std::vector<Alias> aliases_;
+  std::vector<ImageValue> images_;
 };
 
 }  // namespace piezosim
