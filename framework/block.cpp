@@ -58,15 +58,15 @@ BlockDescription& BlockDescription::reads(std::vector<std::string> read_inputs) 
 
 BlockDescription& BlockDescription::variadic_input(std::string pattern, std::string unit,
                                                    std::string doc, bool feedthrough) {
-  inputs.push_back(
-      {std::move(pattern), kInferredWidth, std::move(unit), std::move(doc), feedthrough, true});
+  input(std::move(pattern), kInferredWidth, std::move(unit), std::move(doc), feedthrough);
+  inputs.back().declared_by_block = true;
   return *this;
 }
 
 BlockDescription& BlockDescription::variadic_output(std::string pattern, std::string unit,
                                                     std::string doc) {
-  outputs.push_back(
-      {std::move(pattern), kInferredWidth, std::move(unit), std::move(doc), false, true});
+  output(std::move(pattern), kInferredWidth, std::move(unit), std::move(doc));
+  outputs.back().declared_by_block = true;
   return *this;
 }
 

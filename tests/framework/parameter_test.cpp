@@ -96,6 +96,40 @@ TEST_CASE("range_violation: an infinite default means no limit; other infinities
         "must be a finite number or inf (no limit, the default), got nan");
 }
 
+TEST_CASE("range_violation: a spec that admits infinity takes inf within its range, never NaN") {
+  const ParamSpec upper = Param::number("upper", "", "").admits_infinity();
+  CHECK(range_violation(upper, kInf).empty());
+  CHECK(range_violation(upper, 3.0).empty());
+  CHECK(range_violation(upper, -kInf) == "must be a finite number or inf (no limit), got -inf");
+  CHECK(range_violation(upper, kNaN) == "must be a finite number or inf (no limit), got nan");
+  const ParamSpec lower = Param::number("lower", "", "").admits_minus_infinity();
+  CHECK(range_violation(lower, -kInf).empty());
+  CHECK(range_violation(lower, kInf) == "must be a finite number or -inf (no limit), got inf");
+  const ParamSpec both = Param::number("b", "", "").admits_infinity().admits_minus_infinity();
+  CHECK(range_violation(both, kInf).empty());
+  CHECK(range_violation(both, -kInf).empty());
+  CHECK(range_violation(both, kNaN) ==
+        "must be a finite number or inf or -inf (no limit), got nan");
+  // The range still applies: a positive rate admits inf, and -inf stays out of range.
+  const ParamSpec rate = Param::number("rising", "/s", "").positive().admits_infinity();
+  CHECK(range_violation(rate, kInf).empty());
+  CHECK(range_violation(rate, 0.0) == "must be > 0.0 or inf, got 0.0");
+  const ParamSpec span = Param::numbers("range", "", "").admits_infinity().admits_minus_infinity();
+  CHECK(range_violation(span, std::vector<double>{-kInf, 10.0}).empty());
+  CHECK(range_violation(span, std::vector<double>{0.0, kNaN}) ==
+        "element 1 must be a finite number or inf or -inf (no limit), got nan");
+}
+
+TEST_CASE("range_text names the infinities a spec admits") {
+  CHECK(Param::number("u", "", "").admits_infinity().range_text() == "finite or inf");
+  CHECK(Param::number("l", "", "").admits_minus_infinity().range_text() == "finite or -inf");
+  CHECK(Param::number("b", "", "").admits_infinity().admits_minus_infinity().range_text() ==
+        "finite or ±inf");
+  CHECK(Param::number("r", "", "").positive().admits_infinity().range_text() == "> 0.0 or inf");
+  // A bounded range leaves no room for infinity: nothing to add.
+  CHECK(Param::number("k", "", "").at_most(1).admits_infinity().range_text() == "<= 1.0");
+}
+
 TEST_CASE("range_violation: lists, matrices, strings and their lengths") {
   const ParamSpec three = Param::numbers("c", "", "").of_length(3);
   CHECK(range_violation(three, std::vector<double>{1, 2, 3}).empty());
