@@ -8,6 +8,7 @@
 #include <map>
 
 #include "framework/block_factory.hpp"
+#include "framework/linear_model.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim {
@@ -49,10 +50,15 @@ std::string SignalRate::str() const {
   return "?";
 }
 
+namespace {
+void resolve_blocks(std::vector<Diagram::Node>& nodes);
+}  // namespace
+
 std::unique_ptr<Diagram> Diagram::build(const Scenario& sc) {
   auto d = std::make_unique<Diagram>();
   d->create_blocks(sc);
   d->connect(sc);
+  resolve_blocks(d->nodes_);
   d->order_blocks(sc);
   d->infer_widths(sc);
   d->propagate_rates();
@@ -101,6 +107,53 @@ void finalize_block_widths(Block& b, const BlockEntry& e) {
   }
 }
 
+/// The diagram's blocks by name, for ResolvesBlocks::resolve().
+class DiagramLookup final : public BlockLookup {
+ public:
+  explicit DiagramLookup(const std::vector<Diagram::Node>& nodes) : nodes_(nodes) {}
+  Block* find(const std::string& name) const override {
+    for (const auto& n : nodes_) {
+      if (n.block->name() == name) return n.block.get();
+    }
+    return nullptr;
+  }
+  std::vector<std::string> names() const override {
+    std::vector<std::string> v;
+    v.reserve(nodes_.size());
+    for (const auto& n : nodes_) v.push_back(n.block->name());
+    return v;
+  }
+
+ private:
+  const std::vector<Diagram::Node>& nodes_;
+};
+
+/// ResolvesBlocks::resolve() (when `b` is one) with make_entry_block's message for a
+/// ParameterError (at the parameter's line).
+void resolve_block(Block& b, const BlockEntry& e, const BlockLookup& lookup) {
+  auto* resolving = dynamic_cast<ResolvesBlocks*>(&b);
+  if (resolving == nullptr) return;
+  try {
+    resolving->resolve(lookup);
+  } catch (const ParameterError& pe) {
+    SourceLocation where = e.params.location(pe.parameter());
+    if (where.line == 0 && where.file.empty()) where = e.where;
+    throw ScenarioError(where,
+                        "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
+                            "' " + pe.message(),
+                        pe.hint().empty()
+                            ? "`piezosim describe " + e.type + "` documents its parameters"
+                            : pe.hint());
+  }
+}
+
+/// Build step 2b: what each block takes from another block (`model = "rod"`), in scenario
+/// order, after connect() and before the widths are inferred.
+void resolve_blocks(std::vector<Diagram::Node>& nodes) {
+  const DiagramLookup lookup(nodes);
+  for (auto& node : nodes) resolve_block(*node.block, *node.entry, lookup);
+}
+
 bool same_sample_time(const SampleTime& a, const SampleTime& b) {
   return a.kind == b.kind && a.period == b.period && a.offset == b.offset;
 }
@@ -124,6 +177,7 @@ bool Diagram::replace_block(int i, const BlockEntry& entry) {
   auto params = std::make_unique<Parameters>(entry.params);
   std::unique_ptr<Block> block = make_entry_block(entry, *params);
   Block& b = *block;
+  resolve_block(b, entry, DiagramLookup(nodes_));
   // What build() derived from the old block must hold for the new one: the wiring and order
   // (ports, feedthrough), the widths, the rates (sample time, states, commit, time events), the
   // evaluation lists and the state layout (state size, zero crossings). Anything else the

@@ -1,8 +1,8 @@
 #include "framework/exact_step.hpp"
 
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
+#include "framework/balancing.hpp"
 #include "framework/error.hpp"
 #include "framework/small_matvec.hpp"
 
@@ -71,55 +71,6 @@ ExactLinearStep::ExactLinearStep(Block& block, const std::vector<InputSource>& s
   z_.assign(static_cast<std::size_t>(z_total), 0.0);
   if (generators_.empty() && n_ < 16 && held < 16) held_kernel_ = held_kernel_for(n_, held);
 }
-
-namespace {
-
-/// e^M through a diagonal similarity D M D⁻¹ with powers of two that equalise each row's and
-/// column's off-diagonal norms (Parlett–Reinsch balancing, as LAPACK's gebal). Plant matrices
-/// mix entries of 1 and ωn² ~ 1e7 — with a generator's coupling, ωn²·Aω² ~ 1e13 — and
-/// scaling-and-squaring on the raw matrix loses digits to that spread (a sine's ddy fed to a
-/// 2.7 krad/s stage: 6e-8 relative instead of 1e-13). Powers of two scale without rounding.
-Eigen::MatrixXd balanced_exp(Eigen::MatrixXd m) {
-  const Eigen::Index n = m.rows();
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double c = 0, r = 0;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (j == i) continue;
-        c += std::abs(m(j, i));
-        r += std::abs(m(i, j));
-      }
-      if (c == 0 || r == 0) continue;
-      double f = 1;
-      const double total = c + r;
-      while (c < r / 2) {
-        c *= 2;
-        r /= 2;
-        f *= 2;
-      }
-      while (c >= r * 2) {
-        c /= 2;
-        r *= 2;
-        f /= 2;
-      }
-      if ((c + r) < 0.95 * total) {
-        changed = true;
-        d(i) *= f;
-        m.row(i) /= f;
-        m.col(i) *= f;
-      }
-    }
-  }
-  Eigen::MatrixXd e = m.exp();  // e^{D⁻¹ M D} with the D accumulated above
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) e(i, j) *= d(i) / d(j);
-  }
-  return e;
-}
-
-}  // namespace
 
 const ExactLinearStep::Transition& ExactLinearStep::transition(std::int64_t ticks, double seconds) {
   for (std::size_t k = 0; k < cache_.size(); ++k) {

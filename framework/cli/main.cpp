@@ -60,6 +60,8 @@ const char* kUsage =
     "  docs                 print docs/blocks.md (the block reference)\n"
     "  identify pi|memory_polynomial RUN.h5 …\n"
     "                       fit hysteresis parameters to logged data (identify --help)\n"
+    "  frequency-response FILE --block NAME [--from F0 --to F1 | --at F,…] [-o OUT.h5]\n"
+    "                       G(jω) of a linear block (frequency-response --help)\n"
     "  sweep FILE [-o OUT] [--threads N]\n"
     "                       run the [sweep] of a scenario on every core (sweep --help)\n"
     "  --help, --version\n"
@@ -247,6 +249,9 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--version") == 0) {
     std::cout << "piezosim " << PIEZOSIM_VERSION << "\n";
     return kExitOk;
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "frequency-response") == 0) {
+    return cli::command_frequency_response(std::vector<std::string>(argv + 2, argv + argc));
   }
   if (argc >= 2 && (std::strcmp(argv[1], "identify") == 0 || std::strcmp(argv[1], "sweep") == 0)) {
     const std::vector<std::string> rest(argv + 2, argv + argc);
