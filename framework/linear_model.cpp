@@ -139,11 +139,10 @@ LinearModel model_of_named_block(const BlockLookup& blocks, const std::string& p
   }
   std::optional<LinearModel> m = linear_model(*b);
   if (!m) {
-    throw ParameterError(param,
-                         "names block '" + name + "' (" + b->type() +
-                             "), which declares no linear dynamics",
-                         "name a linear plant (plant.state_space, plant.second_order, "
-                         "plant.transfer_function, plant.rod, …) or give A, B and C");
+    throw ParameterError(
+        param, "names block '" + name + "' (" + b->type() + "), which declares no linear dynamics",
+        "name a linear plant (plant.state_space, plant.second_order, "
+        "plant.transfer_function, plant.rod, …) or give A, B and C");
   }
   int port = 0;
   if (!output.empty()) {

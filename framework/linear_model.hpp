@@ -41,10 +41,10 @@ class ResolvesBlocks {
 };
 
 struct LinearModel {
-  Eigen::MatrixXd a;  ///< n×n
-  Eigen::MatrixXd b;  ///< n×m
-  Eigen::MatrixXd c;  ///< p×n
-  Eigen::MatrixXd d;  ///< p×m
+  Eigen::MatrixXd a;                ///< n×n
+  Eigen::MatrixXd b;                ///< n×m
+  Eigen::MatrixXd c;                ///< p×n
+  Eigen::MatrixXd d;                ///< p×m
   std::vector<int> input_offsets;   ///< per input port: its first column of B and D
   std::vector<int> output_offsets;  ///< per output port: its first row of C and D
 

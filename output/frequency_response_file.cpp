@@ -21,24 +21,24 @@ void write_frequency_response(const std::string& path, const std::string& scenar
     H5Id ds = fl.own(H5Dcreate2(file.get(), "scenario", text_type.get(), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, "cannot create /scenario");
-    fl.check(H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                      scenario_text.c_str()),
-             "cannot write /scenario");
+    fl.check(
+        H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, scenario_text.c_str()),
+        "cannot write /scenario");
   }
-  H5Id top = fl.own(H5Gcreate2(file.get(), "frequency_response", H5P_DEFAULT, gcpl.get(),
-                               H5P_DEFAULT),
-                    H5Gclose, "cannot create /frequency_response");
+  H5Id top =
+      fl.own(H5Gcreate2(file.get(), "frequency_response", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+             H5Gclose, "cannot create /frequency_response");
   const std::string where = "/frequency_response/" + table.block;
-  H5Id group = fl.own(
-      H5Gcreate2(top.get(), table.block.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
-      "cannot create " + where);
+  H5Id group =
+      fl.own(H5Gcreate2(top.get(), table.block.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+             H5Gclose, "cannot create " + where);
   fl.attribute(group.get(), where, "outputs", table.outputs);
   fl.attribute(group.get(), where, "inputs", table.inputs);
 
   const hsize_t n[1] = {table.frequency.size()};
   H5Id fspace = fl.own(H5Screate_simple(1, n, nullptr), H5Sclose, "cannot create a dataspace");
-  H5Id freq = fl.own(H5Dcreate2(group.get(), "frequency", H5T_IEEE_F64LE, fspace.get(),
-                                H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  H5Id freq = fl.own(H5Dcreate2(group.get(), "frequency", H5T_IEEE_F64LE, fspace.get(), H5P_DEFAULT,
+                                dcpl.get(), H5P_DEFAULT),
                      H5Dclose, "cannot create " + where + "/frequency");
   fl.check(H5Dwrite(freq.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                     table.frequency.data()),

@@ -31,11 +31,11 @@ class StateTracking final : public Block, public ResolvesBlocks {
 
   plant_model::PlantModel plant_;
   Law law_ = Law::kLinear;
-  double k1_ = 0, k2_ = 0;                         // 1/s, 1/s²
-  double sigma_ = 0, eta1_ = 0, eta2_ = 0;         // 1/s, 1/s, m/s²
-  double inverse_epsilon_ = 0;                     // s/m
-  double inverse_cab_ = 0;                         // {CAB}⁻¹
-  Eigen::RowVectorXd c_, ca_, ca2_;                // C, CA, CA²
+  double k1_ = 0, k2_ = 0;                  // 1/s, 1/s²
+  double sigma_ = 0, eta1_ = 0, eta2_ = 0;  // 1/s, 1/s, m/s²
+  double inverse_epsilon_ = 0;              // s/m
+  double inverse_cab_ = 0;                  // {CAB}⁻¹
+  Eigen::RowVectorXd c_, ca_, ca2_;         // C, CA, CA²
 };
 
 namespace {
@@ -44,19 +44,19 @@ constexpr int kDr = 1;
 constexpr int kDdr = 2;
 constexpr int kX = 3;
 
-const StringParam kLaw = Param::string("law", "linear (5.34), sliding (5.44) or soft_sliding (5.51)")
-                             .one_of({"linear", "sliding", "soft_sliding"})
-                             .defaults_to(std::string("linear"));
+const StringParam kLaw =
+    Param::string("law", "linear (5.34), sliding (5.44) or soft_sliding (5.51)")
+        .one_of({"linear", "sliding", "soft_sliding"})
+        .defaults_to(std::string("linear"));
 const NumberParam kK1 = Param::number("k1", "1/s", "law = linear: gain of ė in (5.34)").positive();
 const NumberParam kK2 = Param::number("k2", "1/s²", "law = linear: gain of e in (5.34)").positive();
 const NumberParam kSigma =
     Param::number("sigma", "1/s", "sliding laws: slope σ of the sliding line s = ė + σe")
         .positive();
-const NumberParam kEta1 =
-    Param::number("eta1", "1/s", "sliding laws: gain η₁ of s").positive();
-const NumberParam kEta2 = Param::number(
-    "eta2", "m/s²", "sliding laws: switching gain η₂ (≥ the disturbance bound, 5.45)")
-                              .non_negative();
+const NumberParam kEta1 = Param::number("eta1", "1/s", "sliding laws: gain η₁ of s").positive();
+const NumberParam kEta2 =
+    Param::number("eta2", "m/s²", "sliding laws: switching gain η₂ (≥ the disturbance bound, 5.45)")
+        .non_negative();
 const NumberParam kEpsilon =
     Param::number("epsilon", "m/s", "law = soft_sliding: boundary layer ε of sat(s/ε)").positive();
 const PeriodParam kPeriod =
@@ -98,7 +98,8 @@ StateTracking::StateTracking(const BlockArgs& args) : Block(args), plant_(args) 
   law_ = law == "linear" ? Law::kLinear : law == "sliding" ? Law::kSliding : Law::kSoftSliding;
   const bool linear = law_ == Law::kLinear;
   for (const NumberParam* p : {&kK1, &kK2}) {
-    if (linear && !p->given(args)) throw ParameterError(p->name, "is missing", law_needs("linear", "k1 and k2"));
+    if (linear && !p->given(args))
+      throw ParameterError(p->name, "is missing", law_needs("linear", "k1 and k2"));
     if (!linear && p->given(args)) {
       throw ParameterError(p->name, "is used by law = \"linear\" only",
                            "the sliding laws take sigma, eta1, eta2 (and epsilon)");
@@ -109,7 +110,8 @@ StateTracking::StateTracking(const BlockArgs& args) : Block(args), plant_(args) 
       throw ParameterError(p->name, "is missing", law_needs(law.c_str(), "sigma, eta1 and eta2"));
     }
     if (linear && p->given(args)) {
-      throw ParameterError(p->name, "is used by the sliding laws only", "law = \"linear\" takes k1, k2");
+      throw ParameterError(p->name, "is used by the sliding laws only",
+                           "law = \"linear\" takes k1, k2");
     }
   }
   if ((law_ == Law::kSoftSliding) != kEpsilon.given(args)) {

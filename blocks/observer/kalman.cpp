@@ -1,8 +1,8 @@
 // observer.kalman: the steady-state Kalman filter (LQE), continuous or discrete at a period.
 #include "blocks/observer/observer_design.hpp"
 #include "blocks/observer/plant_model.hpp"
-#include "framework/block.hpp"
 #include "framework/balancing.hpp"
+#include "framework/block.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
@@ -57,10 +57,11 @@ const MatrixParam kQ =
                   "process noise intensity: m×m on the input (through B) or n×n on the states")
         .required()
         .non_empty();
-const MatrixParam kR = Param::matrix(
-    "R", "", "measurement noise, p×p: intensity (continuous) or variance of a sample (period)")
-                           .required()
-                           .non_empty();
+const MatrixParam kR =
+    Param::matrix("R", "",
+                  "measurement noise, p×p: intensity (continuous) or variance of a sample (period)")
+        .required()
+        .non_empty();
 const PeriodParam kPeriod =
     Param::period("period", "sample period of a discrete filter (default: continuous)").positive();
 const NumbersParam kX0 = Param::numbers("x0", "", "initial estimate, n values (default: zero)")
@@ -159,8 +160,8 @@ void KalmanObserver::configure(const LinearModel& m) {
   conditioning_ = observer_design::observability_conditioning(a_, c_);
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
-    throw ParameterError("x0", "must have " + std::to_string(n) + " values, got " +
-                                   std::to_string(x0_.size()));
+    throw ParameterError(
+        "x0", "must have " + std::to_string(n) + " values, got " + std::to_string(x0_.size()));
   }
   prior_.assign(static_cast<std::size_t>(n), 0.0);
   corrected_.assign(static_cast<std::size_t>(n), 0.0);

@@ -43,9 +43,9 @@ constexpr int kU = 0;
 constexpr int kY = 1;
 
 const MatrixParam kL = Param::matrix("L", "1/s", "observer gain, n×p (or `poles`)");
-const MatrixParam kPoles = Param::matrix(
-    "poles", "rad/s",
-    "eigenvalues of A − LC to place (one output): n real values, or n rows [re, im]");
+const MatrixParam kPoles =
+    Param::matrix("poles", "rad/s",
+                  "eigenvalues of A − LC to place (one output): n real values, or n rows [re, im]");
 const NumbersParam kX0 = Param::numbers("x0", "", "initial estimate, n values (default: zero)")
                              .defaults_to(std::vector<double>{});
 
@@ -115,8 +115,7 @@ void LuenbergerObserver::configure(const LinearModel& m) {
     }
   } else {
     if (p != 1) {
-      throw ParameterError("poles", "are placed for one output; the model has " +
-                                        std::to_string(p),
+      throw ParameterError("poles", "are placed for one output; the model has " + std::to_string(p),
                            "give L, or use observer.kalman for several outputs");
     }
     const auto poles = pole_list(poles_);
@@ -136,8 +135,8 @@ void LuenbergerObserver::configure(const LinearModel& m) {
   b_l_ << m.b, l;
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
-    throw ParameterError("x0", "must have " + std::to_string(n) + " values, got " +
-                                   std::to_string(x0_.size()));
+    throw ParameterError(
+        "x0", "must have " + std::to_string(n) + " values, got " + std::to_string(x0_.size()));
   }
   set_input_width(kU, static_cast<int>(m.b.cols()));
   set_input_width(kY, static_cast<int>(p));

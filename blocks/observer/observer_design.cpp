@@ -39,22 +39,26 @@ void scale(const Scaling& sc, const MatrixXd& a, const MatrixXd& c, MatrixXd* as
   *cs = c * s.asDiagonal();
 }
 
-/// The largest |Re λ| of A − L C is not what is checked: only that every λ has Re λ < 0.
-bool stable(const MatrixXd& m) {
-  const Eigen::EigenSolver<MatrixXd> es(m, false);
-  return (es.eigenvalues().real().array() < 0.0).all();
-}
+/// Every eigenvalue in the open left half-plane.
+bool stable(const MatrixXd& m) { return (balanced_eigenvalues(m).real().array() < 0.0).all(); }
 
 }  // namespace
+
+Eigen::VectorXcd balanced_eigenvalues(const MatrixXd& m) {
+  const Eigen::VectorXd d = balancing_scale(m);
+  const MatrixXd mb = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
+  const Eigen::EigenSolver<MatrixXd> es(mb, false);
+  return es.eigenvalues();
+}
 
 Scaling scaling_for(const MatrixXd& a, const MatrixXd& c) {
   Scaling sc;
   const Index n = a.rows();
-  const Eigen::EigenSolver<MatrixXd> es(a, false);
+  const Eigen::VectorXcd eig = balanced_eigenvalues(a);
   double log_sum = 0;
   int count = 0;
   for (Index i = 0; i < n; ++i) {
-    const double m = std::abs(es.eigenvalues()(i));
+    const double m = std::abs(eig(i));
     if (m > 0 && std::isfinite(m)) {
       log_sum += std::log(m);
       ++count;
@@ -93,8 +97,8 @@ MatrixXd place_observer(const MatrixXd& a, const MatrixXd& c,
   // Ackermann, dual form: L̃ = φ(Ã) Õ⁻¹ eₙ with φ(s) = Π (s − pᵢ/ω₀).
   Eigen::MatrixXcd phi = Eigen::MatrixXcd::Identity(n, n);
   for (const auto& p : poles) {
-    phi = phi * (as.cast<std::complex<double>>() -
-                 (p / sc.omega0) * Eigen::MatrixXcd::Identity(n, n));
+    phi = phi *
+          (as.cast<std::complex<double>>() - (p / sc.omega0) * Eigen::MatrixXcd::Identity(n, n));
   }
   const MatrixXd o = observability(as, cs);
   const Eigen::FullPivLU<MatrixXd> lu(o);
@@ -165,8 +169,8 @@ MatrixXd discrete_kalman_gain(const MatrixXd& phi, const MatrixXd& c, const Matr
   const MatrixXd id = MatrixXd::Identity(n, n);
   for (int it = 0; it < 80; ++it) {
     const Eigen::PartialPivLU<MatrixXd> lu(id + gk * hk);
-    const MatrixXd w1 = lu.solve(ak);       // (I + GH)⁻¹ A
-    const MatrixXd w2 = lu.solve(gk);       // (I + GH)⁻¹ G
+    const MatrixXd w1 = lu.solve(ak);  // (I + GH)⁻¹ A
+    const MatrixXd w2 = lu.solve(gk);  // (I + GH)⁻¹ G
     const MatrixXd h_next = hk + ak.transpose() * hk * w1;
     gk = gk + ak * w2 * ak.transpose();
     ak = ak * w1;
@@ -176,11 +180,7 @@ MatrixXd discrete_kalman_gain(const MatrixXd& phi, const MatrixXd& c, const Matr
   }
   const MatrixXd p = s.asDiagonal() * (gamma * 0.5 * (hk + hk.transpose())) * s.asDiagonal();
   const MatrixXd k = p * c.transpose() * (c * p * c.transpose() + r).inverse();
-  if (!k.allFinite() || !(Eigen::EigenSolver<MatrixXd>(phi - phi * k * c, false)
-                              .eigenvalues()
-                              .array()
-                              .abs() < 1.0)
-                             .all()) {
+  if (!k.allFinite() || !(balanced_eigenvalues(phi - phi * k * c).array().abs() < 1.0).all()) {
     throw std::invalid_argument("no stabilising Riccati solution (is (Φ, C) detectable?)");
   }
   return k;

@@ -40,8 +40,8 @@ PlantModel::PlantModel(const BlockArgs& args)
   }
   if (m.b.rows() == 1 && n > 1 && m.b.cols() == n) m.b.transposeInPlace();
   if (m.b.rows() != n) {
-    throw ParameterError("B", "must have " + std::to_string(n) + " rows (A is " + dims(m.a) +
-                                  "), got " + dims(m.b));
+    throw ParameterError(
+        "B", "must have " + std::to_string(n) + " rows (A is " + dims(m.a) + "), got " + dims(m.b));
   }
   if (m.c.cols() != n) {
     throw ParameterError("C", "must have " + std::to_string(n) + " columns (A is " + dims(m.a) +

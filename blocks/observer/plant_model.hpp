@@ -16,12 +16,14 @@ inline const MatrixParam kB =
     Param::matrix("B", "", "model input matrix, n×1 (a row of n values is read as a column)");
 inline const MatrixParam kC = Param::matrix("C", "", "model output matrix, p×n");
 inline const StringParam kModel =
-    Param::string("model", "a linear block of this scenario whose dynamics are the model, "
-                           "instead of A, B, C (e.g. \"rod\")")
+    Param::string("model",
+                  "a linear block of this scenario whose dynamics are the model, "
+                  "instead of A, B, C (e.g. \"rod\")")
         .defaults_to(std::string());
 inline const StringParam kModelOutput =
-    Param::string("model_output", "with `model`: its output that is the measured y "
-                                  "(default: its first output)")
+    Param::string("model_output",
+                  "with `model`: its output that is the measured y "
+                  "(default: its first output)")
         .defaults_to(std::string());
 
 /// Reads the parameters: either all of A, B, C or `model`.

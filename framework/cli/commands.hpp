@@ -7,7 +7,8 @@
 
 namespace piezosim::cli {
 
-/// `piezosim frequency-response FILE --block NAME …` (framework/cli/frequency_response_command.cpp).
+/// `piezosim frequency-response FILE --block NAME …`
+/// (framework/cli/frequency_response_command.cpp).
 int command_frequency_response(const std::vector<std::string>& args);
 
 /// `piezosim identify pi|memory_polynomial RUN.h5 …` (framework/cli/identify_command.cpp).

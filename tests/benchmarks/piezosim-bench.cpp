@@ -6,6 +6,8 @@
 // hand-written exact loop. Not a test: machines are noisy; quote medians.
 //
 //   piezosim-bench [repetitions=15]   (W2, 1000 runs per repetition, uses a third of them)
+// CH5-*: the Chapter 5 rod under state tracking, adaptive `ark`/`erk`/`mri` against the
+// paper's fixed 100 MHz step (run_ch5).
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 
@@ -321,6 +323,80 @@ std::vector<double> logged_column(const std::string& file, const std::string& da
   return Hdf5Reader(file).read(dataset).column(0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Chapter 5 (issue #14, Multirate): scenarios/ch5_state_tracking.toml — three 4-mode C3 rods
+// (modes 7.3–62.8 kHz) under the law (5.34), one through a Luenberger observer — run
+//   (a) with `ark` against a fixed step at the paper's 100 MHz (RK4, h = 10 ns): steps, wall
+//       time, and the largest difference of the tip displacements (accuracy);
+//   (b) with `mri`, the rods the fast partition, against single-rate `erk` and `ark`.
+
+std::string read_source(const std::string& rel) {
+  const std::string path = std::string(PZ_SOURCE_DIR) + "/" + rel;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) {
+    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+    std::exit(1);
+  }
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+/// The scenario with its [solver] table replaced by `solver` (the rest as written).
+std::string with_solver(const std::string& text, const std::string& solver) {
+  const std::size_t at = text.find("[solver]");
+  const std::size_t next = text.find("\n[", at + 1);
+  return text.substr(0, at) + "[solver]\n" + solver + "\n" + text.substr(next + 1);
+}
+
+void run_ch5(int reps) {
+  const std::string text = read_source("scenarios/ch5_state_tracking.toml");
+  const std::string out = temp_file("piezosim_bench_ch5.h5");
+  const std::vector<std::string> tips = {"rod_full", "rod_obs", "rod_nofb"};
+  struct Line {
+    const char* label;
+    std::string solver;
+  };
+  const std::vector<Line> lines = {
+      {"CH5-fixed100MHz", "method = \"rk4\"\nmax_step = 1e-8"},
+      {"CH5-ark", "method = \"ark\"\nrtol = 1e-8\natol = 1e-14"},
+      {"CH5-erk", "method = \"erk\"\nrtol = 1e-8\natol = 1e-14"},
+      {"CH5-mri",
+       "method = \"mri\"\nrtol = 1e-8\natol = 1e-14\n"
+       "fast = [\"rod_full\", \"rod_obs\", \"rod_nofb\"]"},
+  };
+  std::vector<std::vector<double>> reference;
+  long reference_steps = 0;
+  for (const Line& line : lines) {
+    // The 100 MHz reference is slow: fewer repetitions.
+    const int n = line.solver.find("rk4") != std::string::npos ? 1 : std::max(1, reps / 5);
+    const EngineTiming t = engine_run(with_solver(text, line.solver), out, n);
+    double diff = 0, peak = 0;
+    std::vector<std::vector<double>> ys;
+    for (const auto& tip : tips) ys.push_back(logged_column(out, "/signals/" + tip + "/y"));
+    if (reference.empty()) {
+      reference = ys;
+      reference_steps = t.stats.solver.steps;
+    }
+    for (std::size_t k = 0; k < ys.size(); ++k) {
+      for (std::size_t i = 0; i < ys[k].size() && i < reference[k].size(); ++i) {
+        diff = std::max(diff, std::abs(ys[k][i] - reference[k][i]));
+        peak = std::max(peak, std::abs(reference[k][i]));
+      }
+    }
+    std::printf(
+        "%s time_ms=%.2f steps=%ld rhs=%ld  (%s; max |y − y_100MHz| %.2e of the peak; "
+        "%.0f× fewer steps than 100 MHz)\n",
+        line.label, 1e3 * t.simulate, t.stats.solver.steps, t.stats.solver.rhs_evals,
+        line.solver.substr(0, line.solver.find('\n')).c_str(), diff / peak,
+        static_cast<double>(reference_steps) /
+            static_cast<double>(std::max(1L, t.stats.solver.steps)));
+  }
+  std::filesystem::remove(out);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -416,5 +492,8 @@ int main(int argc, char** argv) {
       "exact 10-state transition %.3f ms\n",
       1e3 * median(hand_dp5), relative_error(y, y_exact), 1e3 * median(hand_w3_exact));
   std::filesystem::remove(out);
+
+  // Chapter 5 multirate (issue #14) ----------------------------------------------------------
+  run_ch5(reps);
   return 0;
 }

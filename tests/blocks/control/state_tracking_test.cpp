@@ -23,7 +23,8 @@ constexpr double kGain = 1e-6;
 std::string loop(const std::string& law_params, double t_end) {
   return R"(
 [simulation]
-t_end = )" + std::to_string(t_end) +
+t_end = )" +
+         std::to_string(t_end) +
          R"(
 [solver]
 method = "erk"
@@ -39,7 +40,8 @@ phase = 1.0
 name = "law"
 type = "control.state_tracking"
 model = "stage"
-)" + law_params + R"(
+)" + law_params +
+         R"(
 [[block]]
 name = "stage"
 type = "plant.second_order"
@@ -66,14 +68,14 @@ period = 1e-5
 
 }  // namespace
 
-TEST_CASE("state_tracking: the linear law (5.34) on the exact model leaves e'' + k1 e' + k2 e = 0") {
+TEST_CASE(
+    "state_tracking: the linear law (5.34) on the exact model leaves e'' + k1 e' + k2 e = 0") {
   // Critically damped at w = 1e4 rad/s: e(t) = (e0 + (de0 + w e0) t) e^{−wt} (5.35), with
   // e0 = A sin φ and de0 = A ω cos φ since the stage starts at rest.
   const double w = 1e4;
   RecordingLogSink log;
-  auto run = run_text(loop("k1 = " + std::to_string(2 * w) + "\nk2 = " + std::to_string(w * w),
-                           2e-3),
-                      &log);
+  auto run = run_text(
+      loop("k1 = " + std::to_string(2 * w) + "\nk2 = " + std::to_string(w * w), 2e-3), &log);
   REQUIRE(run->result.status == piezosim::RunResult::Status::kCompleted);
   const auto& r = log.signal("ref", "y");
   const auto& y = log.signal("stage", "y");
@@ -125,10 +127,9 @@ TEST_CASE("state_tracking: sliding and soft_sliding switch on s = e' + σe") {
     return p;
   };
   const double sigma = 100.0, eta1 = 10.0, eta2 = 4.0, eps = 1e-3;
-  BlockHarness hard("control.state_tracking", with({{"law", std::string("sliding")},
-                                                    {"sigma", sigma},
-                                                    {"eta1", eta1},
-                                                    {"eta2", eta2}}));
+  BlockHarness hard(
+      "control.state_tracking",
+      with({{"law", std::string("sliding")}, {"sigma", sigma}, {"eta1", eta1}, {"eta2", eta2}}));
   BlockHarness soft("control.state_tracking", with({{"law", std::string("soft_sliding")},
                                                     {"sigma", sigma},
                                                     {"eta1", eta1},
@@ -152,14 +153,16 @@ TEST_CASE("state_tracking: sliding and soft_sliding switch on s = e' + σe") {
   }
 }
 
-TEST_CASE("state_tracking: the soft-sliding error stays within the bound (5.53) under a 5 % model error") {
+TEST_CASE(
+    "state_tracking: the soft-sliding error stays within the bound (5.53) under a 5 % model "
+    "error") {
   // The law's model has wn 5 % too high; |e| at steady state ≤ η₂ε / (σ(η₁ε + η₂)) once η₂
   // exceeds what the mismatch feeds into s (5.45).
   const double sigma = 2e4, eta1 = 2e4, eta2 = 5.0, eps = 1e-3;
   const double wn = 1.05 * kWn;
   const std::string law = "law = \"soft_sliding\"\nsigma = " + std::to_string(sigma) +
-                          "\neta1 = " + std::to_string(eta1) + "\neta2 = " +
-                          std::to_string(eta2) + "\nepsilon = " + std::to_string(eps);
+                          "\neta1 = " + std::to_string(eta1) + "\neta2 = " + std::to_string(eta2) +
+                          "\nepsilon = " + std::to_string(eps);
   std::string text = loop(law, 10e-3);
   // Replace the law's model by matrices of the perturbed stage.
   const std::string matrices = "A = [[0.0, 1.0], [" + std::to_string(-wn * wn) + ", " +
@@ -183,21 +186,20 @@ TEST_CASE("state_tracking: the soft-sliding error stays within the bound (5.53) 
 }
 
 TEST_CASE("state_tracking: a model with CB ≠ 0 or several outputs is a parameter error") {
-  CHECK_THROWS_WITH_AS((BlockHarness("control.state_tracking",
-                                     {{"A", Eigen::MatrixXd{{-1.0}}},
-                                      {"B", Eigen::MatrixXd{{1.0}}},
-                                      {"C", Eigen::MatrixXd{{1.0}}},
-                                      {"k1", 1.0},
-                                      {"k2", 1.0}})),
+  CHECK_THROWS_WITH_AS((BlockHarness("control.state_tracking", {{"A", Eigen::MatrixXd{{-1.0}}},
+                                                                {"B", Eigen::MatrixXd{{1.0}}},
+                                                                {"C", Eigen::MatrixXd{{1.0}}},
+                                                                {"k1", 1.0},
+                                                                {"k2", 1.0}})),
                        doctest::Contains("CB"), piezosim::ParameterError);
-  CHECK_THROWS_AS((BlockHarness("control.state_tracking",
-                                {{"A", Eigen::MatrixXd{{0.0, 1.0}, {-1.0, 0.0}}},
-                                 {"B", Eigen::MatrixXd{{0.0}, {1.0}}},
-                                 {"C", Eigen::MatrixXd{{1.0, 0.0}}},
-                                 {"law", std::string("sliding")},
-                                 {"k1", 1.0},
-                                 {"k2", 1.0}})),
-                  piezosim::ParameterError);
+  CHECK_THROWS_AS(
+      (BlockHarness("control.state_tracking", {{"A", Eigen::MatrixXd{{0.0, 1.0}, {-1.0, 0.0}}},
+                                               {"B", Eigen::MatrixXd{{0.0}, {1.0}}},
+                                               {"C", Eigen::MatrixXd{{1.0, 0.0}}},
+                                               {"law", std::string("sliding")},
+                                               {"k1", 1.0},
+                                               {"k2", 1.0}})),
+      piezosim::ParameterError);
 }
 
 TEST_CASE("state_tracking: model names an unknown or a nonlinear block: error at its line") {

@@ -11,8 +11,8 @@ using piezosim::testing::RecordingLogSink;
 using piezosim::testing::run_text;
 
 namespace {
-/// dx/dt = −a x + u, y = x from x(0) = 1, u held (so the discrete model is exact); the filter starts at 0, so its innovation is the
-/// estimation error (noise-free data).
+/// dx/dt = −a x + u, y = x from x(0) = 1, u held (so the discrete model is exact); the filter
+/// starts at 0, so its innovation is the estimation error (noise-free data).
 std::string scalar_scenario(const std::string& filter_extra, const std::string& log_period) {
   return R"(
 [simulation]
@@ -38,14 +38,16 @@ type = "observer.kalman"
 model = "plant"
 Q = [[3.0]]
 R = [[0.5]]
-)" + filter_extra + R"(
+)" + filter_extra +
+         R"(
 [connections]
 plant.u = "drive.y"
 kf.u = "drive.y"
 kf.y = "plant.y"
 [log]
 signals = ["plant.y", "kf.x_hat", "kf.innovation"]
-period = )" + log_period + "\n";
+period = )" +
+         log_period + "\n";
 }
 }  // namespace
 

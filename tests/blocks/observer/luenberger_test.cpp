@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "blocks/observer/observer_design.hpp"
 #include "support/block_harness.hpp"
 #include "support/modal_rod.hpp"
 #include "support/recording_log_sink.hpp"
@@ -21,11 +22,13 @@ TEST_CASE("luenberger: placed poles are the eigenvalues of its dynamics; conditi
                  {{"A", rod.a}, {"B", rod.b}, {"C", rod.c}, {"poles", poles}});
   Eigen::MatrixXd a, b;
   REQUIRE(h.block().linear_dynamics(&a, &b));
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
+  // Balanced before the QR iteration (observer_design.hpp): unbalanced, A − LC of a rod
+  // returns eigenvalues 50 % off.
+  const Eigen::VectorXcd eig = piezosim::blocks::observer_design::balanced_eigenvalues(a);
   std::vector<double> got;
   for (int k = 0; k < 8; ++k) {
-    CHECK(std::abs(es.eigenvalues()(k).imag()) < 1e-3 * std::abs(es.eigenvalues()(k)));
-    got.push_back(es.eigenvalues()(k).real());
+    CHECK(std::abs(eig(k).imag()) < 1e-6 * std::abs(eig(k)));
+    got.push_back(eig(k).real());
   }
   std::sort(got.begin(), got.end());
   for (int k = 0; k < 8; ++k) CHECK(got[7 - k] == doctest::Approx(poles(0, k)).epsilon(1e-6));

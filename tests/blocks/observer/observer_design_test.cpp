@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "support/modal_rod.hpp"
 
@@ -12,9 +13,8 @@ using piezosim::testing::c3_rod;
 
 namespace {
 std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& m) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(m, false);
-  std::vector<std::complex<double>> v(es.eigenvalues().data(),
-                                      es.eigenvalues().data() + es.eigenvalues().size());
+  const Eigen::VectorXcd e = od::balanced_eigenvalues(m);
+  std::vector<std::complex<double>> v(e.data(), e.data() + e.size());
   std::sort(v.begin(), v.end(), [](auto x, auto y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
   });
@@ -30,6 +30,15 @@ TEST_CASE("observer_design: the C3 rod is observable once scaled (ERRATA 13)") {
   // the same matrix is comfortably invertible.
   CHECK(k.raw > 1e16);
   CHECK(k.scaled < 1e8);
+}
+
+TEST_CASE("observer_design: balanced eigenvalues of a badly scaled matrix are exact") {
+  // diag(1, 2^40) similarity of [[−1, 1], [0, −2]]: eigenvalues −1, −2 whatever the scaling.
+  const double big = std::ldexp(1.0, 40);
+  const Eigen::MatrixXd m{{-1.0, big}, {0.0, -2.0}};
+  const auto e = sorted_eigenvalues(m);
+  CHECK(e[0].real() == doctest::Approx(-2.0).epsilon(1e-14));
+  CHECK(e[1].real() == doctest::Approx(-1.0).epsilon(1e-14));
 }
 
 TEST_CASE("observer_design: poles placed on the C3 rod are the eigenvalues of A − LC") {
@@ -61,16 +70,13 @@ TEST_CASE("observer_design: the scalar Kalman–Bucy gain has its closed form") 
 
 TEST_CASE("observer_design: the rod's Kalman gain solves its Riccati equation") {
   const auto rod = c3_rod(4);
-  const Eigen::MatrixXd w = rod.b * 1e-2 * rod.b.transpose();  // force noise, N²·s
+  const Eigen::MatrixXd w = rod.b * 1e-2 * rod.b.transpose();        // force noise, N²·s
   const Eigen::MatrixXd r = Eigen::MatrixXd::Constant(1, 1, 1e-20);  // m²·s
   const Eigen::MatrixXd l = od::continuous_kalman_gain(rod.a, rod.c, w, r);
   // Stabilising, and faster than the open loop's slowest decay (lightly damped modes).
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(rod.a - l * rod.c, false);
-  CHECK((es.eigenvalues().real().array() < 0).all());
-  CHECK(es.eigenvalues().real().maxCoeff() < Eigen::EigenSolver<Eigen::MatrixXd>(rod.a, false)
-                                                 .eigenvalues()
-                                                 .real()
-                                                 .maxCoeff());
+  const Eigen::VectorXcd closed = od::balanced_eigenvalues(rod.a - l * rod.c);
+  CHECK((closed.real().array() < 0).all());
+  CHECK(closed.real().maxCoeff() < od::balanced_eigenvalues(rod.a).real().maxCoeff());
 }
 
 TEST_CASE("observer_design: the discrete scalar filter matches its Riccati closed form") {
@@ -78,10 +84,10 @@ TEST_CASE("observer_design: the discrete scalar filter matches its Riccati close
   const double phi = 0.9, q = 0.2, r = 0.3;
   const double bq = r * (1 - phi * phi) - q;
   const double p = 0.5 * (-bq + std::sqrt(bq * bq + 4 * q * r));
-  const Eigen::MatrixXd k = od::discrete_kalman_gain(
-      Eigen::MatrixXd::Constant(1, 1, phi), Eigen::MatrixXd::Ones(1, 1),
-      Eigen::MatrixXd::Constant(1, 1, q), Eigen::MatrixXd::Constant(1, 1, r),
-      Eigen::VectorXd::Ones(1));
+  const Eigen::MatrixXd k =
+      od::discrete_kalman_gain(Eigen::MatrixXd::Constant(1, 1, phi), Eigen::MatrixXd::Ones(1, 1),
+                               Eigen::MatrixXd::Constant(1, 1, q),
+                               Eigen::MatrixXd::Constant(1, 1, r), Eigen::VectorXd::Ones(1));
   CHECK(k(0, 0) == doctest::Approx(p / (p + r)).epsilon(1e-12));
 }
 
