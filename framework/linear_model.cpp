@@ -55,7 +55,9 @@ class PortProbe {
       outs[p].data = y_.data() + output_offsets_[p];
       outs[p].needed = true;
     }
-    x_.assign(static_cast<std::size_t>(block.state_offset() + block.continuous_state_size()), 0.0);
+    x_.assign(static_cast<std::size_t>(block.state_offset()) +
+                  static_cast<std::size_t>(block.continuous_state_size()),
+              0.0);
   }
   ~PortProbe() {
     auto& ins = block_.mutable_inputs();
@@ -119,7 +121,7 @@ std::optional<LinearModel> linear_model(Block& block) {
   for (std::size_t p = 0; p < ins.size(); ++p) {
     if (!ins[p].feedthrough) continue;  // by declaration, y does not read this input
     for (int k = 0; k < ins[p].width; ++k) {
-      const auto j = static_cast<std::size_t>(m.input_offsets[p] + k);
+      const auto j = static_cast<std::size_t>(m.input_offsets[p]) + static_cast<std::size_t>(k);
       probe.u()[j] = 1.0;
       m.d.col(static_cast<Eigen::Index>(j)) = probe.evaluate() - y0;
       probe.u()[j] = 0.0;

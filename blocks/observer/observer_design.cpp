@@ -146,7 +146,7 @@ MatrixXd continuous_kalman_gain(const MatrixXd& a, const MatrixXd& c, const Matr
   MatrixXd ph = lhs.colPivHouseholderQr().solve(rhs);
   ph = 0.5 * (ph + ph.transpose());
   const MatrixXd p = sc.s.asDiagonal() * (gamma * ph) * sc.s.asDiagonal();
-  const MatrixXd l = p * c.transpose() * r.inverse();
+  MatrixXd l = p * c.transpose() * r.inverse();
   if (!l.allFinite() || !stable(a - l * c)) {
     throw std::invalid_argument("no stabilising Riccati solution (is (A, C) detectable?)");
   }
@@ -179,7 +179,7 @@ MatrixXd discrete_kalman_gain(const MatrixXd& phi, const MatrixXd& c, const Matr
     if (change <= 1e-14 * hk.norm()) break;
   }
   const MatrixXd p = s.asDiagonal() * (gamma * 0.5 * (hk + hk.transpose())) * s.asDiagonal();
-  const MatrixXd k = p * c.transpose() * (c * p * c.transpose() + r).inverse();
+  MatrixXd k = p * c.transpose() * (c * p * c.transpose() + r).inverse();
   if (!k.allFinite() || !(balanced_eigenvalues(phi - phi * k * c).array().abs() < 1.0).all()) {
     throw std::invalid_argument("no stabilising Riccati solution (is (Φ, C) detectable?)");
   }

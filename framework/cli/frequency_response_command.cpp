@@ -163,6 +163,7 @@ int command_frequency_response(const std::vector<std::string>& args) {
     const int v = diagram->find(o.block);
     if (v < 0) {
       std::vector<std::string> names;
+      names.reserve(static_cast<std::size_t>(diagram->size()));
       for (int i = 0; i < diagram->size(); ++i) names.push_back(diagram->block(i).name());
       const std::string near = nearest_name(o.block, names);
       fail_usage("the scenario has no block '" + o.block + "'" +
