@@ -20,6 +20,10 @@ std::string flat_listing(const Scenario& sc);
 int command_graph(const std::string& file, const std::string& output,
                   const std::vector<std::string>& overrides);
 
+/// `piezosim frequency-response FILE --block NAME …`
+/// (framework/cli/frequency_response_command.cpp).
+int command_frequency_response(const std::vector<std::string>& args);
+
 /// `piezosim identify pi|memory_polynomial RUN.h5 …` (framework/cli/identify_command.cpp).
 int command_identify(const std::vector<std::string>& args);
 
