@@ -508,7 +508,9 @@ int command_identify(const std::vector<std::string>& args) {
     std::cerr << kIdentifyUsage;
     return kExitUser;
   }
-  if (args.front() == "--help" || args.front() == "-h" || args.front() == "help") {
+  // `identify --help`, and `identify pi --help` / `identify memory_polynomial -h` alike.
+  const auto is_help = [](const std::string& a) { return a == "--help" || a == "-h"; };
+  if (args.front() == "help" || std::any_of(args.begin(), args.end(), is_help)) {
     std::cout << kIdentifyUsage;
     return kExitOk;
   }

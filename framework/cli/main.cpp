@@ -78,6 +78,52 @@ const char* kUsage =
     "\n"
     "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted\n";
 
+/// `piezosim COMMAND --help` of the commands parsed here (the others print their own).
+const char* command_usage(const std::string& command) {
+  if (command == "run") {
+    return "usage: piezosim run FILE [-o OUT.h5] [--set block.param=value]... [--quiet]\n"
+           "                    [--plugin LIB.so]...\n"
+           "\n"
+           "Runs the scenario FILE and writes its HDF5 log (default: [log] file, or FILE's name\n"
+           "with .h5). --set overrides a parameter (a TOML value; subsystem blocks by their "
+           "dotted\n"
+           "name, x_axis.pid.kp), also simulation.t_end, solver.* and log.*; --quiet prints\n"
+           "nothing on success. Exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted.\n";
+  }
+  if (command == "validate") {
+    return "usage: piezosim validate FILE [--set block.param=value]... [--rates] [--flat]\n"
+           "                         [--plugin LIB.so]...\n"
+           "\n"
+           "Checks the scenario (file, blocks, parameters, connections, rates) without running\n"
+           "it. --rates prints each block's rate; --flat the blocks and connections with the\n"
+           "subsystems flattened. Exit status 0 when valid, 2 with the error's file:line:column.\n";
+  }
+  if (command == "graph") {
+    return "usage: piezosim graph FILE [-o OUT.dot|OUT.svg|OUT.png] [--set block.param=value]...\n"
+           "\n"
+           "The block diagram as Graphviz DOT (on stdout without -o); .svg and .png are rendered\n"
+           "by Graphviz's `dot`. Subsystems are clusters, algebraic loops red, discrete blocks\n"
+           "marked with their rate.\n";
+  }
+  if (command == "blocks") {
+    return "usage: piezosim blocks [--plugin LIB.so]...\n\nLists every block type with its "
+           "one-line description (with those of the plugins).\n";
+  }
+  if (command == "describe") {
+    return "usage: piezosim describe TYPE [--plugin LIB.so]...\n"
+           "       piezosim describe solver\n"
+           "\n"
+           "The ports (units, optional inputs and their defaults) and parameters (units, "
+           "defaults,\n"
+           "ranges) of a block type; `describe solver` lists the [solver] keys.\n";
+  }
+  if (command == "docs") {
+    return "usage: piezosim docs [--plugin LIB.so]...\n\nPrints docs/blocks.md, the block "
+           "reference, generated from the registry.\n";
+  }
+  return nullptr;
+}
+
 struct Args {
   std::string command;
   std::string file;
@@ -104,6 +150,10 @@ Args parse_args(int argc, char** argv) {
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
+    if ((arg == "--help" || arg == "-h") && command_usage(a.command) != nullptr) {
+      std::cout << command_usage(a.command);
+      std::exit(kExitOk);
+    }
     const auto value = [&](const char* flag) -> std::string {
       if (i + 1 >= argc) usage_error(std::string(flag) + " needs a value");
       return argv[++i];
