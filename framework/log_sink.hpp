@@ -93,7 +93,8 @@ class LogSink {
   /// Every axis and signal is declared.
   virtual void begin() = 0;
   /// An image a block reported at the end of the run (Block::report), written with the
-  /// metrics when the log is closed (also after a run that stopped early); sinks that keep no images ignore it.
+  /// metrics when the log is closed (also after a run that stopped early); sinks that keep no
+  /// images ignore it.
   virtual void add_image(const ImageValue& image) { (void)image; }
   /// One row of axis `axis` at t (s) and of each of its signals: `values[k]` is the row
   /// (`width` values) of the axis' k-th signal, in the order add_signal() declared them.
