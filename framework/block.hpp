@@ -33,7 +33,6 @@
 #include <string>
 #include <vector>
 
-#include "framework/log_sink.hpp"
 #include "framework/parameter.hpp"
 #include "framework/rational.hpp"
 #include "framework/time_base.hpp"
@@ -119,8 +118,6 @@ class MetricSink {
   virtual ~MetricSink() = default;
   virtual void metric(const std::string& block, const std::string& name, double value,
                       const std::string& unit) = 0;
-  /// A 2-D result (/images/<block>/ in the output file); sinks that keep none ignore it.
-  virtual void image(const ImageValue& image) { (void)image; }
 };
 
 /// Everything a block constructor receives.

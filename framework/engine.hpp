@@ -90,7 +90,6 @@ struct RunResult {
   std::string message;  ///< the failure, when status != kCompleted
   RunStatistics stats;
   std::vector<MetricValue> metrics;
-  std::vector<ImageValue> images;  ///< also handed to the log (LogSink::add_image)
 };
 
 /// Receives a warning's text (one sentence, no "warning:" prefix, no newline).

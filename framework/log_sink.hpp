@@ -57,20 +57,6 @@ struct MetricValue {
   std::string unit;
 };
 
-/// A 2-D array a block reports at the end of a run (afm.image): /images/<block>/ in the run
-/// file, laid out as docs/postprocessing.md states.
-struct ImageValue {
-  std::string block;
-  std::string plot;                 ///< attribute `plot` of its group ("afm_image")
-  std::vector<double> x;            ///< the nx column (pixel) centres
-  std::vector<double> y;            ///< the ny row centres
-  std::vector<double> image;        ///< ny × nx, row-major (row j at y[j])
-  std::vector<std::int64_t> count;  ///< ny × nx: the samples behind each value
-  std::string x_unit;
-  std::string y_unit;
-  std::string unit;  ///< of the values
-};
-
 /// The engine declares every time axis and signal, calls begin(), then appends one row per
 /// axis per log time and calls flush_if_full() after the rows of an instant; the caller ends
 /// with close().
@@ -92,9 +78,6 @@ class LogSink {
   }
   /// Every axis and signal is declared.
   virtual void begin() = 0;
-  /// An image a block reported at the end of the run (Block::report), written with the
-  /// metrics when the log is closed (also after a run that stopped early); sinks that keep no images ignore it.
-  virtual void add_image(const ImageValue& image) { (void)image; }
   /// One row of axis `axis` at t (s) and of each of its signals: `values[k]` is the row
   /// (`width` values) of the axis' k-th signal, in the order add_signal() declared them.
   virtual void append_axis_row(int axis, double t, const double* const* values) = 0;

@@ -1,12 +1,12 @@
 // Internal to output/: /images/<block>/ of a run file (the images blocks report at the end of a
-// run, ImageValue in framework/log_sink.hpp), laid out as docs/postprocessing.md states. Used by
+// run, ImageValue in framework/image_sink.hpp), laid out as docs/postprocessing.md states. Used by
 // hdf5_log.cpp when it closes the file. Include only from output/*.cpp: it includes <hdf5.h>.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "framework/log_sink.hpp"
+#include "framework/image_sink.hpp"
 #include "output/hdf5_support.hpp"
 
 namespace piezosim::hdf5 {

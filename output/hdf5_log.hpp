@@ -14,12 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "framework/image_sink.hpp"
 #include "framework/log_sink.hpp"
 #include "output/hdf5_handle.hpp"
 
 namespace piezosim {
 
-class Hdf5Log final : public LogSink {
+class Hdf5Log final : public LogSink, public ImageSink {
  public:
   /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
   Hdf5Log(const std::string& path, const std::string& scenario_text);
@@ -36,8 +37,9 @@ class Hdf5Log final : public LogSink {
   /// Creates every dataset, attaches scales, enters SWMR mode.
   void begin() override;
   /// Keeps an image for /images/<block>/, written when the file is closed (by close() or, for a
-  /// run that stopped early without one, the destructor).
-  void add_image(const ImageValue& image) override { images_.push_back(image); }
+  /// run that stopped early without one, the destructor). The engine passes on the images the
+  /// blocks report (framework/image_sink.hpp).
+  void image(const ImageValue& image) override { images_.push_back(image); }
 
   /// Appends one time value to an axis. Every signal on the axis must get exactly one row per
   /// time value.

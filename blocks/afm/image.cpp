@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/image_sink.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
 
@@ -18,7 +19,9 @@ namespace piezosim::blocks {
 /// x_i = x_lo + (i + ½)Δx. Samples are taken at the hits of `period` when it is given,
 /// otherwise at every major time of the run (the engine's commit() calls), a repeated call at
 /// one instant replacing that instant's sample. Reported at the end of the run (and of one that
-/// stopped early) as /images/<block>/{image, count, x, y} with plot = "afm_image".
+/// stopped early) as /images/<block>/{image, count, x, y} with plot = "afm_image": report()
+/// hands the image to its sink when that is an ImageSink (framework/image_sink.hpp, as the
+/// engine's is), and to nothing else.
 class AfmImage final : public Block {
  public:
   static BlockDescription description();
@@ -160,6 +163,8 @@ void AfmImage::commit(const Context& ctx) {
 }
 
 void AfmImage::report(MetricSink& sink) const {
+  auto* images = dynamic_cast<ImageSink*>(&sink);
+  if (images == nullptr) return;
   ImageValue image;
   image.block = name();
   image.plot = "afm_image";  // on /images/<block>: the block logs no signals of its own
@@ -185,7 +190,7 @@ void AfmImage::report(MetricSink& sink) const {
     image.image[k] = image.count[k] > 0 ? sum[k] / static_cast<double>(image.count[k])
                                         : std::numeric_limits<double>::quiet_NaN();
   }
-  sink.image(image);
+  images->image(image);
 }
 
 }  // namespace piezosim::blocks

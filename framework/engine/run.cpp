@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "framework/engine/parts.hpp"
+#include "framework/image_sink.hpp"
 
 namespace piezosim {
 
@@ -12,7 +13,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using engine_detail::seconds_text;
 
-class CollectingSink final : public MetricSink {
+/// Metrics into the run's result; images (framework/image_sink.hpp) kept for the log.
+class CollectingSink final : public MetricSink, public ImageSink {
  public:
   CollectingSink(std::vector<MetricValue>& metrics, std::vector<ImageValue>& images)
       : metrics_(metrics), images_(images) {}
@@ -158,10 +160,12 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
     stats_.t_reached = e.time();
   }
   if (integrator_) stats_.solver = integrator_->stats();
-  CollectingSink sink(result.metrics, result.images);
+  std::vector<ImageValue> images;
+  CollectingSink sink(result.metrics, images);
   for (int v = 0; v < n; ++v) diagram_.block(v).report(sink);
-  if (log_ != nullptr) {
-    for (const auto& image : result.images) log_->add_image(image);
+  // A log that keeps images (the HDF5 run file) gets them before its caller closes it.
+  if (auto* image_log = dynamic_cast<ImageSink*>(log_); image_log != nullptr) {
+    for (const auto& image : images) image_log->image(image);
   }
   stats_.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
   result.stats = stats_;

@@ -12,6 +12,8 @@ block asks for its figure in the file, by the attribute `plot` of its group /sig
     hysteresis_<blk>.png    output against input of the block               (plot = "hysteresis")
     image_<blk>_<port>.png  an image of a signal with attribute `image`, or of a block's signal
                                                                             (plot = "image")
+    afm_image_<blk>.png     the image a block wrote to /images/<blk> (afm.image), over its
+                            pixel centres in µm               (plot = "afm_image" on that group)
     bode_<blk>.png          Bode magnitude/phase of a plant.* / hysteresis.* block driven by a
                             chirp or multisine (or --bode IN OUT)
     sweep_<blk>_<metric>.png  a metric against the swept parameter (a sweep file)
@@ -40,7 +42,7 @@ DPI = 100              # so a figure is 800 x 500 pixels unless told otherwise
 COLORS = {"ref": "#1f77b4", "out": "#d62728", "err": "#2ca02c", "loop": "#9467bd",
           "bound": "#ff7f0e"}
 # the values of a block's attribute `plot` that this module draws (docs/postprocessing.md)
-PLOT_KINDS = ("tracking", "hysteresis", "image")
+PLOT_KINDS = ("tracking", "hysteresis", "image", "afm_image")
 
 # ----------------------------------------------------------------------------------------------
 # axes with units
@@ -397,6 +399,26 @@ def plot_image(run, signal, lines=None, pixels=None, retrace=False, serpentine=F
     return _tag(fig, "image", signal=s.name, shape=img.shape)
 
 
+def plot_afm_image(run, block, size=None, dpi=None):
+    """The image block `block` wrote (/images/<block>): the values over the pixel centres as
+    written (SI; the ticks scaled to µm, nm), the slow axis up, empty pixels blank."""
+    img = run.images[block]
+    fig, (ax,) = new_figure(1, size, dpi, sharex=False)
+    ax.grid(False)
+    dx = (img.x[1] - img.x[0]) if img.x.size > 1 else 1.0
+    dy = (img.y[1] - img.y[0]) if img.y.size > 1 else 1.0
+    extent = [img.x[0] - dx / 2, img.x[-1] + dx / 2, img.y[0] - dy / 2, img.y[-1] + dy / 2]
+    im = ax.imshow(np.ma.masked_invalid(img.image), origin="lower", extent=extent,
+                   aspect="equal", cmap="afmhot", interpolation="nearest")
+    cb = fig.colorbar(im, ax=ax)
+    label_axis(cb.ax.yaxis, "height", img.unit, img.image)
+    label_axis(ax.xaxis, "x", img.x_unit, extent[:2])
+    label_axis(ax.yaxis, "y", img.y_unit, extent[2:])
+    ny, nx = img.image.shape
+    ax.set_title(f"AFM image: {block} ({nx} × {ny} pixels, {int((img.count == 0).sum())} empty)")
+    return _tag(fig, "afm_image", block=block, shape=img.image.shape)
+
+
 def frequency_response(run, input, output, frequencies=None, t_from=None, nperseg=None):
     """H(f) from input to output: a multisine fit at `frequencies`, else Welch's H1 estimate.
     For a multisine fit t_from defaults to a quarter of the run (the start-up transient would
@@ -494,7 +516,7 @@ def figures(run, signals=None, kinds=None, lines=None, pixels=None, retrace=Fals
     """Yield (file name, Figure) for everything the run shows (see the module docstring).
 
     signals: restrict to figures that use only these signals, and add a time series of each;
-    kinds: any of tracking, phase, hysteresis, image, bode, sweep, signal. A figure that cannot
+    kinds: any of tracking, phase, hysteresis, image, afm_image, bode, sweep, signal. A figure that cannot
     be drawn from this run's data (a ValueError, e.g. too few samples for a Bode plot) is
     skipped with a warning; unknown signal names are a KeyError."""
     for blk, kind in run.plot_kinds.items():
@@ -551,6 +573,10 @@ def _planned(run, signals, kinds, lines, pixels, retrace, serpentine, bode, boun
             made.add(s.name)
             yield (f"image_{_safe(s.block)}_{_safe(s.port)}.png",
                    lambda: plot_image(run, s.name, lines, pixels, retrace, serpentine, **kw))
+    for blk in getattr(run, "images", {}):
+        if run.images[blk].plot == "afm_image" and (want is None or "afm_image" in want) \
+                and sel is None:
+            yield f"afm_image_{_safe(blk)}.png", lambda: plot_afm_image(run, blk, **kw)
     pairs = [(None, *bode)] if bode else bode_pairs(run)
     for blk, u, y in pairs:
         if ok("bode", u, y):
@@ -620,7 +646,8 @@ def _parser():
     p.add_argument("-o", "--output", metavar="DIR",
                    help="folder for the PNGs (default: <run name>_figures)")
     p.add_argument("--only", nargs="+", metavar="KIND",
-                   choices=["tracking", "phase", "hysteresis", "image", "bode", "sweep", "signal"],
+                   choices=["tracking", "phase", "hysteresis", "image", "afm_image", "bode", "sweep",
+                            "signal"],
                    help="only these kinds of figure")
     p.add_argument("--run-index", type=int, metavar="I",
                    help="in a sweep file: plot run /runs/I instead of the sweep")

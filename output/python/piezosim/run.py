@@ -14,7 +14,8 @@ from __future__ import annotations
 import os
 import re
 import warnings
-from typing import NamedTuple
+from dataclasses import dataclass
+from typing import ClassVar, NamedTuple
 
 import h5py
 import numpy as np
@@ -226,6 +227,22 @@ class Aligned(NamedTuple):
     axis: str | None
 
 
+@dataclass
+class Image:
+    """An image a block wrote (/images/<block>): `image` ny × nx (row j at y[j], column i at
+    x[i]; NaN where no sample fell), `count` the samples behind each value."""
+    DATASETS: ClassVar[tuple] = ("image", "count", "x", "y")
+    block: str
+    image: np.ndarray
+    count: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    unit: str
+    x_unit: str
+    y_unit: str
+    plot: str
+
+
 # ----------------------------------------------------------------------------------------------
 # runs
 
@@ -236,6 +253,8 @@ class Run:
     plot_kinds: {block: kind}                   the figure a block asks for (attribute plot of
                                                 /signals/<block>: 'tracking', 'hysteresis', …)
     metrics:  {'block.name': Metric}            (floats with .unit)
+    images:   {block: Image}                    /images/<block> (afm.image): .image (ny × nx,
+                                                NaN where empty), .count, .x, .y, units, .plot
     meta:     the /meta attributes;  status, message, solver (the statistics), t_end, t_reached
     scenario_text, scenario (parsed: .blocks, .types, .connections; None if absent or invalid)
     time:     {axis name: array}
@@ -327,6 +346,23 @@ class Run:
                         self.metrics[f"{block}.{name}"] = Metric(float(value), unit, block, name)
                     else:
                         self.metrics[f"{block}.{name}"] = np.asarray(value)
+        # images (/images/<block>: image, count and their x, y pixel centres)
+        self.images = {}
+        imgs = g.get("images")
+        if isinstance(imgs, h5py.Group):
+            for block, bg in imgs.items():
+                if not isinstance(bg, h5py.Group) or not all(k in bg for k in Image.DATASETS):
+                    continue
+                kind = _attrs(bg).get("plot") or ""
+                if isinstance(kind, str) and kind:
+                    self.plot_kinds.setdefault(block, kind)
+                self.images[block] = Image(
+                    block, np.asarray(bg["image"][()], dtype=float),
+                    np.asarray(bg["count"][()]), np.asarray(bg["x"][()], dtype=float),
+                    np.asarray(bg["y"][()], dtype=float),
+                    _py(bg["image"].attrs.get("unit", "")) or "",
+                    _py(bg["x"].attrs.get("unit", "")) or "",
+                    _py(bg["y"].attrs.get("unit", "")) or "", kind)
         # sweep: runs and summary
         self.params = {}
         if self.parent is not None:

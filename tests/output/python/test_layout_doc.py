@@ -18,6 +18,45 @@ DOC = os.path.join(SOURCE, "docs", "postprocessing.md")
 # whose description asks for a figure (tests/output/hdf5_log_test.cpp checks it is written).
 MAY_BE_ABSENT = {("/signals/<block>", "plot")}
 
+# A run with an image (/images/<block>, which the quickstart does not write): a raster over a
+# grating into an afm.image block.
+AFM = """
+[simulation]
+t_end = 0.05
+
+[[block]]
+name = "ref"
+type = "trajectory.raster"
+line_rate = 40.0
+x_range = [0.0, 10e-6]
+y_range = [0.0, 4e-6]
+lines = 2
+
+[[block]]
+name = "surface"
+type = "afm.topography"
+pitch = 5e-6
+
+[[block]]
+name = "img"
+type = "afm.image"
+pixels = [8, 2]
+x_range = [0.0, 10e-6]
+y_range = [0.0, 4e-6]
+period = 1e-4
+
+[connections]
+surface.x = "ref.x"
+surface.y = "ref.y"
+img.x = "ref.x"
+img.y = "ref.y"
+img.z = "surface.z"
+
+[log]
+period = 1e-3
+signals = ["ref.x"]
+"""
+
 GRID = """
 [sweep]
 mode = "grid"
@@ -154,9 +193,11 @@ class LayoutDoc(TempDirTest):
     def test_run_files(self):
         run = self.path("q.h5")
         run_cli(self, QUICKSTART, run)
+        afm = self.path("afm.h5")
+        run_cli(self, self.path("afm.toml"), afm, text=AFM)
         _, grid_runs, params = self.sweep("grid", GRID)
         self.assertEqual(params, ["pid.kp"])
-        self.check(self.run_doc, [(run, ())] + [(r, params) for r in grid_runs])
+        self.check(self.run_doc, [(run, ()), (afm, ())] + [(r, params) for r in grid_runs])
         with h5py.File(run, "r") as f:            # the keys, one by one, named in the message
             self.assertEqual(set(f["meta"].attrs), self.run_doc["/meta"])
 
