@@ -19,8 +19,9 @@ doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_D
 
 # Benchmarks are programs, not tests.
 file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
-# bench_w2.cpp is W2 of piezosim-bench, not a program of its own.
-list(REMOVE_ITEM PZ_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
+# bench_w2.cpp and bench_afm.cpp are workloads of piezosim-bench, not programs of their own.
+list(REMOVE_ITEM PZ_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp)
 foreach(src ${PZ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -29,7 +30,10 @@ foreach(src ${PZ_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
   add_dependencies(${name} piezosim)
 endforeach()
-target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp)
+target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp)
+# The AFM workload reads scenarios/ch3_afm_raster.toml from the source tree.
+target_compile_definitions(piezosim-bench PRIVATE PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Python post-processing tests (output/python): each tests/output/python/test_*.py is one ctest test,
 # run with Debian's python3 (which has h5py and numpy), against the built CLI.

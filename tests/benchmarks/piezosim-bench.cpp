@@ -5,7 +5,8 @@
 // time per run (median), ratio to the hand-written loop with the same integration, ratio to the
 // hand-written exact loop. Not a test: machines are noisy; quote medians.
 //
-//   piezosim-bench [repetitions=15]   (W2, 1000 runs per repetition, uses a third of them)
+//   piezosim-bench [repetitions=15]   (W2, 1000 runs per repetition, uses a third of them;
+//   AFM, issue 13's imaging scenario (bench_afm.cpp), a fifth)
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 
@@ -27,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "benchmarks/bench_afm.hpp"
 #include "benchmarks/bench_w2.hpp"
 #include "benchmarks/w1_workload.hpp"
 #include "framework/diagram.hpp"
@@ -379,6 +381,9 @@ int main(int argc, char** argv) {
 
   // W2 (bench_w2.cpp): W1 × 1000 over kp as a sweep, 1 and 2 threads ---------------------------
   run_w2(std::max(3, reps / 3), pinning);
+
+  // AFM (bench_afm.cpp): issue 13's imaging scenario, beside W1's cost per sample --------------
+  run_afm(std::max(3, reps / 5), w1.simulate / kN);
 
   // W3 -----------------------------------------------------------------------------------------
   const std::vector<double> phi = w3_transition();
