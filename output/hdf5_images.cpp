@@ -18,10 +18,9 @@ H5Id write_dataset(hid_t group, const std::string& name, const std::string& wher
   H5Id space = failure.own(H5Screate_simple(rank, dims, nullptr), H5Sclose,
                            "cannot create the dataspace of " + where);
   H5Id dcpl = failure.untimed_plist(H5P_DATASET_CREATE);
-  H5Id dataset =
-      failure.own(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(),
-                             H5P_DEFAULT),
-                  H5Dclose, "cannot create " + where);
+  H5Id dataset = failure.own(
+      H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose, "cannot create " + where);
   failure.check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
                 "cannot write " + where);
   return dataset;
@@ -53,9 +52,8 @@ void write_images(hid_t file, const std::vector<ImageValue>& images, const Failu
     }
   }
   H5Id gcpl = failure.untimed_plist(H5P_GROUP_CREATE);
-  H5Id images_group =
-      failure.own(H5Gcreate2(file, "images", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
-                  "cannot create group /images");
+  H5Id images_group = failure.own(H5Gcreate2(file, "images", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+                                  H5Gclose, "cannot create group /images");
   for (const auto& image : images) {
     const std::string where = "/images/" + image.block;
     H5Id group = failure.own(
@@ -66,10 +64,10 @@ void write_images(hid_t file, const std::vector<ImageValue>& images, const Failu
     const hsize_t nx[1] = {image.x.size()};
     const hsize_t ny[1] = {image.y.size()};
     const hsize_t cells[2] = {image.y.size(), image.x.size()};
-    H5Id x = write_dataset(group.get(), "x", where + "/x", 1, nx, H5T_IEEE_F64LE,
-                           H5T_NATIVE_DOUBLE, image.x.data(), failure);
-    H5Id y = write_dataset(group.get(), "y", where + "/y", 1, ny, H5T_IEEE_F64LE,
-                           H5T_NATIVE_DOUBLE, image.y.data(), failure);
+    H5Id x = write_dataset(group.get(), "x", where + "/x", 1, nx, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                           image.x.data(), failure);
+    H5Id y = write_dataset(group.get(), "y", where + "/y", 1, ny, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                           image.y.data(), failure);
     failure.check(H5DSset_scale(x.get(), "x"), "cannot make " + where + "/x a dimension scale");
     failure.check(H5DSset_scale(y.get(), "y"), "cannot make " + where + "/y a dimension scale");
     failure.attribute(x.get(), where + "/x", "unit", image.x_unit);
@@ -80,14 +78,16 @@ void write_images(hid_t file, const std::vector<ImageValue>& images, const Failu
     failure.attribute(values.get(), where + "/image", "unit", image.unit);
     H5Id count = write_dataset(group.get(), "count", where + "/count", 2, cells, H5T_STD_I64LE,
                                H5T_NATIVE_INT64, image.count.data(), failure);
-    for (const auto& [dataset, name] : {std::pair{values.get(), "/image"}, {count.get(), "/count"}}) {
+    for (const auto& [dataset, name] :
+         {std::pair{values.get(), "/image"}, {count.get(), "/count"}}) {
       const std::string at = where + name;
       failure.check(H5DSattach_scale(dataset, y.get(), 0), "cannot attach y to " + at);
       failure.check(H5DSattach_scale(dataset, x.get(), 1), "cannot attach x to " + at);
       failure.check(H5DSset_label(dataset, 0, "y"), "cannot label dimension 0 of " + at);
       failure.check(H5DSset_label(dataset, 1, "x"), "cannot label dimension 1 of " + at);
     }
-    for (H5Id* id : {&values, &count, &x, &y}) failure.check(id->reset(), "cannot close a dataset of " + where);
+    for (H5Id* id : {&values, &count, &x, &y})
+      failure.check(id->reset(), "cannot close a dataset of " + where);
     failure.check(group.reset(), "cannot close " + where);
   }
   failure.check(images_group.reset(), "cannot close /images");

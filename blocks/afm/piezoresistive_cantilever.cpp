@@ -36,10 +36,10 @@ class PiezoresistiveCantilever final : public Block {
   /// The standard normal deviate of time t (see the class comment).
   double deviate(double t) const;
 
-  double w2_;          // ω²
-  double w_over_q_;    // ω/Q
+  double w2_;           // ω²
+  double w_over_q_;     // ω/Q
   double sensitivity_;  // V/m
-  double noise_rms_;   // V
+  double noise_rms_;    // V
   std::uint64_t seed_;
 };
 
@@ -59,10 +59,9 @@ const NumberParam kNoiseRms =
     Param::number("noise_rms", "V", "standard deviation of the bridge's Gaussian noise")
         .non_negative()
         .defaults_to(0.0);
-const IntegerParam kSeed =
-    Param::integer("seed", "1", "seed of the noise (portable generator)")
-        .non_negative()
-        .defaults_to(std::int64_t{1});
+const IntegerParam kSeed = Param::integer("seed", "1", "seed of the noise (portable generator)")
+                               .non_negative()
+                               .defaults_to(std::int64_t{1});
 }  // namespace
 
 BlockDescription PiezoresistiveCantilever::description() {
@@ -98,9 +97,8 @@ void PiezoresistiveCantilever::initialize(double* x0) {
 
 double PiezoresistiveCantilever::deviate(double t) const {
   // Two mixing rounds decorrelate neighbouring seeds and neighbouring times.
-  const std::uint64_t key =
-      random::splitmix64_mix(random::splitmix64_mix(seed_ + random::kSplitMixGamma) ^
-                             std::bit_cast<std::uint64_t>(t));
+  const std::uint64_t key = random::splitmix64_mix(
+      random::splitmix64_mix(seed_ + random::kSplitMixGamma) ^ std::bit_cast<std::uint64_t>(t));
   random::SplitMix64 g(key);
   double n = 0.0;
   double unused = 0.0;

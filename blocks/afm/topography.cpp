@@ -100,8 +100,7 @@ const StringParam kPattern =
 const NumberParam kHeight =
     Param::number("height", "m", "grating: step height of the lines").defaults_to(200e-9);
 const NumberParam kPitch =
-    Param::number("pitch", "m", "grating: period of the lines (required for a grating)")
-        .positive();
+    Param::number("pitch", "m", "grating: period of the lines (required for a grating)").positive();
 const NumberParam kDuty = Param::number("duty", "1", "grating: fraction of a pitch that is raised")
                               .positive()
                               .below(1.0)

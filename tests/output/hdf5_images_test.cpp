@@ -25,8 +25,8 @@ using piezosim::testing::read_dataset;
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("piezosim_hdf5_images_" +
-                                                    std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("piezosim_hdf5_images_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return (dir / name).string();
 }

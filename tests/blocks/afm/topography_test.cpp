@@ -67,8 +67,8 @@ TEST_CASE("afm.topography: a grating of lines along y, height where u mod pitch 
 
 TEST_CASE("afm.topography: the grating's angle turns the lines") {
   BlockHarness across("afm.topography", {{"pitch", 2e-6}, {"angle", std::numbers::pi / 2}});
-  CHECK(z_at(across, 0.0, 0.5e-6) == 200e-9);  // the default height, Fig. 3.16's steps
-  CHECK(z_at(across, 0.0, 1.5e-6) == 0.0);     // angle π/2: z varies with y …
+  CHECK(z_at(across, 0.0, 0.5e-6) == 200e-9);     // the default height, Fig. 3.16's steps
+  CHECK(z_at(across, 0.0, 1.5e-6) == 0.0);        // angle π/2: z varies with y …
   CHECK(z_at(across, 1.5e-6, 0.5e-6) == 200e-9);  // … and not with x
   // At 45°, u = (x + y)/√2: a point and the one moved along the lines have equal heights.
   BlockHarness diagonal("afm.topography", {{"pitch", 2e-6}, {"angle", std::numbers::pi / 4}});
@@ -121,8 +121,8 @@ TEST_CASE("afm.topography: an HDF5 dataset as the height map (file.h5:/dataset)"
     const hid_t g = H5Gcreate2(f, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const hsize_t dims[2] = {3, 4};
     const hid_t space = H5Screate_simple(2, dims, nullptr);
-    const hid_t ds = H5Dcreate2(g, "z", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                                H5P_DEFAULT);
+    const hid_t ds =
+        H5Dcreate2(g, "z", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     REQUIRE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, z.data()) >= 0);
     H5Dclose(ds);
     H5Sclose(space);
@@ -147,9 +147,9 @@ TEST_CASE("afm.topography: mistakes are parameter errors naming the parameter an
   CHECK(parameter_error("afm.topography", {}).parameter() == "pitch");
   CHECK(parameter_error("afm.topography", {{"pitch", 1e-6}, {"file", std::string("a.csv")}})
             .parameter() == "file");
-  CHECK(parameter_error("afm.topography",
-                        {{"pattern", std::string("file")}, {"x_range", V{0.0, 1e-6}},
-                         {"y_range", V{0.0, 1e-6}}})
+  CHECK(parameter_error("afm.topography", {{"pattern", std::string("file")},
+                                           {"x_range", V{0.0, 1e-6}},
+                                           {"y_range", V{0.0, 1e-6}}})
             .parameter() == "file");
   const std::string ragged = write_file("ragged.csv", "1, 2, 3\n\n4, 5\n");
   const auto e = parameter_error("afm.topography", {{"pattern", std::string("file")},
@@ -165,8 +165,7 @@ TEST_CASE("afm.topography: mistakes are parameter errors naming the parameter an
                                                     {"y_range", V{0.0, 1e-6}}});
   CHECK(t.message().find("text.csv:2: field 2 'x'") != std::string::npos);
   const std::string ok = write_file("ok.csv", "1, 2\n3, 4\n");
-  CHECK(parameter_error("afm.topography", {{"pattern", std::string("file")},
-                                           {"file", ok},
-                                           {"x_range", V{0.0, 1e-6}}})
+  CHECK(parameter_error("afm.topography",
+                        {{"pattern", std::string("file")}, {"file", ok}, {"x_range", V{0.0, 1e-6}}})
             .parameter() == "y_range");
 }
