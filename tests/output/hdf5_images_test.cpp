@@ -67,15 +67,17 @@ bool attached(const std::string& file, const std::string& dataset, const std::st
 }
 
 ImageValue small_image() {
-  ImageValue img;
-  img.block = "img";
-  img.plot = "afm_image";
-  img.x = {1.0, 2.0, 3.0};
-  img.y = {10.0, 20.0};
-  img.image = {0.5, std::nan(""), 1.5, 2.5, 3.5, 4.5};
-  img.count = {1, 0, 2, 3, 4, 5};
-  img.x_unit = img.y_unit = img.unit = "m";
-  return img;
+  // Aggregate initialisation: assigning the short unit strings one by one trips GCC 12's
+  // -Wrestrict false positive on std::string::operator=(const char*).
+  return ImageValue{"img",
+                    "afm_image",
+                    {1.0, 2.0, 3.0},
+                    {10.0, 20.0},
+                    {0.5, std::nan(""), 1.5, 2.5, 3.5, 4.5},
+                    {1, 0, 2, 3, 4, 5},
+                    "m",
+                    "m",
+                    "m"};
 }
 
 // A raster over a grating imaged at the desired position: a complete little AFM chain.
@@ -142,7 +144,7 @@ TEST_CASE("Hdf5Log: an image gets /images/<block>/{image, count, x, y} with scal
   }
 }
 
-TEST_CASE("Hdf5Log: no image, no /images; a malformed image is an Error") {
+TEST_CASE("Hdf5Log: no image, no /images, and a malformed image is an Error") {
   const std::string path = temp_path("none.h5");
   {
     Hdf5Log log(path, "scenario");

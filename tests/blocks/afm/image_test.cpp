@@ -42,7 +42,7 @@ std::map<std::string, piezosim::ParamValue> grid(bool period) {
 }
 }  // namespace
 
-TEST_CASE("afm.image: the mean of each pixel's samples, NaN where none fell; centres; units") {
+TEST_CASE("afm.image: the mean of each pixel's samples, NaN where none fell, centres, units") {
   BlockHarness h("afm.image", grid(true));
   sample(h, 0.000, 0.5e-6, -1e-6, 1.0);
   sample(h, 0.001, 0.9e-6, -0.1e-6, 3.0);  // the same pixel (0, 0)
