@@ -28,6 +28,7 @@
 #include <utility>
 
 #include "framework/error.hpp"
+#include "framework/scenario.hpp"
 #include "output/hdf5_images.hpp"
 #include "output/hdf5_support.hpp"
 
@@ -268,6 +269,15 @@ void Hdf5Log::set_compression(int gzip_level) {
     throw Error(path_ + ": this HDF5 library has no gzip (deflate) filter");
   }
   gzip_level_ = gzip_level;
+}
+
+void Hdf5Log::configure(const LogSpec& spec) {
+  set_compression(spec.gzip_level);
+  // A logged exposed output of a subsystem is /signals/<subsystem>/<port> (issue #12).
+  for (const LogAlias& alias : spec.aliases) {
+    add_signal_alias(alias.inner.block, alias.inner.port, alias.subsystem, alias.port,
+                     alias.inner_listed);
+  }
 }
 
 void Hdf5Log::add_signal_alias(const std::string& block, const std::string& port,

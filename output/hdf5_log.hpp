@@ -20,6 +20,8 @@
 
 namespace piezosim {
 
+struct LogSpec;
+
 class Hdf5Log final : public LogSink, public ImageSink {
  public:
   /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
@@ -32,6 +34,9 @@ class Hdf5Log final : public LogSink, public ImageSink {
   /// default, writes them uncompressed and fastest). Before begin() only. HDF5 records the
   /// filters in each dataset, so readers (h5py, h5dump) need nothing to read it.
   void set_compression(int gzip_level);
+  /// What the scenario's [log] asks of the file beyond its signals: the compression and the
+  /// links of logged exposed subsystem outputs. `piezosim run` and every run of a sweep call it.
+  void configure(const LogSpec& spec);
   /// Declares /time/<name>; returns its index. Before begin() only.
   int add_time_axis(const std::string& name) override;
   /// Declares /signals/<block>/<port>; returns its index. Before begin() only.

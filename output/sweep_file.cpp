@@ -105,7 +105,7 @@ void SweepFile::log_run(SweepRunFile& file, const Scenario& sc, Simulator& sim,
   if (!hdf5_is_threadsafe()) serial.lock();
   {
     Hdf5Log log(file.path, sc.text_as_run);
-    log.set_compression(sc.log.gzip_level);
+    log.configure(sc.log);
     file.created = true;
     const RunResult r = sim.run(&log, interrupt);
     ran(r);

@@ -6,11 +6,11 @@
 #include <string>
 
 #include "framework/block.hpp"
+#include "framework/linear_rhs.hpp"
 #include "framework/modal/modal_structure.hpp"
 #include "framework/modal/rod.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
-#include "framework/small_matvec.hpp"
 
 namespace piezosim::blocks {
 
@@ -30,13 +30,9 @@ class RodPlant final : public Block, public modal::ModalStructure {
   const modal::ModalModel& modal_model() const override { return model_; }
 
  private:
-  static constexpr int kMaxGathered = 32;  // as plant.state_space: one small product per stage
-
   modal::RodModes modes_;
   modal::ModalModel model_;
-  Eigen::MatrixXd a_;
-  Eigen::MatrixXd b_;
-  Eigen::MatrixXd ab_;  // [A B], column-major
+  LinearRhs rhs_;  // dx/dt = A x + B f of the modal state space
   Eigen::VectorXd tip_shape_;
 };
 
@@ -118,12 +114,9 @@ BlockDescription RodPlant::description() {
 RodPlant::RodPlant(const BlockArgs& args)
     : Block(args), modes_(rod_properties(args), static_cast<int>(kModes.read(args))) {
   model_ = modes_.model();
-  a_ = model_.state_matrix();
-  b_ = model_.input_matrix();
-  ab_.resize(a_.rows(), a_.cols() + 1);
-  ab_ << a_, b_;
+  rhs_ = LinearRhs(model_.state_matrix(), model_.input_matrix());
   tip_shape_ = model_.output;
-  const int n = static_cast<int>(a_.rows());
+  const int n = rhs_.states();
   set_output_width(2, n);
   declare_continuous_state(n);
   set_sample_time(SampleTime::continuous());
@@ -144,23 +137,11 @@ void RodPlant::output(const Context& ctx) const {
 }
 
 void RodPlant::derivatives(const Context& ctx, double* dxdt) const {
-  const int n = static_cast<int>(a_.rows());
-  if (n + 1 <= kMaxGathered) {
-    double xu[kMaxGathered];
-    std::copy_n(state(ctx), n, xu);
-    xu[n] = in(0)[0];
-    small_matvec::multiply(n, n + 1, ab_.data(), xu, dxdt);
-    return;
-  }
-  Eigen::Map<Eigen::VectorXd> dx(dxdt, n);
-  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), n);
-  dx += b_.col(0) * in(0)[0];
+  rhs_.evaluate(state(ctx), in(0), dxdt);
 }
 
 bool RodPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
-  *a = a_;
-  *b = b_;
-  return true;
+  return rhs_.write(a, b);
 }
 
 modal::ModeTable RodPlant::mode_table(int points) const {

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/linear_rhs.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
-#include "framework/small_matvec.hpp"
 
 namespace piezosim::blocks {
 
@@ -26,11 +26,9 @@ class StateSpacePlant final : public Block {
 
  private:
   /// Up to this many states plus inputs, the derivative is one small product on the stack.
-  static constexpr int kMaxGathered = 32;
-
   Eigen::MatrixXd a_;
   Eigen::MatrixXd b_;
-  Eigen::MatrixXd ab_;  ///< [A B] (column-major, as Eigen stores it), for derivatives()
+  LinearRhs rhs_;  ///< dx/dt = A x + B u, for derivatives() and linear_dynamics()
   Eigen::MatrixXd c_;
   Eigen::MatrixXd d_;
   std::vector<double> x0_;
@@ -111,8 +109,7 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
                                    "), got " + std::to_string(x0_.size()));
   }
 
-  ab_.resize(n, n + m);
-  ab_ << a_, b_;
+  rhs_ = LinearRhs(a_, b_);
 
   set_input_width(0, static_cast<int>(m));
   set_output_width(0, static_cast<int>(p));
@@ -163,26 +160,11 @@ void StateSpacePlant::output(const Context& ctx) const {
 }
 
 void StateSpacePlant::derivatives(const Context& ctx, double* dxdt) const {
-  const int n = static_cast<int>(a_.rows());
-  const int m = static_cast<int>(b_.cols());
-  if (n + m <= kMaxGathered) {
-    // dx/dt = [A B] [x; u], one small product (an integrator calls this at every stage: W3's
-    // ERKStep 49 000 times, where Eigen's dynamic-size product took 520 instructions, this 270).
-    double xu[kMaxGathered];
-    std::copy_n(state(ctx), n, xu);
-    std::copy_n(in(0), m, xu + n);
-    small_matvec::multiply(n, n + m, ab_.data(), xu, dxdt);
-    return;
-  }
-  Eigen::Map<Eigen::VectorXd> dx(dxdt, n);
-  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), n);
-  dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(in(0), m);
+  rhs_.evaluate(state(ctx), in(0), dxdt);
 }
 
 bool StateSpacePlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
-  *a = a_;
-  *b = b_;
-  return true;
+  return rhs_.write(a, b);
 }
 
 }  // namespace piezosim::blocks

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "framework/block.hpp"
+#include "framework/linear_rhs.hpp"
 #include "framework/modal/modal_structure.hpp"
 #include "framework/modal/stepped_beam.hpp"
 #include "framework/parameter_handle.hpp"
 #include "framework/registry.hpp"
-#include "framework/small_matvec.hpp"
 
 namespace piezosim::blocks {
 
@@ -35,14 +35,10 @@ class SteppedBeamPlant final : public Block, public modal::ModalStructure {
   bool absolute_masses() const override { return absolute_; }
 
  private:
-  static constexpr int kMaxGathered = 32;
-
   bool absolute_ = true;
   modal::SteppedBeamModes modes_;
   modal::ModalModel model_;
-  Eigen::MatrixXd a_;
-  Eigen::MatrixXd b_;
-  Eigen::MatrixXd ab_;
+  LinearRhs rhs_;  // dx/dt = A x + B f of the modal state space
 };
 
 namespace {
@@ -288,11 +284,8 @@ SteppedBeamPlant::SteppedBeamPlant(const BlockArgs& args)
     : Block(args), absolute_(read_beam(args).absolute), modes_(make_modes(args)) {
   model_ = modal::stepped_beam_model(modes_, read_damping(args, modes_.count()),
                                      read_input(args, modes_, absolute_));
-  a_ = model_.state_matrix();
-  b_ = model_.input_matrix();
-  ab_.resize(a_.rows(), a_.cols() + 1);
-  ab_ << a_, b_;
-  const int n = static_cast<int>(a_.rows());
+  rhs_ = LinearRhs(model_.state_matrix(), model_.input_matrix());
+  const int n = rhs_.states();
   set_output_width(1, n);
   declare_continuous_state(n);
   set_sample_time(SampleTime::continuous());
@@ -308,23 +301,11 @@ void SteppedBeamPlant::output(const Context& ctx) const {
 }
 
 void SteppedBeamPlant::derivatives(const Context& ctx, double* dxdt) const {
-  const int n = static_cast<int>(a_.rows());
-  if (n + 1 <= kMaxGathered) {
-    double xu[kMaxGathered];
-    std::copy_n(state(ctx), n, xu);
-    xu[n] = in(0)[0];
-    small_matvec::multiply(n, n + 1, ab_.data(), xu, dxdt);
-    return;
-  }
-  Eigen::Map<Eigen::VectorXd> dx(dxdt, n);
-  dx.noalias() = a_ * Eigen::Map<const Eigen::VectorXd>(state(ctx), n);
-  dx += b_.col(0) * in(0)[0];
+  rhs_.evaluate(state(ctx), in(0), dxdt);
 }
 
 bool SteppedBeamPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
-  *a = a_;
-  *b = b_;
-  return true;
+  return rhs_.write(a, b);
 }
 
 modal::ModeTable SteppedBeamPlant::mode_table(int points) const {

@@ -238,12 +238,7 @@ int command_run(const Args& a, bool validate_only) {
     std::unique_ptr<Hdf5Log> log;
     try {
       log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
-      log->set_compression(sc.log.gzip_level);
-      // A logged exposed output of a subsystem is /signals/<subsystem>/<port> (issue #12).
-      for (const LogAlias& alias : sc.log.aliases) {
-        log->add_signal_alias(alias.inner.block, alias.inner.port, alias.subsystem, alias.port,
-                              alias.inner_listed);
-      }
+      log->configure(sc.log);
     } catch (const Error& e) {
       std::cerr << "piezosim: error: cannot create the output file '" << out << "': " << e.what()
                 << "\n  hint: check that the folder exists and is writable, or pass -o\n";

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -64,4 +66,33 @@ TEST_CASE("two_axis_subsystem: --set with a dotted name equals the flat file's -
   const ScenarioRun flat("two_axis_flat", "--set x_pid.kd=5 --set simulation.t_end=0.06");
   CHECK(bit_identical(whole(sub, "x_axis", "y"), whole(flat, "x_stage", "y")));
   CHECK(bit_identical(whole(sub, "y_axis", "y"), whole(flat, "y_stage", "y")));
+}
+
+TEST_CASE("two_axis_subsystem: a sweep's run files hold the exposed outputs too") {
+  // The same links as `piezosim run` writes: /signals/x_axis/y in every run file of a sweep.
+  TempDir dir;
+  std::ifstream in(source_path("scenarios/two_axis_subsystem.toml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string axis = "file = \"models/axis.toml\"";
+  for (auto at = text.find(axis); at != std::string::npos; at = text.find(axis, at + 1)) {
+    text.replace(at, axis.size(), "file = \"" + source_path("scenarios/models/axis.toml") + "\"");
+  }
+  const std::string scenario = dir.file("two_axis_sweep.toml");
+  std::ofstream(scenario) << text << "\n[sweep]\n\"x_axis.pid.kp\" = [1.5e5, 2.5e5]\n";
+  const std::string out = dir.file("gains.h5");
+  const CliResult r =
+      run_cli("sweep " + scenario + " -q -o " + out + " --threads 1 --set simulation.t_end=0.02");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  for (const char* run : {"gains.runs/0.h5", "gains.runs/1.h5"}) {
+    CAPTURE(run);
+    const Dataset2 y = read_dataset(dir.file(run), "/signals/x_axis/y");
+    CHECK(y.ok);
+    CHECK(y.rows > 100);
+  }
+  const Dataset2 y0 = read_dataset(dir.file("gains.runs/0.h5"), "/signals/x_axis/u");
+  const Dataset2 y1 = read_dataset(dir.file("gains.runs/1.h5"), "/signals/x_axis/u");
+  REQUIRE(y0.ok);
+  REQUIRE(y1.ok);
+  CHECK_FALSE(bit_identical(y0.data, y1.data));  // the swept gain reached the inner pid
 }
