@@ -145,17 +145,7 @@ bool RodPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) const {
 }
 
 modal::ModeTable RodPlant::mode_table(int points) const {
-  modal::ModeTable table;
-  const int k = modes_.count();
-  const double l = modes_.rod().length;
-  table.frequencies.resize(k);
-  table.x = Eigen::VectorXd::LinSpaced(points, 0.0, l);
-  table.shapes.resize(k, points);
-  for (int r = 0; r < k; ++r) {
-    table.frequencies(r) = modes_.omega(r) / (2.0 * std::numbers::pi);
-    for (int j = 0; j < points; ++j) table.shapes(r, j) = modes_.shape(r, table.x(j));
-  }
-  return table;
+  return modal::sample_modes(modes_, modes_.rod().length, points);
 }
 
 }  // namespace piezosim::blocks

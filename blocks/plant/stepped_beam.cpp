@@ -309,16 +309,7 @@ bool SteppedBeamPlant::linear_dynamics(Eigen::MatrixXd* a, Eigen::MatrixXd* b) c
 }
 
 modal::ModeTable SteppedBeamPlant::mode_table(int points) const {
-  modal::ModeTable table;
-  const int k = modes_.count();
-  table.frequencies.resize(k);
-  table.x = Eigen::VectorXd::LinSpaced(points, 0.0, modes_.beam().total_length());
-  table.shapes.resize(k, points);
-  for (int r = 0; r < k; ++r) {
-    table.frequencies(r) = modes_.omega(r) / (2.0 * std::numbers::pi);
-    for (int j = 0; j < points; ++j) table.shapes(r, j) = modes_.shape(r, table.x(j));
-  }
-  return table;
+  return modal::sample_modes(modes_, modes_.beam().total_length(), points);
 }
 
 }  // namespace piezosim::blocks

@@ -2,6 +2,8 @@
 // `piezosim mass-from-shift` besides being a Block: its modes.
 #pragma once
 
+#include <numbers>
+
 #include <Eigen/Dense>
 
 #include "framework/modal/modal_state_space.hpp"
@@ -15,6 +17,22 @@ struct ModeTable {
   Eigen::VectorXd x;            ///< sample positions from the fixed end, m (points)
   Eigen::MatrixXd shapes;       ///< φ_r(x_j), modes × points
 };
+
+/// The ModeTable of a mode set (RodModes, SteppedBeamModes: count(), omega(r), shape(r, x)),
+/// sampled at `points` evenly spaced positions on [0, length].
+template <class Modes>
+ModeTable sample_modes(const Modes& modes, double length, int points) {
+  ModeTable table;
+  const int k = modes.count();
+  table.frequencies.resize(k);
+  table.x = Eigen::VectorXd::LinSpaced(points, 0.0, length);
+  table.shapes.resize(k, points);
+  for (int r = 0; r < k; ++r) {
+    table.frequencies(r) = modes.omega(r) / (2.0 * std::numbers::pi);
+    for (int j = 0; j < points; ++j) table.shapes(r, j) = modes.shape(r, table.x(j));
+  }
+  return table;
+}
 
 class ModalStructure {
  public:
