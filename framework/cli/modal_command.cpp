@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/diagram.hpp"
@@ -16,54 +17,23 @@
 
 namespace piezosim::cli {
 
-namespace {
-const char* kModalUsage =
-    "usage: piezosim modal FILE.toml [-o OUT.h5] [--points N] [--set KEY=VALUE ...]\n"
-    "\n"
-    "Prints the undamped natural frequencies (Hz) of every plant.rod and plant.stepped_beam of\n"
-    "the scenario. With -o, writes /modes/<block>/frequencies (Hz), /modes/<block>/x (m, a\n"
-    "dimension scale) and /modes/<block>/shapes (mode × x, mass-normalised), with N points\n"
-    "along the structure (default 101).\n";
-
-int modal_usage_error(const std::string& what) {
-  std::cerr << "piezosim modal: error: " << what << "\n" << kModalUsage;
-  return kExitUser;
-}
-}  // namespace
-
 int command_modal(const std::vector<std::string>& args) {
+  const auto app = make_command(
+      "modal",
+      "Prints the undamped natural frequencies (Hz) of every plant.rod and plant.stepped_beam of\n"
+      "the scenario. With -o, writes /modes/<block>/frequencies (Hz), /modes/<block>/x (m, a\n"
+      "dimension scale) and /modes/<block>/shapes (mode x x, mass-normalised).");
   std::string file;
   std::string output;
   std::vector<std::string> overrides;
   int points = 101;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kModalUsage;
-      return kExitOk;
-    }
-    const bool takes_value = a == "-o" || a == "--set" || a == "--points";
-    if (takes_value && i + 1 >= args.size()) return modal_usage_error(a + " needs a value");
-    if (a == "-o") {
-      output = args[++i];
-    } else if (a == "--set") {
-      overrides.push_back(args[++i]);
-    } else if (a == "--points") {
-      try {
-        points = std::stoi(args[++i]);
-      } catch (const std::exception&) {
-        points = 0;
-      }
-      if (points < 2) return modal_usage_error("--points needs an integer ≥ 2");
-    } else if (!a.empty() && a[0] == '-') {
-      return modal_usage_error("unknown option '" + a + "'");
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return modal_usage_error("unexpected argument '" + a + "'");
-    }
-  }
-  if (file.empty()) return modal_usage_error("modal needs a scenario FILE");
+  app->add_option("FILE", file, "the scenario (.toml)")->required();
+  app->add_option("-o,--output", output, "write the modes to this HDF5 file")->type_name("OUT.h5");
+  app->add_option("--points", points, "points along the structure for the mode shapes")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
+  add_set_option(*app, overrides);
+  if (const auto status = parse_command_line(*app, args)) return *status;
   try {
     const Scenario sc = load_scenario(file, overrides);
     const auto diagram = Diagram::build(sc);

@@ -1,0 +1,33 @@
+// The one way a piezosim command declares and parses its command line: a CLI::App (CLI11) per
+// command, declared in the command's own file, parsed here so that --help, usage errors and
+// their exit statuses behave the same in every command.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace piezosim::cli {
+
+/// A command's CLI::App (CLI11's App can be neither copied nor moved, hence the pointer) named
+/// "piezosim <command>", with `description` as its help's first line and the exit statuses as its
+/// footer.
+std::unique_ptr<CLI::App> make_command(const std::string& command, const std::string& description);
+
+/// Parses `args` (the words after the command's name) into `app`'s options. Returns nothing
+/// when the command should go on; otherwise the status to exit with: 0 after printing the help
+/// (-h, --help) on stdout, kExitUser after a usage error on stderr that names the command and
+/// hints at its --help.
+std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::string>& args);
+
+/// Adds the repeatable `--set block.param=value` option that every scenario command takes;
+/// each occurrence takes exactly one value, so a FILE after it stays a positional.
+CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& overrides);
+
+/// Prints "piezosim <command>: error: <what>" and the --help hint on stderr; returns kExitUser.
+/// For errors found after parsing (a combination of options CLI11 cannot check).
+int usage_error(const CLI::App& app, const std::string& what);
+
+}  // namespace piezosim::cli
