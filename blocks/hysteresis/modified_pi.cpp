@@ -1,6 +1,5 @@
 // hysteresis.modified_pi: the modified Prandtl–Ishlinskii operator, Eq. (2.3)–(2.4).
-#include "blocks/hysteresis/play_operator.hpp"
-#include "framework/block.hpp"
+#include "blocks/hysteresis/play_bank_block.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -10,19 +9,11 @@ namespace piezosim::blocks {
 /// Eq. (2.4) that the text references but never prints (ERRATA 2). η_i = 1 is the classical
 /// operator; η_i = 0 is the one-sided play max{u − r, min{u, z}}, which is what the paper's
 /// "conventional model, η = 0" computes. Static, rate independent, direct feedthrough.
-class ModifiedPrandtlIshlinskii final : public Block {
+class ModifiedPrandtlIshlinskii final : public PlayBankBlock {
  public:
   static BlockDescription description();
-  explicit ModifiedPrandtlIshlinskii(const BlockArgs& args);
-
-  void initialize(double* x0) override;
-  void output(const Context& ctx) const override;
-  void commit(const Context& ctx) override;
-
-  const hysteresis::PlayBank& bank() const { return bank_; }
-
- private:
-  hysteresis::PlayBank bank_;
+  explicit ModifiedPrandtlIshlinskii(const BlockArgs& args)
+      : PlayBankBlock(args, /*has_eta=*/true) {}
 };
 
 BlockDescription ModifiedPrandtlIshlinskii::description() {
@@ -37,29 +28,6 @@ BlockDescription ModifiedPrandtlIshlinskii::description() {
       .param(hysteresis::eta_param())
       .param(hysteresis::initial_states_param())
       .plot_as("hysteresis");
-}
-
-ModifiedPrandtlIshlinskii::ModifiedPrandtlIshlinskii(const BlockArgs& args) : Block(args) {
-  hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/true);
-  bank_ = hysteresis::PlayBank(std::move(p.thresholds), std::move(p.eta), std::move(p.weights),
-                               std::move(p.initial_states));
-  set_needs_commit();
-}
-
-void ModifiedPrandtlIshlinskii::initialize(double* x0) {
-  (void)x0;
-  bank_.reset();
-}
-
-void ModifiedPrandtlIshlinskii::output(const Context& ctx) const {
-  (void)ctx;
-  // Eq. (2.4) (not printed): y = Σ w_i max{u − r_i, min{u + η_i r_i, z_i}}, committed z_i.
-  out(0)[0] = bank_.output(in(0)[0]);
-}
-
-void ModifiedPrandtlIshlinskii::commit(const Context& ctx) {
-  (void)ctx;
-  bank_.commit(in(0)[0]);
 }
 
 }  // namespace piezosim::blocks

@@ -1,6 +1,5 @@
 // hysteresis.prandtl_ishlinskii: the classical Prandtl–Ishlinskii operator, Eq. (2.1)–(2.2).
-#include "blocks/hysteresis/play_operator.hpp"
-#include "framework/block.hpp"
+#include "blocks/hysteresis/play_bank_block.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim::blocks {
@@ -9,19 +8,10 @@ namespace piezosim::blocks {
 /// (Eq. (2.1)–(2.2) with ERRATA 1: each weight multiplies its operator's own state; the fed-back
 /// value is z_i, not the weighted output). Static and rate independent: direct feedthrough,
 /// inherited sample time; output() reads the committed states, commit() accepts the input.
-class PrandtlIshlinskii final : public Block {
+class PrandtlIshlinskii final : public PlayBankBlock {
  public:
   static BlockDescription description();
-  explicit PrandtlIshlinskii(const BlockArgs& args);
-
-  void initialize(double* x0) override;
-  void output(const Context& ctx) const override;
-  void commit(const Context& ctx) override;
-
-  const hysteresis::PlayBank& bank() const { return bank_; }
-
- private:
-  hysteresis::PlayBank bank_;
+  explicit PrandtlIshlinskii(const BlockArgs& args) : PlayBankBlock(args, /*has_eta=*/false) {}
 };
 
 BlockDescription PrandtlIshlinskii::description() {
@@ -35,29 +25,6 @@ BlockDescription PrandtlIshlinskii::description() {
       .param(hysteresis::weights_param())
       .param(hysteresis::initial_states_param())
       .plot_as("hysteresis");
-}
-
-PrandtlIshlinskii::PrandtlIshlinskii(const BlockArgs& args) : Block(args) {
-  hysteresis::PiParameters p = hysteresis::read_pi_parameters(*args.params, /*has_eta=*/false);
-  bank_ = hysteresis::PlayBank(std::move(p.thresholds), std::move(p.eta), std::move(p.weights),
-                               std::move(p.initial_states));
-  set_needs_commit();
-}
-
-void PrandtlIshlinskii::initialize(double* x0) {
-  (void)x0;
-  bank_.reset();
-}
-
-void PrandtlIshlinskii::output(const Context& ctx) const {
-  (void)ctx;
-  // Eq. (2.2) with ERRATA 1, evaluated against the committed states only.
-  out(0)[0] = bank_.output(in(0)[0]);
-}
-
-void PrandtlIshlinskii::commit(const Context& ctx) {
-  (void)ctx;
-  bank_.commit(in(0)[0]);
 }
 
 }  // namespace piezosim::blocks
