@@ -77,4 +77,18 @@ using MatrixParam = ParamHandle<Eigen::MatrixXd>;
 using StringsParam = ParamHandle<std::vector<std::string>>;
 using PeriodParam = ParamHandle<Rational>;
 
+/// The two parameters of a block that runs at the hits t = offset + k·period: `period`
+/// (required) and `offset` (default 0), declared once so that every discrete block documents
+/// and checks them alike.
+inline const PeriodParam& sample_period_param() {
+  static const PeriodParam kPeriod =
+      Param::period("period", "sample period T").positive().required();
+  return kPeriod;
+}
+inline const PeriodParam& first_hit_offset_param() {
+  static const PeriodParam kOffset =
+      Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+  return kOffset;
+}
+
 }  // namespace piezosim

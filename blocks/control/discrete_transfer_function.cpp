@@ -29,9 +29,8 @@ const NumbersParam kDen = Param::numbers("den", "",
                                          "from z⁰ (den[0] ≠ 0)")
                               .required()
                               .non_empty();
-const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 }  // namespace
 
 BlockDescription DiscreteTransferFunction::description() {

@@ -47,9 +47,8 @@ const NumberParam kDepth = Param::number("depth", "1", "gain at `frequency`; 0 =
                                .non_negative()
                                .at_most(1.0)
                                .defaults_to(0.0);
-const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 }  // namespace
 
 BlockDescription Notch::description() {

@@ -87,9 +87,8 @@ constexpr int kActive = 2;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 const NumberParam kKp =
     Param::number("kp", "", "proportional gain (u per unit e); Table 4.2: 28e6 V/m chirp, 9e6 step")
         .defaults_to(0.0);

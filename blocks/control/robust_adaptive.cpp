@@ -90,9 +90,8 @@ constexpr int kOutEstimates = 2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* const kEstimateNames[RobustAdaptive::kEstimates] = {"m", "c", "k", "r", "p0"};
 
-const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 const NumberParam kSigma =
     Param::number("sigma", "1/s", "σ of the sliding variable s = ė + σe (Eq. 3.12)")
         .positive()

@@ -9,9 +9,8 @@
 namespace piezosim::blocks {
 
 namespace {
-const PeriodParam kPeriod = Param::period("period", "sample period").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 const IntegerParam kBits =
     Param::integer("bits", "1", "resolution: 2^bits levels over `range`; 0 = none")
         .non_negative()

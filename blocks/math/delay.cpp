@@ -31,9 +31,8 @@ class Delay final : public Block {
 };
 
 namespace {
-const PeriodParam kPeriod = Param::period("period", "sample period").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 const IntegerParam kSamples = Param::integer("samples", "1", "delay in whole sample periods")
                                   .at_least(1)
                                   .defaults_to(std::int64_t{1});

@@ -69,9 +69,8 @@ constexpr int kOutMode = 1;
 constexpr int kOutActive1 = 2;
 constexpr int kOutActive2 = 3;
 
-const PeriodParam kPeriod = Param::period("period", "sample period T").positive().required();
-const PeriodParam kOffset =
-    Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+const PeriodParam& kPeriod = sample_period_param();
+const PeriodParam& kOffset = first_hit_offset_param();
 const NumberParam kErrorThreshold =
     Param::number("e_tr", "m", "mode 2 → 1 when |e| ≤ e_tr (Eq. 4.1; 5 nm in §4.4)")
         .non_negative()
