@@ -25,6 +25,7 @@ void write_frequency_response(const std::string& path, const std::string& scenar
         H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, scenario_text.c_str()),
         "cannot write /scenario");
   }
+  hdf5::write_conventions(fl, file.get());
   H5Id top =
       fl.own(H5Gcreate2(file.get(), "frequency_response", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
              H5Gclose, "cannot create /frequency_response");
@@ -43,8 +44,14 @@ void write_frequency_response(const std::string& path, const std::string& scenar
   fl.check(H5Dwrite(freq.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                     table.frequency.data()),
            "cannot write " + where + "/frequency");
-  fl.attribute(freq.get(), where + "/frequency", "unit", std::string("Hz"));
-  fl.check(H5DSset_scale(freq.get(), "frequency"), "cannot make the frequency a dimension scale");
+  hdf5::write_cf_attributes(fl, freq.get(), where + "/frequency", "Hz", "frequency");
+  hdf5::make_coordinate(fl, freq.get(), where + "/frequency", "frequency");
+  // The output and input axes are netCDF dimensions without values (the group's `outputs` and
+  // `inputs` attributes name their entries).
+  const H5Id output_dim = hdf5::create_plain_dimension(fl, group.get(), where + "/output", "output",
+                                                       table.outputs.size());
+  const H5Id input_dim =
+      hdf5::create_plain_dimension(fl, group.get(), where + "/input", "input", table.inputs.size());
 
   const hsize_t dims[3] = {table.frequency.size(), table.outputs.size(), table.inputs.size()};
   H5Id space = fl.own(H5Screate_simple(3, dims, nullptr), H5Sclose, "cannot create a dataspace");
@@ -54,11 +61,11 @@ void write_frequency_response(const std::string& path, const std::string& scenar
                      H5Dclose, "cannot create " + where + "/" + name);
     fl.check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
              "cannot write " + where + "/" + name);
-    fl.attribute(ds.get(), where + "/" + name, "unit", std::string(unit));
-    fl.check(H5DSattach_scale(ds.get(), freq.get(), 0), "cannot attach the frequency scale");
-    fl.check(H5DSset_label(ds.get(), 0, "frequency"), "cannot label dimension 0");
-    fl.check(H5DSset_label(ds.get(), 1, "output"), "cannot label dimension 1");
-    fl.check(H5DSset_label(ds.get(), 2, "input"), "cannot label dimension 2");
+    const std::string at = where + "/" + name;
+    hdf5::write_cf_attributes(fl, ds.get(), at, unit, std::string(name));
+    hdf5::attach_dimension(fl, ds.get(), at, freq.get(), 0, "frequency");
+    hdf5::attach_dimension(fl, ds.get(), at, output_dim.get(), 1, "output");
+    hdf5::attach_dimension(fl, ds.get(), at, input_dim.get(), 2, "input");
   };
   write("magnitude", table.magnitude, "");
   write("phase", table.phase, "deg");

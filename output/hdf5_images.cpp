@@ -68,23 +68,22 @@ void write_images(hid_t file, const std::vector<ImageValue>& images, const Failu
                            image.x.data(), failure);
     H5Id y = write_dataset(group.get(), "y", where + "/y", 1, ny, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                            image.y.data(), failure);
-    failure.check(H5DSset_scale(x.get(), "x"), "cannot make " + where + "/x a dimension scale");
-    failure.check(H5DSset_scale(y.get(), "y"), "cannot make " + where + "/y a dimension scale");
-    failure.attribute(x.get(), where + "/x", "unit", image.x_unit);
-    failure.attribute(y.get(), where + "/y", "unit", image.y_unit);
+    make_coordinate(failure, x.get(), where + "/x", "x");
+    make_coordinate(failure, y.get(), where + "/y", "y");
+    write_cf_attributes(failure, x.get(), where + "/x", image.x_unit, image.block + " x");
+    write_cf_attributes(failure, y.get(), where + "/y", image.y_unit, image.block + " y");
 
     H5Id values = write_dataset(group.get(), "image", where + "/image", 2, cells, H5T_IEEE_F64LE,
                                 H5T_NATIVE_DOUBLE, image.image.data(), failure);
-    failure.attribute(values.get(), where + "/image", "unit", image.unit);
+    write_cf_attributes(failure, values.get(), where + "/image", image.unit,
+                        image.block + " image");
     H5Id count = write_dataset(group.get(), "count", where + "/count", 2, cells, H5T_STD_I64LE,
                                H5T_NATIVE_INT64, image.count.data(), failure);
     for (const auto& [dataset, name] :
          {std::pair{values.get(), "/image"}, {count.get(), "/count"}}) {
       const std::string at = where + name;
-      failure.check(H5DSattach_scale(dataset, y.get(), 0), "cannot attach y to " + at);
-      failure.check(H5DSattach_scale(dataset, x.get(), 1), "cannot attach x to " + at);
-      failure.check(H5DSset_label(dataset, 0, "y"), "cannot label dimension 0 of " + at);
-      failure.check(H5DSset_label(dataset, 1, "x"), "cannot label dimension 1 of " + at);
+      attach_dimension(failure, dataset, at, y.get(), 0, "y");
+      attach_dimension(failure, dataset, at, x.get(), 1, "x");
     }
     for (H5Id* id : {&values, &count, &x, &y})
       failure.check(id->reset(), "cannot close a dataset of " + where);

@@ -107,6 +107,9 @@ void check_name(const std::string& name, const std::string& role, const std::str
 
 std::string signal_where(const LoggedSignal& s) { return "/signals/" + s.block + "/" + s.port; }
 
+/// The netCDF dimension of a signal's `width` columns, /signals/width_<width>.
+std::string width_dimension_name(int width) { return "width_" + std::to_string(width); }
+
 /// Rows per chunk for a signal of `width` columns: kChunkRows, halved while the chunk is over
 /// kMaxChunkBytes (never below one row).
 hsize_t chunk_rows_for(int width) {
@@ -234,6 +237,7 @@ Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
   check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, scenario_text_.c_str()),
         path_, "cannot write /scenario");
   check(dataset.reset(), path_, "cannot close /scenario");
+  hdf5::write_conventions(failure(path_), file_.get());
 }
 
 Hdf5Log::~Hdf5Log() {
@@ -320,6 +324,18 @@ int Hdf5Log::add_signal(const LoggedSignal& signal) {
   return index;
 }
 
+std::vector<std::pair<std::string, std::string>> Hdf5Log::names_of(const LoggedSignal& info) const {
+  std::vector<std::pair<std::string, std::string>> names{{info.block, info.port}};
+  bool own_name = true;
+  for (const Alias& a : aliases_) {
+    if (a.block != info.block || a.port != info.port) continue;
+    names.emplace_back(a.alias_block, a.alias_port);
+    own_name = own_name && a.keep_own_name;
+  }
+  if (!own_name) names.erase(names.begin());
+  return names;
+}
+
 void Hdf5Log::begin() {
   if (begun_) misuse(path_, "begin() called twice");
   if (closed_) misuse(path_, "begin() after close()");
@@ -344,22 +360,54 @@ void Hdf5Log::create_layout() {
     axis.dataset = own(H5Dcreate2(time_group.get(), axis.name.c_str(), H5T_IEEE_F64LE, space.get(),
                                   H5P_DEFAULT, dcpl.get(), dapl.get()),
                        H5Dclose, path_, "cannot create " + where);
-    check(H5DSset_scale(axis.dataset.get(), axis.name.c_str()), path_,
-          "cannot make " + where + " a dimension scale");
-    failure(path_).attribute(axis.dataset.get(), where, "unit", "s");
+    hdf5::make_time_coordinate(failure(path_), axis.dataset.get(), where, axis.name,
+                               "time of the log axis " + axis.name);
   }
 
   H5Id signals_group = create_group(file, "signals", "/signals", gcpl.get(), path_);
+  // A signal's width is the netCDF dimension /signals/width_<n>, shared by every signal of that
+  // width (a dimension without a variable: no coordinate values to invent).
+  std::map<int, H5Id> width_dimensions;
+  for (const auto& signal : signals_) {
+    const int width = signal.info.width;
+    if (width_dimensions.count(width) != 0) continue;
+    const std::string name = width_dimension_name(width);
+    width_dimensions.emplace(
+        width, hdf5::create_plain_dimension(failure(path_), signals_group.get(), "/signals/" + name,
+                                            name, static_cast<hsize_t>(width)));
+  }
   std::map<std::string, H5Id> block_groups;
   const auto group_of = [&](const std::string& block) {
     auto group = block_groups.find(block);
     if (group == block_groups.end()) {
+      if (block.rfind("width_", 0) == 0) {
+        misuse(path_, "block name '" + block +
+                          "' is taken by the run file's width dimensions /signals/width_<n>: "
+                          "rename the block");
+      }
       group = block_groups
                   .emplace(block, create_group(signals_group.get(), block, "/signals/" + block,
                                                gcpl.get(), path_))
                   .first;
     }
     return group->second.get();
+  };
+  // netCDF-4 sees a dimension scale from its own group and below, xarray makes a coordinate of it
+  // only in the variable's own group: each block group holds a hard link <axis> to every
+  // /time/<axis> its signals use (the same dataset: no copy, nothing per row).
+  std::set<std::pair<std::string, int>> time_links;
+  const auto link_time_axis = [&](const std::string& block, int axis_index) {
+    if (!time_links.emplace(block, axis_index).second) return;
+    const Axis& axis = axes_[static_cast<std::size_t>(axis_index)];
+    const std::string where = "/signals/" + block + "/" + axis.name;
+    const htri_t taken = H5Lexists(group_of(block), axis.name.c_str(), H5P_DEFAULT);
+    if (taken != 0) {
+      misuse(path_, "cannot name the time axis " + where + ": block '" + block +
+                        "' logs a port of that name; rename the port or the axis");
+    }
+    check(H5Lcreate_hard(axis.dataset.get(), ".", group_of(block), axis.name.c_str(), H5P_DEFAULT,
+                         H5P_DEFAULT),
+          path_, "cannot link /time/" + axis.name + " as " + where);
   };
   for (const Alias& a : aliases_) {
     const bool declared = std::any_of(signals_.begin(), signals_.end(), [&](const Signal& s) {
@@ -372,15 +420,7 @@ void Hdf5Log::create_layout() {
   }
   for (auto& signal : signals_) {
     const LoggedSignal& info = signal.info;
-    // The names of the dataset: its own unless an alias replaces it, then its aliases.
-    std::vector<std::pair<std::string, std::string>> names{{info.block, info.port}};
-    bool own_name = true;
-    for (const Alias& a : aliases_) {
-      if (a.block != info.block || a.port != info.port) continue;
-      names.emplace_back(a.alias_block, a.alias_port);
-      own_name = own_name && a.keep_own_name;
-    }
-    if (!own_name) names.erase(names.begin());
+    const auto names = names_of(info);
     const std::string where = "/signals/" + names.front().first + "/" + names.front().second;
     const hid_t group = group_of(names.front().first);
     const auto width = static_cast<hsize_t>(info.width);
@@ -400,15 +440,22 @@ void Hdf5Log::create_layout() {
                            H5P_DEFAULT),
             path_, "cannot name " + where + " /signals/" + names[k].first + "/" + names[k].second);
     }
-    failure(path_).attribute(ds, where, "unit", info.unit);
+    hdf5::write_cf_attributes(failure(path_), ds, where, info.unit,
+                              info.block + "." + info.port + " (" + info.block_type + ")");
     failure(path_).attribute(ds, where, "block_type", info.block_type);
     failure(path_).attribute(ds, where, "sample_period", info.sample_period);
     const Axis& axis = axes_[static_cast<std::size_t>(info.time_axis)];
-    check(H5DSattach_scale(ds, axis.dataset.get(), 0), path_,
-          "cannot attach /time/" + axis.name + " to " + where);
-    check(H5DSset_label(ds, 0, "time"), path_, "cannot label dimension 0 of " + where);
-    check(H5DSset_label(ds, 1, "component"), path_, "cannot label dimension 1 of " + where);
+    hdf5::attach_dimension(failure(path_), ds, where, axis.dataset.get(), 0, "time");
+    hdf5::attach_dimension(failure(path_), ds, where, width_dimensions.at(info.width).get(), 1,
+                           "component");
   }
+  // After every signal, so that a port that has the name of an axis is found and refused.
+  for (const auto& signal : signals_) {
+    for (const auto& name : names_of(signal.info)) {
+      link_time_axis(name.first, signal.info.time_axis);
+    }
+  }
+  width_dimensions.clear();
 
   // The figure a block asks for (docs/postprocessing.md): on its group, which a block none of
   // whose outputs is logged gets for this attribute alone.
@@ -613,7 +660,8 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
                        H5Dclose, path_, "cannot create " + where);
     check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &metric.value),
           path_, "cannot write " + where);
-    failure(path_).attribute(dataset.get(), where, "unit", metric.unit);
+    hdf5::write_cf_attributes(failure(path_), dataset.get(), where, metric.unit,
+                              metric.block + "." + metric.name);
     check(dataset.reset(), path_, "cannot close " + where);
   }
   check(metrics_group.reset(), path_, "cannot close /metrics");

@@ -1,4 +1,5 @@
-// The HDF5 run file: /scenario, /signals/<block>/<port> with their /time/<axis> scales, /meta
+// The HDF5 run file: /scenario, /signals/<block>/<port> with their /time/<axis> scales (linked
+// into each block group too, and a /signals/width_<n> dimension: the netCDF-4 data model), /meta
 // and /metrics, laid out as docs/postprocessing.md ("The HDF5 layout") states — the one
 // statement of the layout, which tests/output/python/test_layout_doc.py checks against a run.
 //
@@ -12,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/image_sink.hpp"
@@ -126,6 +128,9 @@ class Hdf5Log final : public LogSink, public ImageSink {
     }
   }
 
+  /// The (block, port) names of a signal's dataset: its own unless an alias replaces it, then
+  /// its aliases (add_signal_alias()).
+  std::vector<std::pair<std::string, std::string>> names_of(const LoggedSignal& info) const;
   /// begin() without its state checks (close() uses it for a log that was never begun).
   void create_layout();
   /// Drops the rows of one instant that did not reach every dataset of its axis (an exception

@@ -123,11 +123,16 @@ std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
       return -1;
     }
     const H5I_type_t t = H5Iget_type(obj);
-    if (H5Oclose(obj) < 0) {
+    const std::string path = v->prefix + name;
+    // The dimension scales under /signals are the run file's netCDF view (links to /time's axes
+    // in each block group, the width_<n> dimensions), not signals: listed at /time only.
+    const htri_t scale = t == H5I_DATASET ? H5DSis_scale(obj) : 0;
+    if (H5Oclose(obj) < 0 || scale < 0) {
       v->failed = true;
       return -1;
     }
-    if (t == H5I_DATASET) v->out->push_back(v->prefix + name);
+    const bool netcdf_view = scale > 0 && path.rfind("/signals/", 0) == 0;
+    if (t == H5I_DATASET && !netcdf_view) v->out->push_back(path);
     return 0;
   };
   if (H5Lvisit(g.get(), H5_INDEX_NAME, H5_ITER_INC, op, &visit) < 0 || visit.failed) {

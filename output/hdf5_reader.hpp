@@ -34,8 +34,9 @@ class Hdf5Reader {
   /// Whether `dataset` (an absolute path such as "/signals/u/y") names a dataset.
   bool has_dataset(const std::string& dataset) const;
 
-  /// The absolute paths of every dataset under `group` (recursively, in name order); empty
-  /// when the group does not exist.
+  /// The absolute paths of every dataset under `group` (recursively, in name order), except the
+  /// dimension scales under /signals (the netCDF view of the time axes and widths; the axes are
+  /// listed as /time/<axis>); empty when the group does not exist.
   std::vector<std::string> datasets(const std::string& group = "/") const;
 
   /// Reads a numeric dataset of rank 0, 1 or 2, converted to double.

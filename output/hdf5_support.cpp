@@ -1,6 +1,8 @@
 // The shared HDF5 helpers; see hdf5_support.hpp.
 #include "output/hdf5_support.hpp"
 
+#include <hdf5_hl.h>
+
 #include <type_traits>
 
 #include "framework/error.hpp"
@@ -110,6 +112,56 @@ void Failure::attribute(hid_t object, const std::string& where, const std::strin
   for (const auto& v : values) p.push_back(v.c_str());
   write_attribute(*this, object, where, name, type.get(), type.get(), space.get(),
                   p.empty() ? nullptr : p.data());
+}
+
+void write_conventions(const Failure& f, hid_t file) {
+  f.attribute(file, "/", "Conventions", std::string(kConventions));
+}
+
+void write_cf_attributes(const Failure& f, hid_t dataset, const std::string& where,
+                         const std::string& units, const std::string& long_name) {
+  f.attribute(dataset, where, kUnitsAttribute, units);
+  if (!long_name.empty()) f.attribute(dataset, where, kLongNameAttribute, long_name);
+}
+
+void make_coordinate(const Failure& f, hid_t dataset, const std::string& where,
+                     const std::string& name) {
+  f.check(H5DSset_scale(dataset, name.c_str()), "cannot make " + where + " a dimension scale");
+}
+
+void make_time_coordinate(const Failure& f, hid_t dataset, const std::string& where,
+                          const std::string& name, const std::string& long_name) {
+  make_coordinate(f, dataset, where, name);
+  write_cf_attributes(f, dataset, where, "s", long_name);
+  f.attribute(dataset, where, "standard_name", std::string("time"));
+  f.attribute(dataset, where, "axis", std::string("T"));
+}
+
+H5Id create_plain_dimension(const Failure& f, hid_t group, const std::string& where,
+                            const std::string& name, hsize_t length) {
+  const hsize_t dims[1] = {length};
+  H5Id space = f.own(H5Screate_simple(1, dims, nullptr), H5Sclose,
+                     "cannot create the dataspace of " + where);
+  H5Id dcpl = f.untimed_plist(H5P_DATASET_CREATE);
+  H5Id ds = f.own(H5Dcreate2(group, name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
+                             dcpl.get(), H5P_DEFAULT),
+                  H5Dclose, "cannot create " + where);
+  // netCDF-C's DIM_WITHOUT_VARIABLE text and "%10d" length, which it and h5netcdf recognise by
+  // the prefix.
+  const std::string digits = std::to_string(length);
+  const std::string scale_name = "This is a netCDF dimension but not a netCDF variable. " +
+                                 std::string(digits.size() < 10 ? 10 - digits.size() : 0, ' ') +
+                                 digits;
+  f.check(H5DSset_scale(ds.get(), scale_name.c_str()),
+          "cannot make " + where + " a dimension scale");
+  return ds;
+}
+
+void attach_dimension(const Failure& f, hid_t dataset, const std::string& where, hid_t scale,
+                      unsigned index, const std::string& label) {
+  const std::string dim = "dimension " + std::to_string(index) + " of " + where;
+  f.check(H5DSattach_scale(dataset, scale, index), "cannot attach a dimension scale to " + dim);
+  f.check(H5DSset_label(dataset, index, label.c_str()), "cannot label " + dim);
 }
 
 }  // namespace piezosim::hdf5

@@ -1,7 +1,9 @@
 // Internal to output/: the HDF5 helpers every file writer and reader here shares (the run log
 // hdf5_log.cpp, the reader hdf5_reader.cpp, the sweep file sweep_file.cpp): the error stack as
 // an exception, ownership of ids (H5Id, hdf5_handle.hpp), property lists, UTF-8 string types
-// and attributes. Include only from output/*.cpp: it includes <hdf5.h>.
+// and attributes, and the pieces of the netCDF-4 / CF layout every writer here shares
+// (docs/postprocessing.md, "The HDF5 layout"). Include only from output/*.cpp: it includes
+// <hdf5.h>.
 #pragma once
 
 #include <hdf5.h>
@@ -65,5 +67,41 @@ class Failure {
   std::string prefix_;
   bool detail_;
 };
+
+// ---- The netCDF-4 data model and CF conventions ------------------------------------------------
+// netCDF-4 reads an HDF5 file as it is when every dimension of every dataset has a dimension scale
+// that is visible from the dataset's group (the group itself or one above it); xarray makes a
+// coordinate of a scale only when it is in the dataset's own group. CF names the attributes.
+
+/// CF's attribute names, the only ones the files use ("unit" is gone: one name only).
+inline constexpr const char* kUnitsAttribute = "units";
+inline constexpr const char* kLongNameAttribute = "long_name";
+/// The value of the root attribute `Conventions`.
+inline constexpr const char* kConventions = "CF-1.10";
+
+/// Root attribute Conventions = "CF-1.10" on the file (or root group) `file`.
+void write_conventions(const Failure& f, hid_t file);
+/// CF's `units` and, unless empty, `long_name` of a dataset (`where` names it in messages).
+void write_cf_attributes(const Failure& f, hid_t dataset, const std::string& where,
+                         const std::string& units, const std::string& long_name);
+/// Makes the 1-D `dataset` a coordinate variable: a dimension scale named `name`, which is the
+/// netCDF dimension's name (netCDF-4 and h5netcdf name a dimension after the scale's link name, so
+/// `name` should be the dataset's own link name).
+void make_coordinate(const Failure& f, hid_t dataset, const std::string& where,
+                     const std::string& name);
+/// A time coordinate: make_coordinate(), `units` = "s", `long_name`, `standard_name` = "time"
+/// and `axis` = "T" (CF 4.4).
+void make_time_coordinate(const Failure& f, hid_t dataset, const std::string& where,
+                          const std::string& name, const std::string& long_name);
+/// Creates `group`/`name`, a netCDF dimension of `length` that is no variable (netCDF-4's own
+/// convention: a scale whose NAME starts "This is a netCDF dimension but not a netCDF
+/// variable."): ncdump lists it under `dimensions:` only and xarray makes no coordinate of it.
+/// It holds no data (nothing is allocated).
+H5Id create_plain_dimension(const Failure& f, hid_t group, const std::string& where,
+                            const std::string& name, hsize_t length);
+/// Attaches `scale` to dimension `index` of `dataset` and labels that dimension `label` (the
+/// label h5py shows as ds.dims[index].label; netCDF ignores it).
+void attach_dimension(const Failure& f, hid_t dataset, const std::string& where, hid_t scale,
+                      unsigned index, const std::string& label);
 
 }  // namespace piezosim::hdf5

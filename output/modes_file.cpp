@@ -19,7 +19,7 @@ H5Id dataset(const hdf5::Failure& f, hid_t group, const char* name, int rank, co
       H5Dclose, std::string("cannot create ") + name);
   f.check(H5Dwrite(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           std::string("cannot write ") + name);
-  f.attribute(d.get(), name, "unit", unit);
+  hdf5::write_cf_attributes(f, d.get(), name, unit, "");
   return d;
 }
 }  // namespace
@@ -31,6 +31,7 @@ void write_modes_file(const std::string& path, const std::vector<ModesRecord>& r
   const H5Id file = f.own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
                           "cannot create the file");
   const H5Id gcpl = f.untimed_plist(H5P_GROUP_CREATE);
+  hdf5::write_conventions(f, file.get());
   const H5Id modes = f.own(H5Gcreate2(file.get(), "modes", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
                            H5Gclose, "cannot create /modes");
   for (const ModesRecord& r : records) {
@@ -39,15 +40,19 @@ void write_modes_file(const std::string& path, const std::vector<ModesRecord>& r
               H5Gclose, "cannot create /modes/" + r.block);
     const hsize_t k = r.frequencies.size();
     const hsize_t points = r.x.size();
-    dataset(f, group.get(), "frequencies", 1, &k, r.frequencies.data(), "Hz");
+    const std::string where = "/modes/" + r.block;
+    // The netCDF dimensions: `mode` (no values of its own: frequencies is the variable along it)
+    // and the coordinate x.
+    const H5Id mode = hdf5::create_plain_dimension(f, group.get(), where + "/mode", "mode", k);
+    const H5Id frequencies =
+        dataset(f, group.get(), "frequencies", 1, &k, r.frequencies.data(), "Hz");
+    hdf5::attach_dimension(f, frequencies.get(), where + "/frequencies", mode.get(), 0, "mode");
     const H5Id x = dataset(f, group.get(), "x", 1, &points, r.x.data(), "m");
-    f.check(H5DSset_scale(x.get(), "x"), "cannot make /modes/" + r.block + "/x a scale");
+    hdf5::make_coordinate(f, x.get(), where + "/x", "x");
     const hsize_t dims[2] = {k, points};
     const H5Id shapes = dataset(f, group.get(), "shapes", 2, dims, r.shapes.data(), "");
-    f.check(H5DSattach_scale(shapes.get(), x.get(), 1),
-            "cannot attach x to /modes/" + r.block + "/shapes");
-    f.check(H5DSset_label(shapes.get(), 0, "mode"), "cannot label /modes/" + r.block + "/shapes");
-    f.check(H5DSset_label(shapes.get(), 1, "x"), "cannot label /modes/" + r.block + "/shapes");
+    hdf5::attach_dimension(f, shapes.get(), where + "/shapes", mode.get(), 0, "mode");
+    hdf5::attach_dimension(f, shapes.get(), where + "/shapes", x.get(), 1, "x");
   }
 }
 

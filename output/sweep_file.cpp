@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include "output/hdf5_log.hpp"
 #include "output/hdf5_support.hpp"
@@ -125,6 +126,7 @@ void SweepFile::write_summary(const SweepSummary& s) {
   H5Id file = fl.own(H5Fcreate(out.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
                      "cannot create the sweep file");
   const hid_t f = file.get();
+  hdf5::write_conventions(fl, f);
   H5Id dcpl = fl.untimed_plist(H5P_DATASET_CREATE);
   {
     // Fixed-length, as in a run file: a variable-length string would set up the global heap.
@@ -162,6 +164,7 @@ void SweepFile::write_summary(const SweepSummary& s) {
     fl.attribute(g.get(), "", "columns", names);
     const hsize_t n[1] = {table.rows};
     H5Id space = fl.own(H5Screate_simple(1, n, nullptr), H5Sclose, "cannot create a dataspace");
+    std::vector<std::pair<H5Id, std::string>> column_datasets;
     for (const auto& c : table.columns) {
       const std::string where = "/summary/" + c.name;
       // Text columns (status, message, non-numeric parameters) are fixed-length strings as
@@ -197,7 +200,25 @@ void SweepFile::write_summary(const SweepSummary& s) {
         fl.check(st, "cannot write " + where);
       }
       fl.attribute(ds.get(), "", "kind", c.kind);
-      fl.attribute(ds.get(), "", "unit", c.unit);
+      hdf5::write_cf_attributes(fl, ds.get(), "", c.unit, c.name);
+      column_datasets.emplace_back(std::move(ds), c.name);
+    }
+    // The netCDF dimension of the rows: the index column is its coordinate (xarray's
+    // ds.sel(index=i)); without one, a dimension `run` without values.
+    const auto index = std::find_if(column_datasets.begin(), column_datasets.end(),
+                                    [](const auto& c) { return c.second == "index"; });
+    H5Id run_dim;
+    hid_t rows_scale = -1;
+    if (index != column_datasets.end()) {
+      hdf5::make_coordinate(fl, index->first.get(), "/summary/index", "index");
+      rows_scale = index->first.get();
+    } else {
+      run_dim = hdf5::create_plain_dimension(fl, g.get(), "/summary/run", "run", table.rows);
+      rows_scale = run_dim.get();
+    }
+    for (const auto& [ds, name] : column_datasets) {
+      if (ds.get() == rows_scale) continue;
+      hdf5::attach_dimension(fl, ds.get(), "/summary/" + name, rows_scale, 0, "run");
     }
   }
   {

@@ -137,7 +137,7 @@ TEST_CASE("Hdf5Log: an image gets /images/<block>/{image, count, x, y} with scal
   CHECK(read_dataset(path, "/images/img/x").data == std::vector<double>{1.0, 2.0, 3.0});
   CHECK(read_dataset(path, "/images/img/y").data == std::vector<double>{10.0, 20.0});
   CHECK(string_attribute(path, "/images/img", "plot") == "afm_image");
-  CHECK(string_attribute(path, "/images/img/image", "unit") == "m");
+  CHECK(string_attribute(path, "/images/img/image", "units") == "m");
   for (const char* ds : {"/images/img/image", "/images/img/count"}) {
     CHECK(attached(path, ds, "/images/img/y", 0));
     CHECK(attached(path, ds, "/images/img/x", 1));

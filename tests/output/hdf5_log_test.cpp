@@ -285,7 +285,7 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
                             Expect{"/signals/rect/v_out", "V", "Rectifier", 1e-3, 1}}) {
       CAPTURE(e.name);
       H5Id ds = open_dataset(f, e.name);
-      CHECK(string_attribute(ds.get(), "unit") == e.unit);
+      CHECK(string_attribute(ds.get(), "units") == e.unit);
       CHECK(string_attribute(ds.get(), "block_type") == e.block_type);
       CHECK(double_attribute(ds.get(), "sample_period") == e.period);
       std::vector<hsize_t> max_dims;
@@ -308,8 +308,8 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
     H5Id slow = open_dataset(f, "/time/slow");
     CHECK(H5DSis_scale(fast.get()) > 0);
     CHECK(H5DSis_scale(slow.get()) > 0);
-    CHECK(string_attribute(fast.get(), "unit") == "s");
-    CHECK(string_attribute(slow.get(), "unit") == "s");
+    CHECK(string_attribute(fast.get(), "units") == "s");
+    CHECK(string_attribute(slow.get(), "units") == "s");
     std::vector<hsize_t> max_dims;
     dims_of(fast.get(), &max_dims);
     CHECK(max_dims[0] == H5S_UNLIMITED);
@@ -362,7 +362,7 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
       double value = 0;
       REQUIRE(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) >= 0);
       CHECK(value == e.value);
-      CHECK(string_attribute(ds.get(), "unit") == e.unit);
+      CHECK(string_attribute(ds.get(), "units") == e.unit);
     }
   }
 }

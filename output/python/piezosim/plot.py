@@ -27,6 +27,7 @@ import math
 import os
 import re
 import sys
+import textwrap
 import warnings
 
 import numpy as np
@@ -50,11 +51,39 @@ PLOT_KINDS = ("tracking", "hysteresis", "image", "afm_image")
 _PREFIXES = [(1e-15, "f"), (1e-12, "p"), (1e-9, "n"), (1e-6, "µ"), (1e-3, "m"), (1.0, ""),
              (1e3, "k"), (1e6, "M"), (1e9, "G")]
 _NO_PREFIX = {"", "1", "%", "dB", "deg", "rad", "–", "-"}
+# What a unit may be written with: the display prefixes above, their ASCII / Greek spellings of
+# micro, and centi and deci, which are read but never shown.
+_PARSE_PREFIXES = {"f": 1e-15, "p": 1e-12, "n": 1e-9, "µ": 1e-6, "μ": 1e-6, "u": 1e-6,
+                   "m": 1e-3, "c": 1e-2, "d": 1e-1, "k": 1e3, "M": 1e6, "G": 1e9}
+# SI units that take a prefix (checked before a prefix, so "m", "Pa" and "mol" are units).
+_BASE_UNITS = {"m", "s", "g", "A", "K", "mol", "cd", "V", "N", "Hz", "W", "J", "Pa", "C", "F",
+               "Ω", "ohm", "S", "T", "H", "Wb", "lm", "lx"}
+
+
+def parse_unit(unit):
+    """(factor, base, rest) of a unit: 'um' -> (1e-6, 'm', ''), 'mV' -> (1e-3, 'V', ''),
+    'um/s' -> (1e-6, 'm', '/s'), 'm/s²' -> (1.0, 'm', '/s²'), 'V/s' -> (1.0, 'V', '/s'); a value
+    in `unit` is value * factor in base + rest. None for what takes no prefix (%, dB, deg, rad,
+    a power or product in the numerator, a unit it does not know)."""
+    unit = (unit or "").strip()
+    if unit in _NO_PREFIX or unit[0] in "/1^(":
+        return None
+    head, slash, tail = unit.partition("/")
+    rest = slash + tail
+    if any(c in head for c in "^²³·* "):
+        return None
+    if head in _BASE_UNITS:
+        return 1.0, head, rest
+    if len(head) > 1 and head[0] in _PARSE_PREFIXES and head[1:] in _BASE_UNITS:
+        return _PARSE_PREFIXES[head[0]], head[1:], rest
+    return None
 
 
 def si_scale(unit, values):
-    """(factor, shown unit): 3e-5 m -> (1e-6, 'µm'). No prefix for %, dB, deg, rad or a
-    compound unit; no unit or '1' with very small or large values -> (1e-6, '×1e-6')."""
+    """(factor, shown unit) for values given in `unit`: value / factor in the shown unit.
+    3e-5 m -> (1e-6, 'µm'); 0.032 um -> (1e-3, 'nm'), since 'um' is parsed into micro and metre
+    (parse_unit) before the prefix is chosen. No prefix for %, dB, deg, rad or a compound unit;
+    no unit or '1' with very small or large values -> (1e-6, '×1e-6')."""
     unit = unit or ""
     v = np.asarray(values, float).ravel()
     v = v[np.isfinite(v)]
@@ -64,15 +93,17 @@ def si_scale(unit, values):
             return 1.0, unit
         exp = int(np.floor(np.log10(m) / 3.0)) * 3
         return 10.0 ** exp, f"×1e{exp}"
-    if unit in _NO_PREFIX or unit[0] in "/1^(" or "^" in unit.split("/")[0] or " " in unit:
+    parsed = parse_unit(unit)
+    if parsed is None or m == 0.0:
         return 1.0, unit
-    if m == 0.0:
-        return 1.0, unit
+    given, base, rest = parsed
+    m *= given                                   # the largest magnitude in the base unit
     factor, prefix = _PREFIXES[0]
     for f, p in _PREFIXES:
         if m >= f * 0.9999999:
             factor, prefix = f, p
-    return factor, prefix + unit
+    scale = factor / given
+    return (1.0 if math.isclose(scale, 1.0) else scale), prefix + base + rest
 
 
 def label_axis(axis, name, unit, values):
@@ -99,8 +130,51 @@ _ABOVE = {"loc": "lower left", "bbox_to_anchor": (0.0, 1.0), "ncol": 3, "frameon
 
 
 def _tag(fig, kind, **info):
+    fit_titles(fig)
     fig.piezosim = {"kind": kind, **info}
     return fig
+
+
+def _overflow(text, canvas_width, renderer):
+    """How far (pixels, > 0) a title reaches past the figure's left or right edge."""
+    box = text.get_window_extent(renderer)
+    return max(-box.x0, box.x1 - canvas_width, 0.0)
+
+
+def fit_titles(fig, min_fontsize=7.0):
+    """Keeps the figure's titles (suptitle and axes titles) on the canvas: a title that is wider
+    than the figure is wrapped at spaces into as many lines as it needs, then shrunk down to
+    `min_fontsize` if a word alone is still too wide. Measured on a draw (constrained layout
+    places the axes only then)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)
+    titles = [t for ax in fig.axes for t in (ax.title, ax._left_title, ax._right_title)]
+    if fig._suptitle is not None:
+        titles.append(fig._suptitle)
+    titles = [t for t in titles if t.get_text()]
+    if not titles:
+        return
+    for _ in range(6):
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        width = fig.bbox.width
+        over = [t for t in titles if _overflow(t, width, renderer) > 0.0]
+        if not over:
+            return
+        for t in over:
+            box = t.get_window_extent(renderer)
+            text = " ".join(t.get_text().split())
+            lines = t.get_text().count("\n") + 1
+            # The room a centred title has: twice the distance from its centre to the nearer edge.
+            centre = 0.5 * (box.x0 + box.x1)
+            room = max(2.0 * min(centre, width - centre) - 8.0, 1.0)
+            per_line = max(int(len(text) * room / (box.x1 - box.x0) * lines), 1)
+            wrapped = textwrap.fill(text, per_line, break_long_words=False)
+            if wrapped.count("\n") + 1 > lines:
+                t.set_text(wrapped)
+            else:
+                t.set_fontsize(max(min_fontsize, 0.9 * t.get_fontsize()))
 
 
 def _fmt(m):

@@ -77,6 +77,14 @@ def _attrs(obj, skip=("DIMENSION_LIST", "DIMENSION_LABELS", "REFERENCE_LIST", "C
     return out
 
 
+def _plain_dimension(ds):
+    """Whether ds is a netCDF dimension without a variable (a scale that holds no values)."""
+    name = ds.attrs.get("NAME", b"") if h5py.h5ds.is_scale(ds.id) else b""
+    if isinstance(name, bytes):
+        name = name.decode("utf-8", "replace")
+    return str(name).startswith("This is a netCDF dimension but not a netCDF variable")
+
+
 def _text(ds):
     value = ds[()]
     if isinstance(value, bytes):
@@ -124,7 +132,7 @@ class Signal:
         self.rows = int(shape[0]) if len(shape) else 1
         self.width = int(shape[1]) if len(shape) > 1 else 1
         self.attrs = attrs
-        self.unit = attrs.get("unit", "") or ""
+        self.unit = attrs.get("units", "") or ""
         self.block_type = attrs.get("block_type", "") or ""
         self.sample_period = float(attrs.get("sample_period", 0.0))
         self.axis_path = axis_path
@@ -316,7 +324,8 @@ class Run:
                 if isinstance(kind, str) and kind:
                     self.plot_kinds[block] = kind
                 for port, ds in bg.items():
-                    if not isinstance(ds, h5py.Dataset):
+                    # A dimension scale in a block group is the netCDF view of a /time axis.
+                    if not isinstance(ds, h5py.Dataset) or h5py.h5ds.is_scale(ds.id):
                         continue
                     axis = None
                     try:
@@ -341,7 +350,7 @@ class Run:
                     if not isinstance(ds, h5py.Dataset):
                         continue
                     value = ds[()]
-                    unit = _py(ds.attrs.get("unit", "")) or ""
+                    unit = _py(ds.attrs.get("units", "")) or ""
                     if np.ndim(value) == 0:
                         self.metrics[f"{block}.{name}"] = Metric(float(value), unit, block, name)
                     else:
@@ -360,9 +369,9 @@ class Run:
                     block, np.asarray(bg["image"][()], dtype=float),
                     np.asarray(bg["count"][()]), np.asarray(bg["x"][()], dtype=float),
                     np.asarray(bg["y"][()], dtype=float),
-                    _py(bg["image"].attrs.get("unit", "")) or "",
-                    _py(bg["x"].attrs.get("unit", "")) or "",
-                    _py(bg["y"].attrs.get("unit", "")) or "", kind)
+                    _py(bg["image"].attrs.get("units", "")) or "",
+                    _py(bg["x"].attrs.get("units", "")) or "",
+                    _py(bg["y"].attrs.get("units", "")) or "", kind)
         # sweep: runs and summary
         self.params = {}
         if self.parent is not None:
@@ -552,14 +561,14 @@ def _read_table(obj):
     cols = {}
     if isinstance(obj, h5py.Group):
         for name, ds in obj.items():
-            if isinstance(ds, h5py.Dataset):
+            if isinstance(ds, h5py.Dataset) and not _plain_dimension(ds):
                 v = ds[()]
                 if isinstance(v, np.ndarray) and v.dtype.names:
                     for fld in v.dtype.names:
                         cols[fld] = _column(v[fld])
                 else:
                     cols[name] = _column(v)
-                    for key, value in _attrs(ds).items():   # e.g. unit, kind of the column
+                    for key, value in _attrs(ds).items():   # e.g. units, kind of the column
                         attrs.setdefault(f"{name}.{key}", value)
         return cols, attrs
     v = obj[()]
@@ -697,7 +706,7 @@ class SweepTable:
                       and np.asarray(cols[n]).dtype.kind in "fiu"]
         units = {}
         for n in names:
-            u = attrs.get(f"{n}.unit") or attrs.get(f"unit:{n}")
+            u = attrs.get(f"{n}.units") or attrs.get(f"units:{n}")
             if u:
                 units[n] = u
         index = cols.get("index", cols.get("run"))

@@ -74,6 +74,6 @@ period = 1e-4
     REQUIRE(run->result.status == piezosim::RunResult::Status::kCompleted);
     log.close({}, {});
   }
-  CHECK(piezosim::testing::read_string_attribute(out, "/signals/ref/y", "unit") == "m");
-  CHECK(piezosim::testing::read_string_attribute(out, "/signals/ref/dy", "unit") == "m/s");
+  CHECK(piezosim::testing::read_string_attribute(out, "/signals/ref/y", "units") == "m");
+  CHECK(piezosim::testing::read_string_attribute(out, "/signals/ref/dy", "units") == "m/s");
 }

@@ -57,7 +57,7 @@ TEST_CASE("cli: run quickstart writes the documented HDF5 layout") {
   REQUIRE(t.rows == 4001);
   for (hsize_t k = 0; k < t.rows; ++k) CHECK(t.data[k] == static_cast<double>(k) / 20000.0);
   CHECK(has_time_scale(out, "/signals/stage/y"));
-  CHECK(read_string_attribute(out, "/signals/stage/y", "unit") == "m");
+  CHECK(read_string_attribute(out, "/signals/stage/y", "units") == "m");
   CHECK(read_string_attribute(out, "/signals/stage/y", "block_type") == "plant.second_order");
   CHECK(read_number_attribute(out, "/signals/stage/y", "sample_period") == 50e-6);
   CHECK(read_string_attribute(out, "/meta", "status") == "completed");

@@ -258,9 +258,9 @@ TEST_CASE("sweep: the summary file, its attributes and the CSV") {
   CHECK(read_number_attribute(out, "/sweep", "completed") == 2);
   CHECK(read_string_array_attribute(out, "/sweep", "parameters") ==
         std::vector<std::string>{"pid.kp", "pid.kd"});
-  CHECK(read_string_attribute(out, "/summary/pid.kd", "unit") == "s");
+  CHECK(read_string_attribute(out, "/summary/pid.kd", "units") == "s");
   CHECK(read_string_attribute(out, "/summary/pid.kd", "kind") == "parameter");
-  CHECK(read_string_attribute(out, "/summary/err.rms_error", "unit") == "m");
+  CHECK(read_string_attribute(out, "/summary/err.rms_error", "units") == "m");
   CHECK(read_string_attribute(out, "/summary/err.rms_error", "kind") == "metric");
   CHECK(read_string_dataset(out, "/scenario").find("[sweep]") != std::string::npos);
   const auto cols = read_string_array_attribute(out, "/summary", "columns");

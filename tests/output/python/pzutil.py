@@ -115,8 +115,9 @@ class TempDirTest(unittest.TestCase):
 def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis="log",
                     plots=None):
     """Lay out a run in HDF5 group g as the CLI does: /time/<axis> (a dimension scale),
-    /signals/<block>/<port> [rows x width] with unit, block_type, sample_period and the scale
-    attached to dim 0; /metrics/<block>/<name> scalars with unit; /meta attributes; /scenario;
+    /signals/<block>/<port> [rows x width] with units, long_name, block_type, sample_period, the
+    axis linked into the block group and attached to dim 0, /signals/width_<n> attached to dim 1;
+    /metrics/<block>/<name> scalars with units; /meta attributes; /scenario;
     the attribute plot of /signals/<block> for the blocks in plots.
 
     signals: {'block.port': (values, unit, block_type)}; metrics: {'block.name': (value, unit)};
@@ -125,7 +126,8 @@ def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis=
     import numpy as np
     tg = g.require_group("time")
     ts = tg.create_dataset(axis, data=np.asarray(t, float), maxshape=(None,))
-    ts.attrs["unit"] = "s"
+    ts.attrs["units"] = "s"
+    ts.attrs["axis"] = "T"
     ts.make_scale(axis)
     sg = g.require_group("signals")
     for name, (values, unit, btype) in signals.items():
@@ -133,11 +135,21 @@ def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis=
         v = np.asarray(values, float)
         if v.ndim == 1:
             v = v[:, None]
-        ds = sg.require_group(block).create_dataset(port, data=v, maxshape=(None, v.shape[1]))
-        ds.attrs["unit"] = unit
+        bg = sg.require_group(block)
+        ds = bg.create_dataset(port, data=v, maxshape=(None, v.shape[1]))
+        ds.attrs["units"] = unit
+        ds.attrs["long_name"] = f"{name} ({btype})"
         ds.attrs["block_type"] = btype
         ds.attrs["sample_period"] = float(t[1] - t[0]) if len(t) > 1 else 0.0
+        if axis not in bg:                       # the netCDF view: the axis in the block group
+            bg[axis] = ts
+        width = f"width_{v.shape[1]}"
+        if width not in sg:
+            wd = sg.create_dataset(width, shape=(v.shape[1],), dtype="f4")
+            wd.make_scale("This is a netCDF dimension but not a netCDF variable. "
+                          f"{v.shape[1]:10d}")
         ds.dims[0].attach_scale(ts)
+        ds.dims[1].attach_scale(sg[width])
         ds.dims[0].label = "time"
         ds.dims[1].label = "component"
     for block, kind in (plots or {}).items():
@@ -146,7 +158,7 @@ def write_run_group(g, t, signals, metrics=None, meta=None, scenario=None, axis=
     for name, (value, unit) in (metrics or {}).items():
         block, m = name.split(".")
         ds = mg.require_group(block).create_dataset(m, data=float(value))
-        ds.attrs["unit"] = unit
+        ds.attrs["units"] = unit
     mt = g.require_group("meta")
     for k, v in (meta or {"status": "completed"}).items():
         mt.attrs[k] = v

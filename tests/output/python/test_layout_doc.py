@@ -111,28 +111,49 @@ def documented(part):
     return out
 
 
-def pattern_of(path, patterns):
+# Placeholders that name dimension scales (the time axes, the width dimensions); every other
+# placeholder names an object that is not one, so /signals/<block>/<port> does not match the
+# time axis linked into a block group, which /signals/<block>/<axis> documents.
+SCALE_PLACEHOLDERS = ("<axis>", "<n>")
+
+
+def part_matches(pattern_part, name, last, is_scale):
+    """Whether one documented path part (a name, `<…>`, or a name with a `<…>` in it such as
+    `width_<n>`) matches one name of an object's path."""
+    if "<" not in pattern_part:
+        return pattern_part == name
+    if last and any(p in pattern_part for p in SCALE_PLACEHOLDERS) != is_scale:
+        return False
+    return re.fullmatch(re.sub(r"<[^>]+>", "[^/]+", re.escape(pattern_part).replace(
+        r"\<", "<").replace(r"\>", ">")), name) is not None
+
+
+def pattern_of(path, patterns, is_scale=False):
     """The documented pattern that matches an object's path (<…> matches one name), or None."""
     parts = path.strip("/").split("/") if path != "/" else []
     for p in patterns:
         pp = p.strip("/").split("/") if p != "/" else []
-        if len(pp) == len(parts) and all(a == b or (a.startswith("<") and a.endswith(">"))
-                                         for a, b in zip(pp, parts)):
+        if len(pp) == len(parts) and all(part_matches(a, b, i == len(pp) - 1, is_scale)
+                                         for i, (a, b) in enumerate(zip(pp, parts))):
             return p
     return None
 
 
 def written(path, skip_attrs, skip_root=()):
     """{object path: set of attribute names} of every object in the file (external links are
-    recorded, not followed). skip_attrs: HDF5's own; skip_root: attributes of / to leave out
-    (the swept parameters, named after them)."""
+    recorded, not followed), and the set of the paths that are dimension scales. skip_attrs:
+    HDF5's own; skip_root: attributes of / to leave out (the swept parameters, named after
+    them)."""
     out = {}
+    scales = set()
     with h5py.File(path, "r") as f:
         def visit(g, name):
             out[name] = {a for a in g.attrs if a not in skip_attrs}
             if name == "/":
                 out[name] -= set(skip_root)
             if not isinstance(g, h5py.Group):
+                if h5py.h5ds.is_scale(g.id):
+                    scales.add(name)
                 return
             for key in g:
                 child = f"{name.rstrip('/')}/{key}"
@@ -141,7 +162,7 @@ def written(path, skip_attrs, skip_root=()):
                 else:
                     visit(g[key], child)
         visit(f["/"], "/")
-    return out
+    return out, scales
 
 
 class LayoutDoc(TempDirTest):
@@ -179,8 +200,9 @@ class LayoutDoc(TempDirTest):
         self.assertGreater(len(self.hdf5_own), 0, "the paragraph on HDF5's own attributes")
         seen = {p: set() for p in doc}
         for path, skip_root in files:
-            for obj, attrs in written(path, self.hdf5_own, skip_root).items():
-                p = pattern_of(obj, doc)
+            objects, scales = written(path, self.hdf5_own, skip_root)
+            for obj, attrs in objects.items():
+                p = pattern_of(obj, doc, obj in scales)
                 self.assertIsNotNone(p, f"{os.path.basename(path)}: {obj} is not documented")
                 self.assertLessEqual(attrs, doc[p], f"{obj}: undocumented attributes "
                                                     f"{sorted(attrs - doc[p])}")
@@ -214,9 +236,12 @@ class LayoutDoc(TempDirTest):
         self.assertIn("steps", self.run_doc["/meta"])
         self.assertIn("cycle_instants", self.run_doc["/meta"])
         self.assertEqual(self.run_doc["/signals/<block>/<port>"],
-                         {"unit", "block_type", "sample_period"})
+                         {"units", "long_name", "block_type", "sample_period"})
         self.assertIn("seed", self.sweep_doc["/sweep"])
-        self.assertEqual(self.sweep_doc["/summary/<column>"], {"kind", "unit"})
+        self.assertEqual(self.sweep_doc["/summary/<column>"], {"kind", "units", "long_name"})
+        self.assertEqual(self.run_doc["/time/<axis>"],
+                         {"units", "long_name", "standard_name", "axis"})
+        self.assertIn("Conventions", self.run_doc["/"])
         self.assertEqual(self.hdf5_own, {"CLASS", "NAME", "REFERENCE_LIST", "DIMENSION_LIST",
                                          "DIMENSION_LABELS"})
 

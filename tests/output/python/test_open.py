@@ -33,7 +33,7 @@ class OpenQuickstart(TempDirTest):
                 np.testing.assert_array_equal(s.data, ds[()])
                 np.testing.assert_array_equal(s.values, ds[:, 0])
                 np.testing.assert_array_equal(s.t, ds.dims[0][0][()])   # the attached scale
-                self.assertEqual(s.unit, ds.attrs["unit"])
+                self.assertEqual(s.unit, ds.attrs["units"])
                 self.assertEqual(s.block_type, ds.attrs["block_type"])
                 self.assertEqual(s.sample_period, ds.attrs["sample_period"])
                 self.assertEqual(s.axis_path, ds.dims[0][0].name)
@@ -57,7 +57,7 @@ class OpenQuickstart(TempDirTest):
             for name, ds in f["metrics/err"].items():
                 m = self.run.metrics[f"err.{name}"]
                 self.assertEqual(float(m), ds[()])
-                self.assertEqual(m.unit, ds.attrs["unit"])
+                self.assertEqual(m.unit, ds.attrs["units"])
                 self.assertEqual((m.block, m.name), ("err", name))
         self.assertEqual(self.run.metrics["err.rms_error"].unit, "m")
         self.assertEqual(self.run.metrics["err.max_error_percent"].unit, "%")

@@ -30,7 +30,7 @@ class Report(TempDirTest):
                 row = re.search(rf"^\s*err\s+{name}\s+(\S+)\s+(\S+)\s*$", out, re.M)
                 self.assertIsNotNone(row, f"no row for {name} in\n{out}")
                 self.assertAlmostEqual(float(row.group(1)), ds[()], delta=abs(ds[()]) * 1e-5)
-                self.assertEqual(row.group(2), ds.attrs["unit"])
+                self.assertEqual(row.group(2), ds.attrs["units"])
             steps = int(f["meta"].attrs["steps"])
         self.assertIn(f"steps {steps},", out)
         html_path = self.path("q.html")                  # default: beside the run file

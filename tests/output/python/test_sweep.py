@@ -87,7 +87,7 @@ class Sweep(pzutil.TempDirTest):
 
             def column(name, data, kind, unit=""):
                 ds = s.create_dataset(name, data=data)
-                ds.attrs["kind"], ds.attrs["unit"] = kind, unit
+                ds.attrs["kind"], ds.attrs["units"] = kind, unit
 
             column("index", np.arange(n + 1), "index")
             column("status", np.array(status, dtype=h5py.string_dtype()), "status")
