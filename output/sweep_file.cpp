@@ -167,15 +167,12 @@ void SweepFile::write_summary(const SweepSummary& s) {
     std::vector<std::pair<H5Id, std::string>> column_datasets;
     for (const auto& c : table.columns) {
       const std::string where = "/summary/" + c.name;
-      // Text columns (status, message, non-numeric parameters) are fixed-length strings as
-      // wide as their longest entry: a variable-length string is an object in HDF5's global
-      // heap (the 201 strings of a 100-run summary took 6.7 M instructions to write).
-      std::size_t width = 1;
-      if (!c.numeric) {
-        for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
-      }
-      H5Id fixed_type = c.numeric ? H5Id() : fl.utf8_type(width);
-      const hid_t file_type = !c.numeric  ? fixed_type.get()
+      // Text columns (status, message, non-numeric parameters) are variable-length UTF-8
+      // strings, netCDF's string type: netCDF-C 4.9 misreads a 1-D array of fixed-length strings
+      // (every element after the first as NIL). They cost HDF5's global heap (the 201 strings of
+      // a 100-run summary took 6.7 M instructions to write), once per sweep.
+      H5Id text_type = c.numeric ? H5Id() : fl.utf8_type();
+      const hid_t file_type = !c.numeric  ? text_type.get()
                               : c.integer ? H5T_STD_I64LE
                                           : H5T_IEEE_F64LE;
       H5Id ds = fl.own(H5Dcreate2(g.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
@@ -184,12 +181,10 @@ void SweepFile::write_summary(const SweepSummary& s) {
       if (table.rows > 0) {
         herr_t st = 0;
         if (!c.numeric) {
-          std::vector<char> cells(width * table.rows, '\0');  // null-terminated, padded
-          for (std::size_t i = 0; i < table.rows; ++i) {
-            std::copy(c.texts[i].begin(), c.texts[i].end(),
-                      cells.begin() + static_cast<std::ptrdiff_t>(i * width));
-          }
-          st = H5Dwrite(ds.get(), fixed_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
+          std::vector<const char*> cells;
+          cells.reserve(table.rows);
+          for (std::size_t i = 0; i < table.rows; ++i) cells.push_back(c.texts[i].c_str());
+          st = H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
         } else if (c.integer) {
           st = H5Dwrite(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                         c.integers.data());

@@ -164,7 +164,7 @@ def fit_titles(fig, min_fontsize=7.0):
             return
         for t in over:
             box = t.get_window_extent(renderer)
-            text = " ".join(t.get_text().split())
+            text = " ".join(re.split(r"[ \n]+", t.get_text().strip(" \n")))
             lines = t.get_text().count("\n") + 1
             # The room a centred title has: twice the distance from its centre to the nearer edge.
             centre = 0.5 * (box.x0 + box.x1)
@@ -181,7 +181,8 @@ def _fmt(m):
     if not isinstance(m, Metric):
         return str(m)
     factor, shown = si_scale(m.unit, [float(m)])
-    return f"{float(m) / factor:.4g} {shown}".strip()
+    # a no-break space: a wrapped title (fit_titles) keeps the value and its unit together
+    return f"{float(m) / factor:.4g}\u00a0{shown}" if shown else f"{float(m) / factor:.4g}"
 
 
 # ----------------------------------------------------------------------------------------------
@@ -354,7 +355,8 @@ def plot_tracking(run, block=None, r=None, y=None, size=None, dpi=None):
     fig, (ax1, ax2) = new_figure(2, size, dpi, height_ratios=[3, 2])
     ax1.plot(rs.t, rs.values, lw=1.2, color=COLORS["ref"], label=f"{r} (reference)")
     ax1.plot(ys.t, ys.values, lw=1.0, color=COLORS["out"], ls="--", label=f"{y} (output)")
-    label_axis(ax1.yaxis, "position" if unit == "m" else "value", unit,
+    length = (parse_unit(unit) or (None, None, None))[1:] == ("m", "")
+    label_axis(ax1.yaxis, "position" if length else "value", unit,
                np.concatenate([rs.values, ys.values]))
     ax1.legend(**_ABOVE)
     ax2.plot(t_e, e, lw=1.0, color=COLORS["err"], label=f"e = {source}" if " - " in source

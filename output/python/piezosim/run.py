@@ -24,7 +24,7 @@ from . import analysis
 from . import scenario as _scenario
 
 # attributes of a sweep's run group that are not swept parameters
-NOT_PARAMETERS = {"sweep_index", "index", "run", "status", "message", "file"}
+NOT_PARAMETERS = {"sweep_index", "index", "run", "status", "message", "file", "Conventions"}
 
 SOLVER_STATS = ("steps", "rhs_evals", "failed_steps", "resets", "zero_crossings", "time_events",
                 "sample_hits", "instants", "logged_rows", "dense_rows", "wall_time")

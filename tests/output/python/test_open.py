@@ -25,7 +25,10 @@ class OpenQuickstart(TempDirTest):
 
     def test_signals_equal_the_file(self):
         with h5py.File(self.file, "r") as f:
-            names = [f"{b}.{p}" for b in f["signals"] for p in f["signals"][b]]
+            # the signals: not the netCDF view's scales (/signals/width_<n>, the time axes
+            # linked into each block group)
+            names = [f"{b}.{p}" for b, g in f["signals"].items() if isinstance(g, h5py.Group)
+                     for p, ds in g.items() if not h5py.h5ds.is_scale(ds.id)]
             self.assertEqual(sorted(self.run.signals), sorted(names))
             for name in names:
                 ds = f["/signals/" + name.replace(".", "/")]
