@@ -322,7 +322,10 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
     CHECK(H5DSis_attached(v_out.get(), slow.get(), 0) > 0);
     CHECK(H5DSis_attached(v_out.get(), fast.get(), 0) == 0);
     CHECK(H5DSget_num_scales(modal.get(), 0) == 1);
-    CHECK(H5DSget_num_scales(modal.get(), 1) == 0);
+    // Issue 16: the width is a named netCDF dimension too, /signals/width_<n> (it was unscaled).
+    CHECK(H5DSget_num_scales(modal.get(), 1) == 1);
+    H5Id width = open_dataset(f, "/signals/width_" + std::to_string(dims_of(modal.get())[1]));
+    CHECK(H5DSis_attached(modal.get(), width.get(), 1) > 0);
     CHECK(dimension_label(modal.get(), 0) == "time");
     CHECK(dimension_label(modal.get(), 1) == "component");
   }
@@ -718,7 +721,7 @@ TEST_CASE("Hdf5Log: h5py sees the time axis as dims[0][0] (skipped without h5py)
       "assert t.name == '/time/fast', t.name\n"
       "assert ds.dims[0].label == 'time' and ds.dims[1].label == 'component'\n"
       "assert ds.shape == (t.shape[0], 2)\n"
-      "assert t.attrs['unit'] == 's'\n"
+      "assert t.attrs['units'] == 's'\n"
       "assert ds.attrs['block_type'] == 'CantileverBeam'\n"
       "assert f['meta'].attrs['status'] == 'ok'\n"
       "assert f['scenario'][()].decode('utf-8').startswith('# piezo')\n"
