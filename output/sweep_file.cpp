@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include "output/hdf5_log.hpp"
 #include "output/hdf5_support.hpp"
@@ -125,6 +126,7 @@ void SweepFile::write_summary(const SweepSummary& s) {
   H5Id file = fl.own(H5Fcreate(out.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
                      "cannot create the sweep file");
   const hid_t f = file.get();
+  hdf5::write_conventions(fl, f);
   H5Id dcpl = fl.untimed_plist(H5P_DATASET_CREATE);
   {
     // Fixed-length, as in a run file: a variable-length string would set up the global heap.
@@ -162,17 +164,15 @@ void SweepFile::write_summary(const SweepSummary& s) {
     fl.attribute(g.get(), "", "columns", names);
     const hsize_t n[1] = {table.rows};
     H5Id space = fl.own(H5Screate_simple(1, n, nullptr), H5Sclose, "cannot create a dataspace");
+    std::vector<std::pair<H5Id, std::string>> column_datasets;
     for (const auto& c : table.columns) {
       const std::string where = "/summary/" + c.name;
-      // Text columns (status, message, non-numeric parameters) are fixed-length strings as
-      // wide as their longest entry: a variable-length string is an object in HDF5's global
-      // heap (the 201 strings of a 100-run summary took 6.7 M instructions to write).
-      std::size_t width = 1;
-      if (!c.numeric) {
-        for (const auto& text : c.texts) width = std::max(width, text.size() + 1);
-      }
-      H5Id fixed_type = c.numeric ? H5Id() : fl.utf8_type(width);
-      const hid_t file_type = !c.numeric  ? fixed_type.get()
+      // Text columns (status, message, non-numeric parameters) are variable-length UTF-8
+      // strings, netCDF's string type: netCDF-C 4.9 misreads a 1-D array of fixed-length strings
+      // (every element after the first as NIL). They cost HDF5's global heap (the 201 strings of
+      // a 100-run summary took 6.7 M instructions to write), once per sweep.
+      H5Id text_type = c.numeric ? H5Id() : fl.utf8_type();
+      const hid_t file_type = !c.numeric  ? text_type.get()
                               : c.integer ? H5T_STD_I64LE
                                           : H5T_IEEE_F64LE;
       H5Id ds = fl.own(H5Dcreate2(g.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
@@ -181,12 +181,10 @@ void SweepFile::write_summary(const SweepSummary& s) {
       if (table.rows > 0) {
         herr_t st = 0;
         if (!c.numeric) {
-          std::vector<char> cells(width * table.rows, '\0');  // null-terminated, padded
-          for (std::size_t i = 0; i < table.rows; ++i) {
-            std::copy(c.texts[i].begin(), c.texts[i].end(),
-                      cells.begin() + static_cast<std::ptrdiff_t>(i * width));
-          }
-          st = H5Dwrite(ds.get(), fixed_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
+          std::vector<const char*> cells;
+          cells.reserve(table.rows);
+          for (std::size_t i = 0; i < table.rows; ++i) cells.push_back(c.texts[i].c_str());
+          st = H5Dwrite(ds.get(), text_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
         } else if (c.integer) {
           st = H5Dwrite(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                         c.integers.data());
@@ -197,7 +195,25 @@ void SweepFile::write_summary(const SweepSummary& s) {
         fl.check(st, "cannot write " + where);
       }
       fl.attribute(ds.get(), "", "kind", c.kind);
-      fl.attribute(ds.get(), "", "unit", c.unit);
+      hdf5::write_cf_attributes(fl, ds.get(), "", c.unit, c.name);
+      column_datasets.emplace_back(std::move(ds), c.name);
+    }
+    // The netCDF dimension of the rows: the index column is its coordinate (xarray's
+    // ds.sel(index=i)); without one, a dimension `run` without values.
+    const auto index = std::find_if(column_datasets.begin(), column_datasets.end(),
+                                    [](const auto& c) { return c.second == "index"; });
+    H5Id run_dim;
+    hid_t rows_scale = -1;
+    if (index != column_datasets.end()) {
+      hdf5::make_coordinate(fl, index->first.get(), "/summary/index", "index");
+      rows_scale = index->first.get();
+    } else {
+      run_dim = hdf5::create_plain_dimension(fl, g.get(), "/summary/run", "run", table.rows);
+      rows_scale = run_dim.get();
+    }
+    for (const auto& [ds, name] : column_datasets) {
+      if (ds.get() == rows_scale) continue;
+      hdf5::attach_dimension(fl, ds.get(), "/summary/" + name, rows_scale, 0, "run");
     }
   }
   {

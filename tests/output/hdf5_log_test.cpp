@@ -285,7 +285,7 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
                             Expect{"/signals/rect/v_out", "V", "Rectifier", 1e-3, 1}}) {
       CAPTURE(e.name);
       H5Id ds = open_dataset(f, e.name);
-      CHECK(string_attribute(ds.get(), "unit") == e.unit);
+      CHECK(string_attribute(ds.get(), "units") == e.unit);
       CHECK(string_attribute(ds.get(), "block_type") == e.block_type);
       CHECK(double_attribute(ds.get(), "sample_period") == e.period);
       std::vector<hsize_t> max_dims;
@@ -308,8 +308,8 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
     H5Id slow = open_dataset(f, "/time/slow");
     CHECK(H5DSis_scale(fast.get()) > 0);
     CHECK(H5DSis_scale(slow.get()) > 0);
-    CHECK(string_attribute(fast.get(), "unit") == "s");
-    CHECK(string_attribute(slow.get(), "unit") == "s");
+    CHECK(string_attribute(fast.get(), "units") == "s");
+    CHECK(string_attribute(slow.get(), "units") == "s");
     std::vector<hsize_t> max_dims;
     dims_of(fast.get(), &max_dims);
     CHECK(max_dims[0] == H5S_UNLIMITED);
@@ -322,7 +322,10 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
     CHECK(H5DSis_attached(v_out.get(), slow.get(), 0) > 0);
     CHECK(H5DSis_attached(v_out.get(), fast.get(), 0) == 0);
     CHECK(H5DSget_num_scales(modal.get(), 0) == 1);
-    CHECK(H5DSget_num_scales(modal.get(), 1) == 0);
+    // Issue 16: the width is a named netCDF dimension too, /signals/width_<n> (it was unscaled).
+    CHECK(H5DSget_num_scales(modal.get(), 1) == 1);
+    H5Id width = open_dataset(f, "/signals/width_" + std::to_string(dims_of(modal.get())[1]));
+    CHECK(H5DSis_attached(modal.get(), width.get(), 1) > 0);
     CHECK(dimension_label(modal.get(), 0) == "time");
     CHECK(dimension_label(modal.get(), 1) == "component");
   }
@@ -362,7 +365,7 @@ TEST_CASE("Hdf5Log: signals, time axes, attributes, scales, scenario, meta and m
       double value = 0;
       REQUIRE(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) >= 0);
       CHECK(value == e.value);
-      CHECK(string_attribute(ds.get(), "unit") == e.unit);
+      CHECK(string_attribute(ds.get(), "units") == e.unit);
     }
   }
 }
@@ -718,7 +721,7 @@ TEST_CASE("Hdf5Log: h5py sees the time axis as dims[0][0] (skipped without h5py)
       "assert t.name == '/time/fast', t.name\n"
       "assert ds.dims[0].label == 'time' and ds.dims[1].label == 'component'\n"
       "assert ds.shape == (t.shape[0], 2)\n"
-      "assert t.attrs['unit'] == 's'\n"
+      "assert t.attrs['units'] == 's'\n"
       "assert ds.attrs['block_type'] == 'CantileverBeam'\n"
       "assert f['meta'].attrs['status'] == 'ok'\n"
       "assert f['scenario'][()].decode('utf-8').startswith('# piezo')\n"
