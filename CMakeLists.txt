@@ -119,3 +119,9 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+# PZ_FUZZ=ON (the `asan` and `fuzz` presets, clang-14 with -fsanitize=fuzzer-no-link): the
+# libFuzzer targets of tests/fuzz/ and their short runs (ctest label "fuzz").
+option(PZ_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(PZ_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

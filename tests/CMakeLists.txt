@@ -1,7 +1,7 @@
 # One doctest binary holding every unit; ctest sees each TEST_CASE separately.
 # tests/ mirrors the source tree: tests/framework/engine/ tests framework/engine*, and so on.
 file(GLOB_RECURSE PZ_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/tests/(benchmarks|data)/|/tests/main\\.cpp$")
+list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/tests/(benchmarks|data|fuzz)/|/tests/main\\.cpp$")
 add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES})
 target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
@@ -58,3 +58,6 @@ add_test(NAME lint:clang-tidy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_tidy.py ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} 2)
 set_tests_properties(lint:clang-tidy PROPERTIES PROCESSORS 2 TIMEOUT 1800)
+# The `asan` test preset excludes label "lint": the lint tests run clang tools over the sources
+# and execute nothing piezosim built, so a sanitizer has nothing to check in them.
+set_tests_properties(lint:clang-format lint:clang-tidy PROPERTIES LABELS lint)

@@ -150,12 +150,19 @@ void Simulator::process_instant(std::int64_t tick, double t) {
     changed = true;
     if (k < 64) hit_mask |= std::uint64_t{1} << k;
   }
-  for (auto& te : time_events_) {
-    if (te.next != tick) continue;
-    diagram_.block(te.block).on_time_event(ctx);
-    ++stats_.time_events;
-    changed = true;
-    te.next = te.period > 0 ? te.next + te.period : -1;
+  while (!time_events_.empty() && time_events_.front().next <= tick) {
+    std::pop_heap(time_events_.begin(), time_events_.end(), TimeEventSource::later);
+    TimeEventSource& te = time_events_.back();
+    if (te.next == tick) {
+      diagram_.block(te.block).on_time_event(ctx);
+      ++stats_.time_events;
+      changed = true;
+      const bool again = te.period > 0 && te.period < TimeEventSource::kNever - te.next;
+      te.next = again ? te.next + te.period : TimeEventSource::kNever;
+    } else {
+      te.next = TimeEventSource::kNever;  // before the run's start (a negative time): never
+    }
+    std::push_heap(time_events_.begin(), time_events_.end(), TimeEventSource::later);
   }
   // Log times are instants whether or not a file is written, so that logging never changes
   // the solver's steps.

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,11 +22,20 @@ struct Simulator::RateGroup {
   bool hit_now = false;
 };
 
+/// time_events_ is a min-heap on (next, order) (std::push_heap / pop_heap with `later`), so
+/// that an instant touches only the events due then: a table of 10⁵ sample times costs
+/// O(n log n), not O(n²). Events due at one tick fire in declaration order, as they always did.
 struct Simulator::TimeEventSource {
+  static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
   int block = 0;
+  std::size_t order = 0;  ///< declaration order (blocks in diagram order)
   std::int64_t first = 0;
-  std::int64_t period = 0;  ///< 0 = once
-  std::int64_t next = -1;   ///< −1 = no more
+  std::int64_t period = 0;     ///< 0 = once
+  std::int64_t next = kNever;  ///< kNever = no more
+
+  static bool later(const TimeEventSource& a, const TimeEventSource& b) {
+    return a.next != b.next ? a.next > b.next : a.order > b.order;
+  }
 };
 
 struct Simulator::LogAxis {

@@ -54,6 +54,7 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   for (auto& step : exact_steps_) step->reset();
   for (auto& g : groups_) g->next = g->offset_ticks;
   for (auto& te : time_events_) te.next = te.first;
+  std::make_heap(time_events_.begin(), time_events_.end(), TimeEventSource::later);
   const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);
   const std::int64_t to_tick =
       scenario_.log.t_to ? time_base_.ticks(*scenario_.log.t_to) : end_tick_;
@@ -119,9 +120,7 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
       } else {
         std::int64_t next = end_tick_;
         for (const auto& g : groups_) next = std::min(next, g->next);
-        for (const auto& te : time_events_) {
-          if (te.next > tick) next = std::min(next, te.next);
-        }
+        if (!time_events_.empty()) next = std::min(next, time_events_.front().next);
         for (const auto& a : axes_) {
           if (a.get() == dense_axis_) continue;  // read off the interpolant, not stopped at
           if (a->trigger == LogAxis::Trigger::kPeriod && a->next > tick && a->next <= to_tick) {

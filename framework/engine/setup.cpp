@@ -117,6 +117,7 @@ void Simulator::make_rate_groups() {
     for (const auto& ev : diagram_.block(v).time_events()) {
       TimeEventSource src;
       src.block = v;
+      src.order = time_events_.size();
       src.first = time_base_.ticks(ev.first);
       src.period = time_base_.ticks(ev.period);
       time_events_.push_back(src);

@@ -1,0 +1,123 @@
+// The fuzz targets' inputs through the normal build (tests/fuzz/README.md): every input that
+// made a fuzzer report something (tests/fuzz/regressions/<target>/) and every seed
+// (tests/fuzz/corpus/<target>/) is either accepted or refused with a UserError, never anything
+// else. The cases after the loops pin each bug the fuzzers found to its clean message.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "framework/diagram.hpp"
+#include "framework/engine.hpp"
+#include "framework/error.hpp"
+#include "framework/scenario.hpp"
+#include "fuzz/from_file_input.hpp"
+#include "fuzz/overrides_input.hpp"
+#include "fuzz/scenario_input.hpp"
+#include "support/cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using piezosim::UserError;
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// The files of tests/fuzz/<kind>/<target>/ (not .gitkeep), in name order.
+std::vector<fs::path> inputs(const std::string& kind, const std::string& target) {
+  std::vector<fs::path> files;
+  const fs::path dir = piezosim::testing::source_path("tests/fuzz/" + kind + "/" + target);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().filename() != ".gitkeep") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// What the fuzzer checks, as a test: `run` either returns or throws a UserError.
+void accepted_or_user_error(const fs::path& file,
+                            const std::function<void(const std::string&)>& run) {
+  CAPTURE(file.string());
+  const std::string bytes = bytes_of(file);
+  try {
+    run(bytes);
+  } catch (const UserError&) {
+    // The clean refusal.
+  } catch (const std::exception& e) {
+    FAIL("not a UserError: " << e.what());
+  }
+}
+
+void check_all(const std::string& target, const std::function<void(const std::string&)>& run) {
+  for (const char* kind : {"regressions", "corpus"}) {
+    for (const fs::path& f : inputs(kind, target)) accepted_or_user_error(f, run);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("fuzz inputs: scenario loader and diagram build") {
+  piezosim::fuzz::prepare_scenario_files();
+  check_all("scenario", [](const std::string& text) {
+    if (!piezosim::fuzz::loads_plugins(text)) piezosim::fuzz::scenario_input(text);
+  });
+}
+
+TEST_CASE("fuzz inputs: trajectory.from_file tables") {
+  check_all("from_file", [](const std::string& b) { piezosim::fuzz::from_file_input(b); });
+}
+
+TEST_CASE("fuzz inputs: --set and [sweep] values") {
+  check_all("overrides", [](const std::string& b) { piezosim::fuzz::overrides_input(b); });
+}
+
+// ---- The findings (docs/reliability.md, "Fuzzing"), each pinned to its correct outcome. ----
+
+namespace {
+
+/// Runs a one-block scenario reading `csv` with trajectory.from_file (hold) for `t_end` s.
+piezosim::RunResult run_table(const std::string& csv, const std::string& t_end) {
+  const piezosim::testing::TempDir dir;
+  const std::string table = dir.write("table.csv", csv);
+  const std::string text = "[simulation]\nt_end = " + t_end +
+                           "\n\n[[block]]\nname = \"src\"\ntype = \"trajectory.from_file\"\n"
+                           "file = \"" +
+                           table + "\"\ninterpolation = \"hold\"\n";
+  const piezosim::Scenario sc = piezosim::parse_scenario(text, dir.file("s.toml"));
+  auto diagram = piezosim::Diagram::build(sc);
+  piezosim::Simulator sim(*diagram, sc);
+  piezosim::RunResult r = sim.run(nullptr);
+  const double* y = diagram->block(diagram->find("src")).outputs()[0].data;
+  CHECK(*y == 4.0);  // the last sample, held
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("fuzz finding: every sample time of a long uneven table fires exactly once") {
+  // Found probing trajectory.from_file by hand with the fuzz target's kind of input: each
+  // instant scanned every time event, so an uneven table of n rows cost O(n²) (2·10⁴ rows:
+  // 0.8 s of CPU in release; quadratic beyond). The events are a heap now
+  // (framework/engine/parts.hpp); this pins that each still fires exactly once and the held
+  // value reaches the table's last row.
+  std::string csv = "t,y\n";
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) {
+    // Uneven: steps of 1 and 2 µs alternate.
+    const double t = 1e-6 * (1.5 * i + 0.5 * (i % 2));
+    csv += std::to_string(t) + "," + std::to_string(i == n - 1 ? 4 : i % 3) + "\n";
+  }
+  const piezosim::RunResult r = run_table(csv, "0.01");
+  CHECK(r.status == piezosim::RunResult::Status::kCompleted);
+  CHECK(r.stats.time_events == n);
+}

@@ -1,0 +1,34 @@
+# libFuzzer targets (PZ_FUZZ=ON, the `fuzz` preset: clang-14, the whole build instrumented with
+# -fsanitize=fuzzer-no-link,address,undefined). tests/fuzz/README.md says how to run them; ctest
+# runs each for a short while (PZ_FUZZ_SECONDS, 20 s) from its seed corpus and its regressions.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PZ_FUZZ=ON needs clang (libFuzzer): use the `fuzz` preset (clang++-14)")
+endif()
+set(PZ_FUZZ_SECONDS 20 CACHE STRING "How long ctest runs each fuzz target (s)")
+
+# The longest input: the scenarios of scenarios/ (seeds) reach 16 kB, tables and overrides are
+# short.
+set(PZ_FUZZ_MAX_LEN_scenario 16384)
+set(PZ_FUZZ_MAX_LEN_from_file 4096)
+set(PZ_FUZZ_MAX_LEN_overrides 4096)
+
+foreach(target scenario from_file overrides)
+  set(exe ${target}_fuzzer)
+  add_executable(${exe} ${exe}.cpp)
+  target_link_libraries(${exe} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(${exe} PRIVATE PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
+  target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  # New inputs go to the build tree's corpus; the seeds and regressions are only read.
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
+  file(MAKE_DIRECTORY ${work} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  add_test(NAME fuzz:${target}
+    COMMAND ${exe} -max_total_time=${PZ_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+            -max_len=${PZ_FUZZ_MAX_LEN_${target}} -print_final_stats=1 -dict=${CMAKE_CURRENT_SOURCE_DIR}/${target}.dict
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${target}-
+            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
+            ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
+  set_tests_properties(fuzz:${target} PROPERTIES LABELS fuzz
+                       TIMEOUT 300)
+endforeach()

@@ -1,0 +1,34 @@
+// Shared by the libFuzzer targets of tests/fuzz/. Every target checks one rule: an input is
+// either accepted or refused with a UserError (exit status 2 in the CLI). Any other exception
+// escapes LLVMFuzzerTestOneInput, where libFuzzer reports it as a crash: a finding.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include "support/cli.hpp"
+
+namespace piezosim::fuzz {
+
+/// The process's private folder (tests/support/cli.hpp's TempDir), made at the first call.
+inline const testing::TempDir& work_dir() {
+  static const testing::TempDir dir;
+  return dir;
+}
+
+/// Writes `bytes` to `name` in work_dir(), byte for byte; returns its path.
+inline std::string write_file(const std::string& name, std::string_view bytes) {
+  const std::string path = work_dir().file(name);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+}  // namespace piezosim::fuzz
