@@ -1,7 +1,7 @@
 // The fuzz targets' inputs through the normal build (tests/fuzz/README.md): every input that
 // made a fuzzer report something (tests/fuzz/regressions/<target>/) and every seed
 // (tests/fuzz/corpus/<target>/) is either accepted or refused with a UserError, never anything
-// else. The cases after the loops pin each bug the fuzzers found to its clean message.
+// else. The cases after the loops pin each bug found (docs/reliability.md, "Bugs found").
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -59,6 +59,7 @@ void accepted_or_user_error(const fs::path& file,
 }
 
 void check_all(const std::string& target, const std::function<void(const std::string&)>& run) {
+  REQUIRE(inputs("corpus", target).size() >= 10);  // the seeds are there (make_seeds.py)
   for (const char* kind : {"regressions", "corpus"}) {
     for (const fs::path& f : inputs(kind, target)) accepted_or_user_error(f, run);
   }
@@ -81,7 +82,7 @@ TEST_CASE("fuzz inputs: --set and [sweep] values") {
   check_all("overrides", [](const std::string& b) { piezosim::fuzz::overrides_input(b); });
 }
 
-// ---- The findings (docs/reliability.md, "Fuzzing"), each pinned to its correct outcome. ----
+// ---- The bugs found (docs/reliability.md, "Bugs found"), each pinned to its outcome. ----
 
 namespace {
 
@@ -104,7 +105,7 @@ piezosim::RunResult run_table(const std::string& csv, const std::string& t_end) 
 
 }  // namespace
 
-TEST_CASE("fuzz finding: every sample time of a long uneven table fires exactly once") {
+TEST_CASE("engine time events: every sample time of a long uneven table fires exactly once") {
   // Found probing trajectory.from_file by hand with the fuzz target's kind of input: each
   // instant scanned every time event, so an uneven table of n rows cost O(n²) (2·10⁴ rows:
   // 0.8 s of CPU in release; quadratic beyond). The events are a heap now
