@@ -122,3 +122,17 @@ TEST_CASE("engine time events: every sample time of a long uneven table fires ex
   CHECK(r.status == piezosim::RunResult::Status::kCompleted);
   CHECK(r.stats.time_events == n);
 }
+
+TEST_CASE("fuzz finding: an HDF5 file with a corrupt root object header is a clean user error") {
+  // regressions/from_file/hdf5_corrupt_root_object_header_leak (from_file_fuzzer): H5Fopen
+  // fails inside HDF5 and leaks there (tests/fuzz/lsan.supp); piezosim must still refuse the
+  // file with a UserError that names it.
+  const std::string input = bytes_of(piezosim::testing::source_path(
+      "tests/fuzz/regressions/from_file/hdf5_corrupt_root_object_header_leak"));
+  try {
+    piezosim::fuzz::from_file_input(input);
+    FAIL("the corrupt file was accepted");
+  } catch (const UserError& e) {
+    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
+  }
+}
