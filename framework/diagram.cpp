@@ -6,6 +6,8 @@
 #include <boost/graph/topological_sort.hpp>
 #include <functional>
 #include <map>
+#include <optional>
+#include <utility>
 
 #include "framework/block_factory.hpp"
 #include "framework/linear_model.hpp"
@@ -29,6 +31,21 @@ std::vector<std::string> port_names(const Ports& ports) {
   out.reserve(ports.size());
   for (const auto& p : ports) out.push_back(p.name);
   return out;
+}
+
+/// The subsystem whose exposed input drives the inner input `block`.`port` (full names), and
+/// that exposed input's name; the outermost one when subsystems nest, since a subsystem comes
+/// before the ones it includes (the one its parent left unwired). Nothing when none exposes it.
+std::optional<std::pair<const SubsystemEntry*, std::string>> exposed_input_driving(
+    const Scenario& sc, const std::string& block, const std::string& port) {
+  for (const auto& s : sc.subsystems) {
+    for (const auto& [exposed, inner] : s.inputs) {
+      for (const PortRef& ref : inner) {
+        if (ref.block == block && ref.port == port) return std::pair{&s, exposed};
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -288,6 +305,20 @@ void Diagram::connect(const Scenario& sc) {
     for (std::size_t p = 0; p < b.inputs().size(); ++p) {
       b.mutable_inputs()[p].connected = nodes_[i].drivers[p] >= 0;
       if (nodes_[i].drivers[p] < 0 && !b.inputs()[p].optional) {
+        if (const auto exposed = exposed_input_driving(sc, b.name(), b.inputs()[p].name)) {
+          // An inner input is wired only through its exposed input, where the subsystem is used.
+          const SubsystemEntry& s = *exposed->first;
+          const auto dot = s.name.rfind('.');
+          const std::string local = dot == std::string::npos ? s.name : s.name.substr(dot + 1);
+          throw ScenarioError(s.where,
+                              "exposed input '" + s.name + "." + exposed->second +
+                                  "' of subsystem '" + s.name + "' (" + s.file +
+                                  ") is not connected (it drives " + b.name() + "." +
+                                  b.inputs()[p].name + ")",
+                              "wire it: add `" + local + "." + exposed->second +
+                                  " = \"block.port\"` to the [connections] of the file that "
+                                  "uses the subsystem");
+        }
         throw ScenarioError(
             nodes_[i].entry->where,
             "input '" + b.name() + "." + b.inputs()[p].name + "' is not connected",

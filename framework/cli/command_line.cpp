@@ -1,6 +1,7 @@
 #include "framework/cli/command_line.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "framework/cli/exit_codes.hpp"
@@ -56,6 +57,23 @@ CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& overrides) 
                   "their dotted name)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
+}
+
+CLI::Option* add_plugin_option(CLI::App& app, std::vector<std::string>& plugins) {
+  return app.add_option("--plugin", plugins, "load the block types of this plugin (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("LIB.so");
+}
+
+CLI::Validator positive_finite() {
+  return {[](const std::string& text) -> std::string {
+            double v = 0;
+            if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || !(v > 0)) {
+              return "expected a finite number > 0, got '" + text + "'";
+            }
+            return {};
+          },
+          "POSITIVE"};
 }
 
 int usage_error(const CLI::App& app, const std::string& what) {

@@ -26,6 +26,14 @@ std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::stri
 /// each occurrence takes exactly one value, so a FILE after it stays a positional.
 CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& overrides);
 
+/// Adds the repeatable `--plugin LIB.so` option of the commands that load block plugins before
+/// they read a scenario or the registry (framework/plugin.hpp); one library per occurrence.
+CLI::Option* add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
+
+/// A CLI11 check that a number (each number of a list) is finite and above zero: a frequency, a
+/// mass, an uncertainty. CLI::PositiveNumber lets `inf` through.
+CLI::Validator positive_finite();
+
 /// Prints "piezosim <command>: error: <what>" and the --help hint on stderr; returns kExitUser.
 /// For errors found after parsing (a combination of options CLI11 cannot check).
 int usage_error(const CLI::App& app, const std::string& what);

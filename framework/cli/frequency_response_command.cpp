@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/diagram.hpp"
@@ -26,106 +28,51 @@ namespace piezosim::cli {
 
 namespace {
 
-const char* kFrequencyResponseUsage =
-    "usage: piezosim frequency-response FILE --block NAME\n"
-    "           [--from F0 --to F1 [--points N] | --at F1,F2,…] [-o OUT.h5] [--set k=v]...\n"
-    "\n"
-    "G(jω) = C(jωI − A)⁻¹B + D of a linear block (plant.state_space, second_order,\n"
-    "transfer_function, rod, …) for each input → output pair: frequency (Hz), magnitude, dB,\n"
-    "phase (deg, unwrapped along frequency).\n"
-    "\n"
-    "  --block NAME        the block of the scenario\n"
-    "  --from F0 --to F1   a logarithmic sweep from F0 to F1 Hz (default: two decades around the\n"
-    "                      block's natural frequencies)\n"
-    "  --points N          points of the sweep (default 200)\n"
-    "  --at F1,F2,…        these frequencies (Hz) instead of a sweep\n"
-    "  -o, --output OUT    write /frequency_response/<block>/{frequency,magnitude,phase}\n"
-    "  --set k=v           override a parameter first\n"
-    "\n"
-    "exit status: 0 ok, 2 user error\n";
-
 struct Options {
   std::string file;
   std::string block;
   std::optional<double> from, to;
-  long points = 200;
+  int points = 200;
   std::vector<double> at;
   std::string output;
   std::vector<std::string> overrides;
 };
 
-[[noreturn]] void fail_usage(const std::string& what) {
-  std::cerr << "piezosim frequency-response: error: " << what
-            << "\n  hint: run `piezosim frequency-response --help`\n";
-  std::exit(kExitUser);
-}
-
-double parse_hz(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !(v > 0) || !std::isfinite(v)) {
-    fail_usage(flag + " expects a frequency in Hz > 0, got '" + text + "'");
-  }
-  return v;
-}
-
-Options parse(const std::vector<std::string>& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) fail_usage(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kFrequencyResponseUsage;
-      std::exit(kExitOk);
-    } else if (a == "--block") {
-      o.block = value();
-    } else if (a == "--from") {
-      o.from = parse_hz(a, value());
-    } else if (a == "--to") {
-      o.to = parse_hz(a, value());
-    } else if (a == "--points") {
-      const std::string& v = value();
-      std::size_t used = 0;
-      try {
-        o.points = std::stol(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || o.points < 2) fail_usage("--points expects an integer >= 2");
-    } else if (a == "--at") {
-      const std::string& v = value();
-      std::size_t start = 0;
-      while (start <= v.size()) {
-        const std::size_t comma = std::min(v.find(',', start), v.size());
-        o.at.push_back(parse_hz("--at", v.substr(start, comma - start)));
-        start = comma + 1;
-      }
-    } else if (a == "-o" || a == "--output") {
-      o.output = value();
-    } else if (a == "--set") {
-      o.overrides.push_back(value());
-    } else if (!a.empty() && a[0] == '-') {
-      fail_usage("unknown option '" + a + "'");
-    } else if (o.file.empty()) {
-      o.file = a;
-    } else {
-      fail_usage("unexpected argument '" + a + "'");
-    }
-  }
-  if (o.file.empty()) fail_usage("needs a scenario FILE");
-  if (o.block.empty()) fail_usage("needs --block NAME");
-  if (!o.at.empty() && (o.from || o.to)) fail_usage("give either --at or --from/--to");
-  if (o.from.has_value() != o.to.has_value()) fail_usage("--from and --to go together");
-  if (o.from && !(*o.from < *o.to)) fail_usage("--from must be below --to");
-  return o;
+/// The options of `piezosim frequency-response`, declared into `o`.
+std::unique_ptr<CLI::App> frequency_response_command_line(Options& o) {
+  auto app = make_command(
+      "frequency-response",
+      "G(jω) = C(jωI − A)⁻¹B + D of a linear block (plant.state_space, second_order,\n"
+      "transfer_function, rod, …) for each input → output pair: frequency (Hz), magnitude, dB,\n"
+      "phase (deg, unwrapped along frequency).");
+  app->add_option("FILE", o.file, "the scenario (.toml)")->required();
+  app->add_option("--block", o.block, "the block of the scenario")->required()->type_name("NAME");
+  auto* from = app->add_option("--from", o.from,
+                               "a logarithmic sweep from F0 to F1 Hz (default: two decades\n"
+                               "around the block's natural frequencies)")
+                   ->check(positive_finite())
+                   ->type_name("F0");
+  auto* to = app->add_option("--to", o.to, "the sweep's upper end (Hz)")
+                 ->check(positive_finite())
+                 ->type_name("F1");
+  from->needs(to);
+  to->needs(from);
+  app->add_option("--points", o.points, "points of the sweep")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str()
+      ->type_name("N");
+  app->add_option("--at", o.at, "these frequencies (Hz) instead of a sweep")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(positive_finite())
+      ->excludes(from)
+      ->excludes(to)
+      ->type_name("F1,F2,…");
+  app->add_option("-o,--output", o.output,
+                  "write /frequency_response/<block>/{frequency,magnitude,phase}")
+      ->type_name("OUT.h5");
+  add_set_option(*app, o.overrides)->description("override a parameter first");
+  return app;
 }
 
 /// Two decades around the model's natural frequencies (1 Hz … 1 kHz for a model without).
@@ -156,7 +103,10 @@ std::vector<std::string> channel_names(const std::vector<std::string>& ports,
 }  // namespace
 
 int command_frequency_response(const std::vector<std::string>& args) {
-  const Options o = parse(args);
+  Options o;
+  const auto app = frequency_response_command_line(o);
+  if (const auto status = parse_command_line(*app, args)) return *status;
+  if (o.from && !(*o.from < *o.to)) return usage_error(*app, "--from must be below --to");
   try {
     const Scenario sc = load_scenario(o.file, o.overrides);
     auto diagram = Diagram::build(sc);
@@ -166,20 +116,21 @@ int command_frequency_response(const std::vector<std::string>& args) {
       names.reserve(static_cast<std::size_t>(diagram->size()));
       for (int i = 0; i < diagram->size(); ++i) names.push_back(diagram->block(i).name());
       const std::string near = nearest_name(o.block, names);
-      fail_usage("the scenario has no block '" + o.block + "'" +
-                 (near.empty() ? std::string() : " (did you mean '" + near + "'?)"));
+      return usage_error(*app,
+                         "the scenario has no block '" + o.block + "'" +
+                             (near.empty() ? std::string() : " (did you mean '" + near + "'?)"));
     }
     Block& block = diagram->block(v);
     const std::optional<LinearModel> model = linear_model(block);
     if (!model) {
-      fail_usage("block '" + o.block + "' (" + block.type() +
-                 ") declares no linear dynamics; name a linear plant");
+      return usage_error(*app, "block '" + o.block + "' (" + block.type() +
+                                   ") declares no linear dynamics; name a linear plant");
     }
     std::vector<double> freqs = o.at;
     if (freqs.empty()) {
       const auto [f0, f1] = o.from ? std::pair{*o.from, *o.to} : default_range(*model);
       freqs.resize(static_cast<std::size_t>(o.points));
-      for (long k = 0; k < o.points; ++k) {
+      for (int k = 0; k < o.points; ++k) {
         const double s = static_cast<double>(k) / static_cast<double>(o.points - 1);
         freqs[static_cast<std::size_t>(k)] = f0 * std::pow(f1 / f0, s);
       }

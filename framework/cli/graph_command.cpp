@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <vector>
 
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/diagram_graph.hpp"
@@ -60,11 +63,23 @@ int run_dot(const std::string& dot, const std::string& format, const std::string
 
 }  // namespace
 
-int command_graph(const std::string& file, const std::string& output,
-                  const std::vector<std::string>& overrides) {
-  if (file.empty()) {
-    return user_error("graph needs a scenario FILE", "piezosim graph FILE [-o OUT.svg]");
-  }
+int command_graph(const std::vector<std::string>& args) {
+  const auto app = make_command(
+      "graph",
+      "The block diagram as Graphviz DOT (on stdout without -o); .svg and .png are rendered by\n"
+      "Graphviz's `dot`. Subsystems are clusters, algebraic loops red, discrete blocks marked\n"
+      "with their rate.");
+  std::string file;
+  std::string output;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugins;
+  app->add_option("FILE", file, "the scenario (.toml)")->required();
+  app->add_option("-o,--output", output, "write the diagram here (.dot, .svg or .png)")
+      ->type_name("OUT");
+  add_set_option(*app, overrides);
+  add_plugin_option(*app, plugins);
+  if (const auto status = parse_command_line(*app, args)) return *status;
+  if (const auto status = load_plugins(plugins)) return *status;
   const std::string ext = std::filesystem::path(output).extension().string();
   if (!output.empty() && ext != ".dot" && ext != ".svg" && ext != ".png") {
     return user_error("graph writes .dot, .svg or .png, not '" + output + "'",

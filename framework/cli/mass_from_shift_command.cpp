@@ -12,13 +12,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <numeric>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/diagram.hpp"
@@ -30,50 +31,61 @@
 namespace piezosim::cli {
 
 namespace {
-const char* kMassUsage =
-    "usage: piezosim mass-from-shift FILE.toml --block NAME --before F1,F2,... --after "
-    "F1,F2,...\n"
-    "                                [--mode R] [--frequency-uncertainty HZ]\n"
-    "                                [--tip-mass-per-length KG_PER_M] [--set KEY=VALUE ...]\n"
-    "\n"
-    "Fits the tip mass added to the plant.stepped_beam NAME from measured resonance shifts (Hz,\n"
-    "modes 1, 2, ... in order), as relative shifts: one mode (--mode R, 1-based) or all given\n"
-    "modes by least squares. Prints mass_ratio = mu = m_e/(m_N L), and mass = ... kg when the\n"
-    "block's masses are absolute or --tip-mass-per-length gives m_N; the per-mode sensitivity\n"
-    "df_r/dmu; and the estimate's uncertainty propagated from --frequency-uncertainty (default\n"
-    "1 Hz on every measured frequency) and, with several modes, from the fit's residuals.\n";
-
+/// An error found after parsing (the scenario's block, the modes given), reported as a usage
+/// error of the command.
 struct MassError {
   std::string what;
 };
 [[noreturn]] void fail(std::string what) { throw MassError{std::move(what)}; }
 
-std::vector<double> parse_list(const std::string& option, const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      fail(option + ": '" + item + "' is not a number (expected F1,F2,... in Hz)");
-    }
-    if (!(values.back() > 0.0)) fail(option + ": frequencies must be positive");
-  }
-  if (values.empty()) fail(option + " needs at least one frequency");
-  return values;
-}
+struct MassOptions {
+  std::string file;
+  std::string block;
+  std::vector<std::string> overrides;
+  std::vector<double> before, after;
+  int mode = 0;  // 0: every mode given
+  double frequency_uncertainty = 1.0;
+  double tip_mass_per_length = 0.0;
+};
 
-double parse_number(const std::string& option, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v > 0.0) return v;
-  } catch (const std::exception&) {
-  }
-  fail(option + " needs a positive number, got '" + text + "'");
+/// The options of `piezosim mass-from-shift`, declared into `o`.
+std::unique_ptr<CLI::App> mass_command_line(MassOptions& o) {
+  auto app = make_command(
+      "mass-from-shift",
+      "Fits the tip mass added to the plant.stepped_beam NAME from measured resonance shifts (Hz,\n"
+      "modes 1, 2, ... in order), as relative shifts: one mode (--mode R, 1-based) or all given\n"
+      "modes by least squares. Prints mass_ratio = mu = m_e/(m_N L), and mass = ... kg when the\n"
+      "block's masses are absolute or --tip-mass-per-length gives m_N; the per-mode sensitivity\n"
+      "df_r/dmu; and the estimate's uncertainty propagated from --frequency-uncertainty (on\n"
+      "every measured frequency) and, with several modes, from the fit's residuals.");
+  app->add_option("FILE", o.file, "the scenario (.toml)")->required();
+  app->add_option("--block", o.block, "the plant.stepped_beam of the scenario")
+      ->required()
+      ->type_name("NAME");
+  const auto frequencies = [&](const char* name, std::vector<double>& into, const char* what) {
+    app->add_option(name, into, what)
+        ->required()
+        ->delimiter(',')
+        ->allow_extra_args(false)
+        ->check(positive_finite())
+        ->type_name("F1,F2,...");
+  };
+  frequencies("--before", o.before, "the measured resonances before the mass was added (Hz)");
+  frequencies("--after", o.after, "the same modes' resonances after (Hz)");
+  app->add_option("--mode", o.mode, "fit this mode only (1-based; default: every mode given)")
+      ->check(CLI::Range(1, 1000))
+      ->type_name("R");
+  app->add_option("--frequency-uncertainty", o.frequency_uncertainty,
+                  "the uncertainty of every measured frequency (Hz)")
+      ->check(positive_finite())
+      ->capture_default_str()
+      ->type_name("HZ");
+  app->add_option("--tip-mass-per-length", o.tip_mass_per_length,
+                  "m_N (kg/m), to print the mass in kg when the block's masses are relative")
+      ->check(positive_finite())
+      ->type_name("KG_PER_M");
+  add_set_option(*app, o.overrides);
+  return app;
 }
 
 /// The model's frequencies with the tip mass ratio μ_total.
@@ -102,59 +114,27 @@ class TipMassModel {
 }  // namespace
 
 int command_mass_from_shift(const std::vector<std::string>& args) {
+  MassOptions o;
+  const auto app = mass_command_line(o);
+  if (const auto status = parse_command_line(*app, args)) return *status;
+  const std::string& block = o.block;
+  const std::vector<double>& before = o.before;
+  const std::vector<double>& after = o.after;
+  const int mode = o.mode;
+  const double df = o.frequency_uncertainty;
   try {
-    std::string file, block;
-    std::vector<std::string> overrides;
-    std::vector<double> before, after;
-    int mode = 0;
-    double df = 1.0;
-    double tip_mass_per_length = 0.0;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--help" || a == "-h") {
-        std::cout << kMassUsage;
-        return kExitOk;
-      }
-      if (!a.empty() && a[0] == '-') {
-        if (i + 1 >= args.size()) fail(a + " needs a value");
-        const std::string& v = args[++i];
-        if (a == "--block") {
-          block = v;
-        } else if (a == "--before") {
-          before = parse_list(a, v);
-        } else if (a == "--after") {
-          after = parse_list(a, v);
-        } else if (a == "--mode") {
-          mode = static_cast<int>(parse_number(a, v));
-        } else if (a == "--frequency-uncertainty") {
-          df = parse_number(a, v);
-        } else if (a == "--tip-mass-per-length") {
-          tip_mass_per_length = parse_number(a, v);
-        } else if (a == "--set") {
-          overrides.push_back(v);
-        } else {
-          fail("unknown option '" + a + "'");
-        }
-      } else if (file.empty()) {
-        file = a;
-      } else {
-        fail("unexpected argument '" + a + "'");
-      }
-    }
-    if (file.empty()) fail("mass-from-shift needs a scenario FILE");
-    if (block.empty()) fail("--block NAME is required (a plant.stepped_beam of the scenario)");
-    if (before.empty() || after.empty()) fail("--before and --after are required");
     if (before.size() != after.size()) {
       fail("--before has " + std::to_string(before.size()) + " frequencies, --after " +
            std::to_string(after.size()) + ": give the same modes in both");
     }
+    if (before.size() > 1000) fail("give at most 1000 modes");
     const int count = static_cast<int>(before.size());
-    if (mode < 0 || mode > count) {
+    if (mode > count) {
       fail("--mode " + std::to_string(mode) + " is not among the " + std::to_string(count) +
            " modes given");
     }
 
-    const Scenario sc = load_scenario(file, overrides);
+    const Scenario sc = load_scenario(o.file, o.overrides);
     const auto diagram = Diagram::build(sc);
     const modal::ModalStructure* structure = nullptr;
     for (const auto& node : diagram->nodes()) {
@@ -278,7 +258,7 @@ int command_mass_from_shift(const std::vector<std::string>& args) {
     }
     double m_n = 0.0;
     if (structure->absolute_masses()) m_n = beam.beam().mass_per_length.back();
-    if (tip_mass_per_length > 0.0) m_n = tip_mass_per_length;
+    if (o.tip_mass_per_length > 0.0) m_n = o.tip_mass_per_length;
     if (m_n > 0.0) {
       const double l = beam.beam().total_length();
       std::printf("mass = %.6g kg (m_N = %.6g kg/m, L = %.6g m), ±%.3g kg\n", mu * m_n * l, m_n, l,
@@ -290,8 +270,7 @@ int command_mass_from_shift(const std::vector<std::string>& args) {
     }
     return kExitOk;
   } catch (const MassError& e) {
-    std::cerr << "piezosim mass-from-shift: error: " << e.what << "\n" << kMassUsage;
-    return kExitUser;
+    return usage_error(*app, e.what);
   } catch (const UserError& e) {
     std::cerr << e.what() << "\n";
     return kExitUser;

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/cli/mpi/mpi_module.hpp"
@@ -36,25 +37,10 @@ namespace {
 std::atomic<bool> g_sweep_interrupted{false};
 extern "C" void on_sweep_sigint(int) { g_sweep_interrupted.store(true); }
 
-const char* kSweepUsage =
-    "usage: piezosim sweep FILE [-o OUT.h5] [--threads N] [--set block.param=value]...\n"
-    "                      [--metrics-only] [--quiet]\n"
-    "\n"
-    "Runs every combination of the scenario's [sweep] table (docs/sweeps.md), in parallel.\n"
-    "\n"
-    "  -o, --output OUT    the sweep file (default: the [log] file, or <scenario>.h5); the runs\n"
-    "                      go to OUT-stem.runs/<index>.h5, the summary table also to OUT-stem.csv\n"
-    "  -j, --threads N     worker threads (default: every core; under MPI: the cores of the node\n"
-    "                      divided among its ranks)\n"
-    "  --set k=v           override a parameter in every run (not a swept one)\n"
-    "  --metrics-only      write no run files, only the summary\n"
-    "  -q, --quiet         no progress bar and no summary on stdout\n"
-    "\n"
-    "Under MPI: mpirun -n 4 piezosim sweep FILE — ranks share the runs (run i on rank i mod 4);\n"
-    "rank 0 writes the summary. The files are the same as those of a threaded sweep.\n"
-    "\n"
+/// The help's last lines (of a threaded sweep; under MPI, see the description).
+const char* kSweepExitStatus =
     "exit status: 0 every run completed, 2 user error, 3 some runs failed (see the summary),\n"
-    "130 interrupted\n";
+    "130 interrupted";
 
 /// World size announced by an MPI launcher, or 0 when not launched by one.
 int launcher_world_size() {
@@ -150,61 +136,33 @@ struct SweepArgs {
   std::string file;
   std::string output;
   std::vector<std::string> sets;
-  int threads = 0;
+  int threads = 0;  // every core
   bool quiet = false;
   bool metrics_only = false;
-  bool help = false;
 };
 
-[[noreturn]] void usage_error(const std::string& what) {
-  std::cerr << "piezosim: error: " << what << "\n  hint: run `piezosim sweep --help`\n";
-  std::exit(kExitUser);
-}
-
-int parse_threads(const std::string& text) {
-  char* end = nullptr;
-  const long n = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || n < 1 || n > 4096) {
-    usage_error("--threads needs a whole number from 1 to 4096, got '" + text + "'");
-  }
-  return static_cast<int>(n);
-}
-
-SweepArgs parse(const std::vector<std::string>& args) {
-  SweepArgs a;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    const auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= args.size()) usage_error(std::string(flag) + " needs a value");
-      return args[++i];
-    };
-    if (arg == "-h" || arg == "--help") {
-      a.help = true;
-    } else if (arg == "-o" || arg == "--output") {
-      a.output = value("-o");
-    } else if (arg.rfind("--output=", 0) == 0) {
-      a.output = arg.substr(9);
-    } else if (arg == "--set") {
-      a.sets.push_back(value("--set"));
-    } else if (arg.rfind("--set=", 0) == 0) {
-      a.sets.push_back(arg.substr(6));
-    } else if (arg == "--threads" || arg == "-j") {
-      a.threads = parse_threads(value("--threads"));
-    } else if (arg.rfind("--threads=", 0) == 0) {
-      a.threads = parse_threads(arg.substr(10));
-    } else if (arg == "--quiet" || arg == "-q") {
-      a.quiet = true;
-    } else if (arg == "--metrics-only") {
-      a.metrics_only = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      usage_error("unknown option '" + arg + "'");
-    } else if (a.file.empty()) {
-      a.file = arg;
-    } else {
-      usage_error("unexpected argument '" + arg + "'");
-    }
-  }
-  return a;
+/// The options of `piezosim sweep`, declared into `a`.
+std::unique_ptr<CLI::App> sweep_command_line(SweepArgs& a) {
+  auto app = make_command(
+      "sweep",
+      "Runs every combination of the scenario's [sweep] table (docs/sweeps.md), in parallel.\n"
+      "\n"
+      "Under MPI: mpirun -n 4 piezosim sweep FILE — ranks share the runs (run i on rank i mod 4);\n"
+      "rank 0 writes the summary. The files are the same as those of a threaded sweep.");
+  app->add_option("FILE", a.file, "the scenario (.toml) with a [sweep] table")->required();
+  app->add_option("-o,--output", a.output,
+                  "the sweep file (default: the [log] file, or <scenario>.h5); the runs go to\n"
+                  "OUT-stem.runs/<index>.h5, the summary table also to OUT-stem.csv")
+      ->type_name("OUT.h5");
+  app->add_option("-j,--threads", a.threads,
+                  "worker threads (default: every core; under MPI: the cores of the node\n"
+                  "divided among its ranks)")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
+  add_set_option(*app, a.sets)->description("override a parameter in every run (not a swept one)");
+  app->add_flag("--metrics-only", a.metrics_only, "write no run files, only the summary");
+  app->add_flag("-q,--quiet", a.quiet, "no progress bar and no summary on stdout");
+  return app;
 }
 
 std::string parameter_list(const SweepSpec& spec) {
@@ -313,7 +271,22 @@ void report_failures(const SweepPlan& plan, const SweepOutcome& out) {
 }  // namespace
 
 int command_sweep(const std::vector<std::string>& args) {
-  const SweepArgs a = parse(args);
+  SweepArgs a;
+  const auto app = sweep_command_line(a);
+  // The help says whether this build can share the runs between MPI ranks; the module is
+  // looked at only when the help is printed.
+  app->footer(std::string(kSweepExitStatus));
+  app->footer([] {
+#ifdef PZ_HAVE_MPI
+    const MpiModule module;
+    const std::string mpi =
+        module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")";
+#else
+    const std::string mpi = "no (rebuild with OpenMPI to share runs between ranks)";
+#endif
+    return "MPI: " + mpi + "\nHDF5 thread-safe: " + (hdf5_is_threadsafe() ? "yes" : "no") + "\n";
+  });
+  if (const auto status = parse_command_line(*app, args)) return *status;
   const int world = launcher_world_size();
   const auto mpi_unavailable = [&](const std::string& why) {
     if (launcher_world_rank() == 0) {
@@ -329,15 +302,8 @@ int command_sweep(const std::vector<std::string>& args) {
   };
   std::unique_ptr<SweepComm> mpi;
 #ifdef PZ_HAVE_MPI
-  if (a.help || world > 0) {
+  if (world > 0) {
     const MpiModule module;
-    if (a.help) {
-      const std::string mpi =
-          module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")";
-      std::cout << kSweepUsage << "\nMPI: " << mpi
-                << "\nHDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
-      return kExitOk;
-    }
     if (module.usable()) {
       mpi = module.open();
     } else if (world > 1) {
@@ -345,23 +311,12 @@ int command_sweep(const std::vector<std::string>& args) {
     }
   }
 #else
-  if (a.help) {
-    std::cout << kSweepUsage << "\nMPI: no (rebuild with OpenMPI to share runs between ranks)\n"
-              << "HDF5 thread-safe: " << (hdf5_is_threadsafe() ? "yes" : "no") << "\n";
-    return kExitOk;
-  }
   if (world > 1) return mpi_unavailable("this piezosim was built without MPI");
 #endif
   const int rank = mpi ? mpi->rank() : 0;
   const int ranks = mpi ? mpi->size() : 1;
   // Every rank parses the scenario (the same way, so a user error stops them all); rank 0 speaks.
   const bool speaker = rank == 0;
-  if (a.file.empty()) {
-    if (speaker)
-      std::cerr
-          << "piezosim: error: sweep needs a scenario FILE\n  hint: run `piezosim sweep --help`\n";
-    return kExitUser;
-  }
   try {
     const SweepPlan plan =
         load_sweep(a.file, a.sets, speaker ? WarningCallback(print_warning) : WarningCallback());

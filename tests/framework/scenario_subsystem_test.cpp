@@ -209,6 +209,53 @@ TEST_CASE("subsystem: an inner port wired from outside is refused, listing the e
   }
 }
 
+TEST_CASE("subsystem: an exposed input left unwired is named, to be wired where it is used") {
+  SUBCASE("in the scenario") {
+    const Files f(scenario(
+        "[[block]]\nname = \"x\"\ntype = \"subsystem\"\nfile = \"models/axis.toml\"\n", ""));
+    const std::string e = f.error();
+    CAPTURE(e);
+    // At x's [[block]] (line 8 of the scenario), naming the exposed port, not the inner input.
+    CHECK(e.find(f.path + ":8:") == 0);
+    CHECK(e.find("exposed input 'x.r' of subsystem 'x'") != std::string::npos);
+    CHECK(e.find("add `x.r = \"block.port\"`") != std::string::npos);
+    CHECK(e.find("add `x.pid.r") == std::string::npos);
+  }
+  const std::string xy = R"([ports]
+inputs = { r = ["a.r"] }
+
+[[block]]
+name = "a"
+type = "subsystem"
+file = "axis.toml"
+
+[[block]]
+name = "b"
+type = "subsystem"
+file = "axis.toml"
+)";
+  SUBCASE("nested: the outermost exposed input the parent leaves unwired") {
+    Files f(scenario("[[block]]\nname = \"xy\"\ntype = \"subsystem\"\nfile = \"models/xy.toml\"\n",
+                     ""));
+    f.dir.write("models/xy.toml", xy + "[connections]\nb.r = \"a.y\"\n");
+    const std::string e = f.error();
+    CAPTURE(e);
+    CHECK(e.find("exposed input 'xy.r' of subsystem 'xy'") != std::string::npos);
+    CHECK(e.find("add `xy.r = \"block.port\"`") != std::string::npos);
+  }
+  SUBCASE("nested: an inner subsystem's input that its including file neither wires nor exposes") {
+    Files f(scenario("[[block]]\nname = \"xy\"\ntype = \"subsystem\"\nfile = \"models/xy.toml\"\n",
+                     "xy.r = \"ref.y\"\n"));
+    f.dir.write("models/xy.toml", xy);
+    const std::string e = f.error();
+    CAPTURE(e);
+    // At b's [[block]] in xy.toml (line 9), reached from the scenario's line 11.
+    CHECK(e.find(f.path + ":11 → " + f.dir.file("models/xy.toml") + ":9:") == 0);
+    CHECK(e.find("exposed input 'xy.b.r' of subsystem 'xy.b'") != std::string::npos);
+    CHECK(e.find("add `b.r = \"block.port\"`") != std::string::npos);
+  }
+}
+
 TEST_CASE("subsystem: an error inside names the subsystem file's line:column and the chain") {
   std::string axis = kAxis;
   axis.replace(axis.find("kp = 1.0"), 8, "kpp = 1.0");
