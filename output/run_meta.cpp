@@ -1,9 +1,13 @@
 // See run_meta.hpp.
 #include "output/run_meta.hpp"
 
+#include <hdf5.h>
 #include <toml++/toml.h>
 
+#include <filesystem>
+
 #include "framework/toml_reading.hpp"
+#include "output/hdf5_support.hpp"
 
 namespace piezosim {
 
@@ -47,6 +51,44 @@ std::map<std::string, MetaValue> run_meta(const Scenario& sc, const Simulator& s
                                        ? "gzip " + std::to_string(sc.log.gzip_level) + ", shuffle"
                                        : std::string("none"));
   return m;
+}
+
+std::vector<IncludedFile> included_files(const Scenario& sc) {
+  std::vector<IncludedFile> files;
+  if (sc.subsystems.empty()) return files;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path folder = fs::weakly_canonical(sc.path, ec).parent_path();
+  for (const auto& s : sc.subsystems) {
+    std::string path = fs::weakly_canonical(s.file, ec).lexically_relative(folder).string();
+    if (path.empty()) path = s.file;
+    bool seen = false;
+    for (const auto& f : files) seen = seen || f.path == path;
+    if (seen) continue;  // one file used by several subsystems (x_axis, y_axis) is stored once
+    files.push_back({path, read_scenario_file(s.file)});
+  }
+  return files;
+}
+
+void write_included_files(const std::string& run_file, const std::vector<IncludedFile>& files) {
+  if (files.empty()) return;
+  hdf5::silence_errors();
+  const hdf5::Failure f("cannot record the subsystem files in '" + run_file + "'", true);
+  H5Id file = f.own(H5Fopen(run_file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose,
+                    "cannot reopen the run file");
+  H5Id scenario =
+      f.own(H5Dopen2(file.get(), "scenario", H5P_DEFAULT), H5Dclose, "cannot open /scenario");
+  std::vector<std::string> paths, texts;
+  paths.reserve(files.size());
+  texts.reserve(files.size());
+  for (const auto& i : files) {
+    paths.push_back(i.path);
+    texts.push_back(i.text);
+  }
+  f.attribute(scenario.get(), "/scenario", "included_files", paths);
+  f.attribute(scenario.get(), "/scenario", "included_texts", texts);
+  f.check(scenario.reset(), "cannot close /scenario");
+  f.check(file.reset(), "cannot close the run file");
 }
 
 }  // namespace piezosim

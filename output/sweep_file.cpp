@@ -101,6 +101,7 @@ void SweepFile::log_run(SweepRunFile& file, const Scenario& sc, Simulator& sim,
                         const std::function<void(const RunResult&)>& ran) {
   // A thread-safe libhdf5 serialises its own calls, so runs log concurrently; otherwise the
   // whole logged run holds the one HDF5 mutex.
+  const std::vector<IncludedFile> included = included_files(sc);  // the files as the run starts
   std::unique_lock<std::mutex> serial(hdf5_mutex(), std::defer_lock);
   if (!hdf5_is_threadsafe()) serial.lock();
   {
@@ -113,6 +114,10 @@ void SweepFile::log_run(SweepRunFile& file, const Scenario& sc, Simulator& sim,
   }
   if (serial.owns_lock()) serial.unlock();
   write_run_attributes(file.path, file.index, *file.spec);
+  if (!included.empty()) {
+    const std::lock_guard<std::mutex> lock(hdf5_mutex());
+    write_included_files(file.path, included);
+  }
 }
 
 void SweepFile::write_summary(const SweepSummary& s) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <string_view>
@@ -202,5 +203,13 @@ int main(int argc, char** argv) {
   // the process (or a sweep's thread) once used.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  return piezosim::cli::dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  try {
+    return piezosim::cli::dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const std::exception& e) {
+    // Each command reports its own errors; this is what slipped through (out of memory, …).
+    std::fprintf(stderr, "piezosim: error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "piezosim: error: an unexpected failure\n");
+  }
+  return piezosim::cli::kExitRun;
 }

@@ -65,6 +65,7 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
   auto diagram = Diagram::build(sc);
   Simulator sim(*diagram, sc, print_warning);
   const std::string out = output.empty() ? default_output(sc) : output;
+  const std::vector<IncludedFile> included = included_files(sc);
   std::unique_ptr<Hdf5Log> log;
   try {
     log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
@@ -84,6 +85,7 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
   const RunResult r = sim.run(log.get(), &g_interrupted);
   if (show_progress) bar.clear();
   log->close(run_meta(sc, sim, r), r.metrics);
+  write_included_files(out, included);
   if (!quiet) print_summary(sc, sim, r, out);
   if (r.status == RunResult::Status::kFailed) {
     std::cerr << "piezosim: run failed: " << r.message << "\n  the output file " << out

@@ -2,6 +2,7 @@
 // different gains gives, bit for bit, what the same diagram written flat
 // (scenarios/two_axis_flat.toml) gives: a subsystem is flattened when the scenario is loaded.
 #include <doctest/doctest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <cstring>
@@ -29,6 +30,37 @@ std::vector<double> whole(const ScenarioRun& run, const std::string& group,
 
 bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+/// The 1-D variable-length string attribute `name` of /scenario (empty when absent).
+std::vector<std::string> scenario_strings(const std::string& file, const char* name) {
+  std::vector<std::string> out;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return out;
+  const hid_t a = H5Aopen_by_name(f, "scenario", name, H5P_DEFAULT, H5P_DEFAULT);
+  if (a >= 0) {
+    const hid_t space = H5Aget_space(a);
+    const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+    std::vector<char*> values(n, nullptr);
+    const hid_t mem = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5T_CSET_UTF8);
+    if (H5Aread(a, mem, values.data()) >= 0) {
+      for (char* v : values) out.emplace_back(v == nullptr ? "" : v);
+      H5Dvlen_reclaim(mem, space, H5P_DEFAULT, values.data());
+    }
+    H5Tclose(mem);
+    H5Sclose(space);
+    H5Aclose(a);
+  }
+  H5Fclose(f);
+  return out;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace
@@ -68,6 +100,23 @@ TEST_CASE("two_axis_subsystem: --set with a dotted name equals the flat file's -
   CHECK(bit_identical(whole(sub, "y_axis", "y"), whole(flat, "y_stage", "y")));
 }
 
+TEST_CASE("two_axis_subsystem: the run file holds the subsystem file's text, byte for byte") {
+  const ScenarioRun sub("two_axis_subsystem", "--set simulation.t_end=0.01");
+  // axis.toml, used by both axes, once; its path as the scenario writes it (relative to its
+  // folder), its text as on disk.
+  CHECK(scenario_strings(sub.file(), "included_files") ==
+        std::vector<std::string>{"models/axis.toml"});
+  const auto texts = scenario_strings(sub.file(), "included_texts");
+  REQUIRE(texts.size() == 1);
+  CHECK(texts[0] == file_text(source_path("scenarios/models/axis.toml")));
+  // /scenario itself stays the top file's text as run.
+  CHECK(read_string_dataset(sub.file(), "/scenario").find("type = 'subsystem'") !=
+        std::string::npos);
+  // A scenario without subsystems records none.
+  const ScenarioRun flat("two_axis_flat", "--set simulation.t_end=0.01");
+  CHECK(scenario_strings(flat.file(), "included_files").empty());
+}
+
 TEST_CASE("two_axis_subsystem: a sweep's run files hold the exposed outputs too") {
   // The same links as `piezosim run` writes: /signals/x_axis/y in every run file of a sweep.
   TempDir dir;
@@ -95,4 +144,8 @@ TEST_CASE("two_axis_subsystem: a sweep's run files hold the exposed outputs too"
   REQUIRE(y0.ok);
   REQUIRE(y1.ok);
   CHECK_FALSE(bit_identical(y0.data, y1.data));  // the swept gain reached the inner pid
+  // Each run file records the subsystem file it was built from, like `piezosim run`'s.
+  const auto texts = scenario_strings(dir.file("gains.runs/1.h5"), "included_texts");
+  REQUIRE(texts.size() == 1);
+  CHECK(texts[0] == file_text(source_path("scenarios/models/axis.toml")));
 }
