@@ -15,8 +15,11 @@ import h5py
 DOC = os.path.join(SOURCE, "docs", "postprocessing.md")
 
 # Documented attributes that these runs may leave out: `plot` is written only for a block
-# whose description asks for a figure (tests/output/hdf5_log_test.cpp checks it is written).
-MAY_BE_ABSENT = {("/signals/<block>", "plot")}
+# whose description asks for a figure (tests/output/hdf5_log_test.cpp checks it is written);
+# /scenario's included_* only for a scenario with subsystems (tests/scenarios/
+# two_axis_subsystem_test.cpp checks they are written).
+MAY_BE_ABSENT = {("/signals/<block>", "plot"), ("/scenario", "included_files"),
+                 ("/scenario", "included_texts")}
 
 # A run with an image (/images/<block>, which the quickstart does not write): a raster over a
 # grating into an afm.image block.
