@@ -173,6 +173,8 @@ class Simulator final : private OdeProblem {
   /// The (block, output port) of every logged signal. @throws ScenarioError for unknown names.
   std::vector<std::pair<int, int>> resolve_log_signals() const;
   void make_log_axes(const std::vector<std::pair<int, int>>& selected);
+  /// @throws ScenarioError when the axes with known times would log more than [log] max_rows.
+  void check_log_rows() const;
   /// OutputPort::needed: connected to an input that reads the port (not a generator input of
   /// an exact block without feedthrough), or logged. After select_exact_blocks().
   void mark_needed_outputs(const std::vector<std::pair<int, int>>& logged);
@@ -225,6 +227,15 @@ class Simulator final : private OdeProblem {
   std::vector<double> x_;  ///< engine copy of the continuous state (initial, or after events)
   std::vector<double> root_values_;
   std::vector<int> root_fired_;
+  /// Chattering (a relay with no hysteresis in a loop that reverses at its switching point):
+  /// zero crossings that follow each other within kChatterWindow·max(t, t_end) s. Past
+  /// kMaxChatter in a row the run fails naming the block, instead of spinning forever.
+  static constexpr int kMaxChatter = 1000;
+  static constexpr double kChatterWindow = 1e-12;
+  int chatter_count_ = 0;
+  double last_crossing_t_ = -1.0;
+  /// Counts a zero crossing of block `v` at t. @throws RunError when the crossings chatter.
+  void count_crossing(int v, double t);
 
   std::vector<std::unique_ptr<RateGroup>> groups_;
   std::vector<TimeEventSource> time_events_;

@@ -146,7 +146,15 @@ ParamValue read_param(const Reader& r, const ParamSpec& spec, const toml::node& 
     case ParamKind::kInteger:
       if (const auto* i = n.as_integer()) return static_cast<std::int64_t>(i->get());
       if (n.is_floating_point()) {
-        r.fail(r.at(n), what + " must be a whole number, got a float",
+        // The value and the range in the message: `memory_units = 1e12` is a float in TOML, and
+        // the user must see both what was asked for and what is allowed.
+        const double v = n.as_floating_point()->get();
+        const std::string range = spec.range_text();
+        std::ostringstream got;
+        got << v;
+        r.fail(r.at(n),
+               what + " must be a whole number, got a float (" + got.str() + ")" +
+                   (range.empty() ? std::string() : "; it must be " + range),
                "write it without a decimal point, e.g. 3");
       }
       return wrong_kind();
@@ -372,7 +380,7 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
   LogSpec& log = sc.log;
   log.where = r.at(t);
   static const std::vector<std::string> keys = {"file", "signals",     "period", "t_from",
-                                                "t_to", "compression", "level"};
+                                                "t_to", "compression", "level",  "max_rows"};
   constexpr int kDefaultGzipLevel = 4;  // h5py's default: most of the gain, a fraction of 9's time
   std::string compression = "none";
   const toml::node* level = nullptr;
@@ -410,6 +418,14 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
       }
     } else if (k == "level") {
       level = &node;
+    } else if (k == "max_rows") {
+      // A whole number, also written as a float (2e12): the limit is read like a count.
+      const auto v = as_number(node);
+      if (!v || !(*v >= 1.0 && *v <= 9e18) || *v != std::floor(*v)) {
+        r.fail(r.at(node), "'max_rows' must be a whole number from 1 to 9e18",
+               "the default is 1e10 rows; write e.g. max_rows = 2e10");
+      }
+      log.max_rows = static_cast<std::int64_t>(*v);
     } else {
       r.fail(r.at(key), "unknown key '" + k + "' in [log]", unknown_key_hint(k, keys));
     }

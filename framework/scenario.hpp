@@ -70,6 +70,10 @@ struct LogSpec {
   /// compression = "gzip" (with the shuffle filter) at `level` 1–9; 0 = "none", the default:
   /// the fast path stays fast.
   int gzip_level = 0;
+  /// The most rows the axes with known log times may write (a typo in period or t_end must
+  /// not fill the disk): refused before the run when exceeded; max_rows = … raises it.
+  std::int64_t max_rows = kDefaultMaxRows;
+  static constexpr std::int64_t kDefaultMaxRows = 10'000'000'000;
   SourceLocation where;
   std::vector<LogAlias> aliases;  ///< exposed outputs of subsystems among the logged signals
 };

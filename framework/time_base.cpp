@@ -1,5 +1,7 @@
 #include "framework/time_base.hpp"
 
+#include "framework/time_range.hpp"
+
 #include <cmath>
 
 namespace piezosim {
@@ -19,8 +21,7 @@ TimeBase TimeBase::for_times(const std::vector<Rational>& times, Rational t_end)
   // t_end in ticks must fit in int64 with headroom for one more period.
   if (ok) {
     std::int64_t end_ticks = 0;
-    ok = !__builtin_mul_overflow(t_end.num, l / t_end.den, &end_ticks) &&
-         end_ticks < (std::int64_t{1} << 61);
+    ok = !__builtin_mul_overflow(t_end.num, l / t_end.den, &end_ticks) && end_ticks <= kMaxTicks;
   }
   if (ok) {
     tb.ticks_per_second_ = l;
@@ -37,11 +38,14 @@ TimeBase TimeBase::for_times(const std::vector<Rational>& times, Rational t_end)
 }
 
 std::int64_t TimeBase::ticks(Rational t) const {
-  if (ticks_per_second_ % t.den == 0) return t.num * (ticks_per_second_ / t.den);
-  // Fallback tick: round num·tps/den to nearest in 128-bit arithmetic.
+  // num·tps/den rounded to nearest in 128-bit arithmetic: num < 2^63 and tps ≤ 10^12 cannot
+  // overflow it, and a result past the counter's range saturates instead of wrapping (an event
+  // at 1e30 s, t_end = 1e9 s at 1 ps).
   __extension__ typedef __int128 Int128;
   const Int128 scaled = static_cast<Int128>(t.num) * ticks_per_second_;
-  return static_cast<std::int64_t>((scaled + t.den / 2) / t.den);
+  const Int128 rounded =
+      ticks_per_second_ % t.den == 0 ? scaled / t.den : (scaled + t.den / 2) / t.den;
+  return rounded > kMaxTicks ? kBeyondRange : static_cast<std::int64_t>(rounded);
 }
 
 }  // namespace piezosim

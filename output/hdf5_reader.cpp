@@ -138,7 +138,7 @@ std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
   return out;
 }
 
-Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
+Hdf5Matrix Hdf5Reader::read(const std::string& dataset, std::size_t max_values) const {
   hdf5::silence_errors();
   if (!path_exists(file_.get(), path_, dataset)) fail(path_, dataset, "no such dataset", false);
   if (object_type(file_.get(), path_, dataset) != H5I_DATASET) {
@@ -163,10 +163,21 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset) const {
   if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
     fail(path_, dataset, "cannot get the dimensions");
   }
+  // The size from the dimensions, before allocating: a product past max_values (or past
+  // size_t: a corrupt header) is refused with both numbers.
+  const hsize_t rows = rank == 0 ? 1 : dims[0];
+  const hsize_t cols = rank == 2 ? dims[1] : 1;
+  hsize_t count = 0;
+  if (__builtin_mul_overflow(rows, cols, &count) || count > max_values) {
+    fail(path_, dataset,
+         "has " + std::to_string(rows) + " × " + std::to_string(cols) + " values, more than the " +
+             std::to_string(max_values) + " this reader takes",
+         false);
+  }
   Hdf5Matrix m;
-  m.rows = rank == 0 ? 1 : static_cast<std::size_t>(dims[0]);
-  m.cols = rank == 2 ? static_cast<std::size_t>(dims[1]) : 1;
-  m.data.resize(m.rows * m.cols);
+  m.rows = static_cast<std::size_t>(rows);
+  m.cols = static_cast<std::size_t>(cols);
+  m.data.resize(static_cast<std::size_t>(count));
   if (!m.data.empty() &&
       H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()) < 0) {
     fail(path_, dataset, "cannot read the data");

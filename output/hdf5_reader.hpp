@@ -38,10 +38,14 @@ class Hdf5Reader {
   /// when the group does not exist.
   std::vector<std::string> datasets(const std::string& group = "/") const;
 
+  /// The most values read() takes by default: 2^27 doubles, 1 GiB in memory. A corrupt or
+  /// mistaken dataset (10^12 rows) is refused from its dimensions, before anything is allocated.
+  static constexpr std::size_t kMaxValues = std::size_t{1} << 27;
+
   /// Reads a numeric dataset of rank 0, 1 or 2, converted to double.
   /// @throws Error (naming file and dataset) when it is absent, of higher rank, not numeric,
-  /// or cannot be read.
-  Hdf5Matrix read(const std::string& dataset) const;
+  /// holds more than `max_values` values (the message gives both), or cannot be read.
+  Hdf5Matrix read(const std::string& dataset, std::size_t max_values = kMaxValues) const;
 
   /// The absolute path of the dimension scale attached to dimension `dim` of `dataset` (a run
   /// file's signal has its /time/<axis> on dimension 0); "" when none is attached.

@@ -13,6 +13,9 @@ constexpr const char* kRange = "range";
 constexpr const char* kOutputRange = "output_range";
 constexpr const char* kMemoryUnits = "memory_units";
 constexpr const char* kAllocation = "allocation";
+// The most turning points one memory may store: each is a few doubles, and a model needs
+// one per extremum of its input it still remembers (tens in the paper's experiments).
+constexpr std::int64_t kMaxMemoryUnits = 1'000'000;
 
 std::string num(double v) {
   std::ostringstream os;
@@ -34,7 +37,8 @@ ParamSpec memory_units_param_spec() {
   return Param::integer(kMemoryUnits, "1",
                         "turning points the memory can store (threshold points not counted); "
                         "omitted = unlimited")
-      .at_least(1);
+      .at_least(1)
+      .at_most(static_cast<double>(kMaxMemoryUnits));
 }
 
 ParamSpec allocation_param_spec() {
@@ -65,9 +69,10 @@ MemoryParameters read_memory_parameters(const Parameters& params, bool has_outpu
   }
   if (params.has(kMemoryUnits)) {
     const std::int64_t n = params.integer(kMemoryUnits);
-    if (n < 1 || n > 1000000) {
-      throw ParameterError(kMemoryUnits,
-                           "must be a whole number in [1, 1000000], got " + std::to_string(n));
+    if (n < 1 || n > kMaxMemoryUnits) {
+      throw ParameterError(kMemoryUnits, "must be a whole number in [1, " +
+                                             std::to_string(kMaxMemoryUnits) + "], got " +
+                                             std::to_string(n));
     }
     p.units = static_cast<int>(n);
   }

@@ -41,6 +41,10 @@ class Preisach final : public Block {
 };
 
 namespace {
+// The grid's limit: the prefix sums hold n(n+1)/2 doubles (4096 levels: 8.4 M, 67 MB) and every
+// evaluation walks the n rows; a typo of 10^6 levels (4 TB) is refused before anything is built.
+constexpr std::size_t kMaxThresholds = 4096;
+
 const NumbersParam kThresholds =
     Param::numbers("thresholds", "V",
                    "grid of switching values, strictly increasing: relay (i, j) "
@@ -67,7 +71,17 @@ BlockDescription Preisach::description() {
 }
 
 Preisach::Preisach(const BlockArgs& args) : Block(args) {
-  thresholds_ = kThresholds.read(args);
+  const std::vector<double>& thresholds = kThresholds.read(args);
+  if (thresholds.size() > kMaxThresholds) {
+    throw ParameterError(
+        "thresholds",
+        "a grid of " + std::to_string(thresholds.size()) + " × " +
+            std::to_string(thresholds.size()) + " relays is larger than the limit of " +
+            std::to_string(kMaxThresholds) + " × " + std::to_string(kMaxThresholds),
+        "use fewer thresholds: the discretised operator converges with the grid (tens to "
+        "hundreds of levels)");
+  }
+  thresholds_ = thresholds;
   const Eigen::MatrixXd& mu = kWeights.read(args);
   const int n = static_cast<int>(thresholds_.size());
   for (int i = 1; i < n; ++i) {

@@ -1,6 +1,7 @@
 // math.mux: concatenates u1, u2, … into one vector y.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,19 @@ class Mux final : public Block {
 };
 
 namespace {
+// Limits a typo cannot blow through (inputs = 1e6 would declare a million ports before any
+// connection is checked): far above any diagram's needs, and y's width stays an int.
+constexpr std::int64_t kMaxInputs = 4096;
+constexpr std::int64_t kMaxWidth = 1'000'000;
+
 const IntegerParam kInputs = Param::integer("inputs", "1", "number of inputs, of inferred widths")
                                  .at_least(1)
+                                 .at_most(static_cast<double>(kMaxInputs))
                                  .defaults_to(std::int64_t{2});
 const NumbersParam kWidths =
     Param::numbers("widths", "1", "width of each input; when given, overrides `inputs`")
-        .at_least(1);
+        .at_least(1)
+        .at_most(static_cast<double>(kMaxWidth));
 }  // namespace
 
 BlockDescription Mux::description() {
@@ -43,8 +51,14 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
   if (kWidths.given(args)) {
     const std::vector<double>& w = kWidths.read(args);
     if (w.empty()) throw ParameterError("widths", "must not be empty", "e.g. widths = [1, 2]");
+    if (w.size() > static_cast<std::size_t>(kMaxInputs)) {
+      throw ParameterError("widths",
+                           "declares " + std::to_string(w.size()) +
+                               " inputs; a mux takes at most " + std::to_string(kMaxInputs),
+                           "mux the signals in stages (a mux of muxes)");
+    }
     for (std::size_t i = 0; i < w.size(); ++i) {
-      if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
+      if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > static_cast<double>(kMaxWidth)) {
         throw ParameterError("widths",
                              "element " + std::to_string(i) + " must be a whole number >= 1");
       }
@@ -59,9 +73,17 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
 }
 
 void Mux::finalize_widths() {
-  int total = 0;
+  std::int64_t total = 0;  // 4096 inputs of up to 10^6 entries each: summed in 64 bits
   for (const auto& port : inputs()) total += port.width;
-  set_output_width(0, total);
+  if (total > kMaxWidth) {
+    throw ParameterError("widths",
+                         "y would have " + std::to_string(total) +
+                             " entries; a mux output has "
+                             "at most " +
+                             std::to_string(kMaxWidth),
+                         "mux fewer or narrower signals");
+  }
+  set_output_width(0, static_cast<int>(total));
 }
 
 void Mux::output(const Context& ctx) const {

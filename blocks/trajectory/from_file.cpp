@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -94,6 +96,29 @@ bool parse_number(std::string_view field, double& value) {
   errno = 0;
   value = std::strtod(text.c_str(), &end);
   return end == text.c_str() + text.size() && errno != ERANGE && std::isfinite(value);
+}
+
+// The largest CSV table read: rows become events and values held in memory, so a file of
+// gigabytes (a log written in the wrong place, a disk image) is refused from its size before
+// a byte of it is read.
+constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{1} << 30;  // 1 GiB
+
+/// A field as quoted in a message: at most 40 characters, non-printable bytes as '?' (a binary
+/// file's "field" may be megabytes of NULs).
+std::string quoted_field(std::string_view field) {
+  constexpr std::size_t kShown = 40;
+  std::string s(field.substr(0, kShown));
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return "'" + s + (field.size() > kShown ? "…'" : "'");
+}
+
+/// "%.17g": a sample time as it was read.
+std::string time_text(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
 }
 
 bool is_hdf5_path(const std::string& path) {
@@ -186,6 +211,23 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource
 }
 
 std::size_t FromFileTrajectory::read_csv(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw ParameterError("file", "'" + path + "' is not a regular file (a folder?)",
+                         "name the CSV file itself");
+  }
+  const std::uintmax_t bytes = ec ? 0 : std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxCsvBytes) {
+    char size[64];
+    std::snprintf(size, sizeof size, "%.1f GiB (%ju bytes)",
+                  static_cast<double>(bytes) / static_cast<double>(std::uintmax_t{1} << 30), bytes);
+    throw ParameterError("file",
+                         "'" + path + "' is " + size + "; a CSV table is read whole, at most " +
+                             std::to_string(kMaxCsvBytes >> 30) + " GiB",
+                         "resample the table to the rate the run needs, or store it as an HDF5 "
+                         "dataset and name it with `dataset`");
+  }
   std::ifstream in(path);
   if (!in) {
     throw ParameterError(
@@ -228,13 +270,16 @@ std::size_t FromFileTrajectory::read_csv(const std::string& path) {
       double v = 0.0;
       if (!parse_number(fields[c], v)) {
         fail(line_no,
-             "column " + std::to_string(c + 1) + ": '" + std::string(fields[c]) +
-                 "' is not a finite number",
-             "");
+             "column " + std::to_string(c + 1) + ": " + quoted_field(fields[c]) +
+                 " is not a finite number",
+             fields[c].empty() ? "the row ends early (a truncated file?)" : "");
       }
       if (c == 0) {
         if (!times_.empty() && !(v > times_.back())) {
-          fail(line_no, "time " + std::string(fields[c]) + " does not increase",
+          fail(line_no,
+               "time " + std::string(fields[c]) + " does not increase (" +
+                   (v == times_.back() ? "it repeats the previous row's)"
+                                       : "the previous row's is " + time_text(times_.back()) + ")"),
                "sample times must be strictly increasing");
         }
         times_.push_back(v);
@@ -278,10 +323,13 @@ std::size_t FromFileTrajectory::read_hdf5(const std::string& path, const std::st
     for (std::size_t i = 0; i < times.rows; ++i) {
       const double t = times.data[i];
       if (!std::isfinite(t) || (i > 0 && !(t > times.data[i - 1]))) {
-        throw ParameterError(kTimeDataset.name,
-                             times_at + "[" + std::to_string(i) + "] = " + std::to_string(t) +
-                                 " does not increase strictly",
-                             "sample times must be finite and strictly increasing");
+        throw ParameterError(
+            kTimeDataset.name,
+            times_at + "[" + std::to_string(i) + "] = " + time_text(t) +
+                (std::isfinite(t) ? " does not increase strictly (row " + std::to_string(i - 1) +
+                                        ": " + time_text(times.data[i - 1]) + ")"
+                                  : " is not finite"),
+            "sample times must be finite and strictly increasing");
       }
     }
     for (std::size_t i = 0; i < values.data.size(); ++i) {

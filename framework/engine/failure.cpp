@@ -13,6 +13,12 @@ std::string engine_detail::seconds_text(double s) {
   return buf;
 }
 
+std::string engine_detail::count_text(double n) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, n < 1e15 ? "%.0f" : "%.3g", n);
+  return buf;
+}
+
 using engine_detail::seconds_text;
 
 std::string Simulator::non_finite_block(const double* x) const {

@@ -1,6 +1,7 @@
 // The engine's instant and the solver's side of the time between instants
 // (framework/engine.hpp's pseudocode, steps 1–6 and "between instants").
 #include <algorithm>
+#include <cmath>
 
 #include "framework/engine/parts.hpp"
 
@@ -200,6 +201,7 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
         fired =
             fired || root_fired_[static_cast<std::size_t>(k) + static_cast<std::size_t>(i)] != 0;
       if (fired) {
+        count_crossing(v, t);
         b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
         ++stats_.zero_crossings;
       }
@@ -213,6 +215,21 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   log_axes_at(t, false);
   for (int v : commit_continuous_) diagram_.block(v).commit(ctx);
   if (is_zero_crossing) integrator_->reset(t, x_.data());
+}
+
+void Simulator::count_crossing(int v, double t) {
+  const double window = kChatterWindow * std::max(std::abs(t), scenario_.t_end.to_double());
+  chatter_count_ = t - last_crossing_t_ <= window ? chatter_count_ + 1 : 0;
+  last_crossing_t_ = t;
+  if (chatter_count_ < kMaxChatter) return;
+  const Block& b = diagram_.block(v);
+  throw RunError(t, "block '" + b.name() + "' (" + b.type() + "): " + std::to_string(kMaxChatter) +
+                        " zero crossings in a row, each within " +
+                        engine_detail::seconds_text(window) +
+                        " s of the last, at t = " + engine_detail::seconds_text(t) +
+                        " s: the event chatters (its switching condition is met again as soon "
+                        "as it switches, e.g. a relay with off = on in a loop that reverses at "
+                        "the switching point); give it hysteresis (off < on) or a delay");
 }
 
 void Simulator::advance_to(std::int64_t from_tick, double t_from, std::int64_t stop_tick,

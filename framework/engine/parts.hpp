@@ -80,6 +80,8 @@ namespace engine_detail {
 
 /// "%.9g": times and values in messages and axis names.
 std::string seconds_text(double s);
+/// A count for messages: whole below 10^15 ("1000000"), else "1e+21".
+std::string count_text(double n);
 
 /// Adds v − v over n values into two lanes of `sums`: 0 for every finite v, NaN otherwise.
 /// Two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned

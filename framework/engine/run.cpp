@@ -5,6 +5,7 @@
 
 #include "framework/engine/parts.hpp"
 #include "framework/image_sink.hpp"
+#include "solvers/solver_advice.hpp"
 
 namespace piezosim {
 
@@ -70,6 +71,8 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   integrator_.reset();
   dense_axis_ = nullptr;
   root_fired_.assign(static_cast<std::size_t>(diagram_.root_count()), 0);
+  chatter_count_ = 0;
+  last_crossing_t_ = -1.0;
   auto last_progress = wall_start;
   try {
     if (!integrated_blocks_.empty()) {
@@ -163,6 +166,10 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   } catch (const RunError& e) {
     result.status = RunResult::Status::kFailed;
     result.message = e.what();
+    if (const auto* solver = dynamic_cast<const SolverError*>(&e)) {
+      const std::string advice = solver_advice(solver->call(), solver->flag_name());
+      if (!advice.empty()) result.message += "; " + advice;
+    }
     const std::string culprit = failure_culprit();
     if (!culprit.empty() && result.message.find(culprit) == std::string::npos) {
       result.message += "; " + culprit;

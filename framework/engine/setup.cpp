@@ -8,9 +8,11 @@
 
 #include "framework/engine/parts.hpp"
 #include "framework/registry.hpp"
+#include "framework/time_range.hpp"
 
 namespace piezosim {
 
+using engine_detail::count_text;
 using engine_detail::seconds_text;
 
 Simulator::Simulator(Diagram& diagram, const Scenario& scenario, const WarningCallback& warn)
@@ -41,6 +43,7 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario, const WarningCa
   make_log_axes(selected);  // before select_exact_blocks: a continuous axis sets one_step_
   select_exact_blocks();
   logged_ = selected;
+  check_log_rows();
   mark_needed_outputs(logged_);
   if (log.mode != LogSpec::Mode::kPeriod) {
     // Window edges are instants of their own, so that the first and last rows of a
@@ -70,6 +73,20 @@ void Simulator::make_time_base(const WarningCallback& warn) {
   times.push_back(log.t_from);
   if (log.t_to) times.push_back(*log.t_to);
   time_base_ = TimeBase::for_times(times, scenario_.t_end);
+  if (!in_tick_range(time_base_, scenario_.t_end)) {
+    // A horizon past the tick counter would wrap it: refused before anything is allocated.
+    const double tick = 1.0 / static_cast<double>(time_base_.ticks_per_second());
+    const double most = static_cast<double>(kMaxTicks) * tick;
+    throw ScenarioError(
+        scenario_.t_end_where,
+        "t_end = " + seconds_text(scenario_.t_end.to_double()) + " s is " +
+            count_text(ticks_approx(time_base_, scenario_.t_end)) + " ticks of this scenario's " +
+            "time base (1 tick = " + seconds_text(tick) + " s); the tick counter holds at most " +
+            count_text(static_cast<double>(kMaxTicks)) + " ticks, t_end <= " + seconds_text(most) +
+            " s at this tick",
+        "shorten t_end, or use periods with a coarser common tick (the tick is the reciprocal "
+        "of the least common multiple of the periods' denominators, at most 1 ps)");
+  }
   end_tick_ = time_base_.ticks(scenario_.t_end);
   if (!time_base_.exact() && warn) {
     char buf[64];
@@ -253,6 +270,43 @@ void Simulator::make_log_axes(const std::vector<std::pair<int, int>>& selected) 
       }
     }
     axis->signals.push_back(LogAxis::Entry{v, p});
+  }
+}
+
+void Simulator::check_log_rows() const {
+  // Rows of the axes whose times are known in advance (a [log] period, a rate group); rows of
+  // continuous and every-step axes depend on the solver's steps.
+  const LogSpec& log = scenario_.log;
+  const std::int64_t from = time_base_.ticks(log.t_from);
+  const std::int64_t to = log.t_to ? std::min(time_base_.ticks(*log.t_to), end_tick_) : end_tick_;
+  if (to < from) return;
+  double rows = 0.0;
+  for (const auto& a : axes_) {
+    std::int64_t period = 0;
+    std::int64_t offset = 0;
+    if (a->trigger == LogAxis::Trigger::kPeriod) {
+      period = a->period;
+    } else if (a->trigger == LogAxis::Trigger::kGroup && a->group >= 0) {
+      period = groups_[static_cast<std::size_t>(a->group)]->period_ticks;
+      offset = groups_[static_cast<std::size_t>(a->group)]->offset_ticks;
+    }
+    if (period <= 0 || offset > to) continue;
+    // Hits offset + k·period in [from, to]: k from ceil((from − offset)/period) to
+    // floor((to − offset)/period); in doubles, as an estimate (exact below 2^53 rows).
+    const double first =
+        std::max(0.0, std::ceil(static_cast<double>(from - offset) / static_cast<double>(period)));
+    const double last = std::floor(static_cast<double>(to - offset) / static_cast<double>(period));
+    if (last >= first) rows += last - first + 1.0;
+  }
+  if (rows > static_cast<double>(log.max_rows)) {
+    throw ScenarioError(
+        log.where,
+        "[log] would write " + count_text(rows) + " rows from t = " +
+            seconds_text(log.t_from.to_double()) + " s to " + seconds_text(time_base_.seconds(to)) +
+            " s; the limit is max_rows = " + count_text(static_cast<double>(log.max_rows)),
+        "log less (a longer [log] period, a window t_from … t_to, fewer rates) or shorten t_end; "
+        "or raise the limit with max_rows = " +
+            count_text(std::ceil(rows)) + " in [log]");
   }
 }
 

@@ -159,12 +159,24 @@ std::vector<double> range_numbers(const Reader& r, const toml::node& n, const st
   return out;
 }
 
+/// A count as written, for messages: "1000000000000", "a float (1e+12)", "a string".
+std::string requested_count_text(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* f = n.as_floating_point()) {
+    std::ostringstream os;
+    os << f->get();
+    return "a float (" + os.str() + ")";
+  }
+  return std::string(toml_type_name(n));
+}
+
 std::size_t range_count(const Reader& r, const toml::array& a, const std::string& what) {
   const toml::node& n = *a.get(2);
   const auto* i = n.as_integer();
   if (i == nullptr) {
     r.fail(r.at(n),
-           what + ": the count n must be a whole number, got " + std::string(toml_type_name(n)),
+           what + ": the count n must be a whole number, got " + requested_count_text(n) +
+               " (at most " + std::to_string(kMaxSweepRuns) + ")",
            "write it without a decimal point, e.g. [1e5, 3e5, 8]");
   }
   if (i->get() < 1 || static_cast<std::uint64_t>(i->get()) > kMaxSweepRuns) {
@@ -400,9 +412,8 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
     const auto* i = runs_node->as_integer();
     if (i == nullptr || i->get() < 1 || static_cast<std::uint64_t>(i->get()) > kMaxSweepRuns) {
       r.fail(r.at(*runs_node),
-             "'runs' must be a whole number from 1 to " + std::to_string(kMaxSweepRuns) +
-                 (i == nullptr ? ", got " + std::string(toml_type_name(*runs_node))
-                               : ", got " + std::to_string(i->get())),
+             "'runs' must be a whole number from 1 to " + std::to_string(kMaxSweepRuns) + ", got " +
+                 requested_count_text(*runs_node),
              "write e.g. runs = 100");
     }
     mc_runs = static_cast<std::size_t>(i->get());
@@ -458,8 +469,21 @@ SweepSpec parse_sweep(const std::string& text, const std::string& path, const Sc
       std::size_t total = 1;
       for (const auto& q : requests) {
         if (total > kMaxSweepRuns / q.list.size()) {
-          r.fail(spec.where, "the grid has more than " + std::to_string(kMaxSweepRuns) + " runs",
-                 "sweep fewer values, or use mode = \"zip\" or \"monte_carlo\"");
+          // The requested size in the message, as the product of the list lengths (a double:
+          // the product itself may not fit an integer).
+          double requested = 1.0;
+          std::string factors;
+          for (const auto& p : requests) {
+            requested *= static_cast<double>(p.list.size());
+            factors += (factors.empty() ? "" : " × ") + std::to_string(p.list.size());
+          }
+          std::ostringstream os;
+          os << requested;
+          r.fail(spec.where,
+                 "the grid has more than " + std::to_string(kMaxSweepRuns) + " runs: " + factors +
+                     " = " + os.str() + " runs, the limit is " + std::to_string(kMaxSweepRuns),
+                 "sweep fewer values, split the sweep (fix a parameter with --set in each part), "
+                 "or use mode = \"zip\" or \"monte_carlo\"");
         }
         total *= q.list.size();
       }

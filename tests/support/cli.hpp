@@ -31,6 +31,27 @@ inline CliResult run_cli(const std::string& args) {
   return r;
 }
 
+/// run_cli with the process' address space capped at `megabytes` (ulimit -v): a limit that is
+/// checked before allocating passes, an attempt to allocate terabytes fails. Under AddressSanitizer
+/// (which reserves terabytes of shadow memory) the cap is left out.
+inline CliResult run_cli_capped(const std::string& args, int megabytes) {
+#if defined(__SANITIZE_ADDRESS__)
+  (void)megabytes;
+  return run_cli(args);
+#else
+  const std::string cmd = "ulimit -v " + std::to_string(megabytes * 1024) + "; \"" + PZ_CLI_PATH +
+                          "\" " + args + " 2>&1";
+  CliResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+#endif
+}
+
 /// A fresh temporary directory, removed when the object dies.
 class TempDir {
  public:

@@ -91,3 +91,23 @@ TEST_CASE("preisach: parameter errors") {
                                            {"weights", Eigen::MatrixXd::Identity(2, 2)}}),
       ParameterError);
 }
+
+TEST_CASE("preisach: a 10^6 × 10^6 grid is refused before it is built, naming the limit") {
+  // 10^6 thresholds would make 5·10^11 prefix sums (4 TB); the check comes before the weights
+  // are even looked at, so a 1 × 1 matrix is enough here.
+  std::vector<double> thresholds(1'000'000);
+  for (std::size_t i = 0; i < thresholds.size(); ++i) thresholds[i] = static_cast<double>(i);
+  const ParameterError e = piezosim::testing::parameter_error(
+      "hysteresis.preisach",
+      {{"thresholds", thresholds}, {"weights", Eigen::MatrixXd::Identity(1, 1)}});
+  CHECK(e.parameter() == "thresholds");
+  CHECK(e.message().find("a grid of 1000000 × 1000000 relays") != std::string::npos);
+  CHECK(e.message().find("the limit of 4096 × 4096") != std::string::npos);
+  // One past the limit is refused the same way (the limit is 4096 levels, not a round 10^k).
+  thresholds.resize(4097);
+  CHECK(piezosim::testing::parameter_error(
+            "hysteresis.preisach",
+            {{"thresholds", thresholds}, {"weights", Eigen::MatrixXd::Identity(1, 1)}})
+            .message()
+            .find("a grid of 4097 × 4097") != std::string::npos);
+}

@@ -29,3 +29,21 @@ TEST_CASE("math.mux: widths fix the input widths") {
   CHECK(h.output("y") == V{5.0, 6.0, 7.0});
   CHECK(parameter_error("math.mux", {{"widths", V{1.5}}}).parameter() == "widths");
 }
+
+TEST_CASE("math.mux: a mux of 10^6 inputs is refused before any port is declared") {
+  const auto e = parameter_error("math.mux", {{"inputs", std::int64_t{1'000'000}}});
+  CHECK(e.parameter() == "inputs");
+  CHECK(e.message().find("1000000") != std::string::npos);  // what was asked for
+  CHECK(e.message().find("4096") != std::string::npos);     // the limit
+  const auto w = parameter_error("math.mux", {{"widths", V(1'000'000, 1.0)}});
+  CHECK(w.parameter() == "widths");
+  CHECK(w.message().find("declares 1000000 inputs; a mux takes at most 4096") != std::string::npos);
+  // Widths each within the limit whose sum is not: summed in 64 bits, refused by name.
+  const auto sum = parameter_error("math.mux", {{"widths", V(4, 500'000.0)}});
+  CHECK(sum.parameter() == "widths");
+  CHECK(sum.message().find("y would have 2000000 entries") != std::string::npos);
+  CHECK(parameter_error("math.mux", {{"widths", V{2e6}}}).message().find("1000000") !=
+        std::string::npos);
+  BlockHarness at_limit("math.mux", {{"inputs", std::int64_t{4096}}}, std::vector<int>(4096, 1));
+  CHECK(at_limit.block().outputs()[0].width == 4096);
+}

@@ -1,4 +1,5 @@
 #include <doctest/doctest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <filesystem>
@@ -6,6 +7,7 @@
 
 #include "framework/sweep/sweep.hpp"
 #include "output/hdf5_log.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/block_harness.hpp"
 #include "support/run_scenario.hpp"
 
@@ -260,4 +262,132 @@ TEST_CASE("trajectory.from_file: HDF5 errors name the dataset and say how to fix
   e = parameter_error("trajectory.from_file", {{"file", std::string("/nonexistent/run.h5")},
                                                {"dataset", std::string("/signals/stage/y")}});
   CHECK(e.message().find("no such file") != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input files that are wrong (issue 15): each a ParameterError at the file and the row.
+
+namespace {
+std::string csv_error(const std::string& name, const std::string& text) {
+  const auto e = parameter_error("trajectory.from_file", {{"file", write_file(name, text)}});
+  CHECK(e.parameter() == "file");
+  return e.message();
+}
+
+/// A copy of `source` cut to `bytes` (a file whose writer died, a partial download).
+std::string truncated_copy(const std::string& source, const std::string& name,
+                           std::uintmax_t bytes) {
+  const std::string path = (fs::path(source).parent_path() / name).string();
+  fs::copy_file(source, path, fs::copy_options::overwrite_existing);
+  fs::resize_file(path, bytes);
+  return path;
+}
+}  // namespace
+
+TEST_CASE("trajectory.from_file: truncated, repeated, NaN, text and empty CSV, at file and row") {
+  // A row cut off after its comma (the file ends mid-row).
+  std::string m = csv_error("cut.csv", "t,y\n0,1\n1,2\n2,");
+  CHECK(m.find("cut.csv:4: column 2: '' is not a finite number") != std::string::npos);
+  // A row cut off before its comma.
+  m = csv_error("cut2.csv", "t,y\n0,1\n1");
+  CHECK(m.find("cut2.csv:3: has 1 fields, the header has 2") != std::string::npos);
+  // A repeated time and a time that goes back, each with the previous row's time.
+  m = csv_error("repeat.csv", "t,y\n0,1\n0.5,2\n0.5,3\n");
+  CHECK(m.find("repeat.csv:4: time 0.5 does not increase (it repeats the previous row's)") !=
+        std::string::npos);
+  m = csv_error("back.csv", "t,y\n0,1\n0.5,2\n0.25,3\n");
+  CHECK(m.find("back.csv:4: time 0.25 does not increase (the previous row's is 0.5)") !=
+        std::string::npos);
+  // NaN, inf and text, in the time column and in a value column.
+  CHECK(csv_error("nan.csv", "t,y\n0,1\n1,nan\n").find("nan.csv:3: column 2: 'nan'") !=
+        std::string::npos);
+  CHECK(csv_error("nant.csv", "t,y\n0,1\nNaN,2\n").find("nant.csv:3: column 1: 'NaN'") !=
+        std::string::npos);
+  CHECK(csv_error("inf.csv", "t,y\n0,1\n1,inf\n").find("inf.csv:3: column 2: 'inf'") !=
+        std::string::npos);
+  CHECK(csv_error("word.csv", "t,y\n0,1\nlater,2\n").find("word.csv:3: column 1: 'later'") !=
+        std::string::npos);
+  // An empty file, and one of blank lines and comments only.
+  CHECK(csv_error("zero.csv", "").find("the file is empty") != std::string::npos);
+  CHECK(csv_error("blank.csv", "\n# nothing\n\n").find("the file is empty") != std::string::npos);
+  // Binary junk: the message quotes at most 40 characters of it, control bytes as '?'.
+  m = csv_error("binary.csv", "t,y\n0," + std::string(10000, '\0') + "\n");
+  CHECK(m.find("binary.csv:2: column 2: '????") != std::string::npos);
+  CHECK(m.size() < 300);
+  // A folder is not a table.
+  const auto e = parameter_error("trajectory.from_file",
+                                 {{"file", (fs::temp_directory_path() / "").string()}});
+  CHECK(e.message().find("is not a regular file") != std::string::npos);
+}
+
+TEST_CASE("trajectory.from_file: a 2 GB CSV file is refused from its size, unread") {
+  // A sparse file: 2 GiB long, no block of it on disk; reading it would take 2 GiB of memory.
+  const std::string path = write_file("huge.csv", "t,y\n0,1\n");
+  fs::resize_file(path, std::uintmax_t{2} << 30);
+  piezosim::testing::AllocationCounter allocations;
+  const auto e = parameter_error("trajectory.from_file", {{"file", path}});
+  CHECK(allocations.count() < 1000);  // a few messages, not a read of the file
+  CHECK(e.parameter() == "file");
+  CHECK(e.message().find("huge.csv' is 2.0 GiB (2147483648 bytes)") != std::string::npos);
+  CHECK(e.message().find("at most 1 GiB") != std::string::npos);
+  fs::remove(path);
+}
+
+TEST_CASE("trajectory.from_file: truncated, corrupt and inconsistent HDF5 files, at the row") {
+  const std::string good =
+      write_run_file("whole.h5", {0.0, 0.5, 1.5}, {1.0, 10.0, 2.0, 20.0, 0.0, 0.0});
+  const auto h5_error = [](const std::string& path) {
+    return parameter_error("trajectory.from_file",
+                           {{"file", path}, {"dataset", std::string("/signals/stage/y")}});
+  };
+  // Cut to half, and to its first 100 bytes (the superblock only): an error naming the file.
+  const std::uintmax_t size = fs::file_size(good);
+  for (const std::uintmax_t bytes : {size / 2, std::uintmax_t{100}, std::uintmax_t{0}}) {
+    const std::string cut = truncated_copy(good, "cut.h5", bytes);
+    const auto e = h5_error(cut);
+    CAPTURE(bytes);
+    CAPTURE(e.message());
+    CHECK(e.parameter() == "dataset");
+    CHECK(e.message().find("cut.h5") != std::string::npos);
+  }
+  // Not HDF5 at all (a CSV renamed).
+  const auto e = h5_error(write_file("renamed.h5", "t,y\n0,1\n"));
+  CHECK(e.message().find("renamed.h5") != std::string::npos);
+  // Times that repeat, go back, or are NaN: the row and both times.
+  auto t = h5_error(write_run_file("repeat.h5", {0.0, 0.5, 0.5}, {1, 1, 2, 2, 3, 3}));
+  CHECK(t.parameter() == "time_dataset");
+  CHECK(t.message().find("/time/t[2] = 0.5 does not increase strictly (row 1: 0.5)") !=
+        std::string::npos);
+  t = h5_error(write_run_file("back.h5", {0.0, 0.5, 0.25}, {1, 1, 2, 2, 3, 3}));
+  CHECK(t.message().find("/time/t[2] = 0.25 does not increase strictly (row 1: 0.5)") !=
+        std::string::npos);
+  t = h5_error(write_run_file("nant.h5", {0.0, NAN, 1.0}, {1, 1, 2, 2, 3, 3}));
+  CHECK(t.message().find("/time/t[1] = nan is not finite") != std::string::npos);
+}
+
+TEST_CASE("trajectory.from_file: an HDF5 dataset of 10^12 rows is refused from its dimensions") {
+  // A chunked dataset declared 10^12 × 1 with nothing written: a small file whose read would
+  // allocate 8 TB.
+  const std::string path = write_file("huge.h5", "");
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t dims[1] = {1'000'000'000'000};
+  const hsize_t chunk[1] = {1024};
+  const hid_t space = H5Screate_simple(1, dims, nullptr);
+  const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(props, 1, chunk);
+  const hid_t ds = H5Dcreate2(f, "/y", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  const hid_t ts = H5Dcreate2(f, "/t", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  H5Dclose(ts);
+  H5Dclose(ds);
+  H5Pclose(props);
+  H5Sclose(space);
+  H5Fclose(f);
+  CHECK(fs::file_size(path) < 100'000);
+  const auto e = parameter_error(
+      "trajectory.from_file",
+      {{"file", path}, {"dataset", std::string("/y")}, {"time_dataset", std::string("/t")}});
+  CHECK(e.parameter() == "dataset");
+  CHECK(e.message().find("'/y'") != std::string::npos);
+  CHECK(e.message().find("has 1000000000000 × 1 values, more than the 134217728") !=
+        std::string::npos);
 }

@@ -309,6 +309,25 @@ TEST_CASE("sweep: errors name file:line:col and say how to fix them") {
       "more than 1000000 runs", 0);
 }
 
+TEST_CASE("sweep: a sweep of 10^12 runs is refused before it is expanded, naming both sizes") {
+  // Two counts within the per-range limit whose grid is not: the product is in the message.
+  sweep_should_fail(
+      "[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 1000000] }\n"
+      "\"pid.ki\" = { linspace = [1.0, 2.0, 1000000] }\n",
+      "1000000 × 1000000 = 1e+12 runs, the limit is 1000000", 0, "split the sweep");
+  sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 1000000000000] }\n",
+                    "between 1 and 1000000, got 1000000000000", 1);
+  sweep_should_fail("[sweep]\n\"pid.kp\" = { linspace = [1.0, 2.0, 1e12] }\n",
+                    "got a float (1e+12) (at most 1000000)", 1);
+  sweep_should_fail(
+      "[sweep]\nmode = \"monte_carlo\"\nruns = 1e12\n\"pid.kp\" = { uniform = [1.0, 2.0] }\n",
+      "'runs' must be a whole number from 1 to 1000000, got a float (1e+12)", 2);
+  sweep_should_fail(
+      "[sweep]\nmode = \"monte_carlo\"\nruns = 1000000000000\n\"pid.kp\" = { uniform = [1.0, 2.0] "
+      "}\n",
+      "got 1000000000000", 2);
+}
+
 TEST_CASE("sweep: the first combination is checked like a scenario before anything runs") {
   try {
     (void)plan_sweep(kBase + "[sweep]\n\"pid.kp\" = [\"high\", \"low\"]\n", "t.toml");
