@@ -31,7 +31,7 @@ const IntegerParam kSeed =
     Param::integer("seed", "1", "seed of the noise generator").defaults_to(std::int64_t{1});
 const IntegerParam kDelay = Param::integer("delay", "1", "transport delay in whole sample periods")
                                 .non_negative()
-                                .at_most(1e9)
+                                .at_most(1e7)  // the delay line: delay × width values
                                 .defaults_to(std::int64_t{0});
 }  // namespace
 

@@ -34,8 +34,11 @@ namespace {
 const PeriodParam kPeriod = Param::period("period", "sample period").positive().required();
 const PeriodParam kOffset =
     Param::period("offset", "time of the first hit").non_negative().defaults_to(Rational{0, 1});
+// The delay line holds samples × width values: 10^7 samples (80 MB per entry, 14 min at 20 kHz)
+// is far past any experiment, and `samples = 1000000000000` is refused before 8 TB are asked for.
 const IntegerParam kSamples = Param::integer("samples", "1", "delay in whole sample periods")
                                   .at_least(1)
+                                  .at_most(1e7)
                                   .defaults_to(std::int64_t{1});
 const NumberParam kInitial =
     Param::number("initial", "", "output before `samples` hits have passed").defaults_to(0.0);

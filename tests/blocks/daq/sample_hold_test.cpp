@@ -152,3 +152,11 @@ TEST_CASE("daq.sample_hold: bits need a range; range needs lo < hi") {
         "noise_rms");
   CHECK(parameter_error("daq.sample_hold", {{"period", 0.0}}).parameter() == "period");
 }
+
+TEST_CASE("daq.sample_hold: a delay of 10^9 samples is refused before its line is allocated") {
+  const auto e = piezosim::testing::parameter_error(
+      "daq.sample_hold", {{"period", 1e-3}, {"delay", std::int64_t{1'000'000'000}}});
+  CHECK(e.parameter() == "delay");
+  CHECK(e.message().find("1000000000") != std::string::npos);   // asked for
+  CHECK(e.message().find("10000000.0]") != std::string::npos);  // the limit
+}

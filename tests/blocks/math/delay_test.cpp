@@ -48,3 +48,11 @@ TEST_CASE("math.delay: period is required and samples must be >= 1") {
       parameter_error("math.delay", {{"period", 1.0}, {"samples", std::int64_t{0}}}).parameter() ==
       "samples");
 }
+
+TEST_CASE("math.delay: a delay line of 10^12 samples is refused before it is allocated") {
+  const auto e = parameter_error("math.delay",
+                                 {{"period", 1e-3}, {"samples", std::int64_t{1'000'000'000'000}}});
+  CHECK(e.parameter() == "samples");
+  CHECK(e.message().find("1000000000000") != std::string::npos);  // asked for
+  CHECK(e.message().find("10000000.0]") != std::string::npos);    // the limit
+}
