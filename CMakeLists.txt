@@ -113,6 +113,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/piezosimConfigVersi
   COMPATIBILITY ExactVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/piezosimConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/piezosimConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/piezosim_plugin_entry.cpp
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/piezosim)
 
 include(CTest)

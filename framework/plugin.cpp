@@ -2,35 +2,135 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <filesystem>
-#include <set>
+#include <fstream>
 
+#include "framework/plugin_abi.hpp"
+#include "framework/plugin_registry.hpp"
 #include "framework/registry.hpp"
 
 namespace piezosim {
 
+namespace {
+
+struct PluginState {
+  std::vector<std::string> loaded;  ///< canonical paths, in load order
+  bool allowed = true;
+  /// The plugin whose initialisers run (during dlopen), for the terminate handler.
+  std::string loading_path;
+  SourceLocation loading_where;
+};
+
+PluginState& state() {
+  static PluginState s;
+  return s;
+}
+
+/// A shared library on Linux is an ELF file: its first four bytes are 0x7f 'E' 'L' 'F'. Checked
+/// before dlopen(), whose message for a text file ("invalid ELF header") names no remedy.
+bool has_elf_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, sizeof magic);
+  return in.gcount() == 4 && magic[0] == '\x7f' && magic[1] == 'E' && magic[2] == 'L' &&
+         magic[3] == 'F';
+}
+
+/// An exception out of a plugin's static initialisers (a block's description() that throws
+/// inside PZ_REGISTER_BLOCK) cannot be caught: no handler is above ld.so's call of them, so the
+/// C++ runtime calls std::terminate. This handler, set only for the dlopen() of a plugin, turns
+/// that into the user error it is: a message naming the plugin and the exception, exit status 2,
+/// instead of an abort and a core dump.
+[[noreturn]] void on_terminate_while_loading() {
+  std::string what = "std::terminate was called while its initialisers ran";
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+      what = "an exception that is not a std::exception";
+    }
+  }
+  const PluginState& s = state();
+  const std::string text = format_diagnostic(
+      s.loading_where, "plugin '" + s.loading_path + "': a block registration threw: " + what,
+      "fix the block's description() (its names, ports and parameters) and rebuild the plugin");
+  std::fprintf(stderr, "%s\n", text.c_str());
+  std::fflush(stderr);
+  std::_Exit(2);  // the user error status (framework/cli/exit_codes.hpp: kExitUser)
+}
+
+}  // namespace
+
+void set_plugins_allowed(bool allowed) { state().allowed = allowed; }
+
+std::vector<std::string> loaded_plugins() { return state().loaded; }
+
 void load_plugin(const std::string& path, const SourceLocation& where) {
-  static std::set<std::string> loaded;
+  std::vector<std::string>& loaded = state().loaded;
   std::error_code ec;
   const auto canonical = std::filesystem::weakly_canonical(path, ec);
   const std::string key = ec ? path : canonical.string();
-  if (loaded.count(key) != 0) return;
+  if (!state().allowed) {
+    throw ScenarioError(where, "plugin '" + path + "' refused: --no-plugins is given",
+                        "a plugin is native code that runs with your rights; drop --no-plugins "
+                        "only for plugins you trust (docs/custom-blocks.md)");
+  }
+  if (std::find(loaded.begin(), loaded.end(), key) != loaded.end()) return;
   if (!std::filesystem::exists(key)) {
     throw ScenarioError(where, "plugin '" + path + "' does not exist",
                         "build it first (see docs/custom-blocks.md); relative paths are relative "
                         "to the scenario's folder");
   }
+  if (!std::filesystem::is_regular_file(key, ec) || !has_elf_header(key)) {
+    throw ScenarioError(where, "plugin '" + path + "' is not a shared library (no ELF header)",
+                        "name the .so that piezosim_add_plugin() built (docs/custom-blocks.md)");
+  }
   BlockRegistry& registry = BlockRegistry::instance();
   registry.begin_plugin(key);
   // RTLD_NOW: an unresolved symbol (a plugin built against other headers) fails here, not in
   // the middle of a run. RTLD_LOCAL: two plugins may use the same helper names.
+  state().loading_path = path;
+  state().loading_where = where;
+  const std::terminate_handler previous = std::set_terminate(on_terminate_while_loading);
   void* handle = dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL);
+  std::set_terminate(previous);
   const BlockRegistry::PluginReport report = registry.end_plugin();
+  // Registrations stay held back until every check passed: a refused plugin adds no type. The
+  // library itself stays mapped (its initialisers ran; unloading it could run its destructors
+  // on a half-registered state).
+  struct Discard {
+    bool keep = false;
+    ~Discard() {
+      if (!keep) internal::discard_plugin_registrations();
+    }
+  } discard;
   if (handle == nullptr) {
     const char* why = dlerror();
     throw ScenarioError(where,
                         "cannot load plugin '" + path + "': " + (why ? why : "unknown error"),
                         "rebuild the plugin against this installation of piezosim");
+  }
+  const void* entry = dlsym(handle, PIEZOSIM_PLUGIN_ENTRY_SYMBOL);
+  if (entry == nullptr) {
+    throw ScenarioError(where,
+                        "plugin '" + path + "' has no piezosim entry point (symbol " +
+                            PIEZOSIM_PLUGIN_ENTRY_SYMBOL + "): it is not a piezosim plugin",
+                        "build it with piezosim_add_plugin() of find_package(piezosim), which "
+                        "adds the entry point (docs/custom-blocks.md)");
+  }
+  const int abi = *static_cast<const int*>(entry);
+  if (abi != PIEZOSIM_PLUGIN_ABI_VERSION) {
+    throw ScenarioError(where,
+                        "plugin '" + path + "' was built for plugin ABI " + std::to_string(abi) +
+                            ", this piezosim " + PIEZOSIM_VERSION + " has plugin ABI " +
+                            std::to_string(PIEZOSIM_PLUGIN_ABI_VERSION),
+                        "rebuild the plugin against this installation (find_package(piezosim))");
   }
   if (!report.version_mismatch.empty()) {
     throw ScenarioError(where,
@@ -46,7 +146,9 @@ void load_plugin(const std::string& path, const SourceLocation& where) {
     throw ScenarioError(where, "plugin '" + path + "' registers no block types",
                         "each block's .cpp needs a PZ_REGISTER_BLOCK(ClassName) line");
   }
-  loaded.insert(key);
+  discard.keep = true;
+  internal::commit_plugin_registrations();
+  loaded.push_back(key);
 }
 
 }  // namespace piezosim

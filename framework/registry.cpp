@@ -1,8 +1,41 @@
 #include "framework/registry.hpp"
 
 #include <algorithm>
+#include <map>
+
+#include "framework/plugin_registry.hpp"
 
 namespace piezosim {
+
+namespace {
+
+/// The plugin side of the registry, kept here rather than in the class so that registry.hpp
+/// (which every block and plugin compiles) keeps its layout: framework/plugin_registry.hpp.
+struct PluginRegistrations {
+  /// The registrations of the plugin being loaded, held back until load_plugin() accepts it.
+  std::vector<BlockRegistry::Entry> pending;
+  std::map<std::string, std::string> origin;  ///< type → the plugin that registered it
+  std::string path;                           ///< of the plugin being loaded
+};
+
+PluginRegistrations& plugin_registrations() {
+  static PluginRegistrations p;
+  return p;
+}
+
+}  // namespace
+
+void internal::commit_plugin_registrations() {
+  PluginRegistrations& p = plugin_registrations();
+  std::vector<BlockRegistry::Entry> pending = std::move(p.pending);
+  p.pending.clear();
+  for (auto& e : pending) {
+    p.origin[e.description.type] = p.path;
+    BlockRegistry::instance().add(std::move(e.description), std::move(e.factory));
+  }
+}
+
+void internal::discard_plugin_registrations() { plugin_registrations().pending.clear(); }
 
 BlockRegistry& BlockRegistry::instance() {
   static BlockRegistry registry;
@@ -16,7 +49,17 @@ void BlockRegistry::add(BlockDescription description, Factory factory, const cha
   if (dot == std::string::npos || dot == 0 || dot + 1 == type.size()) {
     problem = "type name '" + type + "' is not '<family>.<name>'";
   } else if (find(type) != nullptr) {
-    problem = "block type '" + type + "' is registered twice";
+    const auto& origin = plugin_registrations().origin;
+    const auto from = origin.find(type);
+    problem = "block type '" + type + "' is already registered by " +
+              (from != origin.end() ? "plugin '" + from->second + "'"
+                                    : std::string("piezosim itself (a built-in block)"));
+  } else if (loading_plugin_) {
+    const auto& pending = plugin_registrations().pending;
+    if (std::any_of(pending.begin(), pending.end(),
+                    [&](const Entry& e) { return e.description.type == type; })) {
+      problem = "block type '" + type + "' is registered twice";
+    }
   }
   if (loading_plugin_) {
     // Never throw out of a plugin's static initialisers: collect, and let load_plugin report.
@@ -29,7 +72,10 @@ void BlockRegistry::add(BlockDescription description, Factory factory, const cha
       return;
     }
     ++plugin_report_.registered;
-  } else if (!problem.empty()) {
+    plugin_registrations().pending.push_back(Entry{std::move(description), std::move(factory)});
+    return;
+  }
+  if (!problem.empty()) {
     throw Error("BlockRegistry::add: " + problem);
   }
   entries_.push_back(std::make_unique<Entry>(Entry{std::move(description), std::move(factory)}));
@@ -39,6 +85,8 @@ void BlockRegistry::begin_plugin(const std::string& path) {
   loading_plugin_ = true;
   plugin_path_ = path;
   plugin_report_ = PluginReport{};
+  plugin_registrations().pending.clear();
+  plugin_registrations().path = path;
 }
 
 BlockRegistry::PluginReport BlockRegistry::end_plugin() {

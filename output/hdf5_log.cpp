@@ -172,6 +172,10 @@ void write_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std
 /// doubles, as doubles are in memory here. Rows before the first chunk boundary (after an
 /// explicit flush()) and after the last (a chunk still filling) take the ordinary path, and so
 /// does everything of a compressed dataset (`filtered`): a direct write would bypass its filters.
+void write_new_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
+                    hsize_t chunk_rows, bool filtered, const double* data, const std::string& where,
+                    const std::string& path);
+
 void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
                  hsize_t chunk_rows, bool filtered, const double* data, const std::string& where,
                  const std::string& path) {
@@ -179,6 +183,23 @@ void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, st
                 "direct chunk writes assume that doubles are IEEE little-endian in memory");
   const hsize_t new_dims[2] = {first + rows, width};
   check(H5Dset_extent(dataset, new_dims), path, "cannot extend " + where);
+  try {
+    write_new_rows(dataset, rank, width, first, rows, chunk_rows, filtered, data, where, path);
+  } catch (const Error&) {
+    // A write that failed (a full disk) must not leave the extent counting rows whose data never
+    // reached the file: they would read as the NaN fill. Shrinking rewrites the dataset's header
+    // in place, which needs no new space; if even that fails, the NaN fill marks the rows.
+    const hsize_t old_dims[2] = {first, width};
+    H5Dset_extent(dataset, old_dims);
+    throw;
+  }
+}
+
+/// append_rows() after the extent is set: the rows through H5Dwrite_chunk where they fill whole
+/// chunks (of an unfiltered dataset), through the chunk cache otherwise.
+void write_new_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, std::size_t rows,
+                    hsize_t chunk_rows, bool filtered, const double* data, const std::string& where,
+                    const std::string& path) {
   if (filtered) {
     write_rows(dataset, rank, width, first, rows, data, where, path);
     return;
@@ -202,20 +223,23 @@ void append_rows(hid_t dataset, int rank, hsize_t width, std::uint64_t first, st
 
 }  // namespace
 
-Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
-    : path_(path), scenario_text_(scenario_text) {
+Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text, Naming naming)
+    : path_(path),
+      file_path_(naming == Naming::kAtFirstRow ? path + ".partial" : path),
+      named_(naming == Naming::kAtOnce),
+      scenario_text_(scenario_text) {
   hdf5::silence_errors();
   // Truncating a file of a few MB costs ext4 5 ms, a fifth of a short run; unlinking it costs
   // 1 ms. Only a regular file is removed: through a symlink, TRUNC writes where it points.
   std::error_code ignored;
-  if (std::filesystem::symlink_status(path_, ignored).type() ==
+  if (std::filesystem::symlink_status(file_path_, ignored).type() ==
       std::filesystem::file_type::regular) {
-    std::filesystem::remove(path_, ignored);  // on failure, H5Fcreate reports the problem
+    std::filesystem::remove(file_path_, ignored);  // on failure, H5Fcreate reports the problem
   }
   H5Id fapl = make_fapl(path_);
   // A file creation list is also a group creation list (for the root group): no times there too.
   H5Id fcpl = failure(path_).untimed_plist(H5P_FILE_CREATE);
-  file_ = own(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose, path_,
+  file_ = own(H5Fcreate(file_path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose, path_,
               "cannot create file");
 
   // A fixed-length string (NUL-terminated): writing one variable-length string makes HDF5 set
@@ -238,6 +262,17 @@ Hdf5Log::Hdf5Log(const std::string& path, const std::string& scenario_text)
 
 Hdf5Log::~Hdf5Log() {
   if (closed_) return;
+  if (!named_) {
+    try {
+      name_at_first_row();  // a row buffered but not yet handed on is a row logged
+    } catch (...) {
+      // Not renamed: discarded below like a log without rows.
+    }
+    if (!named_) {
+      discard();  // nothing was logged: `path` keeps what it held
+      return;
+    }
+  }
   closed_ = true;
   try {
     // Datasets are only created when the engine got as far as begin(): a log abandoned before
@@ -541,6 +576,46 @@ void Hdf5Log::write_full() {
   write_buffers();
 }
 
+void Hdf5Log::name_at_first_row() {
+  for (const auto& a : axes_) {
+    if (a.rows_written + a.buffer.size() > 0) {
+      take_name();
+      return;
+    }
+  }
+}
+
+void Hdf5Log::take_name() {
+  // rename(2) replaces `path` atomically; the open file moves with its name (same folder, so
+  // the same file system). HDF5 keeps writing through its descriptor.
+  std::error_code ec;
+  std::filesystem::rename(file_path_, path_, ec);
+  if (ec) {
+    misuse(path_, "cannot rename the temporary file '" + file_path_ + "' to it: " + ec.message());
+  }
+  file_path_ = path_;
+  named_ = true;
+}
+
+void Hdf5Log::discard() {
+  if (closed_) return;
+  if (named_) {
+    closed_ = true;
+    try {
+      finish({{"status", MetaValue::of(std::string("incomplete"))}}, {}, /*make_layout=*/false);
+    } catch (...) {
+      // As the destructor: the file is as complete as it could be made.
+    }
+    return;
+  }
+  closed_ = true;
+  for (auto& axis : axes_) axis.dataset.reset();
+  for (auto& signal : signals_) signal.dataset.reset();
+  file_.reset();
+  std::error_code ignored;
+  std::filesystem::remove(file_path_, ignored);
+}
+
 void Hdf5Log::close(const std::map<std::string, MetaValue>& meta,
                     const std::vector<MetricValue>& metrics) {
   // A second call is a no-op rather than an error, so that an engine can call close() again on
@@ -570,6 +645,9 @@ void Hdf5Log::finish(const std::map<std::string, MetaValue>& meta,
     check(signal.dataset.reset(), path_, "cannot close " + signal_where(signal.info));
   }
   check(file_.reset(), path_, "cannot close file");
+  // A file closed without a row (a run of metrics only, or one that failed at its first
+  // instant) takes its name now: close() finishes a file its caller wants.
+  if (!named_) take_name();
 
   // Reopen without SWMR: attributes and new datasets can only be created outside SWMR mode.
   H5Id fapl = make_fapl(path_);

@@ -24,8 +24,18 @@ struct LogSpec;
 
 class Hdf5Log final : public LogSink, public ImageSink {
  public:
-  /// Creates (truncates) `path` and writes /scenario. @throws Error when it cannot.
-  Hdf5Log(const std::string& path, const std::string& scenario_text);
+  /// When the file takes its name `path` (piezosim run: kAtFirstRow).
+  enum class Naming {
+    kAtOnce,  ///< created as `path`, replacing a file of that name at once
+    /// Created as `path` + ".partial" in the same folder and renamed to `path` (replacing a file
+    /// of that name) when the first row is appended or at close(): a run that fails before its
+    /// first row (discard(), or the destructor) leaves an existing `path` untouched.
+    kAtFirstRow,
+  };
+  /// Creates (truncates) `path` (or its temporary, see Naming) and writes /scenario.
+  /// @throws Error when it cannot.
+  Hdf5Log(const std::string& path, const std::string& scenario_text,
+          Naming naming = Naming::kAtOnce);
   ~Hdf5Log() override;  ///< closes if still open, with /meta status = "incomplete" (never throws)
   Hdf5Log(const Hdf5Log&) = delete;
   Hdf5Log& operator=(const Hdf5Log&) = delete;
@@ -79,6 +89,8 @@ class Hdf5Log final : public LogSink, public ImageSink {
   /// buffers, and flushes the file if the last flush is kFlushInterval old (a fast run writes
   /// many chunks per flush, a slow one flushes each chunk).
   void flush_if_full() override {
+    if (!named_) [[unlikely]]
+      name_at_first_row();
     for (const auto& a : axes_) {
       if (a.buffer.size() >= kChunkRows) {
         write_full();
@@ -95,7 +107,14 @@ class Hdf5Log final : public LogSink, public ImageSink {
   void close(const std::map<std::string, MetaValue>& meta,
              const std::vector<MetricValue>& metrics) override;
 
+  /// Naming::kAtFirstRow, before the first row: closes the file and removes it, so that `path`
+  /// stays as it was (a run that failed or was interrupted before logging anything). Otherwise
+  /// the same as close() with /meta status "incomplete". Calls after close() do nothing.
+  void discard();
+
   const std::string& path() const { return path_; }
+  /// Where the file is now: path(), or its temporary name until it is renamed (Naming).
+  const std::string& file_path() const { return file_path_; }
   /// Rows per chunk and per write.
   static constexpr std::size_t kChunkRows = 4096;
   /// Longest wall time between flushes while rows are being written, s: what a SWMR reader
@@ -135,11 +154,17 @@ class Hdf5Log final : public LogSink, public ImageSink {
   void write_buffers();
   /// flush_if_full()'s slow path.
   void write_full();
+  /// Naming::kAtFirstRow: renames the file to path_ once a row is buffered.
+  void name_at_first_row();
+  /// Renames the temporary file to path_ (Naming::kAtFirstRow). @throws Error when it cannot.
+  void take_name();
   /// Shared by close() and the destructor: flush, close, reopen, /meta and /metrics.
   void finish(const std::map<std::string, MetaValue>& meta, const std::vector<MetricValue>& metrics,
               bool make_layout);
 
   std::string path_;
+  std::string file_path_;  ///< path_, or path_ + ".partial" until named_ (Naming::kAtFirstRow)
+  bool named_ = true;      ///< the file is at path_
   std::string scenario_text_;
   H5Id file_;           // declared before axes_/signals_, so it is destroyed after their datasets
   int gzip_level_ = 0;  ///< set_compression(); 0 = none

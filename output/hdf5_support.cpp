@@ -1,6 +1,7 @@
 // The shared HDF5 helpers; see hdf5_support.hpp.
 #include "output/hdf5_support.hpp"
 
+#include <cerrno>
 #include <type_traits>
 
 #include "framework/error.hpp"
@@ -37,7 +38,15 @@ void Failure::fail(const std::string& what) const {
     H5Eclear2(H5E_DEFAULT);
     throw Error(prefix_ + ": " + what);
   }
-  throw Error(prefix_ + ": " + what + " (" + error_detail() + ")");
+  const int saved_errno = errno;
+  const std::string detail = error_detail();
+  // A full disk is the one write failure a user can fix at once; say so first (ENOSPC, which
+  // HDF5's file driver quotes as "errno = 28, error message = 'No space left on device'").
+  if (saved_errno == ENOSPC || detail.find("No space left on device") != std::string::npos) {
+    throw Error(prefix_ + ": the disk is full (no space left on device): " + what + " (" + detail +
+                ")");
+  }
+  throw Error(prefix_ + ": " + what + " (" + detail + ")");
 }
 
 H5Id Failure::plist(hid_t cls) const {

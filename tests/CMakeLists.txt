@@ -58,3 +58,23 @@ add_test(NAME lint:clang-tidy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_tidy.py ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} 2)
 set_tests_properties(lint:clang-tidy PROPERTIES PROCESSORS 2 TIMEOUT 1800)
+
+# Test plugins (tests/data/plugins/faults/, tests/framework/cli/plugin_faults_test.cpp): the
+# loader's refusals and a plugin block's faults at run time. Built here beside the tests rather
+# than out of tree against an installation, which plugin_test.cpp already covers.
+set(PZ_PLUGIN_ENTRY ${PROJECT_SOURCE_DIR}/cmake/piezosim_plugin_entry.cpp)
+set(PZ_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+function(pz_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_link_libraries(${name} PRIVATE piezosim_headers)
+  set_target_properties(${name} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PZ_TEST_PLUGIN_DIR})
+  add_dependencies(piezosim_tests ${name})
+endfunction()
+set(PZ_FAULT_PLUGINS ${CMAKE_CURRENT_SOURCE_DIR}/data/plugins/faults)
+pz_test_plugin(pz_faulty_blocks ${PZ_FAULT_PLUGINS}/faulty_blocks.cpp ${PZ_PLUGIN_ENTRY})
+pz_test_plugin(pz_no_entry ${PZ_FAULT_PLUGINS}/no_entry.cpp)
+pz_test_plugin(pz_other_abi ${PZ_FAULT_PLUGINS}/other_abi.cpp)
+pz_test_plugin(pz_registration_throws ${PZ_FAULT_PLUGINS}/registration_throws.cpp ${PZ_PLUGIN_ENTRY})
+pz_test_plugin(pz_twin_a ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
+pz_test_plugin(pz_twin_b ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
+target_compile_definitions(piezosim_tests PRIVATE PZ_TEST_PLUGIN_DIR="${PZ_TEST_PLUGIN_DIR}")

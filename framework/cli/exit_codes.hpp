@@ -11,5 +11,8 @@ inline constexpr int kExitUser = 2;
 inline constexpr int kExitRun = 3;
 /// Stopped by Ctrl-C (128 + SIGINT); the output file is still valid.
 inline constexpr int kExitInterrupted = 130;
+/// Stopped by SIGTERM (128 + SIGTERM: a job scheduler's or `kill`'s stop), handled as Ctrl-C is:
+/// the output file is still valid.
+inline constexpr int kExitTerminated = 143;
 
 }  // namespace piezosim::cli

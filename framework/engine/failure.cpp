@@ -2,6 +2,7 @@
 // drove the solver to give up (engine.hpp, "Failures").
 #include <cmath>
 #include <cstdio>
+#include <exception>
 
 #include "framework/engine/parts.hpp"
 
@@ -14,6 +15,20 @@ std::string engine_detail::seconds_text(double s) {
 }
 
 using engine_detail::seconds_text;
+
+void engine_detail::rethrow_naming_block(const Block& b, double t) {
+  const std::string who = "block '" + b.name() + "' (" + b.type() + ") threw ";
+  try {
+    throw;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RunError(t, who + "at t = " + seconds_text(t) + " s: " + e.what());
+  } catch (...) {
+    throw RunError(
+        t, who + "an exception that is not a std::exception at t = " + seconds_text(t) + " s");
+  }
+}
 
 std::string Simulator::non_finite_block(const double* x) const {
   for (int v : diagram_.order()) {

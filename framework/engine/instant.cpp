@@ -7,7 +7,14 @@
 namespace piezosim {
 
 void Simulator::evaluate(const std::vector<int>& list, const Context& ctx) {
-  for (int v : list) diagram_.block(v).output(ctx);
+  for (int v : list) {
+    const Block& b = diagram_.block(v);
+    try {
+      b.output(ctx);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(b, ctx.t);
+    }
+  }
 }
 
 void Simulator::rhs(double t, const double* x, double* dxdt, Partition part) {
@@ -16,7 +23,11 @@ void Simulator::rhs(double t, const double* x, double* dxdt, Partition part) {
   const auto derivs = [&](const std::vector<int>& blocks) {
     for (int v : blocks) {
       const Block& b = diagram_.block(v);
-      b.derivatives(ctx, dxdt + b.state_offset());
+      try {
+        b.derivatives(ctx, dxdt + b.state_offset());
+      } catch (...) {
+        engine_detail::rethrow_naming_block(b, t);
+      }
     }
   };
   const auto zero = [&](const std::vector<int>& blocks) {
@@ -47,7 +58,11 @@ void Simulator::roots(double t, const double* x, double* g) {
   int k = 0;
   for (int v : diagram_.root_blocks()) {
     const Block& b = diagram_.block(v);
-    b.zero_crossings(ctx, g + k);
+    try {
+      b.zero_crossings(ctx, g + k);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(b, t);
+    }
     k += b.zero_crossing_count();
   }
 }
@@ -152,7 +167,12 @@ void Simulator::process_instant(std::int64_t tick, double t) {
   }
   for (auto& te : time_events_) {
     if (te.next != tick) continue;
-    diagram_.block(te.block).on_time_event(ctx);
+    Block& b = diagram_.block(te.block);
+    try {
+      b.on_time_event(ctx);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(b, t);
+    }
     ++stats_.time_events;
     changed = true;
     te.next = te.period > 0 ? te.next + te.period : -1;
@@ -166,12 +186,22 @@ void Simulator::process_instant(std::int64_t tick, double t) {
                          plans_[last_plan_].hit_mask == hit_mask &&
                          plans_[last_plan_].changed == changed;
   const InstantPlan& plan = last_fits ? plans_[last_plan_] : plan_for(hit_mask, changed);
-  for (Block* b : plan.outputs) b->output(ctx);
+  for (Block* b : plan.outputs) {
+    try {
+      b->output(ctx);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(*b, t);
+    }
+  }
   check_finite(t);
   log_axes_at(t, true);
   for (const InstantPlan::AfterLog& step : plan.after_log) {
-    if (step.update) step.block->update(ctx);
-    if (step.commit) step.block->commit(ctx);
+    try {
+      if (step.update) step.block->update(ctx);
+      if (step.commit) step.block->commit(ctx);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(*step.block, t);
+    }
   }
   stats_.sample_hits += plan.sample_hits;
   for (auto& g : groups_) {
@@ -200,7 +230,11 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
         fired =
             fired || root_fired_[static_cast<std::size_t>(k) + static_cast<std::size_t>(i)] != 0;
       if (fired) {
-        b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
+        try {
+          b.on_zero_crossing(ctx, x_.data() + b.state_offset(), root_fired_.data() + k);
+        } catch (...) {
+          engine_detail::rethrow_naming_block(b, t);
+        }
         ++stats_.zero_crossings;
       }
       k += count;
@@ -211,7 +245,14 @@ void Simulator::after_step(double t, bool is_zero_crossing) {
   evaluate(diagram_.continuous_outputs(), ctx);
   check_finite(t);
   log_axes_at(t, false);
-  for (int v : commit_continuous_) diagram_.block(v).commit(ctx);
+  for (int v : commit_continuous_) {
+    Block& b = diagram_.block(v);
+    try {
+      b.commit(ctx);
+    } catch (...) {
+      engine_detail::rethrow_naming_block(b, t);
+    }
+  }
   if (is_zero_crossing) integrator_->reset(t, x_.data());
 }
 

@@ -81,6 +81,13 @@ namespace engine_detail {
 /// "%.9g": times and values in messages and axis names.
 std::string seconds_text(double s);
 
+/// Call inside a catch block around a call of block `b` at time `t`: piezosim's own errors
+/// (RunError, UserError, Error) pass unchanged; anything else the block threw (a plugin's
+/// std::runtime_error, std::bad_alloc, a non-std exception) becomes a RunError at `t` that names
+/// the block, so that it fails the run like a solver error instead of ending the process.
+/// Without cost on the normal path: the try blocks around the calls are zero-cost exceptions.
+[[noreturn]] void rethrow_naming_block(const Block& b, double t);
+
 /// Adds v − v over n values into two lanes of `sums`: 0 for every finite v, NaN otherwise.
 /// Two lanes at a time (GCC vector extension: one SSE2 subtract and add per pair, unaligned
 /// loads; may_alias, since the values are doubles), with no branch per value.
