@@ -1,5 +1,7 @@
 #include "framework/cli/command_line.hpp"
 
+#include "framework/plugin.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -60,6 +62,11 @@ CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& overrides) 
 }
 
 CLI::Option* add_plugin_option(CLI::App& app, std::vector<std::string>& plugins) {
+  // Set while parsing, so that it holds before any --plugin or a scenario's plugins load.
+  app.add_flag_callback(
+      "--no-plugins", [] { set_plugins_allowed(false); },
+      "refuse every plugin (--plugin or the scenario's plugins list): they are native code "
+      "that runs with your rights");
   return app.add_option("--plugin", plugins, "load the block types of this plugin (repeatable)")
       ->allow_extra_args(false)
       ->type_name("LIB.so");

@@ -28,6 +28,7 @@ CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& overrides);
 
 /// Adds the repeatable `--plugin LIB.so` option of the commands that load block plugins before
 /// they read a scenario or the registry (framework/plugin.hpp); one library per occurrence.
+/// Also `--no-plugins`, which refuses every plugin (set_plugins_allowed(false)).
 CLI::Option* add_plugin_option(CLI::App& app, std::vector<std::string>& plugins);
 
 /// A CLI11 check that a number (each number of a list) is finite and above zero: a frequency, a

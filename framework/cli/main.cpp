@@ -3,7 +3,8 @@
 // top-level usage). Each command answers -h/--help with its own usage.
 //
 // Exit status: 0 success, 2 user error (scenario, command line), 3 run failure (solver,
-// non-finite value), 130 interrupted by Ctrl-C (the output file is still valid).
+// non-finite value), 130 interrupted by Ctrl-C, 143 stopped by SIGTERM (the output file is still
+// valid).
 #include <malloc.h>
 
 #include <array>
@@ -138,7 +139,7 @@ std::string usage_text() {
   }
   text +=
       "  --help, --version\n\n"
-      "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted\n";
+      "exit status: 0 ok, 2 user error, 3 run failure, 130 interrupted, 143 terminated\n";
   return text;
 }
 

@@ -18,6 +18,7 @@
 #include "framework/cli/progress_bar.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
+#include "framework/plugin.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/run_meta.hpp"
@@ -27,8 +28,19 @@ namespace piezosim::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};  ///< SIGINT or SIGTERM: which one stopped the run
 
-extern "C" void on_sigint(int /*signal*/) { g_interrupted.store(true); }
+// SIGTERM (a job scheduler's or `kill`'s stop) is handled as Ctrl-C is: the run stops at its next
+// check and the file is closed normally.
+extern "C" void on_sigint(int signal) {
+  g_signal.store(signal);
+  g_interrupted.store(true);
+}
+
+/// The plugins loaded (framework/plugin.hpp): native code a scenario brought in says so.
+void print_plugins() {
+  for (const auto& p : loaded_plugins()) std::printf("  plugin      %s\n", p.c_str());
+}
 
 void print_summary(const Scenario& sc, const Simulator& sim, const RunResult& r,
                    const std::string& out) {
@@ -48,6 +60,7 @@ void print_summary(const Scenario& sc, const Simulator& sim, const RunResult& r,
                   m.unit.c_str());
     }
   }
+  print_plugins();
   std::printf("  output      %s (%ld rows)\n", out.c_str(), s.logged_rows);
 }
 
@@ -67,7 +80,8 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
   const std::string out = output.empty() ? default_output(sc) : output;
   std::unique_ptr<Hdf5Log> log;
   try {
-    log = std::make_unique<Hdf5Log>(out, sc.text_as_run);
+    // Named at its first row: a run that fails before one leaves an existing `out` as it was.
+    log = std::make_unique<Hdf5Log>(out, sc.text_as_run, Hdf5Log::Naming::kAtFirstRow);
     log->configure(sc.log);
   } catch (const Error& e) {
     std::cerr << "piezosim: error: cannot create the output file '" << out << "': " << e.what()
@@ -75,14 +89,34 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
     return kExitUser;
   }
   std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
   const bool show_progress = !quiet && isatty(STDERR_FILENO) != 0;
   ProgressBar bar({}, std::chrono::seconds(1));  // a run shorter than 1 s shows no bar
   const double t_end = sc.t_end.to_double();
   if (show_progress) {
     sim.set_progress_callback([&bar, t_end](double f) { bar.draw_run(f, t_end); });
   }
-  const RunResult r = sim.run(log.get(), &g_interrupted);
+  RunResult r;
+  try {
+    r = sim.run(log.get(), &g_interrupted);
+  } catch (const UserError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // The log could not be written (a full disk): the rows before are in the file.
+    if (show_progress) bar.clear();
+    std::cerr << "piezosim: run failed: " << e.what() << "\n  the output file " << out
+              << " holds the rows written before\n";
+    return kExitRun;
+  }
   if (show_progress) bar.clear();
+  if (r.status != RunResult::Status::kCompleted && r.stats.logged_rows == 0) {
+    log->discard();
+    if (!quiet) print_summary(sc, sim, r, out);
+    std::cerr << "piezosim: " << (r.status == RunResult::Status::kFailed ? "run failed: " : "")
+              << r.message << "\n  no row was logged: " << out << " is untouched\n";
+    if (r.status == RunResult::Status::kFailed) return kExitRun;
+    return g_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
+  }
   log->close(run_meta(sc, sim, r), r.metrics);
   if (!quiet) print_summary(sc, sim, r, out);
   if (r.status == RunResult::Status::kFailed) {
@@ -91,8 +125,10 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
     return kExitRun;
   }
   if (r.status == RunResult::Status::kInterrupted) {
-    std::cerr << "piezosim: " << r.message << "; " << out << " is valid up to there\n";
-    return kExitInterrupted;
+    const bool terminated = g_signal.load() == SIGTERM;
+    std::cerr << "piezosim: " << (terminated ? "terminated by SIGTERM, " : "") << r.message << "; "
+              << out << " is valid up to there\n";
+    return terminated ? kExitTerminated : kExitInterrupted;
   }
   return kExitOk;
 }
@@ -174,6 +210,7 @@ int command_validate(const std::vector<std::string>& args) {
       }
     }
     if (flat) std::cout << flat_listing(sc);
+    print_plugins();
     return kExitOk;
   });
 }

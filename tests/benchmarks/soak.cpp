@@ -7,13 +7,18 @@
 //
 //   soak [hours=24] [log_period_s=50e-6] [out=/tmp/piezosim_soak.h5]
 //
+// SIGINT or SIGTERM stop it early as they stop `piezosim run`: the file is closed and checked
+// for the rows logged until then.
+//
 // The file of a full-rate log is 32 bytes per row (time and three signals): 24 h at 20 kHz is
 // 1.7e9 rows, 55 GB. A longer log period keeps the simulation at 20 kHz and thins the file.
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +34,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop(int /*signal*/) { g_stop.store(true); }
 
 /// Resident set size of this process, MiB (/proc/self/statm: pages).
 double rss_mib() {
@@ -170,18 +178,24 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       next_hour = static_cast<int>(std::floor(t_sim / 3600.0)) + 1;
     });
-    const piezosim::RunResult r = sim.run(&log);
+    std::signal(SIGINT, on_stop);
+    std::signal(SIGTERM, on_stop);
+    const piezosim::RunResult r = sim.run(&log, &g_stop);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     log.close({}, r.metrics);
     const double rss_end = rss_mib();
     rss_max = std::max(rss_max, rss_end);
     std::printf("  %8.3f %10.1f %10.1f %12.3g  (end)\n", r.stats.t_reached / 3600.0, wall, rss_end,
                 r.stats.t_reached * 20000.0 / wall);
-    if (r.status != piezosim::RunResult::Status::kCompleted) {
-      std::printf("soak: run did not complete: %s\n", r.message.c_str());
+    if (r.status == piezosim::RunResult::Status::kFailed) {
+      std::printf("soak: run failed: %s\n", r.message.c_str());
       return 3;
     }
-    const auto expected_rows = static_cast<hsize_t>(std::llround(t_end / log_period)) + 1;
+    if (r.status == piezosim::RunResult::Status::kInterrupted) {
+      std::printf("soak: stopped early (%s): %.3f of %.6g simulated hours\n", r.message.c_str(),
+                  r.stats.t_reached / 3600.0, hours);
+    }
+    const auto expected_rows = static_cast<hsize_t>(r.stats.logged_rows);
     const auto check_start = Clock::now();
     const FileCheck c = check_file(out, log_period, expected_rows);
     const double check_wall = std::chrono::duration<double>(Clock::now() - check_start).count();

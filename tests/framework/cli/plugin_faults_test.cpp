@@ -116,3 +116,32 @@ TEST_CASE("plugin faults: a plugin block's non-finite output fails the run, nami
   REQUIRE(t.ok);
   CHECK(t.rows == 30);
 }
+
+TEST_CASE("plugin faults: validate and run list the plugins loaded; --no-plugins refuses any") {
+  TempDir dir;
+  const std::string scen = dir.write("p.toml", faulty_scenario("faulty.nan", 1.0, 0.005));
+  const std::string listed =
+      "plugin      " + fs::weakly_canonical(plugin("pz_faulty_blocks")).string();
+  const auto v = run_cli("validate \"" + scen + "\"");
+  CHECK(v.status == 0);
+  CHECK(v.output.find(listed) != std::string::npos);
+  const auto r = run_cli("run \"" + scen + "\" -o \"" + dir.file("p.h5") + "\"");
+  CHECK(r.status == 0);
+  CHECK(r.output.find(listed) != std::string::npos);
+
+  const std::string refused_out = dir.file("refused.h5");
+  const auto refused = run_cli("run \"" + scen + "\" --no-plugins -o \"" + refused_out + "\"");
+  CHECK(refused.status == 2);
+  CHECK(refused.output.find("p.toml:1:12: error: plugin '" + plugin("pz_faulty_blocks") +
+                            "' refused: --no-plugins is given") != std::string::npos);
+  CHECK_FALSE(fs::exists(refused_out));
+  const auto validate_refused = run_cli("validate \"" + scen + "\" --no-plugins");
+  CHECK(validate_refused.status == 2);
+  const auto command_line =
+      run_cli("blocks --no-plugins --plugin \"" + plugin("pz_faulty_blocks") + "\"");
+  CHECK(command_line.status == 2);
+  CHECK(command_line.output.find("refused: --no-plugins") != std::string::npos);
+  // Without plugins to refuse, --no-plugins changes nothing.
+  CHECK(run_cli("validate \"" + source_path("scenarios/quickstart.toml") + "\" --no-plugins")
+            .status == 0);
+}
