@@ -30,12 +30,17 @@ target_compile_features(piezosim_headers INTERFACE cxx_std_20)
 target_link_libraries(piezosim_headers INTERFACE Eigen3::Eigen)
 
 # muparser (Debian's libmuparser-dev) parses math.expression's formulas.
+# NLopt (Debian's libnlopt-cxx-dev, 2.7) is the one optimiser: framework/tune/optimizer.hpp.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt>=2.7)
+
 find_path(MUPARSER_INCLUDE_DIR muParser.h REQUIRED)
 find_library(MUPARSER_LIBRARY muparser REQUIRED)
 
 set(PZ_PRIVATE_DEPS
   SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixdense_shared Boost::graph tomlplusplus::tomlplusplus ${MUPARSER_LIBRARY}
+  PkgConfig::NLOPT
   ${CMAKE_DL_LIBS})
 # HDF5 is linked into the executables, not into libpiezosim.so (cmake/piezosim_hdf5.cmake).
 include(cmake/piezosim_hdf5.cmake)
@@ -55,6 +60,7 @@ file(GLOB PZ_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/framework/sweep/*.cpp
      ${PROJECT_SOURCE_DIR}/framework/engine/*.cpp
      ${PROJECT_SOURCE_DIR}/framework/modal/*.cpp
+     ${PROJECT_SOURCE_DIR}/framework/tune/*.cpp
      ${PROJECT_SOURCE_DIR}/solvers/*.cpp
      ${PROJECT_SOURCE_DIR}/output/*.cpp)
 add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
