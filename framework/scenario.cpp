@@ -588,7 +588,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path,
   sc.text_as_run = text_as_run_of(text, path, overrides, root);
 
   static const std::vector<std::string> sections = {"plugins",     "simulation", "solver", "block",
-                                                    "connections", "log",        "sweep"};
+                                                    "connections", "log",        "sweep",  "tune"};
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
     bool known = false;

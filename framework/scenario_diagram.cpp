@@ -21,7 +21,8 @@ namespace {
 
 /// The tables a subsystem file may hold, and those that belong to the scenario using it.
 const std::vector<std::string> kSubsystemSections = {"ports", "block", "connections", "plugins"};
-const std::vector<std::string> kScenarioOnlySections = {"simulation", "solver", "log", "sweep"};
+const std::vector<std::string> kScenarioOnlySections = {"simulation", "solver", "log", "sweep",
+                                                        "tune"};
 
 /// One file being read: the scenario, or a subsystem file at its place in the include chain.
 struct Level {

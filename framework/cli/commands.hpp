@@ -36,6 +36,10 @@ int command_sweep(const std::vector<std::string>& args);
 /// `piezosim modal FILE …` (framework/cli/modal_command.cpp).
 int command_modal(const std::vector<std::string>& args);
 
+/// `piezosim tune FILE --minimize METRIC --vary block.param=LO:HI …`
+/// (framework/cli/tune_command.cpp).
+int command_tune(const std::vector<std::string>& args);
+
 /// `piezosim mass-from-shift FILE --block NAME …` (framework/cli/mass_from_shift_command.cpp).
 int command_mass_from_shift(const std::vector<std::string>& args);
 

@@ -29,6 +29,7 @@
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 #include "framework/scenario.hpp"
+#include "framework/tune/tune_spec.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/run_meta.hpp"
 
@@ -70,6 +71,8 @@ const char* kUsage =
     "                       G(jω) of a linear block (frequency-response --help)\n"
     "  sweep FILE [-o OUT] [--threads N]\n"
     "                       run the [sweep] of a scenario on every core (sweep --help)\n"
+    "  tune FILE --minimize METRIC --vary block.param=LO:HI [-o OUT.h5]\n"
+    "                       tune parameters against a metric with NLopt (tune --help)\n"
     "  modal FILE [-o OUT.h5]\n"
     "                       natural frequencies and mode shapes of rods and beams (modal --help)\n"
     "  mass-from-shift FILE --block NAME --before F,... --after F,...\n"
@@ -220,6 +223,7 @@ int command_run(const Args& a, bool validate_only) {
     }
     auto diagram = Diagram::build(sc);
     Simulator sim(*diagram, sc, cli::print_warning);
+    if (validate_only) check_tune_table(sc);  // `run` ignores [tune]; `validate` checks it
     if (validate_only) {
       std::printf("%s: ok — %d blocks, %zu connections, %d continuous states, base tick 1/%lld s\n",
                   a.file.c_str(), diagram->size(), sc.connections.size(), diagram->state_size(),
@@ -325,6 +329,9 @@ int main(int argc, char** argv) {
     const std::vector<std::string> rest(argv + 2, argv + argc);
     return std::strcmp(argv[1], "identify") == 0 ? cli::command_identify(rest)
                                                  : cli::command_sweep(rest);
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "tune") == 0) {
+    return cli::command_tune(std::vector<std::string>(argv + 2, argv + argc));
   }
   if (argc >= 2 && std::strcmp(argv[1], "modal") == 0) {
     return cli::command_modal(std::vector<std::string>(argv + 2, argv + argc));

@@ -50,6 +50,18 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
   return p;
 }
 
+SweepPlan plan_points(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& sets, const WarningCallback& warn) {
+  SweepPlan p;
+  p.text = text;
+  p.path = path;
+  p.sets = sets;
+  p.base = parse_scenario(text, path, sets);
+  auto diagram = Diagram::build(p.base);
+  Simulator sim(*diagram, p.base, warn);
+  return p;
+}
+
 SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets,
                      const WarningCallback& warn) {
   return plan_sweep(read_scenario_file(path), path, sets, warn);

@@ -30,6 +30,12 @@ struct SweepPlan {
 /// @throws ScenarioError / UserError.
 SweepPlan plan_sweep(const std::string& text, const std::string& path,
                      const std::vector<std::string>& sets = {}, const WarningCallback& warn = {});
+/// A plan without [sweep] combinations (spec empty; a [sweep] table in the text is ignored),
+/// for callers that choose every run's values themselves (RunWorker::run_overrides: the
+/// optimiser's points). Parses the scenario with `sets` and checks that it builds; `warn`
+/// receives its warnings. @throws ScenarioError / UserError.
+SweepPlan plan_points(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& sets = {}, const WarningCallback& warn = {});
 /// Reads `path` and plans it. @throws ScenarioError (also when the file cannot be read).
 SweepPlan load_sweep(const std::string& path, const std::vector<std::string>& sets = {},
                      const WarningCallback& warn = {});

@@ -72,13 +72,27 @@ bool RunWorker::reuse_kept(const std::vector<std::string>& own,
 
 RunRecord RunWorker::run_one(std::size_t index, const std::string& file,
                              const std::atomic<bool>* interrupt) {
+  if (interrupt != nullptr && interrupt->load()) {
+    RunRecord rec;
+    rec.index = index;
+    return rec;  // kNotRun
+  }
+  return run(index, plan_.spec.overrides(index), file, interrupt);  // own: without plan_.sets
+}
+
+RunRecord RunWorker::run_overrides(std::size_t index, const std::vector<std::string>& own,
+                                   const std::atomic<bool>* interrupt) {
+  return run(index, own, std::string(), interrupt);
+}
+
+RunRecord RunWorker::run(std::size_t index, const std::vector<std::string>& own,
+                         const std::string& file, const std::atomic<bool>* interrupt) {
   RunRecord rec;
   rec.index = index;
   if (interrupt != nullptr && interrupt->load()) return rec;  // kNotRun
 
   // 1. The combination as a scenario, built: on the kept diagram when only block parameters
   //    change, else parsed and built from scratch.
-  const std::vector<std::string> own = plan_.spec.overrides(index);  // without plan_.sets
   std::vector<std::string> overrides = plan_.sets;
   overrides.insert(overrides.end(), own.begin(), own.end());
   std::vector<int> blocks;  // the block of each of the run's own overrides

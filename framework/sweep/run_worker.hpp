@@ -1,5 +1,5 @@
-// Internal to framework/sweep/ (and its tests and benchmarks): one worker thread's runs, with
-// diagram reuse.
+// Internal to framework/sweep/ and framework/tune/ (and their tests and benchmarks): one worker
+// thread's runs, with diagram reuse.
 #pragma once
 
 #include <atomic>
@@ -46,6 +46,13 @@ class RunWorker {
   RunRecord run_one(std::size_t index, const std::string& file,
                     const std::atomic<bool>* interrupt = nullptr);
 
+  /// Runs the plan's scenario with `own` ("block.param=value", applied after the plan's --set)
+  /// in place of a combination of its [sweep]: a point the caller chooses (the optimiser's,
+  /// framework/tune/). Metrics only, no run file; the same reuse and the same never-throws
+  /// contract as run_one (record index `index`).
+  RunRecord run_overrides(std::size_t index, const std::vector<std::string>& own,
+                          const std::atomic<bool>* interrupt = nullptr);
+
   /// Runs that used the kept diagram, and runs that parsed and built (tests, benchmarks).
   std::size_t reused_runs() const { return reused_; }
   std::size_t built_runs() const { return built_; }
@@ -56,6 +63,8 @@ class RunWorker {
   /// then `own`, `blocks` the block each of `own` sets. False when it needs a full build.
   bool reuse_kept(const std::vector<std::string>& own, const std::vector<std::string>& overrides,
                   const std::vector<int>& blocks);
+  RunRecord run(std::size_t index, const std::vector<std::string>& own, const std::string& file,
+                const std::atomic<bool>* interrupt);
 
   const SweepPlan& plan_;
   bool reuse_;

@@ -1,0 +1,149 @@
+// Tuning a scenario through the sweep's reuse path; see tuning.hpp.
+#include "framework/tune/tuning.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "framework/sweep/spec.hpp"  // exact_number_text
+#include "framework/toml_reading.hpp"
+
+namespace piezosim {
+
+namespace {
+
+/// "block.param=value" for each varied parameter, the value in the shortest exact text (so an
+/// evaluation is bit-identical to `piezosim run --set` with the printed value).
+std::vector<std::string> overrides_of(const TuneSpec& spec, const std::vector<double>& x) {
+  std::vector<std::string> own;
+  own.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    own.push_back(spec.vary[i].name + "=" + exact_number_text(x[i]));
+  }
+  return own;
+}
+
+/// The run's objective and constraints as the optimiser wants them.
+Evaluation evaluation_of(const TuneSpec& spec, const RunRecord& rec) {
+  Evaluation e;
+  if (rec.status != RunStatus::kCompleted) {
+    e.ok = false;
+    e.status =
+        std::string(status_name(rec.status)) + (rec.message.empty() ? "" : ": ") + rec.message;
+    return e;
+  }
+  const MetricValue* f = find_metric(rec.metrics, spec.metric);
+  if (f == nullptr) {
+    e.ok = false;
+    e.status = "failed: the run has no metric " + spec.metric;
+    return e;
+  }
+  e.objective = f->value;
+  for (const TuneConstraint& c : spec.constraints) {
+    const MetricValue* m = find_metric(rec.metrics, c.metric);
+    if (m == nullptr) {
+      e.ok = false;
+      e.status = "failed: the run has no metric " + c.metric;
+      e.constraints.assign(spec.constraints.size(), std::numeric_limits<double>::infinity());
+      return e;
+    }
+    e.constraints.push_back(c.value(m->value));
+  }
+  if (!std::isfinite(e.objective)) {
+    e.ok = false;
+    e.status = "failed: " + spec.metric + " is not finite";
+  }
+  return e;
+}
+
+std::string metric_names(const std::vector<MetricValue>& metrics) {
+  std::vector<std::string> names;
+  for (const auto& m : metrics) names.push_back(m.block + "." + m.name);
+  return names.empty() ? std::string("(none: add a metrics block)") : internal::join(names);
+}
+
+}  // namespace
+
+const MetricValue* find_metric(const std::vector<MetricValue>& metrics, const std::string& name) {
+  for (const auto& m : metrics) {
+    if (name.size() == m.block.size() + 1 + m.name.size() &&
+        name.compare(0, m.block.size(), m.block) == 0 && name[m.block.size()] == '.' &&
+        name.compare(m.block.size() + 1, std::string::npos, m.name) == 0) {
+      return &m;
+    }
+  }
+  return nullptr;
+}
+
+OptimizerProblem tune_problem(const SweepPlan& plan, const TuneSpec& spec,
+                              std::vector<std::unique_ptr<RunWorker>>& workers,
+                              const std::atomic<bool>* interrupt) {
+  OptimizerProblem p;
+  for (const TuneVariable& v : spec.vary) {
+    p.names.push_back(v.name);
+    p.lower.push_back(v.lower);
+    p.upper.push_back(v.upper);
+  }
+  p.start = tune_start(spec, plan.base);
+  p.maximize = spec.maximize;
+  for (const TuneConstraint& c : spec.constraints) {
+    p.constraint_names.push_back(c.text());
+    p.constraint_scales.push_back(c.bound != 0.0 ? std::abs(c.bound) : 1.0);
+  }
+  p.evaluate = [&spec, &workers, interrupt](const std::vector<double>& x, int worker) {
+    RunWorker& w = *workers.at(static_cast<std::size_t>(worker));
+    return evaluation_of(spec, w.run_overrides(0, overrides_of(spec, x), interrupt));
+  };
+  return p;
+}
+
+TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunOptions& opt) {
+  const int threads = std::max(1, opt.threads);
+  std::vector<std::unique_ptr<RunWorker>> workers;
+  for (int w = 0; w < threads; ++w) workers.push_back(std::make_unique<RunWorker>(plan));
+  OptimizerProblem problem = tune_problem(plan, spec, workers, opt.interrupt);
+
+  OptimizerOptions o;
+  o.method = spec.method;
+  o.max_evals = spec.max_evals;
+  o.xtol_rel = spec.xtol;
+  o.threads = threads;
+  o.starts = opt.starts;
+  o.first_start = opt.first_start;
+  o.seed = opt.seed;
+  o.interrupt = opt.interrupt;
+  o.on_evaluation = opt.on_evaluation;
+  check_problem(problem, o);
+
+  TuneOutcome out;
+  out.start_x = start_point(problem, 0, o.seed);
+  out.start_run = workers[0]->run_overrides(0, overrides_of(spec, out.start_x), opt.interrupt);
+  if (out.start_run.status == RunStatus::kCompleted) {
+    // A misspelt metric would make every evaluation fail: say so now, with the names there are.
+    std::vector<std::string> wanted{spec.metric};
+    for (const auto& c : spec.constraints) wanted.push_back(c.metric);
+    for (const auto& name : wanted) {
+      if (find_metric(out.start_run.metrics, name) == nullptr) {
+        const SourceLocation where =
+            spec.where.file.empty() ? SourceLocation{plan.path} : spec.where;
+        throw UserError(where, "the scenario has no metric '" + name + "'",
+                        "metrics of this scenario: " + metric_names(out.start_run.metrics));
+      }
+    }
+  }
+  const Evaluation e0 = evaluation_of(spec, out.start_run);
+  out.start_objective = e0.ok ? e0.objective : std::numeric_limits<double>::infinity();
+  out.start_constraints = e0.constraints;
+  // Scale the objective by its start value, so that the tolerances and COBYLA's merit function
+  // see numbers of order 1 whatever the metric's unit.
+  if (e0.ok && std::isfinite(e0.objective) && e0.objective != 0.0) {
+    problem.objective_scale = std::abs(e0.objective);
+  }
+  out.result = optimize(problem, o);
+  for (const auto& w : workers) {
+    out.reused_runs += w->reused_runs();
+    out.built_runs += w->built_runs();
+  }
+  return out;
+}
+
+}  // namespace piezosim
