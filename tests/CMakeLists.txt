@@ -23,7 +23,8 @@ doctest_discover_tests(piezosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_D
 file(GLOB PZ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
 # bench_w2.cpp and bench_afm.cpp are workloads of piezosim-bench, not programs of their own.
 list(REMOVE_ITEM PZ_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_tune.cpp)
 foreach(src ${PZ_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -34,7 +35,8 @@ foreach(src ${PZ_BENCH_SOURCES})
   add_dependencies(${name} piezosim)
 endforeach()
 target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp
-               ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp)
+               ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_tune.cpp)
 # The AFM workload reads scenarios/ch3_afm_raster.toml from the source tree.
 target_compile_definitions(piezosim-bench PRIVATE PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -31,6 +31,7 @@
 #include <unistd.h>
 
 #include "benchmarks/bench_afm.hpp"
+#include "benchmarks/bench_tune.hpp"
 #include "benchmarks/bench_w2.hpp"
 #include "benchmarks/w1_workload.hpp"
 #include "framework/diagram.hpp"
@@ -457,6 +458,9 @@ int main(int argc, char** argv) {
 
   // W2 (bench_w2.cpp): W1 × 1000 over kp as a sweep, 1 and 2 threads ---------------------------
   run_w2(std::max(3, reps / 3), pinning);
+
+  // TUNE (bench_tune.cpp): tune's evaluations per second against the sweep's runs per second --
+  run_tune_bench(std::max(3, reps / 5));
 
   // AFM (bench_afm.cpp): issue 13's imaging scenario, beside W1's cost per sample --------------
   run_afm(std::max(3, reps / 5), w1.simulate / kN);

@@ -672,6 +672,14 @@ def _parser():
 
 
 def _plot(args):
+    from . import tune_plot
+    if tune_plot.is_tune_file(args.run):  # `piezosim tune -o` file: its own figures
+        out = cli.folder(args.output or os.path.splitext(os.path.basename(args.run))[0] + "_figures")
+        size = tuple(args.size) if args.size else None
+        for _name, _data, path in pngs(tune_plot.figures(args.run, size, args.dpi), out,
+                                       args.compact):
+            print(path)
+        return
     run = cli.open_run_file(args.run, args.run_index)
     if args.bounds is not None and len(args.bounds) not in (2, 3):
         raise ValueError("--bounds takes SIGMA LAMBDA [BETA]")
