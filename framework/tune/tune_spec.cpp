@@ -117,7 +117,8 @@ TuneSpec parse_tune(const std::string& text, const std::string& path) {
   spec.where = r.at(*table);
   static const std::vector<std::string> keys = {"minimize", "maximize",  "vary", "constraints",
                                                 "method",   "max_evals", "xtol", "threads"};
-  for (auto&& [key, value] : *table) {
+  for (auto&& [key, node_value] : *table) {
+    const toml::node& value = node_value;  // a plain reference: the lambdas below capture it
     const std::string k(key.str());
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
       const std::string near = nearest_name(k, keys);

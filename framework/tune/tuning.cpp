@@ -57,6 +57,7 @@ Evaluation evaluation_of(const TuneSpec& spec, const RunRecord& rec) {
 
 std::string metric_names(const std::vector<MetricValue>& metrics) {
   std::vector<std::string> names;
+  names.reserve(metrics.size());
   for (const auto& m : metrics) names.push_back(m.block + "." + m.name);
   return names.empty() ? std::string("(none: add a metrics block)") : internal::join(names);
 }
@@ -78,6 +79,9 @@ OptimizerProblem tune_problem(const SweepPlan& plan, const TuneSpec& spec,
                               std::vector<std::unique_ptr<RunWorker>>& workers,
                               const std::atomic<bool>* interrupt) {
   OptimizerProblem p;
+  p.names.reserve(spec.vary.size());
+  p.lower.reserve(spec.vary.size());
+  p.upper.reserve(spec.vary.size());
   for (const TuneVariable& v : spec.vary) {
     p.names.push_back(v.name);
     p.lower.push_back(v.lower);
@@ -99,6 +103,7 @@ OptimizerProblem tune_problem(const SweepPlan& plan, const TuneSpec& spec,
 TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunOptions& opt) {
   const int threads = std::max(1, opt.threads);
   std::vector<std::unique_ptr<RunWorker>> workers;
+  workers.reserve(static_cast<std::size_t>(threads));
   for (int w = 0; w < threads; ++w) workers.push_back(std::make_unique<RunWorker>(plan));
   OptimizerProblem problem = tune_problem(plan, spec, workers, opt.interrupt);
 
