@@ -109,6 +109,8 @@ constexpr std::array kCommands{
             "G(jω) of a linear block (frequency-response --help)\n"},
     Command{"sweep", command_sweep, "sweep FILE [-o OUT] [--threads N]",
             "run the [sweep] of a scenario on every core (sweep --help)\n"},
+    Command{"tune", command_tune, "tune FILE --minimize METRIC --vary block.param=LO:HI [-o OUT.h5]",
+            "tune parameters against a metric with NLopt (tune --help)\n"},
     Command{"modal", command_modal, "modal FILE [-o OUT.h5]",
             "natural frequencies and mode shapes of rods and beams (modal --help)\n"},
     Command{"mass-from-shift", command_mass_from_shift,

@@ -20,6 +20,7 @@
 #include "framework/engine.hpp"
 #include "framework/plugin.hpp"
 #include "framework/scenario.hpp"
+#include "framework/tune/tune_spec.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/run_meta.hpp"
 
@@ -201,6 +202,7 @@ int command_validate(const std::vector<std::string>& args) {
     const Scenario sc = load_scenario(file, overrides);
     auto diagram = Diagram::build(sc);
     const Simulator sim(*diagram, sc, print_warning);
+    check_tune_table(sc);  // `run` ignores [tune]; `validate` checks it
     std::printf("%s: ok — %d blocks, %zu connections, %d continuous states, base tick 1/%lld s\n",
                 file.c_str(), diagram->size(), sc.connections.size(), diagram->state_size(),
                 static_cast<long long>(sim.time_base().ticks_per_second()));
