@@ -55,6 +55,7 @@ file(GLOB PZ_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/framework/sweep/*.cpp
      ${PROJECT_SOURCE_DIR}/framework/engine/*.cpp
      ${PROJECT_SOURCE_DIR}/framework/modal/*.cpp
+     ${PROJECT_SOURCE_DIR}/framework/identify/*.cpp
      ${PROJECT_SOURCE_DIR}/solvers/*.cpp
      ${PROJECT_SOURCE_DIR}/output/*.cpp)
 add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)

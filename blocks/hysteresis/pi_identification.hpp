@@ -72,8 +72,8 @@ enum class EtaSearch {
 struct EtaSearchOptions {
   double eta_min = 0.0;
   double eta_max = 4.0;
-  int grid_points = 41;     ///< coarse grid before each golden-section refinement
-  double tolerance = 1e-9;  ///< on η
+  int grid_points = 41;     ///< global (DIRECT-L) evaluations before each local refinement
+  double tolerance = 1e-9;  ///< on η, of the local refinement
   int sweeps = 4;           ///< coordinate-descent sweeps (kPerOperator)
   bool fit_offset = false;
 };

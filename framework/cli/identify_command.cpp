@@ -1,14 +1,20 @@
-// `piezosim identify`: fits hysteresis parameters to logged input/output data (§2.2.4, §2.3.3).
+// `piezosim identify`: fits models to logged input/output data.
 //
 //   piezosim identify pi RUN.h5 --input /signals/u/y --output /signals/stage/y
 //                     --thresholds 0,1,2,... [--modified] [--eta-search common|per-operator]
 //                     [--eta LIST] [--offset] [--block-name NAME] [-o FILE.toml]
 //   piezosim identify memory_polynomial RUN.h5 --input ... --output ... [--degree 3]
 //                     [--block-name NAME] [-o FILE.toml]
+//   piezosim identify second_order RUN.h5 --input ... --output ... [--from T0 --to T1]
+//                     [--method local|global|NAME] [--max-evals N] [--block-name NAME] [-o F]
+//   piezosim identify transfer_function RUN.h5 --input ... --output ... --order N [...]
 //
-// The fit (blocks/hysteresis/pi_identification.hpp) runs on the logged samples as they are; the
-// paper's error figures (e_max/x_max in %, the mean of |e|) and the RMS are printed as TOML
-// comments, followed by a [[block]] ready to paste into a scenario (or written to -o FILE).
+// The hysteresis fits (blocks/hysteresis/pi_identification.hpp, §2.2.4, §2.3.3) run on the
+// logged samples as they are; the paper's error figures (e_max/x_max in %, the mean of |e|) and
+// the RMS are printed as TOML comments, followed by a [[block]] ready to paste into a scenario
+// (or written to -o FILE). The plant fits (framework/identify/plant_fit.hpp) run the model on the
+// logged input through the optimiser layer and print the RMS residual and the conditioning.
+// Options are declared with CLI11 (framework/cli/command_line.hpp).
 // Exit status: 0 ok, 2 user error (options, file, dataset paths, lengths, thresholds, data
 // that cannot be fitted), 3 an unexpected failure of the fit.
 #include <algorithm>
@@ -21,43 +27,21 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "blocks/hysteresis/pi_identification.hpp"
 #include "framework/block_factory.hpp"
+#include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/error.hpp"
-#include "output/hdf5_reader.hpp"
+#include "framework/identify/logged_pair.hpp"
+#include "framework/identify/plant_fit.hpp"
 
 namespace piezosim::cli {
 
 namespace {
-
-const char* kIdentifyUsage =
-    "usage: piezosim identify pi RUN.h5 --input PATH --output PATH --thresholds R0,R1,...\n"
-    "                         [--modified] [--eta-search common|per-operator] [--eta LIST]\n"
-    "                         [--offset] [--block-name NAME] [-o FILE.toml]\n"
-    "       piezosim identify memory_polynomial RUN.h5 --input PATH --output PATH [--degree 3]\n"
-    "                         [--block-name NAME] [-o FILE.toml]\n"
-    "\n"
-    "Fits a hysteresis model to two logged signals of a run file (dataset paths such as\n"
-    "/signals/u/y; both logged on one rate, the record starting from rest at the lowest input).\n"
-    "\n"
-    "pi                 non-negative least squares for the weights of the play operators with\n"
-    "                   the given thresholds (V): the classical operator by default\n"
-    "  --modified       the modified operator: also search the descending factors eta\n"
-    "  --eta-search M   per-operator (default: one eta per operator, as Table 2.1) or common\n"
-    "  --eta LIST       the modified operator with fixed eta (one value, or one per threshold;\n"
-    "                   0 is the paper's 'conventional' one-sided play)\n"
-    "  --offset         also fit a constant output offset (the paper's 'adjustable offset')\n"
-    "memory_polynomial  least-squares polynomials through the rising and the falling samples of\n"
-    "                   a major loop: the reference curves f_a, f_d of "
-    "hysteresis.memory_polynomial\n"
-    "  --degree N       polynomial degree (default 3, Eq. (2.23)-(2.24))\n"
-    "\n"
-    "Prints the fit error (max % = 100 max|e| / max|y|, mean |e|, RMS) and a [[block]] for a\n"
-    "scenario, to stdout or to -o FILE.toml.\n";
 
 /// A user error of this command: printed as `piezosim: error: what` + hint, exit 2.
 struct IdentifyError {
@@ -185,58 +169,115 @@ struct Options {
   std::optional<std::string> eta;
   bool offset = false;
   std::optional<std::string> degree;
+  // second_order, transfer_function
+  double from = 0.0;
+  double to = 0.0;
+  std::string method = "local";
+  std::string interpolation = "linear";
+  int max_evals = 600;
+  int order = 2;
 };
 
-Options parse_options(const std::vector<std::string>& args) {
-  Options o;
-  o.model = args.front();
-  if (o.model != "pi" && o.model != "memory_polynomial") {
-    user_error("identify: unknown model '" + o.model + "'",
-               "the models are 'pi' and 'memory_polynomial'; `piezosim identify --help`");
-  }
+/// The words each model's options are bound to, and the options a model does not take but the
+/// user may still give it (declared hidden, so that the error says which model they belong to).
+struct Bound {
+  std::string thresholds, eta_search, eta, degree;
+  bool modified = false, offset = false;
+  CLI::Option* thresholds_opt = nullptr;
+  CLI::Option* eta_search_opt = nullptr;
+  CLI::Option* eta_opt = nullptr;
+  CLI::Option* degree_opt = nullptr;
+  CLI::Option* modified_opt = nullptr;
+  CLI::Option* offset_opt = nullptr;
+  CLI::Option* to_opt = nullptr;
+};
+
+void add_common(CLI::App& sub, Options& o) {
+  sub.add_option("RUN.h5", o.file, "the run file (or any HDF5 file with the two datasets)");
+  sub.add_option("--input", o.input, "dataset of the input u, e.g. /signals/u/y")
+      ->type_name("PATH");
+  sub.add_option("--output", o.output, "dataset of the output y, e.g. /signals/stage/y")
+      ->type_name("PATH");
+  sub.add_option("--block-name", o.block_name, "name of the printed [[block]]")
+      ->type_name("NAME");
+  sub.add_option("-o", o.out_file, "write the [[block]] to this file (the summary to stdout too)")
+      ->type_name("FILE.toml");
+  sub.footer("exit status: 0 ok, 2 user error, 3 run failure");
+  sub.allow_extras();  // reported as "unknown option" below, as before CLI11
+}
+
+void add_pi_options(CLI::App& sub, Bound& b, bool visible) {
+  const std::string group = visible ? "Options" : "";
+  b.thresholds_opt = sub.add_option("--thresholds", b.thresholds,
+                                    "the play thresholds r_i (V), strictly increasing")
+                         ->type_name("R0,R1,...")
+                         ->group(group);
+  b.modified_opt =
+      sub.add_flag("--modified", b.modified, "the modified operator: also search the descending "
+                                             "factors eta")
+          ->group(group);
+  b.eta_search_opt = sub.add_option("--eta-search", b.eta_search,
+                                    "per-operator (default: one eta per operator, as Table 2.1) "
+                                    "or common")
+                         ->type_name("MODE")
+                         ->group(group);
+  b.eta_opt = sub.add_option("--eta", b.eta,
+                             "the modified operator with fixed eta (one value, or one per "
+                             "threshold; 0 is the paper's 'conventional' one-sided play)")
+                  ->type_name("LIST")
+                  ->group(group);
+  b.offset_opt =
+      sub.add_flag("--offset", b.offset,
+                   "also fit a constant output offset (the paper's 'adjustable offset')")
+          ->group(group);
+}
+
+void add_degree_option(CLI::App& sub, Bound& b, bool visible) {
+  b.degree_opt =
+      sub.add_option("--degree", b.degree, "polynomial degree (default 3, Eq. (2.23)-(2.24))")
+          ->type_name("N")
+          ->group(visible ? "Options" : "");
+}
+
+void add_plant_options(CLI::App& sub, Options& o, Bound& b) {
+  sub.add_option("--from", o.from, "start of the window the error is measured over")
+      ->type_name("T0 (s)")
+      ->check(CLI::NonNegativeNumber);
+  b.to_opt = sub.add_option("--to", o.to, "end of the window (default: the end of the record)")
+                 ->type_name("T1 (s)")
+                 ->check(CLI::NonNegativeNumber);
+  sub.add_option("--interpolation", o.interpolation,
+                 "the input between samples: linear, or hold (a DAC's zero-order hold)")
+      ->check(CLI::IsMember({"linear", "hold"}))
+      ->capture_default_str();
+  sub.add_option("--method", o.method,
+                 "the optimiser: local (default), global, or an NLopt algorithm name")
+      ->type_name("NAME");
+  sub.add_option("--max-evals", o.max_evals, "runs of the model the optimiser may make")
+      ->check(CLI::Range(10, 1000000))
+      ->capture_default_str();
+}
+
+/// The checks of what CLI11 parsed that it cannot express (which model an option belongs to,
+/// options that need each other), in the order the hand-written parser made them.
+void check_options(Options& o, const Bound& b) {
   const bool pi = o.model == "pi";
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) user_error(a + " needs a value", "`piezosim identify --help`");
-      return args[++i];
-    };
-    const auto only_pi = [&]() {
-      if (!pi) user_error(a + " applies to 'identify pi' only", "`piezosim identify --help`");
-    };
-    if (a == "--input") {
-      o.input = value();
-    } else if (a == "--output") {
-      o.output = value();
-    } else if (a == "-o") {
-      o.out_file = value();
-    } else if (a == "--block-name") {
-      o.block_name = value();
-    } else if (a == "--thresholds") {
-      only_pi();
-      o.thresholds = value();
-    } else if (a == "--modified") {
-      only_pi();
-      o.modified = true;
-    } else if (a == "--eta-search") {
-      only_pi();
-      o.eta_search = value();
-    } else if (a == "--eta") {
-      only_pi();
-      o.eta = value();
-    } else if (a == "--offset") {
-      only_pi();
-      o.offset = true;
-    } else if (a == "--degree") {
-      if (pi) user_error("--degree applies to 'identify memory_polynomial' only");
-      o.degree = value();
-    } else if (!a.empty() && a[0] == '-') {
-      user_error("identify: unknown option '" + a + "'", "`piezosim identify --help`");
-    } else if (o.file.empty()) {
-      o.file = a;
-    } else {
-      user_error("identify: unexpected argument '" + a + "'", "`piezosim identify --help`");
+  const auto given = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+  if (o.model == "memory_polynomial") {
+    for (const CLI::Option* opt :
+         {b.thresholds_opt, b.modified_opt, b.eta_search_opt, b.eta_opt, b.offset_opt}) {
+      if (given(opt)) user_error(opt->get_name() + " applies to 'identify pi' only",
+                                 "`piezosim identify --help`");
     }
+    if (given(b.degree_opt)) o.degree = b.degree;
+  }
+  if (pi) {
+    if (given(b.degree_opt)) user_error("--degree applies to 'identify memory_polynomial' only");
+    if (given(b.thresholds_opt)) o.thresholds = b.thresholds;
+    o.modified = b.modified;
+    o.offset = b.offset;
+    if (given(b.eta_search_opt)) o.eta_search = b.eta_search;
+    if (given(b.eta_opt)) o.eta = b.eta;
   }
   if (o.file.empty()) user_error("identify " + o.model + " needs a run file RUN.h5");
   if (o.input.empty() || o.output.empty()) {
@@ -259,46 +300,16 @@ Options parse_options(const std::vector<std::string>& args) {
         "--eta (fixed factors) and --modified / --eta-search (searched factors) exclude "
         "each other");
   }
-  if (o.block_name.empty()) o.block_name = pi ? "pi" : "hysteresis";
+  if (b.to_opt != nullptr && given(b.to_opt) && !(o.to > o.from)) {
+    user_error("--to must be after --from (got " + show(o.from) + " and " + show(o.to) + ")");
+  }
+  if (o.block_name.empty()) {
+    o.block_name = pi ? "pi" : (o.model == "memory_polynomial" ? "hysteresis" : "stage");
+  }
   if (!valid_block_name(o.block_name)) {
     user_error("--block-name: '" + o.block_name + "' is not a block name",
                "use letters, digits and '_'");
   }
-  return o;
-}
-
-/// The signals of the run file, for messages.
-std::string available_signals(const Hdf5Reader& reader) {
-  const std::vector<std::string> names = reader.datasets("/signals");
-  if (names.empty()) return "the file has no /signals datasets";
-  std::string s = "the signals in " + reader.path() + " are:";
-  for (const std::string& n : names) s += "\n    " + n;
-  return s;
-}
-
-std::vector<double> read_signal(const Hdf5Reader& reader, const std::string& path,
-                                const std::string& option) {
-  if (path.empty() || path.front() != '/') {
-    user_error(option + ": '" + path + "' is not an absolute dataset path",
-               "write it as /signals/<block>/<port>; " + available_signals(reader));
-  }
-  if (!reader.has_dataset(path)) {
-    user_error(option + ": no dataset '" + path + "' in " + reader.path(),
-               available_signals(reader));
-  }
-  const Hdf5Matrix m = reader.read(path);
-  if (m.cols != 1) {
-    user_error(option + ": '" + path + "' has width " + std::to_string(m.cols) +
-                   "; identify needs a scalar signal",
-               "split the vector with a math.demux block and log one element");
-  }
-  std::vector<double> v = m.column(0);
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    if (!std::isfinite(v[k])) {
-      user_error(option + ": '" + path + "' holds a non-finite value at row " + std::to_string(k));
-    }
-  }
-  return v;
 }
 
 std::string source_line(const Options& o, std::size_t samples) {
@@ -501,45 +512,145 @@ int identify_memory_polynomial(const Options& o, const std::vector<double>& u,
   return emit(o, summary, toml);
 }
 
+/// `identify second_order | transfer_function`: the plant fit, its TOML block, the RMS residual
+/// and the conditioning.
+int identify_plant(const Options& o) {
+  const identify::LoggedPair pair = identify::read_logged_pair(o.file, o.input, o.output, true);
+  identify::PlantFitOptions opt;
+  opt.from = o.from;
+  opt.to = o.to;
+  opt.method = o.method;
+  opt.hold_input = o.interpolation == "hold";
+  opt.max_evals = o.max_evals;
+  const identify::PlantFit fit = o.model == "second_order"
+                                     ? identify::fit_second_order(pair, opt)
+                                     : identify::fit_transfer_function(pair, o.order, opt);
+  std::string summary = source_line(o, pair.u.size());
+  summary += "# " + fit.type + " fitted through the fit scenario (trajectory.from_file → model → " +
+             "metrics.tracking_error): " + std::to_string(fit.evaluations) + " runs, " +
+             fit.algorithm + " (" + fit.return_code + ")\n";
+  summary += "# RMS residual = " + show(fit.rms_residual) + " (output units; " +
+             show(o.from) + " s to the window's end, " + std::to_string(fit.samples) +
+             " samples), " + show(fit.output_rms > 0.0 ? 100.0 * fit.rms_residual / fit.output_rms
+                                                        : 0.0) +
+             " % of the output's RMS\n";
+  summary += "# conditioning: cond(JᵀJ) = " + show(fit.condition_number) +
+             " (J = ∂residual/∂ln p at the optimum)\n";
+  summary += "#   parameter        value          sensitivity   rel. std. error\n";
+  for (const identify::FittedValue& v : fit.values) {
+    char line[160];
+    std::snprintf(line, sizeof line, "#   %-14s %-14.8g %-13.4g %.3g\n", v.name.c_str(), v.value,
+                  v.sensitivity, v.uncertainty);
+    summary += line;
+  }
+  std::string toml = "[[block]]\nname = \"" + o.block_name + "\"\ntype = \"" + fit.type + "\"\n";
+  for (const auto& [name, value] : fit.params) {
+    if (const auto* d = std::get_if<double>(&value)) {
+      toml += name + " = " + num(*d) + "\n";
+    } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+      toml += list_line(name, *v);
+    }
+  }
+  return emit(o, summary, toml);
+}
+
+int identify_hysteresis(const Options& o) {
+  identify::LoggedPair pair = identify::read_logged_pair(o.file, o.input, o.output, false);
+  return o.model == "pi" ? identify_pi(o, pair.u, pair.y)
+                         : identify_memory_polynomial(o, pair.u, pair.y);
+}
+
 }  // namespace
 
 int command_identify(const std::vector<std::string>& args) {
-  if (args.empty()) {
-    std::cerr << kIdentifyUsage;
-    return kExitUser;
-  }
-  // `identify --help`, and `identify pi --help` / `identify memory_polynomial -h` alike.
-  const auto is_help = [](const std::string& a) { return a == "--help" || a == "-h"; };
-  if (args.front() == "help" || std::any_of(args.begin(), args.end(), is_help)) {
-    std::cout << kIdentifyUsage;
+  const auto app = make_command(
+      "identify",
+      "Fits a model to two logged signals of a run file (dataset paths such as /signals/u/y,\n"
+      "both logged on one rate):\n"
+      "  piezosim identify pi RUN.h5 --input PATH --output PATH --thresholds R0,R1,... [...]\n"
+      "  piezosim identify memory_polynomial RUN.h5 --input PATH --output PATH [--degree 3]\n"
+      "  piezosim identify second_order RUN.h5 --input PATH --output PATH [--from T0 --to T1]\n"
+      "  piezosim identify transfer_function RUN.h5 --input PATH --output PATH --order N\n"
+      "pi and memory_polynomial fit hysteresis (the record starting from rest at the lowest\n"
+      "input); second_order and transfer_function fit a linear plant by running it on the\n"
+      "logged input (trajectory.from_file) and minimising metrics.tracking_error against the\n"
+      "logged output. Each prints its fit error and a [[block]] for a scenario, to stdout or\n"
+      "to -o FILE.toml. `piezosim identify MODEL --help` shows a model's options.");
+  app->require_subcommand(1);
+  Options o;
+  Bound b;
+  CLI::App* pi = app->add_subcommand(
+      "pi",
+      "Non-negative least squares for the weights of the play operators with the given\n"
+      "thresholds (V): the classical Prandtl-Ishlinskii operator by default, the modified one\n"
+      "with --modified, --eta-search or --eta (Sec. 2.2.4).");
+  add_common(*pi, o);
+  add_pi_options(*pi, b, true);
+  add_degree_option(*pi, b, false);
+  CLI::App* mp = app->add_subcommand(
+      "memory_polynomial",
+      "Least-squares polynomials through the rising and the falling samples of a major loop: the\n"
+      "reference curves f_a, f_d of hysteresis.memory_polynomial.");
+  add_common(*mp, o);
+  add_degree_option(*mp, b, true);
+  add_pi_options(*mp, b, false);
+  CLI::App* so = app->add_subcommand(
+      "second_order",
+      "Fits wn, zeta and gain of plant.second_order (Eq. 3.4) to the logged pair; prints the\n"
+      "block, the RMS residual and the fit's conditioning (cond(JtJ), each parameter's\n"
+      "relative sensitivity and standard error). docs/identification.md has the steps.");
+  add_common(*so, o);
+  add_plant_options(*so, o, b);
+  CLI::App* tf = app->add_subcommand(
+      "transfer_function",
+      "Fits num and den of plant.transfer_function with --order N poles (strictly proper),\n"
+      "parameterised stably: second-order factors (and one first-order factor for an odd N)\n"
+      "with positive frequencies and damping, so every pole stays in the left half plane.");
+  add_common(*tf, o);
+  add_plant_options(*tf, o, b);
+  tf->add_option("--order", o.order, "number of poles N")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+
+  if (!args.empty() && args.front() == "help") {
+    std::cout << app->help();
     return kExitOk;
   }
+  const std::vector<CLI::App*> models = {pi, mp, so, tf};
+  const auto is_model = [&models](const std::string& word) {
+    return std::any_of(models.begin(), models.end(),
+                       [&word](const CLI::App* m) { return m->get_name() == word; });
+  };
+  if (!args.empty() && !args.front().empty() && args.front()[0] != '-' &&
+      !is_model(args.front())) {
+    return usage_error(*app, "identify: unknown model '" + args.front() +
+                                 "': the models are pi, memory_polynomial, second_order and "
+                                 "transfer_function");
+  }
+  if (const auto status = parse_command_line(*app, args)) return *status;
   try {
-    const Options o = parse_options(args);
-    std::optional<Hdf5Reader> reader;
-    try {
-      reader.emplace(o.file);
-    } catch (const Error& e) {
-      user_error(std::string("cannot open the run file: ") + e.what(),
-                 "pass the .h5 file written by `piezosim run`");
+    for (const CLI::App* m : models) {
+      if (m->parsed()) o.model = m->get_name();
     }
-    std::vector<double> u, y;
-    try {
-      u = read_signal(*reader, o.input, "--input");
-      y = read_signal(*reader, o.output, "--output");
-    } catch (const Error& e) {
-      user_error(e.what());
+    const CLI::App* sub = app->get_subcommand(o.model);
+    if (const std::vector<std::string> rest = sub->remaining(); !rest.empty()) {
+      const std::string& a = rest.front();
+      if (!a.empty() && a[0] == '-') {
+        user_error("identify: unknown option '" + a + "'",
+                   "`piezosim identify " + o.model + " --help`");
+      }
+      user_error("identify: unexpected argument '" + a + "'",
+                 "`piezosim identify " + o.model + " --help`");
     }
-    if (u.size() != y.size()) {
-      user_error("--input " + o.input + " has " + std::to_string(u.size()) + " rows but --output " +
-                     o.output + " has " + std::to_string(y.size()),
-                 "log both signals on one rate: give [log] a period");
-    }
-    if (u.empty()) user_error("the signals are empty; nothing to identify");
-    return o.model == "pi" ? identify_pi(o, u, y) : identify_memory_polynomial(o, u, y);
+    check_options(o, b);
+    if (o.model == "second_order" || o.model == "transfer_function") return identify_plant(o);
+    return identify_hysteresis(o);
   } catch (const IdentifyError& e) {
     std::cerr << "piezosim: error: " << e.what << "\n";
     if (!e.hint.empty()) std::cerr << "  hint: " << e.hint << "\n";
+    return kExitUser;
+  } catch (const UserError& e) {
+    std::cerr << e.what() << "\n";
     return kExitUser;
   } catch (const std::exception& e) {
     std::cerr << "piezosim: identify failed: " << e.what() << "\n";

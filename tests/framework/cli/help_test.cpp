@@ -19,6 +19,8 @@ TEST_CASE("cli: every subcommand answers --help and -h with its own usage, statu
                             "identify",
                             "identify pi",
                             "identify memory_polynomial",
+                            "identify second_order",
+                            "identify transfer_function",
                             "modal",
                             "mass-from-shift",
                             "frequency-response"};
