@@ -18,6 +18,7 @@
 // Exit status: 0 ok, 2 user error (options, file, dataset paths, lengths, thresholds, data
 // that cannot be fitted), 3 an unexpected failure of the fit.
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -578,36 +579,39 @@ int command_identify(const std::vector<std::string>& args) {
       "to -o FILE.toml. `piezosim identify MODEL --help` shows a model's options.");
   app->require_subcommand(1);
   Options o;
-  Bound b;
+  // One Bound per model: each subcommand's options are its own CLI::Option objects.
+  std::array<Bound, 4> bound;
+  Bound& pi_b = bound[0];
+  Bound& mp_b = bound[1];
   CLI::App* pi = app->add_subcommand(
       "pi",
       "Non-negative least squares for the weights of the play operators with the given\n"
       "thresholds (V): the classical Prandtl-Ishlinskii operator by default, the modified one\n"
       "with --modified, --eta-search or --eta (Sec. 2.2.4).");
   add_common(*pi, o);
-  add_pi_options(*pi, b, true);
-  add_degree_option(*pi, b, false);
+  add_pi_options(*pi, pi_b, true);
+  add_degree_option(*pi, pi_b, false);
   CLI::App* mp = app->add_subcommand(
       "memory_polynomial",
       "Least-squares polynomials through the rising and the falling samples of a major loop: the\n"
       "reference curves f_a, f_d of hysteresis.memory_polynomial.");
   add_common(*mp, o);
-  add_degree_option(*mp, b, true);
-  add_pi_options(*mp, b, false);
+  add_degree_option(*mp, mp_b, true);
+  add_pi_options(*mp, mp_b, false);
   CLI::App* so = app->add_subcommand(
       "second_order",
       "Fits wn, zeta and gain of plant.second_order (Eq. 3.4) to the logged pair; prints the\n"
       "block, the RMS residual and the fit's conditioning (cond(JtJ), each parameter's\n"
       "relative sensitivity and standard error). docs/identification.md has the steps.");
   add_common(*so, o);
-  add_plant_options(*so, o, b);
+  add_plant_options(*so, o, bound[2]);
   CLI::App* tf = app->add_subcommand(
       "transfer_function",
       "Fits num and den of plant.transfer_function with --order N poles (strictly proper),\n"
       "parameterised stably: second-order factors (and one first-order factor for an odd N)\n"
       "with positive frequencies and damping, so every pole stays in the left half plane.");
   add_common(*tf, o);
-  add_plant_options(*tf, o, b);
+  add_plant_options(*tf, o, bound[3]);
   tf->add_option("--order", o.order, "number of poles N")
       ->check(CLI::Range(1, 8))
       ->capture_default_str();
@@ -629,9 +633,11 @@ int command_identify(const std::vector<std::string>& args) {
   }
   if (const auto status = parse_command_line(*app, args)) return *status;
   try {
-    for (const CLI::App* m : models) {
-      if (m->parsed()) o.model = m->get_name();
+    std::size_t chosen = 0;
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      if (models[i]->parsed()) chosen = i;
     }
+    o.model = models[chosen]->get_name();
     const CLI::App* sub = app->get_subcommand(o.model);
     if (const std::vector<std::string> rest = sub->remaining(); !rest.empty()) {
       const std::string& a = rest.front();
@@ -642,7 +648,7 @@ int command_identify(const std::vector<std::string>& args) {
       user_error("identify: unexpected argument '" + a + "'",
                  "`piezosim identify " + o.model + " --help`");
     }
-    check_options(o, b);
+    check_options(o, bound[chosen]);
     if (o.model == "second_order" || o.model == "transfer_function") return identify_plant(o);
     return identify_hysteresis(o);
   } catch (const IdentifyError& e) {

@@ -148,6 +148,10 @@ PlantFit run_fit(const LoggedPair& pair, const Model& model, const PlantFitOptio
     return x;
   };
   OptimizerProblem problem;
+  // The mean square error relative to the output's: NLopt's tolerances then read alike for a
+  // stage in µm and a plant in V.
+  const double y_ms = scenario.output_scale() * scenario.output_scale();
+  if (y_ms > 0.0) problem.objective_scale = y_ms;
   for (const Variable& v : model.variables) {
     problem.names.push_back(v.name);
     problem.lower.push_back(0.0);
