@@ -276,7 +276,7 @@ double minimise_1d(const std::function<double(double)>& f, double lo, double hi,
   local.xtol_rel = std::max(tolerance / std::max(std::abs(coarse.best_x[0]), 1e-3), 1e-15);
   const OptimizerResult fine = optimize(problem, local);
   return fine.found && fine.best_objective <= coarse.best_objective ? fine.best_x[0]
-                                                                     : coarse.best_x[0];
+                                                                    : coarse.best_x[0];
 }
 
 /// The play column z(k) for (r, η) along u and its exact derivative dz/dη (the play is

@@ -37,6 +37,7 @@
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/error.hpp"
+#include "framework/identify/beam_fit.hpp"
 #include "framework/identify/logged_pair.hpp"
 #include "framework/identify/plant_fit.hpp"
 
@@ -177,6 +178,9 @@ struct Options {
   std::string interpolation = "linear";
   int max_evals = 600;
   int order = 2;
+  // beam
+  std::string frequencies;
+  std::string beam_model = "discontinuous";
 };
 
 /// The words each model's options are bound to, and the options a model does not take but the
@@ -199,8 +203,7 @@ void add_common(CLI::App& sub, Options& o) {
       ->type_name("PATH");
   sub.add_option("--output", o.output, "dataset of the output y, e.g. /signals/stage/y")
       ->type_name("PATH");
-  sub.add_option("--block-name", o.block_name, "name of the printed [[block]]")
-      ->type_name("NAME");
+  sub.add_option("--block-name", o.block_name, "name of the printed [[block]]")->type_name("NAME");
   sub.add_option("-o", o.out_file, "write the [[block]] to this file (the summary to stdout too)")
       ->type_name("FILE.toml");
   sub.footer("exit status: 0 ok, 2 user error, 3 run failure");
@@ -213,10 +216,10 @@ void add_pi_options(CLI::App& sub, Bound& b, bool visible) {
                                     "the play thresholds r_i (V), strictly increasing")
                          ->type_name("R0,R1,...")
                          ->group(group);
-  b.modified_opt =
-      sub.add_flag("--modified", b.modified, "the modified operator: also search the descending "
-                                             "factors eta")
-          ->group(group);
+  b.modified_opt = sub.add_flag("--modified", b.modified,
+                                "the modified operator: also search the descending "
+                                "factors eta")
+                       ->group(group);
   b.eta_search_opt = sub.add_option("--eta-search", b.eta_search,
                                     "per-operator (default: one eta per operator, as Table 2.1) "
                                     "or common")
@@ -227,10 +230,9 @@ void add_pi_options(CLI::App& sub, Bound& b, bool visible) {
                              "threshold; 0 is the paper's 'conventional' one-sided play)")
                   ->type_name("LIST")
                   ->group(group);
-  b.offset_opt =
-      sub.add_flag("--offset", b.offset,
-                   "also fit a constant output offset (the paper's 'adjustable offset')")
-          ->group(group);
+  b.offset_opt = sub.add_flag("--offset", b.offset,
+                              "also fit a constant output offset (the paper's 'adjustable offset')")
+                     ->group(group);
 }
 
 void add_degree_option(CLI::App& sub, Bound& b, bool visible) {
@@ -267,8 +269,9 @@ void check_options(Options& o, const Bound& b) {
   if (o.model == "memory_polynomial") {
     for (const CLI::Option* opt :
          {b.thresholds_opt, b.modified_opt, b.eta_search_opt, b.eta_opt, b.offset_opt}) {
-      if (given(opt)) user_error(opt->get_name() + " applies to 'identify pi' only",
-                                 "`piezosim identify --help`");
+      if (given(opt))
+        user_error(opt->get_name() + " applies to 'identify pi' only",
+                   "`piezosim identify --help`");
     }
     if (given(b.degree_opt)) o.degree = b.degree;
   }
@@ -530,10 +533,9 @@ int identify_plant(const Options& o) {
   summary += "# " + fit.type + " fitted through the fit scenario (trajectory.from_file → model → " +
              "metrics.tracking_error): " + std::to_string(fit.evaluations) + " runs, " +
              fit.algorithm + " (" + fit.return_code + ")\n";
-  summary += "# RMS residual = " + show(fit.rms_residual) + " (output units; " +
-             show(o.from) + " s to the window's end, " + std::to_string(fit.samples) +
-             " samples), " + show(fit.output_rms > 0.0 ? 100.0 * fit.rms_residual / fit.output_rms
-                                                        : 0.0) +
+  summary += "# RMS residual = " + show(fit.rms_residual) + " (output units; " + show(o.from) +
+             " s to the window's end, " + std::to_string(fit.samples) + " samples), " +
+             show(fit.output_rms > 0.0 ? 100.0 * fit.rms_residual / fit.output_rms : 0.0) +
              " % of the output's RMS\n";
   summary += "# conditioning: cond(JᵀJ) = " + show(fit.condition_number) +
              " (J = ∂residual/∂ln p at the optimum)\n";
@@ -555,6 +557,41 @@ int identify_plant(const Options& o) {
   return emit(o, summary, toml);
 }
 
+/// `identify beam`: Table 6.1's variables fitted to measured frequencies with (6.19).
+int identify_beam(const Options& o) {
+  identify::BeamMeasurement m;
+  m.frequencies = parse_list(o.frequencies, "--frequencies");
+  for (const double f : m.frequencies) {
+    if (!(f > 0.0)) user_error("--frequencies: every frequency must be > 0 (got " + show(f) + ")");
+  }
+  const bool discontinuous = o.beam_model == "discontinuous";
+  const identify::BeamFit fit = identify::fit_beam(m, discontinuous, o.method, o.max_evals);
+  const identify::BeamBox box = identify::table_6_1_box(discontinuous, false);
+  std::string summary = "# piezosim identify beam (" + o.beam_model +
+                        " model, Table 6.1's box): " + std::to_string(fit.evaluations) +
+                        " evaluations, " + fit.algorithm + " (" + fit.return_code + ")\n";
+  summary += "# error (6.19) = " + show(fit.error) + " % (frequencies only)\n";
+  for (std::size_t r = 0; r < m.frequencies.size(); ++r) {
+    summary += "#   mode " + std::to_string(r + 1) + ": measured " + show(m.frequencies[r]) +
+               " Hz, model " + show(fit.frequencies[r]) + " Hz\n";
+  }
+  for (std::size_t i = 0; i < box.names.size(); ++i) {
+    summary += "#   " + box.names[i] + " = " + show(fit.x[i]) + " " + box.units[i] + "  (bounds " +
+               show(box.lower[i]) + " … " + show(box.upper[i]) + ")\n";
+  }
+  const identify::BeamParameters& p = fit.parameters;
+  std::vector<double> lengths = {p.length};
+  if (discontinuous) {
+    lengths = {p.steps[0], p.steps[1] - p.steps[0], p.length - p.steps[1]};
+  }
+  std::string toml = "[[block]]\nname = \"" + o.block_name + "\"\ntype = \"plant.stepped_beam\"\n";
+  toml += list_line("lengths", lengths);
+  toml += list_line("mass_over_rigidity", p.mass_over_rigidity);
+  if (!p.rigidity_ratios.empty()) toml += list_line("rigidity_ratios", p.rigidity_ratios);
+  toml += "ends = \"clamped-free\"\nmodes = " + std::to_string(m.frequencies.size()) + "\n";
+  return emit(o, summary, toml);
+}
+
 int identify_hysteresis(const Options& o) {
   identify::LoggedPair pair = identify::read_logged_pair(o.file, o.input, o.output, false);
   return o.model == "pi" ? identify_pi(o, pair.u, pair.y)
@@ -572,15 +609,17 @@ int command_identify(const std::vector<std::string>& args) {
       "  piezosim identify memory_polynomial RUN.h5 --input PATH --output PATH [--degree 3]\n"
       "  piezosim identify second_order RUN.h5 --input PATH --output PATH [--from T0 --to T1]\n"
       "  piezosim identify transfer_function RUN.h5 --input PATH --output PATH --order N\n"
+      "  piezosim identify beam --frequencies F1,F2,F3 [--model discontinuous|uniform]\n"
       "pi and memory_polynomial fit hysteresis (the record starting from rest at the lowest\n"
       "input); second_order and transfer_function fit a linear plant by running it on the\n"
       "logged input (trajectory.from_file) and minimising metrics.tracking_error against the\n"
-      "logged output. Each prints its fit error and a [[block]] for a scenario, to stdout or\n"
+      "logged output; beam fits a stepped cantilever to measured frequencies (Eq. 6.19).\n"
+      "Each prints its fit error and a [[block]] for a scenario, to stdout or\n"
       "to -o FILE.toml. `piezosim identify MODEL --help` shows a model's options.");
   app->require_subcommand(1);
   Options o;
   // One Bound per model: each subcommand's options are its own CLI::Option objects.
-  std::array<Bound, 4> bound;
+  std::array<Bound, 5> bound;
   Bound& pi_b = bound[0];
   Bound& mp_b = bound[1];
   CLI::App* pi = app->add_subcommand(
@@ -615,21 +654,43 @@ int command_identify(const std::vector<std::string>& args) {
   tf->add_option("--order", o.order, "number of poles N")
       ->check(CLI::Range(1, 8))
       ->capture_default_str();
+  CLI::App* beam = app->add_subcommand(
+      "beam",
+      "Fits the segment lengths and property ratios of plant.stepped_beam (ratio form,\n"
+      "clamped-free) to measured natural frequencies with the weighted error (6.19), by a\n"
+      "global method bounded as Table 6.1 bounds them, then a local polish (issue 14).");
+  beam->add_option("--frequencies", o.frequencies, "the measured natural frequencies (Hz)")
+      ->type_name("F1,F2,...")
+      ->required();
+  beam->add_option("--model", o.beam_model,
+                   "discontinuous (three segments, Table 6.1) or uniform (one segment)")
+      ->check(CLI::IsMember({"discontinuous", "uniform"}))
+      ->capture_default_str();
+  beam->add_option("--method", o.method, "the optimiser (default global)")->type_name("NAME");
+  beam->add_option("--max-evals", o.max_evals, "evaluations the optimiser may make")
+      ->check(CLI::Range(10, 10000000));
+  beam->add_option("--block-name", o.block_name, "name of the printed [[block]]")
+      ->type_name("NAME");
+  beam->add_option("-o", o.out_file, "write the [[block]] to this file")->type_name("FILE.toml");
+  beam->footer("exit status: 0 ok, 2 user error, 3 run failure");
 
   if (!args.empty() && args.front() == "help") {
     std::cout << app->help();
     return kExitOk;
   }
-  const std::vector<CLI::App*> models = {pi, mp, so, tf};
+  const std::vector<CLI::App*> models = {pi, mp, so, tf, beam};
   const auto is_model = [&models](const std::string& word) {
     return std::any_of(models.begin(), models.end(),
                        [&word](const CLI::App* m) { return m->get_name() == word; });
   };
-  if (!args.empty() && !args.front().empty() && args.front()[0] != '-' &&
-      !is_model(args.front())) {
+  if (!args.empty() && !args.front().empty() && args.front()[0] != '-' && !is_model(args.front())) {
     return usage_error(*app, "identify: unknown model '" + args.front() +
                                  "': the models are pi, memory_polynomial, second_order and "
                                  "transfer_function");
+  }
+  if (!args.empty() && args.front() == "beam") {
+    o.method = "global";  // the defaults of a global fit (before parsing: flags override)
+    o.max_evals = 4000;
   }
   if (const auto status = parse_command_line(*app, args)) return *status;
   try {
@@ -647,6 +708,14 @@ int command_identify(const std::vector<std::string>& args) {
       }
       user_error("identify: unexpected argument '" + a + "'",
                  "`piezosim identify " + o.model + " --help`");
+    }
+    if (o.model == "beam") {
+      if (o.block_name.empty()) o.block_name = "probe";
+      if (!valid_block_name(o.block_name)) {
+        user_error("--block-name: '" + o.block_name + "' is not a block name",
+                   "use letters, digits and '_'");
+      }
+      return identify_beam(o);
     }
     check_options(o, bound[chosen]);
     if (o.model == "second_order" || o.model == "transfer_function") return identify_plant(o);

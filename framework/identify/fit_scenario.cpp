@@ -87,16 +87,17 @@ FitScenario::FitScenario(const LoggedPair& pair, std::string model_type, const P
   const double dt = (pair.t.back() - pair.t.front()) / static_cast<double>(pair.t.size() - 1);
   for (std::size_t k = 1; k < pair.t.size(); ++k) {
     if (std::abs(pair.t[k] - pair.t[k - 1] - dt) > 1e-6 * dt) {
-      throw UserError(SourceLocation{pair.file, 0, 0},
-                      "the time axis of " + pair.input + " is not uniform (row " +
-                          std::to_string(k) + ")",
-                      "log the pair with a [log] period, or resample it to uniform steps");
+      throw UserError(
+          SourceLocation{pair.file, 0, 0},
+          "the time axis of " + pair.input + " is not uniform (row " + std::to_string(k) + ")",
+          "log the pair with a [log] period, or resample it to uniform steps");
     }
   }
   const double atol = rtol * (y_scale_ > 0.0 ? y_scale_ : 1.0);
   const std::string file = std::filesystem::absolute(pair.file).string();
-  text_ = "[simulation]\nt_end = " + exact(to) + "\n\n[solver]\nmethod = \"erk\"\nrtol = " +
-          exact(rtol) + "\natol = " + exact(atol) + "\n\n";
+  text_ = "[simulation]\nt_end = " + exact(to) +
+          "\n\n[solver]\nmethod = \"erk\"\nrtol = " + exact(rtol) + "\natol = " + exact(atol) +
+          "\n\n";
   text_ += "[[block]]\nname = \"u\"\ntype = \"trajectory.from_file\"\nfile = " + toml_string(file) +
            "\ndataset = " + toml_string(pair.input) +
            (hold_input ? "\ninterpolation = \"hold\"\n\n" : "\n\n");
@@ -112,13 +113,14 @@ FitScenario::FitScenario(const LoggedPair& pair, std::string model_type, const P
   for (const auto& [name, value] : model.all()) {
     text_ += name + " = " + to_toml_text(value.first) + "\n";
   }
-  text_ += "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\nt_from = " +
-           exact(from) + "\nt_to = " + exact(to) + "\n\n";
   text_ +=
-      std::string("[connections]\n") +
-      (hold_input ? "held.u = \"u.y\"\nmodel.u = \"held.y\"\n" : "model.u = \"u.y\"\n") +
-      "err.r = \"measured.y\"\nerr.y = \"model.y\"\n\n"
-      "[log]\nsignals = [\"measured.y\", \"model.y\"]\nperiod = " + exact(dt) + "\n";
+      "\n[[block]]\nname = \"err\"\ntype = \"metrics.tracking_error\"\nt_from = " + exact(from) +
+      "\nt_to = " + exact(to) + "\n\n";
+  text_ += std::string("[connections]\n") +
+           (hold_input ? "held.u = \"u.y\"\nmodel.u = \"held.y\"\n" : "model.u = \"u.y\"\n") +
+           "err.r = \"measured.y\"\nerr.y = \"model.y\"\n\n"
+           "[log]\nsignals = [\"measured.y\", \"model.y\"]\nperiod = " +
+           exact(dt) + "\n";
   scenario_ = std::make_unique<Scenario>(parse_scenario(text_, "identify-fit.toml"));
   diagram_ = Diagram::build(*scenario_);
   model_index_ = diagram_->find("model");

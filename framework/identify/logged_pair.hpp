@@ -8,9 +8,9 @@
 namespace piezosim::identify {
 
 struct LoggedPair {
-  std::string file;    ///< the HDF5 file, as given
-  std::string input;   ///< dataset path of u ("/signals/u/y")
-  std::string output;  ///< dataset path of y
+  std::string file;       ///< the HDF5 file, as given
+  std::string input;      ///< dataset path of u ("/signals/u/y")
+  std::string output;     ///< dataset path of y
   std::vector<double> t;  ///< sample times, s (empty when the input has no time axis)
   std::vector<double> u;
   std::vector<double> y;

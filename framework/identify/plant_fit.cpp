@@ -33,8 +33,8 @@ struct Variable {
     return logarithmic ? lower * std::pow(upper / lower, xi) : lower + xi * (upper - lower);
   }
   double coordinate(double x) const {
-    const double c = logarithmic ? std::log(x / lower) / std::log(upper / lower)
-                                 : (x - lower) / (upper - lower);
+    const double c =
+        logarithmic ? std::log(x / lower) / std::log(upper / lower) : (x - lower) / (upper - lower);
     return std::clamp(c, 0.0, 1.0);
   }
 };
@@ -128,7 +128,9 @@ struct Band {
   double low;
   double high;
 };
-Band band_of(const Window& w) { return {2.0 * std::numbers::pi / w.length, std::numbers::pi / w.dt}; }
+Band band_of(const Window& w) {
+  return {2.0 * std::numbers::pi / w.length, std::numbers::pi / w.dt};
+}
 
 /// Fits `model` to the pair: the layer minimises the mean square error (err.rms_error²: the
 /// same minimiser as the RMS, and smooth there, as the model-building methods want), then the
@@ -234,9 +236,10 @@ PlantFit run_fit(const LoggedPair& pair, const Model& model, const PlantFitOptio
   const double dof = static_cast<double>(m) - static_cast<double>(nv);
   const double s2 = rr / dof;
   const double y_norm = fit.output_rms * std::sqrt(static_cast<double>(m));
-  const Eigen::MatrixXd cov = lmin > 0.0 ? Eigen::MatrixXd(jtj.ldlt().solve(
-                                               Eigen::MatrixXd::Identity(jtj.rows(), jtj.cols())))
-                                         : Eigen::MatrixXd();
+  const Eigen::MatrixXd cov =
+      lmin > 0.0
+          ? Eigen::MatrixXd(jtj.ldlt().solve(Eigen::MatrixXd::Identity(jtj.rows(), jtj.cols())))
+          : Eigen::MatrixXd();
   for (std::size_t j = 0; j < nv; ++j) {
     const auto jj = static_cast<Eigen::Index>(j);
     FittedValue& fv = fit.values[j];
@@ -358,8 +361,8 @@ PlantFit fit_transfer_function(const LoggedPair& pair, int order, const PlantFit
   const double w_ref = std::exp(log_mean / (sections + (real_pole ? 1 : 0)));
   const double c_bound = 20.0 * std::abs(gain0);
   for (int k = 0; k < order; ++k) {
-    model.variables.push_back({"c" + std::to_string(k), "", -c_bound, c_bound,
-                               k == 0 ? gain0 : 0.0, false, 1e-3 * std::abs(gain0)});
+    model.variables.push_back({"c" + std::to_string(k), "", -c_bound, c_bound, k == 0 ? gain0 : 0.0,
+                               false, 1e-3 * std::abs(gain0)});
   }
   model.params = [sections, real_pole, order, w_ref](const std::vector<double>& x) {
     // den(s) = Π (s² + 2ζω s + ω²) (s + ω_0), descending powers.

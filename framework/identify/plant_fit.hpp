@@ -13,9 +13,9 @@
 namespace piezosim::identify {
 
 struct PlantFitOptions {
-  double from = 0.0;  ///< s: the window the error is measured over
-  double to = 0.0;    ///< s (the end of the record when ≤ from)
-  bool hold_input = false;  ///< replay the input held between samples (a DAC), else linear
+  double from = 0.0;             ///< s: the window the error is measured over
+  double to = 0.0;               ///< s (the end of the record when ≤ from)
+  bool hold_input = false;       ///< replay the input held between samples (a DAC), else linear
   std::string method = "local";  ///< the optimiser layer's method
   int max_evals = 600;
   double xtol_rel = 1e-9;
@@ -38,14 +38,14 @@ struct PlantFit {
   std::string type;  ///< "plant.second_order", "plant.transfer_function"
   std::vector<std::pair<std::string, ParamValue>> params;  ///< the block's, for the TOML
   std::vector<FittedValue> values;
-  double rms_residual = 0.0;     ///< err.rms_error of the fitted model, output units
-  double output_rms = 0.0;       ///< RMS of the logged output in the window
+  double rms_residual = 0.0;      ///< err.rms_error of the fitted model, output units
+  double output_rms = 0.0;        ///< RMS of the logged output in the window
   double condition_number = 0.0;  ///< of JᵀJ at the optimum (relative parameters)
-  std::size_t samples = 0;       ///< residual rows in the window
-  int evaluations = 0;           ///< the optimiser's runs
-  std::string algorithm;         ///< what the layer ran ("LN_SBPLX", …)
-  std::string return_code;       ///< NLopt's result
-  std::vector<double> start;     ///< the fitted values' start point (from the ARX estimate)
+  std::size_t samples = 0;        ///< residual rows in the window
+  int evaluations = 0;            ///< the optimiser's runs
+  std::string algorithm;          ///< what the layer ran ("LN_SBPLX", …)
+  std::string return_code;        ///< NLopt's result
+  std::vector<double> start;      ///< the fitted values' start point (from the ARX estimate)
 };
 
 /// wn, zeta, gain of plant.second_order. The start is the least-squares ARX(2, 2) model of the

@@ -40,7 +40,8 @@ TEST_CASE("scenario fit_stage: identify second_order recovers ωn and ζ to 0.5 
   const std::string out_file = dir.file("fit.toml");
   const CliResult r = run_cli("identify second_order \"" + h5 +
                               "\" --input /signals/dac/y --output /signals/stage/y "
-                              "--interpolation hold --block-name fitted -o \"" + out_file + "\"");
+                              "--interpolation hold --block-name fitted -o \"" +
+                              out_file + "\"");
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK(r.output.find("RMS residual") != std::string::npos);

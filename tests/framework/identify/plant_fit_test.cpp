@@ -28,8 +28,7 @@ std::string record(const TempDir& dir, const std::string& name, const std::strin
                       : "") +
       plant + "\n[connections]\n" +
       (dac ? "dac.u = \"drive.y\"\nstage.u = \"dac.y\"\n" : "stage.u = \"drive.y\"\n") +
-      "\n[log]\nsignals = [\"" + (dac ? "dac" : "drive") +
-      ".y\", \"stage.y\"]\nperiod = 20e-6\n";
+      "\n[log]\nsignals = [\"" + (dac ? "dac" : "drive") + ".y\", \"stage.y\"]\nperiod = 20e-6\n";
   const std::string toml = dir.write(name + ".toml", text);
   const std::string h5 = dir.file(name + ".h5");
   const CliResult r = run_cli("run \"" + toml + "\" -q -o \"" + h5 + "\"");
@@ -110,11 +109,10 @@ TEST_CASE("identify second_order: the window --from/--to is the error's window")
 TEST_CASE("identify transfer_function: a second-order plant.transfer_function to 0.1 %") {
   TempDir dir;
   // H(s) = 5·ωn² / (s² + 2ζωn s + ωn²) with ωn = 3000 rad/s, ζ = 0.2.
-  const std::string h5 =
-      record(dir, "tf",
-             "[[block]]\nname = \"stage\"\ntype = \"plant.transfer_function\"\n"
-             "num = [4.5e7]\nden = [1.0, 1200.0, 9.0e6]\n",
-             true);
+  const std::string h5 = record(dir, "tf",
+                                "[[block]]\nname = \"stage\"\ntype = \"plant.transfer_function\"\n"
+                                "num = [4.5e7]\nden = [1.0, 1200.0, 9.0e6]\n",
+                                true);
   const identify::LoggedPair pair =
       identify::read_logged_pair(h5, "/signals/dac/y", "/signals/stage/y", true);
   identify::PlantFitOptions opt;
