@@ -243,40 +243,41 @@ PiFit make_fit(const std::vector<double>& u, const std::vector<double>& y,
   return f;
 }
 
-/// Minimises f on [lo, hi] through the optimiser layer (framework/tune/optimizer.hpp): the
-/// deterministic global method DIRECT-L on `grid` evaluations (it divides the interval as the
-/// former uniform grid sampled it, but finer where f is low), then the local method from its
-/// best point down to `tolerance` on η. Returns the argument.
+/// Minimises f on [lo, hi]: the best of a uniform grid (the bounds included: the conventional
+/// operator, η = 0, is a bound), then the optimiser layer's local method
+/// (framework/tune/optimizer.hpp) on the two grid cells around it, down to `tolerance` on η.
+/// Returns the argument.
 double minimise_1d(const std::function<double(double)>& f, double lo, double hi, int grid,
                    double tolerance) {
+  grid = std::max(grid, 3);
+  double best_x = lo, best_f = std::numeric_limits<double>::infinity();
+  int best_k = 0;
+  for (int k = 0; k < grid; ++k) {
+    const double x = lo + (hi - lo) * k / (grid - 1);
+    const double fx = f(x);
+    if (fx < best_f) {
+      best_f = fx;
+      best_x = x;
+      best_k = k;
+    }
+  }
   OptimizerProblem problem;
   problem.names = {"eta"};
-  problem.lower = {lo};
-  problem.upper = {hi};
-  problem.start = {0.5 * (lo + hi)};
+  problem.lower = {lo + (hi - lo) * std::max(best_k - 1, 0) / (grid - 1)};
+  problem.upper = {lo + (hi - lo) * std::min(best_k + 1, grid - 1) / (grid - 1)};
+  problem.start = {best_x};
   problem.evaluate = [&f](const std::vector<double>& x, int /*worker*/) {
     Evaluation e;
     e.objective = f(x[0]);
     e.ok = std::isfinite(e.objective);
     return e;
   };
-  OptimizerOptions global;
-  global.method = "GN_DIRECT_L";
-  global.max_evals = std::max(grid, 3);
-  global.xtol_rel = 0.0;
-  const OptimizerResult coarse = optimize(problem, global);
-  problem.start = coarse.best_x;
-  // The local method on the bracket of the best point: a cell of the former grid either side.
-  const double cell = (hi - lo) / std::max(grid - 1, 2);
-  problem.lower = {std::max(lo, coarse.best_x[0] - cell)};
-  problem.upper = {std::min(hi, coarse.best_x[0] + cell)};
   OptimizerOptions local;
   local.method = "local";
   local.max_evals = 400;
-  local.xtol_rel = std::max(tolerance / std::max(std::abs(coarse.best_x[0]), 1e-3), 1e-15);
+  local.xtol_rel = std::max(tolerance / std::max(std::abs(best_x), 1e-3), 1e-15);
   const OptimizerResult fine = optimize(problem, local);
-  return fine.found && fine.best_objective <= coarse.best_objective ? fine.best_x[0]
-                                                                    : coarse.best_x[0];
+  return fine.found && fine.best_objective <= best_f ? fine.best_x[0] : best_x;
 }
 
 /// The play column z(k) for (r, η) along u and its exact derivative dz/dη (the play is

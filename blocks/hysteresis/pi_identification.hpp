@@ -72,7 +72,7 @@ enum class EtaSearch {
 struct EtaSearchOptions {
   double eta_min = 0.0;
   double eta_max = 4.0;
-  int grid_points = 41;     ///< global (DIRECT-L) evaluations before each local refinement
+  int grid_points = 41;     ///< coarse grid before each local refinement (the optimiser layer)
   double tolerance = 1e-9;  ///< on η, of the local refinement
   int sweeps = 4;           ///< coordinate-descent sweeps (kPerOperator)
   bool fit_offset = false;
