@@ -44,6 +44,7 @@ BeamPrediction predict_beam(const BeamParameters& p, int modes, const std::vecto
       out.frequencies.push_back(m.omega(r) / (2.0 * std::numbers::pi));
       const double tip = m.shape(r, length);
       std::vector<double> shape;
+      shape.reserve(points.size());
       for (const double x : points) shape.push_back(m.shape(r, x) / tip);
       out.shapes.push_back(std::move(shape));
     }
@@ -76,7 +77,8 @@ double beam_error(const BeamParameters& p, const BeamMeasurement& m) {
     shape += sum / points;
   }
   const double e = 100.0 * (m.weight * shape + (1.0 - m.weight) * freq) / k;
-  return std::isfinite(e) ? e : kInf;
+  if (!std::isfinite(e)) return kInf;
+  return e;
 }
 
 BeamBox table_6_1_box(bool discontinuous, bool with_shapes) {

@@ -71,8 +71,9 @@ class ResidualSink final : public LogSink {
 
 }  // namespace
 
-FitScenario::FitScenario(const LoggedPair& pair, std::string model_type, const Parameters& model,
-                         double from, double to, bool hold_input, double rtol)
+FitScenario::FitScenario(const LoggedPair& pair, const std::string& model_type,
+                         const Parameters& model, double from, double to, bool hold_input,
+                         double rtol)
     : start_(model), from_(from), to_(to) {
   const std::size_t n = samples_in_window(pair, from, to);
   if (n < 2) {
@@ -148,7 +149,9 @@ double FitScenario::rms_error(const std::vector<std::pair<std::string, ParamValu
     const RunResult r = sim.run(nullptr);
     if (r.status != RunResult::Status::kCompleted) return kInf;
     for (const MetricValue& m : r.metrics) {
-      if (m.block == "err" && m.name == "rms_error") return std::isfinite(m.value) ? m.value : kInf;
+      if (m.block != "err" || m.name != "rms_error") continue;
+      if (!std::isfinite(m.value)) return kInf;
+      return m.value;
     }
   } catch (const std::exception&) {
   }

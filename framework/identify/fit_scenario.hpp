@@ -34,8 +34,8 @@ class FitScenario {
   /// ones). `rtol` is the solver's relative tolerance; the absolute one is rtol·max|y|.
   /// @throws UserError when the window holds fewer than two samples, the time axis is not
   /// uniform, or the scenario is invalid.
-  FitScenario(const LoggedPair& pair, std::string model_type, const Parameters& model, double from,
-              double to, bool hold_input = false, double rtol = 1e-9);
+  FitScenario(const LoggedPair& pair, const std::string& model_type, const Parameters& model,
+              double from, double to, bool hold_input = false, double rtol = 1e-9);
   ~FitScenario();
   FitScenario(const FitScenario&) = delete;
   FitScenario& operator=(const FitScenario&) = delete;
