@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "blocks/hysteresis/play_operator.hpp"
+#include "framework/tune/optimizer.hpp"
 
 namespace piezosim::hysteresis {
 
@@ -242,8 +243,10 @@ PiFit make_fit(const std::vector<double>& u, const std::vector<double>& y,
   return f;
 }
 
-/// Minimises f on [lo, hi]: the best of a uniform grid, then golden-section search in the two
-/// grid cells around it. Returns the argument.
+/// Minimises f on [lo, hi]: the best of a uniform grid (the bounds included: the conventional
+/// operator, η = 0, is a bound), then the optimiser layer's local method
+/// (framework/tune/optimizer.hpp) on the two grid cells around it, down to `tolerance` on η.
+/// Returns the argument.
 double minimise_1d(const std::function<double(double)>& f, double lo, double hi, int grid,
                    double tolerance) {
   grid = std::max(grid, 3);
@@ -258,29 +261,23 @@ double minimise_1d(const std::function<double(double)>& f, double lo, double hi,
       best_k = k;
     }
   }
-  double a = lo + (hi - lo) * std::max(best_k - 1, 0) / (grid - 1);
-  double b = lo + (hi - lo) * std::min(best_k + 1, grid - 1) / (grid - 1);
-  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
-  double c = b - ratio * (b - a), d = a + ratio * (b - a);
-  double fc = f(c), fd = f(d);
-  while (b - a > tolerance) {
-    if (fc < fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - ratio * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + ratio * (b - a);
-      fd = f(d);
-    }
-  }
-  const double x = 0.5 * (a + b);
-  const double fx = f(x);
-  return fx <= best_f ? x : best_x;
+  OptimizerProblem problem;
+  problem.names = {"eta"};
+  problem.lower = {lo + (hi - lo) * std::max(best_k - 1, 0) / (grid - 1)};
+  problem.upper = {lo + (hi - lo) * std::min(best_k + 1, grid - 1) / (grid - 1)};
+  problem.start = {best_x};
+  problem.evaluate = [&f](const std::vector<double>& x, int /*worker*/) {
+    Evaluation e;
+    e.objective = f(x[0]);
+    e.ok = std::isfinite(e.objective);
+    return e;
+  };
+  OptimizerOptions local;
+  local.method = "local";
+  local.max_evals = 400;
+  local.xtol_rel = std::max(tolerance / std::max(std::abs(best_x), 1e-3), 1e-15);
+  const OptimizerResult fine = optimize(problem, local);
+  return fine.found && fine.best_objective <= best_f ? fine.best_x[0] : best_x;
 }
 
 /// The play column z(k) for (r, η) along u and its exact derivative dz/dη (the play is
