@@ -98,7 +98,21 @@ void load_plugin(const std::string& path, const SourceLocation& where) {
   state().loading_path = path;
   state().loading_where = where;
   const std::terminate_handler previous = std::set_terminate(on_terminate_while_loading);
-  void* handle = dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // glibc declares dlopen() noexcept, yet lets the exception of a static initialiser unwind out
+  // of it; called through a pointer without noexcept, the catch below is not optimised away.
+  // Where the exception cannot unwind, the terminate handler reports the same error.
+  void* (*const volatile open_library)(const char*, int) = dlopen;
+  void* handle = nullptr;
+  try {
+    handle = open_library(key.c_str(), RTLD_NOW | RTLD_LOCAL);
+  } catch (const std::exception& x) {
+    std::set_terminate(previous);
+    (void)registry.end_plugin();
+    internal::discard_plugin_registrations();
+    throw ScenarioError(
+        where, "plugin '" + path + "': a block registration threw: " + x.what(),
+        "fix the block's description() (its names, ports and parameters) and rebuild the plugin");
+  }
   std::set_terminate(previous);
   const BlockRegistry::PluginReport report = registry.end_plugin();
   // Registrations stay held back until every check passed: a refused plugin adds no type. The

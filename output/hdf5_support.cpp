@@ -1,8 +1,8 @@
 // The shared HDF5 helpers; see hdf5_support.hpp.
 #include "output/hdf5_support.hpp"
 
-#include <cerrno>
 #include <hdf5_hl.h>
+#include <cerrno>
 
 #include <type_traits>
 

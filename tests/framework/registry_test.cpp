@@ -45,9 +45,11 @@ TEST_CASE("BlockRegistry: find, sorted and nearest on a registry of its own") {
 TEST_CASE("BlockRegistry: a duplicate or malformed type name throws outside a plugin") {
   BlockRegistry registry;
   registry.add(BlockDescription{"math.gain", "y = k u"}, no_factory());
-  CHECK_THROWS_WITH_AS(registry.add(BlockDescription{"math.gain", "again"}, no_factory()),
-                       "BlockRegistry::add: block type 'math.gain' is registered twice",
-                       piezosim::Error);
+  CHECK_THROWS_WITH_AS(
+      registry.add(BlockDescription{"math.gain", "again"}, no_factory()),
+      "BlockRegistry::add: block type 'math.gain' is already registered by piezosim itself "
+      "(a built-in block)",
+      piezosim::Error);
   for (const char* bad : {"gain", ".gain", "math."}) {
     CAPTURE(bad);
     const std::string expected =
@@ -67,9 +69,12 @@ TEST_CASE("BlockRegistry: inside a plugin load, problems are collected, not thro
   CHECK_NOTHROW(registry.add(BlockDescription{"math.gain", "dup"}, no_factory()));
   const BlockRegistry::PluginReport report = registry.end_plugin();
   CHECK(report.registered == 2);
-  CHECK(report.error == "block type 'math.gain' is registered twice");
+  CHECK(report.error ==
+        "block type 'math.gain' is already registered by piezosim itself (a built-in block)");
   CHECK(report.version_mismatch.empty());
-  CHECK(registry.find("demo.two") != nullptr);
+  // The registrations of a plugin load are held back until the loader accepts the plugin
+  // (framework/plugin_registry.hpp): a refused plugin adds no type.
+  CHECK(registry.find("demo.two") == nullptr);
   CHECK(registry.find("math.gain")->description.doc == "y = k u");
 
   registry.begin_plugin("libold.so");
@@ -79,7 +84,7 @@ TEST_CASE("BlockRegistry: inside a plugin load, problems are collected, not thro
   CHECK(old.version_mismatch == "0.0.1-other");
   CHECK(registry.find("old.block") == nullptr);
   // After end_plugin, problems throw again.
-  CHECK_THROWS_AS(registry.add(BlockDescription{"demo.one", "again"}, no_factory()),
+  CHECK_THROWS_AS(registry.add(BlockDescription{"math.gain", "again"}, no_factory()),
                   piezosim::Error);
 }
 

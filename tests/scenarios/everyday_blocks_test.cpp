@@ -87,3 +87,31 @@ TEST_CASE("scenario everyday_blocks: rate limiter, calibration and relay do thei
   CHECK(stage[first_on] >= 9.5e-6);
   CHECK(stage[first_on - 1] < 9.5e-6);
 }
+
+TEST_CASE("scenario everyday_blocks: the error monitor's expression, dead zone, filter, switch") {
+  const ScenarioRun run("everyday_blocks");
+  const std::vector<double> t = run.time();
+  const std::vector<double> lim = run.signal("lim");
+  const std::vector<double> stage = run.signal("stage");
+  const std::vector<double> err = run.signal("err");
+  const std::vector<double> band = run.signal("band");
+  const std::vector<double> avg = run.signal("avg");
+  const std::vector<double> reported = run.signal("reported");
+  const std::vector<double> relay = run.signal("in_position");
+  constexpr double kBand = 20e-9;  // m
+  int outside = 0;
+  int inside = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    // "u1 - u2" is evaluated in double: the same rounding as the subtraction here.
+    CHECK(err[i] == lim[i] - stage[i]);
+    const double excess = err[i] > kBand ? err[i] - kBand : (err[i] < -kBand ? err[i] + kBand : 0);
+    CHECK(band[i] == doctest::Approx(excess).epsilon(1e-12).scale(1e-18));
+    (band[i] != 0.0 ? outside : inside) += 1;
+    // The log rows are the filter's hits (both every 50 µs): y_k = (e_k + e_{k−1})/2.
+    if (i > 0) CHECK(avg[i] == doctest::Approx(0.5 * (err[i] + err[i - 1])).scale(1e-18));
+    CHECK(reported[i] == (relay[i] >= 0.5 ? avg[i] : err[i]));
+  }
+  // The step's transient leaves the band; the settled loop stays inside it.
+  CHECK(outside > 100);
+  CHECK(inside > 1000);
+}
