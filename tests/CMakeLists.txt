@@ -13,6 +13,17 @@ add_dependencies(piezosim_tests piezosim)
 # The CLI's pure helpers that have unit tests of their own (the rest is tested by running it).
 target_sources(piezosim_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli/progress_bar.cpp)
 
+# doctest_discover_tests hands each name to CTest as a list element: a ';' in a TEST_CASE name
+# splits it into tests whose --test-case filter selects nothing, and which therefore pass without
+# running. Such a name is refused here, at configure time.
+foreach(src ${PZ_TEST_SOURCES})
+  file(STRINGS ${src} pz_bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(pz_bad_names)
+    message(FATAL_ERROR "${src}: a TEST_CASE name contains ';', which CTest would split into "
+                        "tests that run nothing; write ',' instead")
+  endif()
+endforeach()
+
 include(doctest)
 # A case whose tool is missing exits with 77, reported as Skipped, never as passed
 # (tests/support/skip.hpp).

@@ -367,7 +367,7 @@ void run_ch5(int reps) {
       {"CH5-ark", "method = \"ark\"\nrtol = 1e-8\natol = 1e-14"},
       {"CH5-erk", "method = \"erk\"\nrtol = 1e-8\natol = 1e-14"},
       {"CH5-mri",
-       "method = \"mri\"\nrtol = 1e-8\natol = 1e-14\n"
+       "method = \"mri\"\nrtol = 1e-8\natol = 1e-14\nmax_step = 1e-6\n"  // the slow step
        "fast = [\"rod_full\", \"rod_obs\", \"rod_nofb\"]"},
   };
   std::vector<std::vector<double>> reference;

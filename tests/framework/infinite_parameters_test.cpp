@@ -47,7 +47,7 @@ std::string build_error(const std::string& text, const std::vector<std::string>&
 
 }  // namespace
 
-TEST_CASE("inf parameters: saturation limits of ±inf pass the signal; a finite one clips") {
+TEST_CASE("inf parameters: saturation limits of ±inf pass the signal, a finite one clips") {
   // sin(2π·25·0.01) = sin(π/2) = 1 at t_end: 3.0 unclipped, 2.0 under upper = 2.
   auto open = testing::run_text(saturation("lower = -inf\nupper = inf"));
   REQUIRE(open->result.status == RunResult::Status::kCompleted);

@@ -86,7 +86,7 @@ TEST_CASE("range_violation: numbers, integers and periods against the range") {
   CHECK(range_violation(dt, Rational{0, 1}) == "must be a positive time, got 0");
 }
 
-TEST_CASE("range_violation: an infinite default means no limit; other infinities are refused") {
+TEST_CASE("range_violation: an infinite default means no limit, other infinities are refused") {
   const ParamSpec u_max = Param::number("u_max", "V", "").defaults_to(kInf);
   CHECK(range_violation(u_max, kInf).empty());
   CHECK(range_violation(u_max, 5.0).empty());

@@ -103,7 +103,7 @@ TEST_CASE("user errors: unknown block or port in connections and [log]") {
                        "unknown block 'stg'", 31);
 }
 
-TEST_CASE("[log] compression: gzip with a level, or none; anything else is refused") {
+TEST_CASE("[log] compression: gzip with a level, or none, anything else is refused") {
   const auto log = [](const std::string& keys) {
     return replace(kValid, "signals = [\"stage.y\"]", "signals = [\"stage.y\"]\n" + keys);
   };

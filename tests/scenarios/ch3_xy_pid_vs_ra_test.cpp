@@ -11,7 +11,7 @@
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
 
-TEST_CASE("scenario ch3_xy_pid_vs_ra: PID good on x, poor on y; robust adaptive good on both") {
+TEST_CASE("scenario ch3_xy_pid_vs_ra: PID good on x, poor on y, robust adaptive good on both") {
   const ScenarioRun run("ch3_xy_pid_vs_ra");
   const double pid_x = run.metric("err_pid_x", "max_error_percent");
   const double pid_y = run.metric("err_pid_y", "max_error_percent");

@@ -23,7 +23,7 @@ int reversals(const std::vector<double>& t, const std::vector<double>& u, double
 }
 }  // namespace
 
-TEST_CASE("ch5_sliding: sgn chatters, sat does not; the soft error is within (5.53)") {
+TEST_CASE("ch5_sliding: sgn chatters, sat does not, the soft error is within (5.53)") {
   const ScenarioRun run("ch5_sliding");
   const double sigma = 3.5e4, eta1 = 3.5e4, eta2 = 2e5, eps = 5e-3;
   const double bound = eta2 * eps / (sigma * (eta1 * eps + eta2));  // (5.53), 1.43e-7 m

@@ -96,7 +96,7 @@ sq.u1 = "x.y"
 
 }  // namespace
 
-TEST_CASE("solver faults: a stiff problem given to erk runs out of steps; the message names ark") {
+TEST_CASE("solver faults: a stiff problem given to erk runs out of steps, the message names ark") {
   const auto run = run_text(kStiff);
   const RunResult& r = run->result;
   CAPTURE(r.message);
@@ -113,7 +113,7 @@ TEST_CASE("solver faults: a stiff problem given to erk runs out of steps; the me
   CHECK(ark->result.status == RunResult::Status::kCompleted);
 }
 
-TEST_CASE("solver faults: a relay with no hysteresis chatters; the run fails naming it and t") {
+TEST_CASE("solver faults: a relay with no hysteresis chatters, the run fails naming it and t") {
   const auto run = run_text(kChatter);
   const RunResult& r = run->result;
   CAPTURE(r.message);

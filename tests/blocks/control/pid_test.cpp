@@ -63,7 +63,7 @@ TEST_CASE("control.pid: the recursion at a realistic rate, to 1e-15 relative") {
   }
 }
 
-TEST_CASE("control.pid: output() is pure; the state advances only in update()") {
+TEST_CASE("control.pid: output() is pure, the state advances only in update()") {
   BlockHarness h("control.pid", {{"period", 1.0}, {"ki", 1.0}});
   h.set_input("r", 1.0);
   h.eval(0.0);

@@ -140,7 +140,7 @@ TEST_CASE("daq.sample_hold: the generator's bits are pinned (independent referen
   }
 }
 
-TEST_CASE("daq.sample_hold: bits need a range; range needs lo < hi") {
+TEST_CASE("daq.sample_hold: bits need a range, range needs lo < hi") {
   CHECK(parameter_error("daq.sample_hold", {{"period", 1e-3}, {"bits", std::int64_t{12}}})
             .parameter() == "bits");
   CHECK(

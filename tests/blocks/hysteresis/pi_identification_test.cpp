@@ -67,7 +67,7 @@ TEST_CASE("nnls: a small problem with an active constraint") {
   CHECK(rn.x[1] == 0.0);
 }
 
-TEST_CASE("nnls: KKT conditions on random problems; equals least squares when positive") {
+TEST_CASE("nnls: KKT conditions on random problems, equals least squares when positive") {
   std::mt19937 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {

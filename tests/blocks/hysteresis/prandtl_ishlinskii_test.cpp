@@ -54,7 +54,7 @@ TEST_CASE("prandtl_ishlinskii: initial states and reset") {
   CHECK(h.out("y") == doctest::Approx(1.5));
 }
 
-TEST_CASE("prandtl_ishlinskii: output() is pure; only commit() changes the memory") {
+TEST_CASE("prandtl_ishlinskii: output() is pure, only commit() changes the memory") {
   BlockHarness h("hysteresis.prandtl_ishlinskii", {{"thresholds", std::vector<double>{0, 1, 3}},
                                                    {"weights", std::vector<double>{1, 0.5, 0.25}}});
   drive(h, {0, 4});

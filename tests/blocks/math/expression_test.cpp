@@ -29,7 +29,7 @@ TEST_CASE("math.expression: the issue's formula over three inputs") {
   }
 }
 
-TEST_CASE("math.expression: n is the highest input named; a constant has no inputs") {
+TEST_CASE("math.expression: n is the highest input named, a constant has no inputs") {
   BlockHarness h("math.expression", {{"expression", std::string("2*u4")}});
   CHECK(h.block().inputs().size() == 4);
   h.set_input("u4", 1.25);

@@ -53,7 +53,7 @@ TEST_CASE("math.relay: hysteresis, on at `on`, off at `off`, held in between") {
   }
 }
 
-TEST_CASE("math.relay: trial stages hold the mode; a located crossing switches it") {
+TEST_CASE("math.relay: trial stages hold the mode, a located crossing switches it") {
   BlockHarness h("math.relay", {{"on", 1.0}, {"off", 0.0}});
   h.set_input("u", 0.5);
   h.hit(0.0);

@@ -14,7 +14,7 @@ using piezosim::testing::BlockHarness;
 using piezosim::testing::RecordingLogSink;
 using piezosim::testing::run_text;
 
-TEST_CASE("luenberger: placed poles are the eigenvalues of its dynamics; conditioning reported") {
+TEST_CASE("luenberger: placed poles are the eigenvalues of its dynamics, conditioning reported") {
   const auto rod = piezosim::testing::c3_rod(4);
   Eigen::MatrixXd poles(1, 8);
   for (int k = 0; k < 8; ++k) poles(0, k) = -4e4 * (1.0 + 0.2 * k);

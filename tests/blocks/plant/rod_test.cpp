@@ -17,7 +17,7 @@ std::map<std::string, piezosim::ParamValue> c3(int modes) {
 }
 }  // namespace
 
-TEST_CASE("plant.rod: C3 block, state 2k, outputs y = Σφ_r(L)q_r, dy, x; linear dynamics") {
+TEST_CASE("plant.rod: C3 block, state 2k, outputs y = Σφ_r(L)q_r, dy, x, linear dynamics") {
   BlockHarness h("plant.rod", c3(4));
   CHECK(h.block().continuous_state_size() == 8);
   CHECK_FALSE(h.block().inputs()[0].feedthrough);

@@ -38,7 +38,7 @@ TEST_CASE("plant.state_space: dx/dt = A x + B u and y = C x + D u") {
   CHECK(h.output("y") == V{0.5, 3.5, 3.5});
 }
 
-TEST_CASE("plant.state_space: without D there is no feedthrough; a row B is read as a column") {
+TEST_CASE("plant.state_space: without D there is no feedthrough, a row B is read as a column") {
   BlockHarness h("plant.state_space",
                  {{"A", mat(2, 2, {0, 1, -1, 0})}, {"B", V{0.0, 1.0}}, {"C", V{1.0, 0.0}}});
   CHECK_FALSE(h.block().inputs()[0].feedthrough);

@@ -98,7 +98,7 @@ TEST_CASE("plant.stepped_beam: parameter errors name the parameter") {
   CHECK(parameter_error("plant.stepped_beam", v).parameter() == "modal_damping");
 }
 
-TEST_CASE("plant.stepped_beam: tip_mass_ratio lowers the frequencies; modal damping is 2ζω") {
+TEST_CASE("plant.stepped_beam: tip_mass_ratio lowers the frequencies, modal damping is 2ζω") {
   Values v = table_6_1();
   v["modal_damping"] = V{0.01};
   BlockHarness bare("plant.stepped_beam", v);

@@ -76,7 +76,7 @@ TEST_CASE(
   CHECK(hit(h, 1, 100.0, 0.0, 4.0, -7.0).mode == 1.0);
 }
 
-TEST_CASE("supervisor.switching: 1 → 2 when |ė| > e_dtr, strictly; 2 → 1 when |e| ≤ e_tr") {
+TEST_CASE("supervisor.switching: 1 → 2 when |ė| > e_dtr, strictly, 2 → 1 when |e| ≤ e_tr") {
   BlockHarness h = supervisor();
   hit(h, 0, 0.0, 0.0, 0.0, 0.0);
   // ė = (e_k − e_{k−1})/T: e = 1/16 → ė = 64 = e_dtr exactly: no switch (the rule is >).
@@ -136,7 +136,7 @@ TEST_CASE("supervisor.switching: initial_mode = 2 starts with the step controlle
   CHECK(hit(h, 0, 1.0, 0.0, 5.0, -2.0).u == -2.0);
 }
 
-TEST_CASE("supervisor.switching: output() is pure; the state advances only in update()") {
+TEST_CASE("supervisor.switching: output() is pure, the state advances only in update()") {
   BlockHarness h = supervisor();
   hit(h, 0, 0.0, 0.0, 1.0, 0.0);
   h.set_input("r", 1.0);  // ė = 1024 > 64: this hit switches

@@ -25,7 +25,7 @@ std::string table() {
 }
 }  // namespace
 
-TEST_CASE("trajectory sources: unit sets y, dy and ddy; without it they are unitless") {
+TEST_CASE("trajectory sources: unit sets y, dy and ddy, without it they are unitless") {
   const std::map<std::string, std::map<std::string, ParamValue>> required = {
       {"trajectory.constant", {{"value", 1.0}}},
       {"trajectory.step", {{"time", 1e-3}}},

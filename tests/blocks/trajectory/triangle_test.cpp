@@ -30,7 +30,7 @@ TEST_CASE("trajectory.triangle: values and slopes at known times") {
   }
 }
 
-TEST_CASE("trajectory.triangle: up to a corner the old ramp holds; the event turns it") {
+TEST_CASE("trajectory.triangle: up to a corner the old ramp holds, the event turns it") {
   BlockHarness h("trajectory.triangle", {{"low", 0.0}, {"high", 1.0}, {"rate", 4.0}});
   h.eval(0.25);  // the solver's last stage of the step ending at the corner
   CHECK(h.out("y") == 1.0);

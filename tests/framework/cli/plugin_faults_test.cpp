@@ -117,7 +117,7 @@ TEST_CASE("plugin faults: a plugin block's non-finite output fails the run, nami
   CHECK(t.rows == 30);
 }
 
-TEST_CASE("plugin faults: validate and run list the plugins loaded; --no-plugins refuses any") {
+TEST_CASE("plugin faults: validate and run list the plugins loaded, --no-plugins refuses any") {
   TempDir dir;
   const std::string scen = dir.write("p.toml", faulty_scenario("faulty.nan", 1.0, 0.005));
   const std::string listed =

@@ -85,7 +85,7 @@ void check_calls(const std::string& text, long read_outputs) {
 
 }  // namespace
 
-TEST_CASE("engine: a block whose outputs nothing reads is not evaluated; its updates run") {
+TEST_CASE("engine: a block whose outputs nothing reads is not evaluated, its updates run") {
   SUBCASE("the cycle path (one rate, no solver)") { check_calls(unlogged(""), 11); }
   SUBCASE("the general path (a time event breaks the cycle)") {
     check_calls(unlogged(R"(

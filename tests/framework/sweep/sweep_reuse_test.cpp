@@ -155,7 +155,7 @@ TEST_CASE("sweep reuse: no run sees the state of the run before it, in any order
   check_same_run(again.run_one(2, ""), first);
 }
 
-TEST_CASE("sweep reuse: an invalid value is reported as by a single run; the next runs are fine") {
+TEST_CASE("sweep reuse: an invalid value is reported as by a single run, the next runs are fine") {
   // err.t_to is written in the file; a swept t_from beyond it makes the block's own check
   // fail, naming t_to at its line; a negative zeta breaks a range, named at the override.
   std::string text = scenario(

@@ -286,7 +286,7 @@ TEST_CASE("sweep: the summary file, its attributes and the CSV") {
   CHECK(std::filesystem::exists(dir.file("z.runs/1.h5")));
 }
 
-TEST_CASE("sweep: a diverging run fails alone; the others complete; exit status 3") {
+TEST_CASE("sweep: a diverging run fails alone, the others complete, exit status 3") {
   TempDir dir;
   const std::string scen = dir.write("blowup.toml", R"([simulation]
 t_end = 10.0
@@ -492,7 +492,7 @@ TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
   }
 }
 
-TEST_CASE("sweep: Ctrl-C stops the sweep; the summary says which runs ran") {
+TEST_CASE("sweep: Ctrl-C stops the sweep, the summary says which runs ran") {
   TempDir dir;
   const std::string out = dir.file("long.h5");
   // Twelve runs that would take minutes each; interrupted after 0.7 s.

@@ -82,7 +82,7 @@ mode = "grid"
   CHECK(s.overrides(3) == std::vector<std::string>{"pid.kp=2e+05", "pid.ki=5e+08"});
 }
 
-TEST_CASE("sweep: the written order decides the grid, not the alphabet; mode defaults to grid") {
+TEST_CASE("sweep: the written order decides the grid, not the alphabet, mode defaults to grid") {
   const auto s = spec_of(R"([sweep]
 "stage.zeta" = [0.1, 0.2]
 "pid.kp" = [1.0, 2.0, 3.0]
@@ -341,7 +341,7 @@ TEST_CASE("sweep: the first combination is checked like a scenario before anythi
   }
 }
 
-TEST_CASE("sweep: a --set of a swept parameter is an error; other --set apply to every run") {
+TEST_CASE("sweep: a --set of a swept parameter is an error, other --set apply to every run") {
   const std::string text = kBase + "[sweep]\n\"pid.kp\" = [1.0, 2.0]\n";
   try {
     (void)plan_sweep(text, "t.toml", {"pid.kp=3"});
@@ -414,7 +414,7 @@ TEST_CASE("sweep: run records survive the trip through bytes bit for bit") {
   CHECK(deserialize_records(serialize_records({})).empty());
 }
 
-TEST_CASE("sweep: strings and lists are swept as TOML values; the summary keeps their text") {
+TEST_CASE("sweep: strings and lists are swept as TOML values, the summary keeps their text") {
   const SweepPlan p = plan_sweep(kBase +
                                      "[sweep]\n\"pid.discretisation\" = "
                                      "[\"backward_euler\", \"trapezoidal\"]\n",
