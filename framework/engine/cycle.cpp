@@ -150,25 +150,27 @@ void Simulator::run_cycles(std::int64_t& tick, double& t) {
       }
       ctx.t = t_next;
       ctx.tick = next;
-      for (Block* const* b = c.outputs; b != c.outputs_end; ++b) {
-        try {
-          (*b)->output(ctx);
-        } catch (...) {
-          engine_detail::rethrow_naming_block(**b, t_next);
-        }
+      // One try around the loop, not one per call: the hot loop stays as it was compiled before
+      // blocks' exceptions were named; `b` says which block threw.
+      Block* const* b = c.outputs;
+      try {
+        for (; b != c.outputs_end; ++b) (*b)->output(ctx);
+      } catch (...) {
+        engine_detail::rethrow_naming_block(**b, t_next);
       }
       // check_finite_at(), on the spans read once above.
       if (!engine_detail::all_finite(signals, signal_count, x, state_count)) [[unlikely]] {
         throw_non_finite(t_next, x);
       }
       if (logging && c.due_axes != 0) log_cycle_rows(c.due_axes, t_next);
-      for (const InstantPlan::AfterLog* step = c.after_log; step != c.after_log_end; ++step) {
-        try {
+      const InstantPlan::AfterLog* step = c.after_log;
+      try {
+        for (; step != c.after_log_end; ++step) {
           if (step->update) step->block->update(ctx);
           if (step->commit) step->block->commit(ctx);
-        } catch (...) {
-          engine_detail::rethrow_naming_block(*step->block, t_next);
         }
+      } catch (...) {
+        engine_detail::rethrow_naming_block(*step->block, t_next);
       }
       at = next;
       t_at = t_next;
