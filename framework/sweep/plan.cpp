@@ -17,13 +17,22 @@ std::vector<std::string> SweepPlan::run_overrides(std::size_t i) const {
   return out;
 }
 
-SweepPlan plan_sweep(const std::string& text, const std::string& path,
-                     const std::vector<std::string>& sets, const WarningCallback& warn) {
+namespace {
+/// The part of a plan that sweeps and tunes share: the scenario's text and its parse with `sets`.
+SweepPlan base_plan(const std::string& text, const std::string& path,
+                    const std::vector<std::string>& sets) {
   SweepPlan p;
   p.text = text;
   p.path = path;
   p.sets = sets;
   p.base = parse_scenario(text, path, sets);
+  return p;
+}
+}  // namespace
+
+SweepPlan plan_sweep(const std::string& text, const std::string& path,
+                     const std::vector<std::string>& sets, const WarningCallback& warn) {
+  SweepPlan p = base_plan(text, path, sets);
   p.spec = parse_sweep(text, path, &p.base);
   for (const auto& s : sets) {
     const std::string key = s.substr(0, s.find('='));
@@ -52,11 +61,7 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
 
 SweepPlan plan_points(const std::string& text, const std::string& path,
                       const std::vector<std::string>& sets, const WarningCallback& warn) {
-  SweepPlan p;
-  p.text = text;
-  p.path = path;
-  p.sets = sets;
-  p.base = parse_scenario(text, path, sets);
+  SweepPlan p = base_plan(text, path, sets);
   auto diagram = Diagram::build(p.base);
   Simulator sim(*diagram, p.base, warn);
   return p;
