@@ -4,7 +4,9 @@
 Usage: clang_tidy.py SOURCE_DIR BUILD_DIR [JOBS=2]. The files are those of the build's
 compile_commands.json under framework/ blocks/ solvers/ output/, run JOBS at a time; any warning fails the test. A file whose
 preprocessed text, compile command and .clang-tidy are unchanged since it last passed is not
-checked again (a stamp per file in BUILD_DIR/lint-clang-tidy/), so a rerun checks only what changed.
+checked again: a stamp named by the digest of its inputs (the compile command, .clang-tidy,
+clang-tidy's version and every file the compiler's depfile lists, by content) marks it passed, in
+~/.cache/piezosim/clang-tidy/ (or $PIEZOSIM_LINT_CACHE), so any clone reruns only what changed.
 """
 import concurrent.futures
 import hashlib
@@ -21,13 +23,16 @@ OWN = ("framework/", "blocks/", "solvers/", "output/")
 NOT_OWN = ("tests/benchmarks/peers/",)
 
 
+def command_args(entry):
+    args = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
+    launcher = [i for i, a in enumerate(args[:6]) if os.path.basename(a) == "ccache"]
+    return args[launcher[0] + 1:] if launcher else args
+
+
 def preprocess_command(entry):
     """The compile command with -E -o - instead of -c -o OBJ (and without a ccache launcher)."""
-    args = entry["arguments"] if "arguments" in entry else shlex.split(entry["command"])
-    if os.path.basename(args[0]) == "ccache":
-        args = args[1:]
     out, skip = [], False
-    for a in args:
+    for a in command_args(entry):
         if skip:
             skip = False
             continue
@@ -40,33 +45,83 @@ def preprocess_command(entry):
     return out + ["-E", "-P", "-o", "-"]
 
 
-def stamp_of(entry, config, version):
-    pre = subprocess.run(preprocess_command(entry), cwd=entry["directory"],
-                         capture_output=True, check=False)
-    if pre.returncode != 0:
-        return None  # cannot tell: check it
+def depfile_inputs(entry):
+    """The files the compiler read for this object, from the depfile it wrote beside it
+    (CMake's Makefile generator builds with -MD): None when there is none yet."""
+    args = command_args(entry)
+    if "-o" not in args:
+        return None
+    depfile = os.path.join(entry["directory"], args[args.index("-o") + 1] + ".d")
+    try:
+        with open(depfile) as f:
+            text = f.read()
+    except OSError:
+        return None
+    words = text.replace("\\\n", " ").split()
+    return [os.path.realpath(os.path.join(entry["directory"], w)) for w in words if w != "\\" and not w.endswith(":")]
+
+
+_digests = {}
+
+
+def file_digest(path):
+    if path not in _digests:
+        with open(path, "rb") as f:
+            _digests[path] = hashlib.sha256(f.read()).hexdigest()
+    return _digests[path]
+
+
+def stamp_of(entry, config, version, src, build):
+    """A digest of everything clang-tidy's verdict on this file depends on, with the source and
+    build folders' own paths taken out so that another clone of the same commit matches."""
     h = hashlib.sha256()
-    for part in (version, config, entry.get("command", ""), " ".join(entry.get("arguments", []))):
+    command = " ".join(command_args(entry)).replace(build, "<build>").replace(src, "<src>")
+    for part in (version, config, command):
         h.update(part.encode())
-    h.update(pre.stdout)
+    inputs = depfile_inputs(entry)
+    try:
+        if inputs is None:
+            raise OSError
+        for path in sorted(set(inputs)):
+            h.update(path.replace(build, "<build>").replace(src, "<src>").encode())
+            h.update(file_digest(path).encode())
+    except OSError:  # no depfile, or a header gone since: preprocess instead
+        pre = subprocess.run(preprocess_command(entry), cwd=entry["directory"],
+                             capture_output=True, check=False)
+        if pre.returncode != 0:
+            return None  # cannot tell: check it
+        h.update(pre.stdout.replace(build.encode(), b"<build>").replace(src.encode(), b"<src>"))
     return h.hexdigest()
 
 
+def stamp_folder(build):
+    """Stamps live in the user's cache (like ccache's), so a fresh clone of a commit whose files
+    passed before checks only what changed; PIEZOSIM_LINT_CACHE chooses another folder."""
+    base = os.environ.get("PIEZOSIM_LINT_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "piezosim", "clang-tidy")
+    try:
+        os.makedirs(base, exist_ok=True)
+        probe = os.path.join(base, ".writable")
+        with open(probe, "w"):
+            pass
+        return base
+    except OSError:
+        base = os.path.join(build, "lint-clang-tidy")
+        os.makedirs(base, exist_ok=True)
+        return base
+
+
 def check(entry, rel, src, build, stamps, config, version):
-    stamp_path = os.path.join(stamps, rel.replace("/", "__") + ".stamp")
-    stamp = stamp_of(entry, config, version)
-    if stamp is not None and os.path.exists(stamp_path):
-        with open(stamp_path) as f:
-            if f.read() == stamp:
-                return rel, True, ""
+    stamp = stamp_of(entry, config, version, src, build)
+    stamp_path = os.path.join(stamps, stamp) if stamp is not None else None
+    if stamp_path is not None and os.path.exists(stamp_path):
+        return rel, True, ""
     r = subprocess.run([TIDY, "-p", build, "--quiet", entry["file"]], cwd=src,
                        capture_output=True, text=True, check=False)
     ok = r.returncode == 0 and "warning:" not in r.stdout and "error:" not in r.stdout
-    if ok and stamp is not None:
+    if ok and stamp_path is not None:
         with open(stamp_path, "w") as f:
-            f.write(stamp)
-    elif os.path.exists(stamp_path):
-        os.remove(stamp_path)
+            f.write(rel + "\n")
     return rel, ok, r.stdout + ("" if ok else r.stderr)
 
 
@@ -78,8 +133,7 @@ def main():
     with open(os.path.join(src, ".clang-tidy")) as f:
         config = f.read()
     version = subprocess.run([TIDY, "--version"], capture_output=True, text=True).stdout
-    stamps = os.path.join(build, "lint-clang-tidy")
-    os.makedirs(stamps, exist_ok=True)
+    stamps = stamp_folder(build)
     own = {}
     for e in entries:
         rel = os.path.relpath(os.path.realpath(os.path.join(e["directory"], e["file"])), src)
