@@ -3,8 +3,15 @@
 // second mode's resonance), with a shorter run.
 #include <doctest/doctest.h>
 
+#include <Eigen/Dense>
+#include <complex>
 #include <fstream>
+#include <numbers>
+#include <sstream>
+#include <vector>
 
+#include "blocks/observer/observer_design.hpp"
+#include "framework/modal/rod.hpp"
 #include "support/scenario_support.hpp"
 
 using piezosim::testing::read_text;
@@ -35,4 +42,109 @@ TEST_CASE("ch5_bandwidth: at the second mode, one mode fails, two and four track
   CHECK(e2 < 0.1 * 10e-6);  // within 10 %
   CHECK(e4 < 1e-9);         // the full model: exact up to the observer's transient
   CHECK(e1 > 100 * e2);
+}
+
+namespace {
+/// The C3 rod of scenarios/ch5_bandwidth.toml (Table 5.1, d = 0.01 m, ρ = 6000 kg/m³,
+/// E = 100 GPa, m = 0.02 kg, k = 1e4 N/m, C = 0.05 N·s/m, B = 0.1 N·s/m²), `modes` modes.
+piezosim::modal::ModalModel bandwidth_rod(int modes) {
+  piezosim::modal::RodProperties rod;
+  const double area = std::numbers::pi * 0.005 * 0.005;
+  rod.length = 0.1;
+  rod.mass_per_length = 6000.0 * area;
+  rod.axial_rigidity = 1e11 * area;
+  rod.tip_mass = 0.02;
+  rod.tip_stiffness = 1e4;
+  rod.tip_damping = 0.05;
+  rod.distributed_damping = 0.1;
+  return piezosim::modal::RodModes(rod, modes).model();
+}
+
+/// The homogeneous closed loop of one loop of the scenario: the 4-mode plant x, the k-mode
+/// observer x̂ (5.36) and the law (5.34) on x̂, u = g(r̈ − K x̂ + …) with
+/// K = C_mA_m² + k₁C_mA_m + k₂C_m, g = {C_mA_mB_m}⁻¹:
+///   d/dt [x; x̂] = [A, −gBK; LC, A_m − gB_mK − LC_m] [x; x̂].
+Eigen::MatrixXd closed_loop(int model_modes, const std::vector<double>& poles) {
+  const auto plant = bandwidth_rod(4), model = bandwidth_rod(model_modes);
+  const Eigen::MatrixXd a = plant.state_matrix(), b = plant.input_matrix();
+  const Eigen::MatrixXd c = plant.displacement_row();
+  const Eigen::MatrixXd am = model.state_matrix(), bm = model.input_matrix();
+  const Eigen::MatrixXd cm = model.displacement_row();
+  std::vector<std::complex<double>> p(poles.begin(), poles.end());
+  const Eigen::MatrixXd l = piezosim::blocks::observer_design::place_observer(am, cm, p);
+  const double g = 1.0 / (cm * am * bm)(0, 0);
+  const Eigen::MatrixXd k = cm * am * am + 7e4 * cm * am + 1.225e9 * cm;
+  const auto n = a.rows(), nm = am.rows();
+  Eigen::MatrixXd m(n + nm, n + nm);
+  m << a, -g * b * k, l * c, am - g * bm * k - l * cm;
+  return m;
+}
+}  // namespace
+
+/// The right-most eigenvalue of the k-mode loop of the scenario (its observer poles as written).
+std::complex<double> rightmost(int k) {
+  const std::vector<std::vector<double>> poles = {
+      {-4.0e4, -5.0e4},
+      {-4.0e4, -4.6e4, -5.2e4, -5.8e4},
+      {-4.0e4, -4.4e4, -4.8e4, -5.2e4, -5.6e4, -6.0e4},
+      {-4.0e4, -4.4e4, -4.8e4, -5.2e4, -5.6e4, -6.0e4, -6.4e4, -6.8e4}};
+  const Eigen::VectorXcd eig = piezosim::blocks::observer_design::balanced_eigenvalues(
+      closed_loop(k, poles[static_cast<std::size_t>(k - 1)]));
+  std::complex<double> worst(-1e300, 0);
+  for (Eigen::Index i = 0; i < eig.size(); ++i) {
+    if (eig(i).real() > worst.real() || (eig(i).real() == worst.real() && eig(i).imag() > 0))
+      worst = eig(i);
+  }
+  return worst;
+}
+
+TEST_CASE(
+    "ch5_bandwidth: closed-loop eigenvalues, the 2- and 3-mode loops are unstable by spillover") {
+  // (5.34) inverts the model: the loop's internal dynamics are the model's zeros, the rod's
+  // anti-resonances (20.4, 40.9, 61.3 kHz), damped at only 0.106 1/s. With the full model the
+  // loop's eigenvalues are those zeros, the tracking pair and the observer poles (separation);
+  // a truncated model leaves modes out of C, CA, CA² and L (control and observation
+  // spillover), which moves them by more than that damping (docs/structures.md §3).
+  std::complex<double> w[5];
+  for (int k = 1; k <= 4; ++k) {
+    w[k] = rightmost(k);
+    MESSAGE(k << " modes: right-most closed-loop eigenvalue " << w[k] << " 1/s, "
+              << w[k].imag() / (2 * std::numbers::pi) << " Hz");
+  }
+  CHECK(w[1].real() < 0);
+  CHECK(w[4].real() < 0);
+  CHECK(w[4].real() == doctest::Approx(-0.106).epsilon(0.01));  // the zeros' own damping
+  CHECK(w[2].real() > 0);
+  CHECK(w[3].real() > 0);
+  CHECK(w[3].real() > 10 * w[2].real());
+
+  // The simulated 3-mode loop grows at that rate: its error envelope over the last two periods
+  // of the unstable oscillation against the two before.
+  std::string text = read_text(source_path("scenarios/ch5_bandwidth.toml"));
+  text = text.substr(0, text.find("[sweep]")) +
+         "[log]\nsignals = [\"ref.y\", \"plant3.y\"]\nperiod = 1e-6\n";
+  TempDir dir;
+  const std::string file = dir.write("bw.toml", text);
+  const std::string out = dir.file("bw.h5");
+  const auto r = run_cli("run " + file + " -q -o " + out +
+                         " --set ref.frequency=24e3 --set simulation.t_end=1.4e-3");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const auto t = piezosim::testing::read_dataset(out, "/time/log");
+  const auto ref = piezosim::testing::read_dataset(out, "/signals/ref/y");
+  const auto y = piezosim::testing::read_dataset(out, "/signals/plant3/y");
+  REQUIRE((t.ok && ref.ok && y.ok));
+  const double period = 2 * std::numbers::pi / w[3].imag(), t_end = t.data.back();
+  const auto envelope = [&](double from, double to) {
+    double m = 0;
+    for (std::size_t i = 0; i < t.data.size(); ++i) {
+      if (t.data[i] >= from && t.data[i] < to) m = std::max(m, std::abs(ref.data[i] - y.data[i]));
+    }
+    return m;
+  };
+  const double late = envelope(t_end - 2 * period, t_end);
+  const double early = envelope(t_end - 4 * period, t_end - 2 * period);
+  const double rate = std::log(late / early) / (2 * period);
+  MESSAGE("3 modes: simulated growth " << rate << " 1/s, eigenvalue " << w[3].real() << " 1/s");
+  CHECK(rate == doctest::Approx(w[3].real()).epsilon(0.01));
 }
