@@ -5,8 +5,9 @@
 // time per run (median), ratio to the hand-written loop with the same integration, ratio to the
 // hand-written exact loop. Not a test: machines are noisy; quote medians.
 //
-//   piezosim-bench [repetitions=15]   (W2, 1000 runs per repetition, uses a third of them;
-//   AFM, issue 13's imaging scenario (bench_afm.cpp), a fifth)
+//   piezosim-bench [repetitions=15] [ch5]   (ch5: only the CH5-* and STAGE-PROBE-* lines; W2, 1000
+//   runs per repetition, uses a third of them; AFM, issue 13's imaging scenario (bench_afm.cpp), a
+//   fifth)
 // CH5-*: the Chapter 5 rod under state tracking, adaptive `ark`/`erk`/`mri` against the
 // paper's fixed 100 MHz step (run_ch5).
 #include <arkode/arkode_erkstep.h>
@@ -349,7 +350,7 @@ std::string read_source(const std::string& rel) {
 
 /// The scenario with its [solver] table replaced by `solver` (the rest as written).
 std::string with_solver(const std::string& text, const std::string& solver) {
-  const std::size_t at = text.find("[solver]");
+  const std::size_t at = text.find("\n[solver]") + 1;  // not one a comment names
   const std::size_t next = text.find("\n[", at + 1);
   return text.substr(0, at) + "[solver]\n" + solver + "\n" + text.substr(next + 1);
 }
@@ -362,12 +363,21 @@ void run_ch5(int reps) {
     const char* label;
     std::string solver;
   };
+  // mri: the observer's loop (rod_obs → obs → law_obs → rod_obs) in one partition. Cut by the
+  // partition (rod_obs fast, obs slow) the explicit coupling of its gain L ~ 1e11 is stable only
+  // for slow steps below 4–5e-7 s (CH5-mri-cut; docs/state-tracking.md).
   const std::vector<Line> lines = {
       {"CH5-fixed100MHz", "method = \"rk4\"\nmax_step = 1e-8"},
       {"CH5-ark", "method = \"ark\"\nrtol = 1e-8\natol = 1e-14"},
       {"CH5-erk", "method = \"erk\"\nrtol = 1e-8\natol = 1e-14"},
+      {"CH5-ark-rtol1e-6", "method = \"ark\"\nrtol = 1e-6\natol = 1e-12"},
+      {"CH5-erk-rtol1e-6", "method = \"erk\"\nrtol = 1e-6\natol = 1e-12"},
+      {"CH5-erk-rtol1e-4", "method = \"erk\"\nrtol = 1e-4\natol = 1e-10"},
       {"CH5-mri",
        "method = \"mri\"\nrtol = 1e-8\natol = 1e-14\nmax_step = 1e-6\n"  // the slow step
+       "fast = [\"rod_full\", \"rod_nofb\"]"},
+      {"CH5-mri-cut",
+       "method = \"mri\"\nrtol = 1e-8\natol = 1e-14\nmax_step = 2e-7\n"
        "fast = [\"rod_full\", \"rod_obs\", \"rod_nofb\"]"},
   };
   std::vector<std::vector<double>> reference;
@@ -400,10 +410,62 @@ void run_ch5(int reps) {
   std::filesystem::remove(out);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Stage plus probe (issue #14, Multirate): scenarios/ch6_stage_probe.toml — the Table 6.1 probe
+// (modes 50–900 kHz) driven at f1 on the Table 3.3 stage's 20 kHz loop — with `mri` (probe fast,
+// stage slow) against single-rate `erk` and `ark` integrating everything (exact_linear = false),
+// and against the engine's exact discretisation (erk's default here: no solver steps). Accuracy:
+// max |tip − tip_exact| over the probe's steady amplitude.
+
+void run_stage_probe(int reps) {
+  const std::string text = read_source("scenarios/ch6_stage_probe.toml");
+  const std::string out = temp_file("piezosim_bench_stage_probe.h5");
+  struct Line {
+    const char* label;
+    std::string solver;
+  };
+  const std::vector<Line> lines = {
+      {"STAGE-PROBE-exact", "method = \"erk\""},
+      {"STAGE-PROBE-mri",
+       "method = \"mri\"\nrtol = 1e-8\natol = 1e-15\nmax_step = 1e-6\nfast = [\"probe\"]"},
+      {"STAGE-PROBE-erk", "method = \"erk\"\nrtol = 1e-8\natol = 1e-15\nexact_linear = false"},
+      {"STAGE-PROBE-ark", "method = \"ark\"\nrtol = 1e-8\natol = 1e-15\nexact_linear = false"},
+  };
+  std::vector<double> reference;
+  double amplitude = 0;
+  for (const Line& line : lines) {
+    const EngineTiming t = engine_run(with_solver(text, line.solver), out, std::max(1, reps / 5));
+    const std::vector<double> tip = logged_column(out, "/signals/tip/y");
+    if (reference.empty()) {
+      reference = tip;
+      for (const double v : logged_column(out, "/signals/probe/y")) {
+        amplitude = std::max(amplitude, std::abs(v));
+      }
+    }
+    double diff = 0;
+    for (std::size_t i = 0; i < tip.size() && i < reference.size(); ++i) {
+      diff = std::max(diff, std::abs(tip[i] - reference[i]));
+    }
+    std::printf(
+        "%s time_ms=%.2f steps=%ld rhs=%ld instants=%ld  (%s; max |tip − tip_exact| %.2e of the "
+        "probe's amplitude %.3g m)\n",
+        line.label, 1e3 * t.simulate, t.stats.solver.steps, t.stats.solver.rhs_evals,
+        t.stats.instants, line.solver.substr(0, line.solver.find('\n')).c_str(), diff / amplitude,
+        amplitude);
+  }
+  std::filesystem::remove(out);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
+  // A second argument runs one group of lines only: "ch5" (CH5-* and STAGE-PROBE-*).
+  if (argc > 2 && std::string(argv[2]) == "ch5") {
+    run_ch5(reps);
+    run_stage_probe(reps);
+    return 0;
+  }
   const piezosim::bench::CorePinning pinning;
   std::printf(
       "pinned to core %d of %d (PZ_BENCH_CORE=N chooses); the 2-thread figure runs "
@@ -504,5 +566,6 @@ int main(int argc, char** argv) {
 
   // Chapter 5 multirate (issue #14) ----------------------------------------------------------
   run_ch5(reps);
+  run_stage_probe(reps);
   return 0;
 }
