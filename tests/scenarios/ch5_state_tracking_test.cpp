@@ -51,3 +51,24 @@ TEST_CASE("ch5_state_tracking: 50 kHz — the error follows (5.35), observer and
   CHECK(run.metric("err_obs", "max_abs_error") == doctest::Approx(full).epsilon(1e-3));
   CHECK(run.metric("err_nofb", "max_abs_error") > 3 * full);
 }
+
+TEST_CASE("ch5_state_tracking: mri is stable with the observer's loop in one partition") {
+  // The observer's loop rod_obs → obs → law_obs → rod_obs kept slow (the other two rods fast):
+  // stable and accurate at a slow step of 1 µs. Cut by the partition (rod_obs fast, obs slow),
+  // the explicit coupling is stable only below 4–5e-7 s (docs/state-tracking.md).
+  const std::string mri = "--set solver.method=mri ";
+  const ScenarioRun kept(
+      "ch5_state_tracking",
+      mri + "--set solver.max_step=1e-6 --set 'solver.fast=[\"rod_full\", \"rod_nofb\"]'");
+  CHECK(kept.metric("err_obs", "max_abs_error") < 1e-13);
+  CHECK(kept.metric("err_full", "max_abs_error") < 1e-15);
+  const std::string cut = "--set 'solver.fast=[\"rod_full\", \"rod_obs\", \"rod_nofb\"]' ";
+  const ScenarioRun small("ch5_state_tracking", mri + cut + "--set solver.max_step=2e-7");
+  const ScenarioRun large("ch5_state_tracking", mri + cut + "--set solver.max_step=5e-7");
+  const double e_small = small.metric("err_obs", "max_abs_error");
+  const double e_large = large.metric("err_obs", "max_abs_error");
+  MESSAGE("observer loop cut: max |e| after 1 ms " << e_small << " m at 2e-7 s, " << e_large
+                                                   << " m at 5e-7 s");
+  CHECK(e_small < 1e-6);   // stable: 9.4e-8 m, fourth-order in the slow step
+  CHECK(e_large > 10e-6);  // beyond the limit the error outgrows the 10 µm reference
+}
