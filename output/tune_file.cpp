@@ -77,6 +77,8 @@ void write_tune_file(const std::string& path, const TuneFileData& t) {
   f.attribute(tune.get(), "/tune", "evaluations", static_cast<std::int64_t>(t.status.size()));
   f.attribute(tune.get(), "/tune", "interrupted", static_cast<std::int64_t>(t.interrupted));
   f.attribute(tune.get(), "/tune", "feasible", static_cast<std::int64_t>(t.feasible));
+  f.attribute(tune.get(), "/tune", "ranks", static_cast<std::int64_t>(t.ranks));
+  f.attribute(tune.get(), "/tune", "threads", static_cast<std::int64_t>(t.threads));
   std::vector<std::string> names;
   for (const auto& p : t.parameters) names.push_back(p.name);
   f.attribute(tune.get(), "/tune", "parameters", names);
@@ -93,6 +95,7 @@ void write_tune_file(const std::string& path, const TuneFileData& t) {
     hdf5::make_coordinate(f, scale.get(), "/tune/history/evaluation", "evaluation");
     const hid_t s = scale.get();
     column(f, h.get(), "start", H5T_STD_I64LE, H5T_NATIVE_INT64, n, t.start.data(), "1", s);
+    column(f, h.get(), "rank", H5T_STD_I64LE, H5T_NATIVE_INT64, n, t.rank.data(), "1", s);
     for (const auto& p : t.parameters) {
       column(f, h.get(), p.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, p.values.data(), p.units, s);
     }

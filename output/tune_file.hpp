@@ -3,9 +3,10 @@
 // attribute.
 //   /scenario                   the scenario text (with --set) that was tuned
 //   /tune                       attributes: objective, sense, method, return_code, evaluations,
-//                               interrupted, feasible, parameters, constraints
+//                               interrupted, feasible, parameters, constraints, ranks, threads
 //   /tune/history/evaluation    (n) 0 … n−1, the dimension scale
 //   /tune/history/start         (n) the multi-start instance of each evaluation
+//   /tune/history/rank          (n) the MPI rank that ran it (0 without MPI)
 //   /tune/history/<block.param> (n) one per varied parameter, in its unit
 //   /tune/history/objective     (n) the objective metric (+inf: the run failed)
 //   /tune/history/constraint_<i>(n) constraint i's value c (metric − bound, or bound − metric;
@@ -38,10 +39,13 @@ struct TuneFileData {
   std::string return_code;
   bool interrupted = false;
   bool feasible = false;
+  int ranks = 1;                         ///< MPI ranks that shared the starts
+  int threads = 1;                       ///< worker threads per rank
   std::vector<std::string> constraints;  ///< their texts, "err.max_error <= 5e-08"
   std::vector<std::string> constraint_units;
   // History, one entry per evaluation.
   std::vector<std::int64_t> start;
+  std::vector<std::int64_t> rank;
   std::vector<TuneFileColumn> parameters;  ///< per varied parameter
   std::vector<double> objective_values;
   std::vector<std::vector<double>> constraint_values;  ///< [constraint][evaluation]

@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "blocks/hysteresis/play_operator.hpp"
 #include "framework/tune/optimizer.hpp"
@@ -280,99 +281,51 @@ double minimise_1d(const std::function<double(double)>& f, double lo, double hi,
   return fine.found && fine.best_objective <= best_f ? fine.best_x[0] : best_x;
 }
 
-/// The play column z(k) for (r, η) along u and its exact derivative dz/dη (the play is
-/// piecewise linear in η: dz/dη = r while clamped to x + η r, carried while holding, 0 while
-/// following x − r).
-void play_column(const std::vector<double>& u, double r, double eta, Eigen::VectorXd& z_out,
-                 Eigen::VectorXd& dz_out) {
-  double z = 0.0, dz = 0.0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    const double lower = u[k] - r;
-    const double upper = u[k] + eta * r;
-    if (z > upper) {
-      z = upper;
-      dz = r;
-    }
-    if (z < lower) {
-      z = lower;
-      dz = 0.0;
-    }
-    z_out[static_cast<Eigen::Index>(k)] = z;
-    dz_out[static_cast<Eigen::Index>(k)] = dz;
-  }
-}
-
-/// Joint Levenberg–Marquardt refinement of (w ≥ 0, η in bounds, offset) for y ≈ A(η) w + c,
-/// starting from the η of the outer search. Returns the refined η.
+/// The joint refinement of every free η (r_i ≠ 0) after the coordinate search: the coordinates
+/// are coupled through the shared weight fit, so all η move together, on the optimiser layer's
+/// bounded local method LN_BOBYQA (framework/tune/optimizer.hpp) within [eta_min, eta_max].
+/// The weights and the offset are not variables of the search: at each η they are the NNLS
+/// solution (variable projection), so the layer minimises ‖y − A(η) w*(η) − c*(η)‖² over η
+/// alone, a smooth function wherever the set of zero weights does not change. Returns the
+/// refined η (the start when the layer finds nothing better).
 std::vector<double> refine_eta(const std::vector<double>& u, const Eigen::VectorXd& y,
                                const std::vector<double>& thresholds, std::vector<double> eta,
                                const EtaSearchOptions& options) {
-  const auto m = static_cast<Eigen::Index>(u.size());
-  const auto n = static_cast<Eigen::Index>(thresholds.size());
-  std::vector<Eigen::Index> free_eta;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (thresholds[static_cast<std::size_t>(i)] != 0.0) free_eta.push_back(i);
+  std::vector<std::size_t> free_eta;
+  for (std::size_t i = 0; i < thresholds.size(); ++i) {
+    if (thresholds[i] != 0.0) free_eta.push_back(i);
   }
-  const auto ne = static_cast<Eigen::Index>(free_eta.size());
-  const Eigen::Index extra = options.fit_offset ? 1 : 0;
-  Eigen::MatrixXd a(m, n), da(m, n);
-  const auto build = [&](const std::vector<double>& e) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Eigen::VectorXd z(m), dz(m);
-      play_column(u, thresholds[static_cast<std::size_t>(i)], e[static_cast<std::size_t>(i)], z,
-                  dz);
-      a.col(i) = z;
-      da.col(i) = dz;
-    }
+  if (free_eta.empty() || !(options.eta_max > options.eta_min)) return eta;
+  OptimizerProblem problem;
+  for (const std::size_t i : free_eta) {
+    problem.names.push_back("eta_" + std::to_string(i));
+    problem.lower.push_back(options.eta_min);
+    problem.upper.push_back(options.eta_max);
+    problem.start.push_back(eta[i]);
+  }
+  const auto residual2 = [&](const std::vector<double>& e) {
+    const WeightSolve ws = solve_weights(pi_regressors(u, thresholds, e), y, options.fit_offset,
+                                         /*normal_equations=*/true);
+    return ws.residual * ws.residual;
   };
-  build(eta);
-  WeightSolve ws = solve_weights(a, y, options.fit_offset, false);
-  Eigen::VectorXd w = ws.w;
-  double c = ws.offset;
-  const auto cost_of = [&](const Eigen::VectorXd& wv, double cv) {
-    return ((a * wv).array() + cv - y.array()).matrix().squaredNorm();
+  const double start = residual2(eta);
+  if (!(start > 0.0)) return eta;  // already exact
+  problem.objective_scale = start;
+  std::vector<double> trial = eta;
+  problem.evaluate = [&](const std::vector<double>& x, int /*worker*/) {
+    for (std::size_t k = 0; k < free_eta.size(); ++k) trial[free_eta[k]] = x[k];
+    Evaluation e;
+    e.objective = residual2(trial);
+    e.ok = std::isfinite(e.objective);
+    return e;
   };
-  double cost = cost_of(w, c);
-  double lambda = 1e-3;
-  for (int it = 0; it < 100 && cost > 0.0; ++it) {
-    const Eigen::VectorXd res = ((a * w).array() + c - y.array()).matrix();
-    Eigen::MatrixXd j(m, n + ne + extra);
-    j.leftCols(n) = a;
-    for (Eigen::Index k = 0; k < ne; ++k) j.col(n + k) = w[free_eta[k]] * da.col(free_eta[k]);
-    if (extra) j.col(n + ne) = Eigen::VectorXd::Ones(m);
-    const Eigen::MatrixXd jtj = j.transpose() * j;
-    const Eigen::VectorXd g = j.transpose() * res;
-    bool improved = false;
-    for (int tries = 0; tries < 12 && !improved; ++tries) {
-      Eigen::MatrixXd lhs = jtj;
-      lhs.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-300);
-      const Eigen::VectorXd step = lhs.ldlt().solve(-g);
-      Eigen::VectorXd w_new = (w + step.head(n)).cwiseMax(0.0);
-      std::vector<double> eta_new = eta;
-      for (Eigen::Index k = 0; k < ne; ++k) {
-        auto& e = eta_new[static_cast<std::size_t>(free_eta[k])];
-        e = std::clamp(e + step[n + k], options.eta_min, options.eta_max);
-      }
-      const double c_new = extra ? c + step[n + ne] : 0.0;
-      const Eigen::MatrixXd a_old = a, da_old = da;
-      build(eta_new);
-      const double cost_new = cost_of(w_new, c_new);
-      if (cost_new < cost) {
-        const double gain = (cost - cost_new) / std::max(cost, 1e-300);
-        w = w_new;
-        eta = eta_new;
-        c = c_new;
-        cost = cost_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
-        improved = true;
-        if (gain < 1e-14) it = 100;  // converged
-      } else {
-        a = a_old;
-        da = da_old;
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) break;
+  OptimizerOptions local;
+  local.method = "LN_BOBYQA";
+  local.max_evals = 200 * static_cast<int>(free_eta.size() + 1);
+  local.xtol_rel = 1e-12;
+  const OptimizerResult fine = optimize(problem, local);
+  if (fine.found && fine.best_objective < start) {
+    for (std::size_t k = 0; k < free_eta.size(); ++k) eta[free_eta[k]] = fine.best_x[k];
   }
   return eta;
 }
@@ -434,7 +387,7 @@ PiFit fit_modified_pi(const std::vector<double>& u, const std::vector<double>& y
         a.col(ci) = column(best);
       }
     }
-    // The coordinates are coupled: finish with a joint Levenberg–Marquardt refinement.
+    // The coordinates are coupled: finish with a joint refinement of every η on the layer.
     eta = refine_eta(u, yv, thresholds, eta, options);
   }
   return make_fit(u, y, thresholds, eta, options.fit_offset);

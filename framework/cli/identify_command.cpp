@@ -8,6 +8,8 @@
 //   piezosim identify second_order RUN.h5 --input ... --output ... [--from T0 --to T1]
 //                     [--method local|global|NAME] [--max-evals N] [--block-name NAME] [-o F]
 //   piezosim identify transfer_function RUN.h5 --input ... --output ... --order N [...]
+//   piezosim identify beam --frequencies F1,F2,F3 [--shape POINTS.csv [--weight W]]
+//                     [--model discontinuous|uniform] [--method NAME] [--max-evals N]
 //
 // The hysteresis fits (blocks/hysteresis/pi_identification.hpp, §2.2.4, §2.3.3) run on the
 // logged samples as they are; the paper's error figures (e_max/x_max in %, the mean of |e|) and
@@ -24,6 +26,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -181,6 +184,9 @@ struct Options {
   // beam
   std::string frequencies;
   std::string beam_model = "discontinuous";
+  std::string shape_file;
+  double weight = identify::BeamMeasurement{}.weight;
+  bool weight_given = false;
 };
 
 /// The words each model's options are bound to, and the options a model does not take but the
@@ -557,20 +563,95 @@ int identify_plant(const Options& o) {
   return emit(o, summary, toml);
 }
 
-/// `identify beam`: Table 6.1's variables fitted to measured frequencies with (6.19).
+/// `--shape FILE.csv` of `identify beam`: rows `x,mode,value` (x from the clamped end in m, the
+/// mode 1 … K, the measured amplitude w_max^(r)E(x) in m; a header row and `#` lines are
+/// skipped). Every mode needs a value at the same points; they become BeamMeasurement's points
+/// (sorted) and shapes.
+void read_shape_points(const std::string& path, identify::BeamMeasurement& m) {
+  std::ifstream in(path);
+  if (!in) user_error("--shape: cannot open '" + path + "'", "check the path");
+  const std::size_t modes = m.frequencies.size();
+  std::map<double, std::vector<std::optional<double>>> rows;  // x → value per mode
+  std::string line;
+  std::size_t line_no = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string where = path + ":" + std::to_string(line_no);
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (line.back() == '\r') line.pop_back();
+    if (header_allowed && !std::isdigit(static_cast<unsigned char>(line[first])) &&
+        line[first] != '-' && line[first] != '+' && line[first] != '.') {
+      header_allowed = false;  // the header row, "x,mode,value"
+      continue;
+    }
+    header_allowed = false;
+    const std::vector<double> v = parse_list(line, where);
+    if (v.size() != 3) {
+      user_error(where + ": has " + std::to_string(v.size()) + " fields, expected 3",
+                 "write one point of one mode per row: x (m), mode (1 … " + std::to_string(modes) +
+                     "), value (m)");
+    }
+    const double x = v[0];
+    const double mode = v[1];
+    if (!(mode >= 1.0 && mode <= static_cast<double>(modes)) || mode != std::floor(mode)) {
+      user_error(where + ": mode " + show(mode) + " is not one of 1 … " + std::to_string(modes),
+                 "the modes are numbered as --frequencies lists them");
+    }
+    auto& row = rows[x];
+    row.resize(modes);
+    auto& cell = row[static_cast<std::size_t>(mode) - 1];
+    if (cell) {
+      user_error(where + ": mode " + show(mode) + " at x = " + show(x) + " is given twice",
+                 "give each point of each mode once");
+    }
+    cell = v[2];
+  }
+  if (rows.empty()) {
+    user_error("--shape: '" + path + "' has no data rows",
+               "write a header `x,mode,value` and one row per point and mode");
+  }
+  m.shapes.assign(modes, {});
+  for (const auto& [x, values] : rows) {
+    for (std::size_t r = 0; r < modes; ++r) {
+      if (!values[r]) {
+        user_error("--shape: '" + path + "' has no value of mode " + std::to_string(r + 1) +
+                       " at x = " + show(x),
+                   "every mode needs a value at every point (6.19)");
+      }
+      m.shapes[r].push_back(*values[r]);
+    }
+    m.points.push_back(x);
+  }
+}
+
+/// `identify beam`: Table 6.1's variables fitted to measured frequencies (and, with --shape,
+/// mode-shape points) with (6.19).
 int identify_beam(const Options& o) {
   identify::BeamMeasurement m;
   m.frequencies = parse_list(o.frequencies, "--frequencies");
   for (const double f : m.frequencies) {
     if (!(f > 0.0)) user_error("--frequencies: every frequency must be > 0 (got " + show(f) + ")");
   }
+  if (!o.shape_file.empty()) read_shape_points(o.shape_file, m);
+  if (o.weight_given && o.shape_file.empty()) {
+    user_error("--weight weighs the shape points of (6.19): it needs --shape",
+               "without shape points the error is the frequencies' alone");
+  }
+  m.weight = o.weight;
+  const bool with_shapes = !m.points.empty();
   const bool discontinuous = o.beam_model == "discontinuous";
   const identify::BeamFit fit = identify::fit_beam(m, discontinuous, o.method, o.max_evals);
-  const identify::BeamBox box = identify::table_6_1_box(discontinuous, false);
+  const identify::BeamBox box = identify::table_6_1_box(discontinuous, with_shapes);
   std::string summary = "# piezosim identify beam (" + o.beam_model +
                         " model, Table 6.1's box): " + std::to_string(fit.evaluations) +
                         " evaluations, " + fit.algorithm + " (" + fit.return_code + ")\n";
-  summary += "# error (6.19) = " + show(fit.error) + " % (frequencies only)\n";
+  summary += "# error (6.19) = " + show(fit.error) + " % " +
+             (with_shapes ? "(frequencies and " + std::to_string(m.points.size()) +
+                                " shape points per mode, W = " + show(m.weight) + ")"
+                          : std::string("(frequencies only)")) +
+             "\n";
   for (std::size_t r = 0; r < m.frequencies.size(); ++r) {
     summary += "#   mode " + std::to_string(r + 1) + ": measured " + show(m.frequencies[r]) +
                " Hz, model " + show(fit.frequencies[r]) + " Hz\n";
@@ -598,6 +679,85 @@ int identify_hysteresis(const Options& o) {
                          : identify_memory_polynomial(o, pair.u, pair.y);
 }
 
+/// `identify beam`'s options (it reads no run file: no add_common).
+void add_beam_options(CLI::App& beam, Options& o) {
+  beam.add_option("--frequencies", o.frequencies, "the measured natural frequencies (Hz)")
+      ->type_name("F1,F2,...")
+      ->required();
+  beam.add_option("--model", o.beam_model,
+                  "discontinuous (three segments, Table 6.1) or uniform (one segment)")
+      ->check(CLI::IsMember({"discontinuous", "uniform"}))
+      ->capture_default_str();
+  beam.add_option("--shape", o.shape_file,
+                  "measured mode-shape points: CSV rows x (m), mode (1 … K), value (m), after a "
+                  "header `x,mode,value`; every mode at the same points (Eq. 6.19; needs three "
+                  "frequencies)")
+      ->type_name("FILE.csv");
+  beam.add_option("--weight", o.weight,
+                  "W of (6.19): the shapes' share of the error, the frequencies' is 1 − W")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  beam.add_option("--method", o.method, "the optimiser (default global)")->type_name("NAME");
+  beam.add_option("--max-evals", o.max_evals, "evaluations the optimiser may make")
+      ->check(CLI::Range(10, 10000000));
+  beam.add_option("--block-name", o.block_name, "name of the printed [[block]]")->type_name("NAME");
+  beam.add_option("-o", o.out_file, "write the [[block]] to this file")->type_name("FILE.toml");
+  beam.footer("exit status: 0 ok, 2 user error, 3 run failure");
+}
+
+/// The models of `piezosim identify`, one subcommand each: its name, its help and its options.
+/// A model's hidden options are another model's, so that the error names their model.
+struct ModelCommand {
+  const char* name;
+  const char* description;
+  void (*add_options)(CLI::App& sub, Options& o, Bound& b);
+};
+
+const ModelCommand kModels[] = {
+    {"pi",
+     "Non-negative least squares for the weights of the play operators with the given\n"
+     "thresholds (V): the classical Prandtl-Ishlinskii operator by default, the modified one\n"
+     "with --modified, --eta-search or --eta (Sec. 2.2.4).",
+     [](CLI::App& sub, Options& o, Bound& b) {
+       add_common(sub, o);
+       add_pi_options(sub, b, true);
+       add_degree_option(sub, b, false);
+     }},
+    {"memory_polynomial",
+     "Least-squares polynomials through the rising and the falling samples of a major loop: the\n"
+     "reference curves f_a, f_d of hysteresis.memory_polynomial.",
+     [](CLI::App& sub, Options& o, Bound& b) {
+       add_common(sub, o);
+       add_degree_option(sub, b, true);
+       add_pi_options(sub, b, false);
+     }},
+    {"second_order",
+     "Fits wn, zeta and gain of plant.second_order (Eq. 3.4) to the logged pair; prints the\n"
+     "block, the RMS residual and the fit's conditioning (cond(JtJ), each parameter's\n"
+     "relative sensitivity and standard error). docs/identification.md has the steps.",
+     [](CLI::App& sub, Options& o, Bound& b) {
+       add_common(sub, o);
+       add_plant_options(sub, o, b);
+     }},
+    {"transfer_function",
+     "Fits num and den of plant.transfer_function with --order N poles (strictly proper),\n"
+     "parameterised stably: second-order factors (and one first-order factor for an odd N)\n"
+     "with positive frequencies and damping, so every pole stays in the left half plane.",
+     [](CLI::App& sub, Options& o, Bound& b) {
+       add_common(sub, o);
+       add_plant_options(sub, o, b);
+       sub.add_option("--order", o.order, "number of poles N")
+           ->check(CLI::Range(1, 8))
+           ->capture_default_str();
+     }},
+    {"beam",
+     "Fits the segment lengths and property ratios of plant.stepped_beam (ratio form,\n"
+     "clamped-free) to measured natural frequencies (and mode-shape points, --shape) with the\n"
+     "weighted error (6.19), by a global method bounded as Table 6.1 bounds them, then a local\n"
+     "polish (issue 14).",
+     [](CLI::App& sub, Options& o, Bound& /*b*/) { add_beam_options(sub, o); }},
+};
+
 }  // namespace
 
 int command_identify(const std::vector<std::string>& args) {
@@ -609,84 +769,41 @@ int command_identify(const std::vector<std::string>& args) {
       "  piezosim identify memory_polynomial RUN.h5 --input PATH --output PATH [--degree 3]\n"
       "  piezosim identify second_order RUN.h5 --input PATH --output PATH [--from T0 --to T1]\n"
       "  piezosim identify transfer_function RUN.h5 --input PATH --output PATH --order N\n"
-      "  piezosim identify beam --frequencies F1,F2,F3 [--model discontinuous|uniform]\n"
+      "  piezosim identify beam --frequencies F1,F2,F3 [--shape POINTS.csv] [--model …]\n"
       "pi and memory_polynomial fit hysteresis (the record starting from rest at the lowest\n"
       "input); second_order and transfer_function fit a linear plant by running it on the\n"
       "logged input (trajectory.from_file) and minimising metrics.tracking_error against the\n"
-      "logged output; beam fits a stepped cantilever to measured frequencies (Eq. 6.19).\n"
+      "logged output; beam fits a stepped cantilever to measured frequencies and mode-shape\n"
+      "points (Eq. 6.19).\n"
       "Each prints its fit error and a [[block]] for a scenario, to stdout or\n"
       "to -o FILE.toml. `piezosim identify MODEL --help` shows a model's options.");
   app->require_subcommand(1);
   Options o;
   // One Bound per model: each subcommand's options are its own CLI::Option objects.
-  std::array<Bound, 5> bound;
-  Bound& pi_b = bound[0];
-  Bound& mp_b = bound[1];
-  CLI::App* pi = app->add_subcommand(
-      "pi",
-      "Non-negative least squares for the weights of the play operators with the given\n"
-      "thresholds (V): the classical Prandtl-Ishlinskii operator by default, the modified one\n"
-      "with --modified, --eta-search or --eta (Sec. 2.2.4).");
-  add_common(*pi, o);
-  add_pi_options(*pi, pi_b, true);
-  add_degree_option(*pi, pi_b, false);
-  CLI::App* mp = app->add_subcommand(
-      "memory_polynomial",
-      "Least-squares polynomials through the rising and the falling samples of a major loop: the\n"
-      "reference curves f_a, f_d of hysteresis.memory_polynomial.");
-  add_common(*mp, o);
-  add_degree_option(*mp, mp_b, true);
-  add_pi_options(*mp, mp_b, false);
-  CLI::App* so = app->add_subcommand(
-      "second_order",
-      "Fits wn, zeta and gain of plant.second_order (Eq. 3.4) to the logged pair; prints the\n"
-      "block, the RMS residual and the fit's conditioning (cond(JtJ), each parameter's\n"
-      "relative sensitivity and standard error). docs/identification.md has the steps.");
-  add_common(*so, o);
-  add_plant_options(*so, o, bound[2]);
-  CLI::App* tf = app->add_subcommand(
-      "transfer_function",
-      "Fits num and den of plant.transfer_function with --order N poles (strictly proper),\n"
-      "parameterised stably: second-order factors (and one first-order factor for an odd N)\n"
-      "with positive frequencies and damping, so every pole stays in the left half plane.");
-  add_common(*tf, o);
-  add_plant_options(*tf, o, bound[3]);
-  tf->add_option("--order", o.order, "number of poles N")
-      ->check(CLI::Range(1, 8))
-      ->capture_default_str();
-  CLI::App* beam = app->add_subcommand(
-      "beam",
-      "Fits the segment lengths and property ratios of plant.stepped_beam (ratio form,\n"
-      "clamped-free) to measured natural frequencies with the weighted error (6.19), by a\n"
-      "global method bounded as Table 6.1 bounds them, then a local polish (issue 14).");
-  beam->add_option("--frequencies", o.frequencies, "the measured natural frequencies (Hz)")
-      ->type_name("F1,F2,...")
-      ->required();
-  beam->add_option("--model", o.beam_model,
-                   "discontinuous (three segments, Table 6.1) or uniform (one segment)")
-      ->check(CLI::IsMember({"discontinuous", "uniform"}))
-      ->capture_default_str();
-  beam->add_option("--method", o.method, "the optimiser (default global)")->type_name("NAME");
-  beam->add_option("--max-evals", o.max_evals, "evaluations the optimiser may make")
-      ->check(CLI::Range(10, 10000000));
-  beam->add_option("--block-name", o.block_name, "name of the printed [[block]]")
-      ->type_name("NAME");
-  beam->add_option("-o", o.out_file, "write the [[block]] to this file")->type_name("FILE.toml");
-  beam->footer("exit status: 0 ok, 2 user error, 3 run failure");
+  std::array<Bound, std::size(kModels)> bound;
+  std::vector<CLI::App*> models;
+  std::string model_names;
+  for (std::size_t i = 0; i < std::size(kModels); ++i) {
+    CLI::App* sub = app->add_subcommand(kModels[i].name, kModels[i].description);
+    kModels[i].add_options(*sub, o, bound[i]);
+    models.push_back(sub);
+    model_names += std::string(i == 0                        ? ""
+                               : i + 1 == std::size(kModels) ? " and "
+                                                             : ", ") +
+                   kModels[i].name;
+  }
 
   if (!args.empty() && args.front() == "help") {
     std::cout << app->help();
     return kExitOk;
   }
-  const std::vector<CLI::App*> models = {pi, mp, so, tf, beam};
   const auto is_model = [&models](const std::string& word) {
     return std::any_of(models.begin(), models.end(),
                        [&word](const CLI::App* m) { return m->get_name() == word; });
   };
   if (!args.empty() && !args.front().empty() && args.front()[0] != '-' && !is_model(args.front())) {
-    return usage_error(*app, "identify: unknown model '" + args.front() +
-                                 "': the models are pi, memory_polynomial, second_order and "
-                                 "transfer_function");
+    return usage_error(
+        *app, "identify: unknown model '" + args.front() + "': the models are " + model_names);
   }
   if (!args.empty() && args.front() == "beam") {
     o.method = "global";  // the defaults of a global fit (before parsing: flags override)
@@ -711,6 +828,7 @@ int command_identify(const std::vector<std::string>& args) {
     }
     if (o.model == "beam") {
       if (o.block_name.empty()) o.block_name = "probe";
+      o.weight_given = sub->get_option("--weight")->count() > 0;
       if (!valid_block_name(o.block_name)) {
         user_error("--block-name: '" + o.block_name + "' is not a block name",
                    "use letters, digits and '_'");

@@ -3,29 +3,24 @@
 //
 // Runs the [sweep] of a scenario (framework/sweep/sweep.hpp) on the machine's cores; under mpirun,
 // on every rank. MPI lives in libpiezosim-mpi.so (framework/cli/mpi/), built when CMake found MPI
-// (PZ_HAVE_MPI) and loaded from here only when the process was started by a launcher
-// (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the environment), so a plain `piezosim`
+// (PZ_HAVE_MPI) and loaded (framework/cli/mpi_launch.hpp) only when the process was started by a
+// launcher (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the environment), so a plain `piezosim`
 // neither loads nor initialises MPI.
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
-#include "framework/cli/mpi/mpi_module.hpp"
+#include "framework/cli/mpi_launch.hpp"
 #include "framework/cli/progress_bar.hpp"
 #include "framework/sweep/sweep.hpp"
 #include "output/sweep_file.hpp"
@@ -41,96 +36,6 @@ extern "C" void on_sweep_sigint(int) { g_sweep_interrupted.store(true); }
 const char* kSweepExitStatus =
     "exit status: 0 every run completed, 2 user error, 3 some runs failed (see the summary),\n"
     "130 interrupted";
-
-/// World size announced by an MPI launcher, or 0 when not launched by one.
-int launcher_world_size() {
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
-    if (const char* v = std::getenv(var)) {
-      const int n = std::atoi(v);
-      if (n > 0) return n;
-    }
-  }
-  if (std::getenv("PMIX_RANK") != nullptr) return 1;
-  return 0;
-}
-
-int launcher_world_rank() {
-  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
-    if (const char* v = std::getenv(var)) return std::atoi(v);
-  }
-  return 0;
-}
-
-/// Ranks on this node (to share its cores), 1 when unknown.
-int launcher_local_size() {
-  for (const char* var : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "PMI_LOCAL_SIZE"}) {
-    if (const char* v = std::getenv(var)) {
-      const int n = std::atoi(v);
-      if (n > 0) return n;
-    }
-  }
-  return 1;
-}
-
-#ifdef PZ_HAVE_MPI
-/// libpiezosim-mpi.so, looked for beside the executable (the build tree) and in the installed
-/// library folder. It stays loaded to the end of the process: MPI registers exit handlers.
-class MpiModule {
- public:
-  MpiModule() {
-    const std::string exe_dir = executable_dir();
-    std::string tried;
-    const std::string installed = exe_dir + "/../" PZ_INSTALL_LIBDIR "/piezosim/libpiezosim-mpi.so";
-    for (const std::string& path : {exe_dir + "/libpiezosim-mpi.so", installed}) {
-      handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (handle_ != nullptr) break;
-      const char* err = ::dlerror();
-      tried += "\n    " + (err != nullptr ? std::string(err) : path);
-    }
-    if (handle_ == nullptr) {
-      why_ = "cannot load libpiezosim-mpi.so:" + tried;
-      return;
-    }
-    const auto version =
-        reinterpret_cast<PzMpiModuleVersionFn>(::dlsym(handle_, "piezosim_mpi_module_version"));
-    library_ = reinterpret_cast<PzMpiLibraryFn>(::dlsym(handle_, "piezosim_mpi_library"));
-    open_ = reinterpret_cast<PzMpiOpenFn>(::dlsym(handle_, "piezosim_mpi_open"));
-    if (version == nullptr || library_ == nullptr || open_ == nullptr) {
-      why_ = "libpiezosim-mpi.so lacks the piezosim_mpi_* functions";
-    } else if (version() != PZ_MPI_MODULE_VERSION) {
-      why_ = "libpiezosim-mpi.so is from another piezosim build (module version " +
-             std::to_string(version()) + ", expected " + std::to_string(PZ_MPI_MODULE_VERSION) +
-             ")";
-    }
-    if (!why_.empty()) open_ = nullptr;
-  }
-
-  bool usable() const { return open_ != nullptr; }
-  /// Why the module cannot be used (empty when it can).
-  const std::string& why() const { return why_; }
-  std::string library() const {
-    std::array<char, 512> text{};
-    library_(text.data(), static_cast<int>(text.size()));
-    return text.data();
-  }
-  std::unique_ptr<SweepComm> open() const { return std::unique_ptr<SweepComm>(open_()); }
-
- private:
-  static std::string executable_dir() {
-    std::array<char, 4096> path{};
-    const ssize_t n = ::readlink("/proc/self/exe", path.data(), path.size() - 1);
-    if (n <= 0) return ".";
-    std::string p(path.data(), static_cast<std::size_t>(n));
-    const auto slash = p.rfind('/');
-    return slash == std::string::npos ? "." : p.substr(0, slash);
-  }
-
-  void* handle_ = nullptr;
-  PzMpiLibraryFn library_ = nullptr;
-  PzMpiOpenFn open_ = nullptr;
-  std::string why_;
-};
-#endif
 
 struct SweepArgs {
   std::string file;
@@ -277,42 +182,14 @@ int command_sweep(const std::vector<std::string>& args) {
   // looked at only when the help is printed.
   app->footer(std::string(kSweepExitStatus));
   app->footer([] {
-#ifdef PZ_HAVE_MPI
-    const MpiModule module;
-    const std::string mpi =
-        module.usable() ? "yes (" + module.library() + ")" : "no (" + module.why() + ")";
-#else
-    const std::string mpi = "no (rebuild with OpenMPI to share runs between ranks)";
-#endif
-    return "MPI: " + mpi + "\nHDF5 thread-safe: " + (hdf5_is_threadsafe() ? "yes" : "no") + "\n";
+    return "MPI: " + mpi_support() +
+           "\nHDF5 thread-safe: " + (hdf5_is_threadsafe() ? "yes" : "no") + "\n";
   });
   if (const auto status = parse_command_line(*app, args)) return *status;
-  const int world = launcher_world_size();
-  const auto mpi_unavailable = [&](const std::string& why) {
-    if (launcher_world_rank() == 0) {
-      std::cerr << "piezosim: error: under mpirun, every one of the " << world
-                << " processes would run the whole sweep: " << why
-                << "\n"
-                   "  hint: install OpenMPI (apt-get install libopenmpi-dev openmpi-bin), then "
-                   "reconfigure and rebuild (cmake --preset release && cmake --build --preset "
-                   "release); `piezosim sweep --help` then says \"MPI: yes\". Without mpirun, "
-                   "`piezosim sweep` already uses every core of this machine.\n";
-    }
-    return kExitUser;
-  };
-  std::unique_ptr<SweepComm> mpi;
-#ifdef PZ_HAVE_MPI
-  if (world > 0) {
-    const MpiModule module;
-    if (module.usable()) {
-      mpi = module.open();
-    } else if (world > 1) {
-      return mpi_unavailable(module.why());
-    }
-  }
-#else
-  if (world > 1) return mpi_unavailable("this piezosim was built without MPI");
-#endif
+  auto launched = open_launcher_comm(
+      "sweep", "Without mpirun, `piezosim sweep` already uses every core of this machine.");
+  if (!launched) return kExitUser;
+  const std::unique_ptr<SweepComm> mpi = std::move(*launched);
   const int rank = mpi ? mpi->rank() : 0;
   const int ranks = mpi ? mpi->size() : 1;
   // Every rank parses the scenario (the same way, so a user error stops them all); rank 0 speaks.
@@ -323,10 +200,7 @@ int command_sweep(const std::vector<std::string>& args) {
     SweepOptions opt;
     opt.output = a.output;
     opt.threads = a.threads;
-    if (opt.threads == 0 && ranks > 1) {
-      const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-      opt.threads = std::max(1, static_cast<int>(hw) / launcher_local_size());
-    }
+    if (opt.threads == 0 && ranks > 1) opt.threads = threads_per_rank();
     opt.write_runs = !a.metrics_only;
     ProgressBar bar(ranks > 1 ? "rank 0 of " + std::to_string(ranks) + " " : std::string());
     if (speaker && !a.quiet && isatty(STDERR_FILENO)) {

@@ -4,15 +4,17 @@
 //
 // Tunes block parameters of a scenario against one of its /metrics (framework/tune/tuning.hpp,
 // on NLopt through framework/tune/optimizer.hpp); the [tune] table of the scenario says the
-// same as the flags, which override it. docs/tuning.md is the user's view.
+// same as the flags, which override it. Under mpirun every rank runs its own share of the
+// starts and rank 0 gathers them (framework/tune/tune_ranks.hpp, framework/cli/mpi_launch.hpp).
+// docs/tuning.md is the user's view.
 #include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
+#include "framework/cli/mpi_launch.hpp"
 #include "framework/error.hpp"
 #include "framework/scenario.hpp"
 #include "framework/sweep/spec.hpp"
@@ -69,6 +72,8 @@ TuneFileData file_data(const SweepPlan& plan, const TuneSpec& spec, const TuneOu
   t.return_code = r.return_code;
   t.interrupted = r.interrupted;
   t.feasible = r.feasible;
+  t.ranks = out.ranks;
+  t.threads = out.threads;
   for (const auto& c : spec.constraints) {
     t.constraints.push_back(c.text());
     const MetricValue* cm = find_metric(out.start_run.metrics, c.metric);
@@ -79,6 +84,7 @@ TuneFileData file_data(const SweepPlan& plan, const TuneSpec& spec, const TuneOu
   t.constraint_values.resize(spec.constraints.size());
   for (const OptimizerRecord& h : r.history) {
     t.start.push_back(h.start);
+    t.rank.push_back(h.start / out.threads);  // the CLI runs one start per thread and rank
     for (std::size_t i = 0; i < t.parameters.size(); ++i) t.parameters[i].values.push_back(h.x[i]);
     t.objective_values.push_back(h.objective);
     for (std::size_t c = 0; c < t.constraint_values.size(); ++c) {
@@ -95,16 +101,6 @@ TuneFileData file_data(const SweepPlan& plan, const TuneSpec& spec, const TuneOu
   return t;
 }
 
-/// Set by an MPI launcher: tune does not share its starts between ranks (docs/tuning.md).
-bool under_mpi_launcher() {
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
-    if (const char* v = std::getenv(var)) {
-      if (std::atoi(v) > 1) return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 int command_tune(const std::vector<std::string>& args) {
@@ -114,7 +110,11 @@ int command_tune(const std::vector<std::string>& args) {
       "NLopt, every evaluation a run of the scenario (docs/tuning.md). The scenario's [tune]\n"
       "table says the same as these options; the options override it. Prints `best METRIC =\n"
       "value`, one `block.param = value` line per varied parameter and the TOML to paste; writes\n"
-      "/tune/history and /tune/best to OUT.h5.");
+      "/tune/history and /tune/best to OUT.h5.\n"
+      "\n"
+      "Under MPI: mpirun -n R piezosim tune FILE --threads T — R·T starts, T on each rank;\n"
+      "rank 0 gathers every evaluation, prints the best and writes OUT.h5.");
+  app->footer([] { return "MPI: " + mpi_support() + "\n"; });
   std::string file;
   std::string minimize;
   std::string maximize;
@@ -151,21 +151,28 @@ int command_tune(const std::vector<std::string>& args) {
                        ->type_name("REL");
   auto* threads_opt =
       app->add_option("-j,--threads", threads,
-                      "threads, each an independent start (default 1; 0 = every core)")
+                      "threads, each an independent start (default 1; 0 = every core); under MPI\n"
+                      "per rank (0 = the node's cores divided among its ranks)")
           ->check(CLI::Range(0, 4096));
   add_set_option(*app, sets);
   app->add_option("-o,--output", output, "the tune file (default: <run file>-tune.h5)")
       ->type_name("OUT.h5");
   app->add_flag("-q,--quiet", quiet, "print only the result");
   if (const auto status = parse_command_line(*app, args)) return *status;
-  if (under_mpi_launcher()) {
-    return usage_error(*app,
-                       "tune does not share its starts between MPI ranks: every rank would "
-                       "run the whole tune; run it without mpirun and use --threads");
-  }
+  auto launched = open_launcher_comm(
+      "tune", "Without mpirun, `piezosim tune --threads N` runs N starts on this machine.");
+  if (!launched) return kExitUser;
+  const std::unique_ptr<SweepComm> mpi = std::move(*launched);
+  const int rank = mpi ? mpi->rank() : 0;
+  const int ranks = mpi ? mpi->size() : 1;
+  // Every rank parses and tunes the same way (so a user error stops them all); rank 0 gathers
+  // the evaluations, prints and writes the file, and its exit status is every rank's.
+  const bool speaker = rank == 0;
+  const auto every_rank = [&mpi](int status) { return mpi ? mpi->broadcast(status) : status; };
   try {
     const std::string text = read_scenario_file(file);
-    const SweepPlan plan = plan_points(text, file, sets, print_warning);
+    const SweepPlan plan =
+        plan_points(text, file, sets, speaker ? WarningCallback(print_warning) : WarningCallback());
     TuneSpec spec = parse_tune(text, file);
     const SourceLocation flag_where{"command line"};
     if (!minimize.empty() || !maximize.empty()) {
@@ -189,12 +196,14 @@ int command_tune(const std::vector<std::string>& args) {
     check_tune(spec, plan.base);
 
     TuneRunOptions opt;
-    opt.threads = spec.threads > 0
-                      ? spec.threads
-                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    opt.threads = spec.threads > 0 ? spec.threads
+                  : ranks > 1      ? threads_per_rank()
+                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     opt.interrupt = &g_tune_interrupted;
+    opt.comm = mpi.get();
     std::signal(SIGINT, on_tune_sigint);
     const TuneOutcome out = run_tune(plan, spec, opt);
+    if (!speaker) return every_rank(0);
     const OptimizerResult& r = out.result;
 
     const std::string out_file = output.empty() ? default_tune_output(plan.base) : output;
@@ -216,10 +225,12 @@ int command_tune(const std::vector<std::string>& args) {
                     out.start_constraints.size() > c ? out.start_constraints[c] : 0.0,
                     r.best_constraints.size() > c ? r.best_constraints[c] : 0.0);
       }
-      std::printf("  method      %s, %zu start%s on %d thread%s\n",
+      std::printf("  method      %s, %zu start%s on %d thread%s",
                   r.starts.empty() ? spec.method.c_str() : r.starts.front().algorithm.c_str(),
-                  r.starts.size(), r.starts.size() == 1 ? "" : "s", opt.threads,
-                  opt.threads == 1 ? "" : "s");
+                  r.starts.size(), r.starts.size() == 1 ? "" : "s", out.threads,
+                  out.threads == 1 ? "" : "s");
+      if (out.ranks > 1) std::printf(" on each of %d MPI ranks", out.ranks);
+      std::printf("\n");
       std::printf("  evaluations %d (%zu on a kept diagram), NLopt: %s\n", r.evaluations,
                   out.reused_runs, r.return_code.c_str());
     }
@@ -235,25 +246,25 @@ int command_tune(const std::vector<std::string>& args) {
     if (r.interrupted) {
       std::cerr << "piezosim tune: interrupted; the best point so far is above and in " << out_file
                 << "\n";
-      return kExitInterrupted;
+      return every_rank(kExitInterrupted);
     }
     if (!r.found) {
       std::cerr << "piezosim tune: no evaluation succeeded (every run failed); " << out_file
                 << " /tune/history/status says why\n";
-      return kExitRun;
+      return every_rank(kExitRun);
     }
     if (!r.feasible) {
       std::cerr << "piezosim tune: no evaluated point satisfies every constraint; the best shown "
                    "is the least violating\n  hint: widen the bounds, relax a constraint or "
                    "raise --max-evals\n";
-      return kExitRun;
+      return every_rank(kExitRun);
     }
-    return status;
+    return every_rank(status);
   } catch (const UserError& e) {
-    std::cerr << e.what() << "\n";
+    if (speaker) std::cerr << e.what() << "\n";
     return kExitUser;
   } catch (const std::exception& e) {
-    std::cerr << "piezosim tune: error: " << e.what() << "\n";
+    if (speaker || ranks > 1) std::cerr << "piezosim tune: error: " << e.what() << "\n";
     return kExitRun;
   }
 }

@@ -2,9 +2,8 @@
 // record_bytes.hpp).
 #include "framework/sweep/records.hpp"
 
-#include <cstring>
-
 #include "framework/error.hpp"
+#include "framework/sweep/byte_codec.hpp"
 #include "framework/sweep/record_bytes.hpp"
 
 namespace piezosim {
@@ -24,42 +23,6 @@ const char* status_name(RunStatus s) {
   }
   return "not run";
 }
-
-namespace {
-
-struct ByteWriter {
-  std::string out;
-  template <typename T>
-  void raw(const T& v) {
-    out.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void str(const std::string& s) {
-    raw(static_cast<std::uint64_t>(s.size()));
-    out += s;
-  }
-};
-
-struct ByteReader {
-  const std::string& in;
-  std::size_t pos = 0;
-  template <typename T>
-  T raw() {
-    if (pos + sizeof(T) > in.size()) throw Error("sweep: truncated run records");
-    T v;
-    std::memcpy(&v, in.data() + pos, sizeof v);
-    pos += sizeof v;
-    return v;
-  }
-  std::string str() {
-    const auto n = raw<std::uint64_t>();
-    if (n > in.size() - pos) throw Error("sweep: truncated run records");
-    std::string s = in.substr(pos, n);
-    pos += n;
-    return s;
-  }
-};
-
-}  // namespace
 
 std::string serialize_records(const std::vector<RunRecord>& records) {
   ByteWriter w;
@@ -84,8 +47,8 @@ std::string serialize_records(const std::vector<RunRecord>& records) {
 }
 
 std::vector<RunRecord> deserialize_records(const std::string& blob) {
-  ByteReader r{blob};
-  std::vector<RunRecord> out(r.raw<std::uint64_t>());
+  ByteReader r{blob, "sweep: run records"};
+  std::vector<RunRecord> out(r.count(1));
   for (auto& rec : out) {
     rec.index = static_cast<std::size_t>(r.raw<std::uint64_t>());
     const auto status = r.raw<std::uint8_t>();
@@ -96,7 +59,7 @@ std::vector<RunRecord> deserialize_records(const std::string& blob) {
     rec.wall_time = r.raw<double>();
     rec.steps = r.raw<std::int64_t>();
     rec.has_file = r.raw<std::uint8_t>() != 0;
-    rec.metrics.resize(r.raw<std::uint64_t>());
+    rec.metrics.resize(r.count(1));
     for (auto& m : rec.metrics) {
       m.block = r.str();
       m.name = r.str();

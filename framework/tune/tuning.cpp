@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "framework/sweep/byte_codec.hpp"
 #include "framework/sweep/spec.hpp"  // exact_number_text
 #include "framework/toml_reading.hpp"
+#include "framework/tune/tune_ranks.hpp"
 
 namespace piezosim {
 
@@ -100,8 +102,37 @@ OptimizerProblem tune_problem(const SweepPlan& plan, const TuneSpec& spec,
   return p;
 }
 
+namespace {
+
+/// Rank 0's outcome gets every rank's evaluations and run counts (tune_ranks.hpp).
+void gather_ranks(SweepComm& comm, TuneOutcome& out, bool maximize) {
+  ByteWriter w;
+  w.raw(static_cast<std::uint64_t>(out.reused_runs));
+  w.raw(static_cast<std::uint64_t>(out.built_runs));
+  w.str(serialize_result(out.result));
+  const std::vector<std::string> blobs = comm.gather(w.out);
+  if (comm.rank() != 0) return;
+  std::vector<OptimizerResult> parts;
+  parts.reserve(blobs.size());
+  out.reused_runs = 0;
+  out.built_runs = 0;
+  for (const std::string& blob : blobs) {
+    ByteReader r{blob, "tune: a rank's result"};
+    out.reused_runs += static_cast<std::size_t>(r.raw<std::uint64_t>());
+    out.built_runs += static_cast<std::size_t>(r.raw<std::uint64_t>());
+    parts.push_back(deserialize_result(r.str()));
+    if (!r.done()) throw Error("tune: trailing bytes after a rank's result");
+  }
+  out.result = merge_results(parts, maximize);
+}
+
+}  // namespace
+
 TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunOptions& opt) {
-  const int threads = std::max(1, opt.threads);
+  const bool ranked = opt.comm != nullptr && opt.comm->size() > 1;
+  // Every rank runs as many threads as rank 0, so that the starts and their seeds, and with
+  // them the result, depend only on (ranks, threads).
+  const int threads = std::max(1, ranked ? opt.comm->broadcast(opt.threads) : opt.threads);
   std::vector<std::unique_ptr<RunWorker>> workers;
   workers.reserve(static_cast<std::size_t>(threads));
   for (int w = 0; w < threads; ++w) workers.push_back(std::make_unique<RunWorker>(plan));
@@ -112,8 +143,8 @@ TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunO
   o.max_evals = spec.max_evals;
   o.xtol_rel = spec.xtol;
   o.threads = threads;
-  o.starts = opt.starts;
-  o.first_start = opt.first_start;
+  o.starts = opt.starts > 0 ? opt.starts : threads;
+  o.first_start = opt.first_start + (ranked ? opt.comm->rank() * o.starts : 0);
   o.seed = opt.seed;
   o.interrupt = opt.interrupt;
   o.on_evaluation = opt.on_evaluation;
@@ -147,6 +178,11 @@ TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunO
   for (const auto& w : workers) {
     out.reused_runs += w->reused_runs();
     out.built_runs += w->built_runs();
+  }
+  out.threads = threads;
+  if (ranked) {
+    out.ranks = opt.comm->size();
+    gather_ranks(*opt.comm, out, spec.maximize);
   }
   return out;
 }

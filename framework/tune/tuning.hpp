@@ -14,6 +14,7 @@
 #include "framework/sweep/plan.hpp"
 #include "framework/sweep/records.hpp"
 #include "framework/sweep/run_worker.hpp"
+#include "framework/sweep/sweep_comm.hpp"
 #include "framework/tune/optimizer.hpp"
 #include "framework/tune/tune_spec.hpp"
 
@@ -25,8 +26,13 @@ struct TuneRunOptions {
   int first_start = 0;  ///< the first instance's index (MPI ranks run different shares)
   std::uint64_t seed = 1;
   const std::atomic<bool>* interrupt = nullptr;
-  /// Every evaluation, serialised (OptimizerOptions::on_evaluation).
+  /// Every evaluation of this process, serialised (OptimizerOptions::on_evaluation).
   std::function<void(const OptimizerRecord&)> on_evaluation;
+  /// Set with more than one rank: every rank runs this with the same arguments; rank 0's
+  /// threads count for all (broadcast), rank r runs the starts first_start + r·S … + S − 1
+  /// (S = starts, or threads when 0), and rank 0's outcome holds every rank's evaluations and
+  /// the best of them (tune_ranks.hpp). The other ranks' outcomes hold their own share.
+  SweepComm* comm = nullptr;
 };
 
 struct TuneOutcome {
@@ -35,8 +41,11 @@ struct TuneOutcome {
   double start_objective = 0.0;  ///< the objective there (+inf when that run failed)
   std::vector<double> start_constraints;
   OptimizerResult result;
-  std::size_t reused_runs = 0;  ///< evaluations on a kept diagram (RunWorker)
-  std::size_t built_runs = 0;   ///< … that parsed and built
+  std::size_t reused_runs =
+      0;                       ///< evaluations on a kept diagram (RunWorker; rank 0: of every rank)
+  std::size_t built_runs = 0;  ///< … that parsed and built (rank 0: of every rank)
+  int ranks = 1;               ///< MPI ranks that ran a share of the starts
+  int threads = 1;             ///< worker threads per rank
 };
 
 /// The metric "block.name" of `metrics`, or nullptr.

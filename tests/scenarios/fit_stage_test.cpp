@@ -7,37 +7,15 @@
 #include <cmath>
 #include <string>
 
-#include "support/cli.hpp"
-#include "support/h5_read.hpp"
+#include "support/identify_support.hpp"
+#include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
 
-namespace {
-
-toml::table first_block(const std::string& text) {
-  // The summary lines are TOML comments: the whole output parses.
-  toml::table t;
-  try {
-    t = toml::parse(text);
-  } catch (const toml::parse_error& e) {
-    FAIL("identify printed invalid TOML: " << e.what() << "\n" << text);
-  }
-  const toml::array* blocks = t["block"].as_array();
-  REQUIRE(blocks != nullptr);
-  REQUIRE(!blocks->empty());
-  return *blocks->front().as_table();
-}
-
-}  // namespace
-
 TEST_CASE("scenario fit_stage: identify second_order recovers ωn and ζ to 0.5 %") {
-  TempDir dir;
-  const std::string h5 = dir.file("fit_stage.h5");
-  const CliResult run =
-      run_cli("run \"" + source_path("scenarios/fit_stage.toml") + "\" -q -o \"" + h5 + "\"");
-  INFO(run.output);
-  REQUIRE(run.status == 0);
-  const std::string out_file = dir.file("fit.toml");
+  const scen::ScenarioRun run("fit_stage");
+  const std::string h5 = run.file();
+  const std::string out_file = run.dir().file("fit.toml");
   const CliResult r = run_cli("identify second_order \"" + h5 +
                               "\" --input /signals/dac/y --output /signals/stage/y "
                               "--interpolation hold --block-name fitted -o \"" +

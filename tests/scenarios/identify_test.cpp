@@ -11,6 +11,7 @@
 
 #include "framework/error.hpp"
 #include "output/hdf5_reader.hpp"
+#include "support/identify_support.hpp"
 #include "support/scenario_support.hpp"
 
 using namespace piezosim::testing;
@@ -55,36 +56,12 @@ std::string record_scenario(const std::string& blocks, const std::string& connec
          "\n[log]\nperiod = 0.01\nsignals = [" + signals + "]\n";
 }
 
-/// Writes and runs a scenario; returns the run file.
-std::string run_scenario(const TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string toml = dir.write(name + ".toml", text);
-  const std::string h5 = dir.file(name + ".h5");
-  const CliResult r = run_cli("run " + toml + " -q -o " + h5);
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  return h5;
-}
-
 std::vector<double> numbers(const toml::table& block, const char* key) {
   std::vector<double> out;
   const toml::array* a = block[key].as_array();
   REQUIRE(a != nullptr);
   for (const auto& n : *a) out.push_back(n.value<double>().value_or(NAN));
   return out;
-}
-
-/// The first [[block]] of identify's TOML output.
-toml::table first_block(const std::string& text) {
-  toml::table t;
-  try {
-    t = toml::parse(text);
-  } catch (const toml::parse_error& e) {
-    FAIL("identify printed invalid TOML: " << e.what() << "\n" << text);
-  }
-  const toml::array* blocks = t["block"].as_array();
-  REQUIRE(blocks != nullptr);
-  REQUIRE(!blocks->empty());
-  return *blocks->front().as_table();
 }
 
 std::string stdout_of(const std::string& args) {
@@ -103,7 +80,7 @@ std::string stdout_of(const std::string& args) {
 
 TEST_CASE("identify pi: the classical weights from their own record, and the printed block runs") {
   TempDir dir;
-  const std::string h5 = run_scenario(
+  const std::string h5 = record_run(
       dir, "classical",
       record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
                       "thresholds = " +
@@ -126,7 +103,7 @@ TEST_CASE("identify pi: the classical weights from their own record, and the pri
     CHECK(std::abs(w[i] - kW[i]) < 1e-8);
   }
   // Paste the printed text into a scenario next to the stage: the model reproduces it.
-  const std::string h5b = run_scenario(
+  const std::string h5b = record_run(
       dir, "pasted",
       record_scenario(
           "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
@@ -141,13 +118,13 @@ TEST_CASE("identify pi: the classical weights from their own record, and the pri
 
 TEST_CASE("identify pi --eta: the modified operator of Table 2.1 with its eta fixed") {
   TempDir dir;
-  const std::string h5 = run_scenario(
-      dir, "modified",
-      record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.modified_pi\"\n"
-                      "thresholds = " +
-                          std::string(kThresholdsToml) + "\nweights = " + toml_list(kW) +
-                          "\neta = " + toml_list(kEta) + "\n",
-                      "stage.u = \"u.y\"\n"));
+  const std::string h5 =
+      record_run(dir, "modified",
+                 record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.modified_pi\"\n"
+                                 "thresholds = " +
+                                     std::string(kThresholdsToml) + "\nweights = " + toml_list(kW) +
+                                     "\neta = " + toml_list(kEta) + "\n",
+                                 "stage.u = \"u.y\"\n"));
   std::string eta;
   for (std::size_t i = 0; i < kEta.size(); ++i) {
     if (i > 0) eta += ',';
@@ -173,7 +150,7 @@ TEST_CASE("identify pi --modified --eta-search common: eta recovered by the oute
   TempDir dir;
   const std::vector<double> r = {0, 2, 5, 10, 20};
   const std::vector<double> w = {0.08, 0.02, 0.015, 0.01, 0.02};
-  const std::string h5 = run_scenario(
+  const std::string h5 = record_run(
       dir, "common",
       record_scenario("[[block]]\nname = \"stage\"\ntype = \"hysteresis.modified_pi\"\n"
                       "thresholds = " +
@@ -195,14 +172,14 @@ TEST_CASE("identify pi --modified --eta-search common: eta recovered by the oute
 
 TEST_CASE("identify pi --offset -o FILE: the offset blocks, written to a file, run") {
   TempDir dir;
-  const std::string h5 = run_scenario(
-      dir, "offset",
-      record_scenario(
-          "[[block]]\nname = \"pi\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
-          "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n"
-          "[[block]]\nname = \"bias\"\ntype = \"trajectory.constant\"\nvalue = -0.75\n\n"
-          "[[block]]\nname = \"stage\"\ntype = \"math.sum\"\nsigns = \"++\"\n",
-          "pi.u = \"u.y\"\nstage.u1 = \"pi.y\"\nstage.u2 = \"bias.y\"\n"));
+  const std::string h5 =
+      record_run(dir, "offset",
+                 record_scenario(
+                     "[[block]]\nname = \"pi\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
+                     "thresholds = [0.0, 3.0, 10.0]\nweights = [0.1, 0.05, 0.02]\n\n"
+                     "[[block]]\nname = \"bias\"\ntype = \"trajectory.constant\"\nvalue = -0.75\n\n"
+                     "[[block]]\nname = \"stage\"\ntype = \"math.sum\"\nsigns = \"++\"\n",
+                     "pi.u = \"u.y\"\nstage.u1 = \"pi.y\"\nstage.u2 = \"bias.y\"\n"));
   const std::string toml_file = dir.file("fit.toml");
   const CliResult r = run_cli("identify pi " + h5 +
                               " --input /signals/u/y --output /signals/stage/y --thresholds 0,3,10 "
@@ -221,7 +198,7 @@ TEST_CASE("identify pi --offset -o FILE: the offset blocks, written to a file, r
   CHECK(blocks[1].as_table()->at("value").value<double>().value() ==
         doctest::Approx(-0.75).epsilon(1e-9));
   // The three blocks with the connections the comment gives reproduce the stage.
-  const std::string h5b = run_scenario(
+  const std::string h5b = record_run(
       dir, "offset_pasted",
       record_scenario(
           "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
@@ -236,7 +213,7 @@ TEST_CASE("identify pi --offset -o FILE: the offset blocks, written to a file, r
 
 TEST_CASE("identify memory_polynomial: the cubic reference curves from a major loop") {
   TempDir dir;
-  const std::string h5 = run_scenario(
+  const std::string h5 = record_run(
       dir, "loop",
       "[simulation]\nt_end = 20.0\n\n"
       "[[block]]\nname = \"u\"\ntype = \"trajectory.triangle\"\nlow = 0.0\nhigh = 100.0\nrate = "
@@ -271,7 +248,7 @@ TEST_CASE("identify memory_polynomial: the cubic reference curves from a major l
 
 TEST_CASE("identify: user errors exit 2 and say what to fix") {
   TempDir dir;
-  const std::string h5 = run_scenario(
+  const std::string h5 = record_run(
       dir, "rec",
       record_scenario(
           "[[block]]\nname = \"stage\"\ntype = \"hysteresis.prandtl_ishlinskii\"\n"
@@ -320,7 +297,7 @@ TEST_CASE("identify: user errors exit 2 and say what to fix") {
   expect("pi " + h5 + io + " --thresholds 0,1 --block-name a-b", "is not a block name");
   expect("pi " + h5 + io + " --thresholds 0,1 --bogus", "unknown option '--bogus'");
   // Signals logged on different rates.
-  const std::string h5r = run_scenario(
+  const std::string h5r = record_run(
       dir, "rates",
       "[simulation]\nt_end = 1.0\n\n"
       "[[block]]\nname = \"u\"\ntype = \"trajectory.triangle\"\nhigh = 10.0\nrate = 10.0\n\n"
@@ -332,7 +309,7 @@ TEST_CASE("identify: user errors exit 2 and say what to fix") {
   expect("pi " + h5r + " --input /signals/tick/y --output /signals/stage/y --thresholds 0,1",
          "rows but --output");
   // A record too short for the fit: six samples, all on the rise.
-  const std::string h5s = run_scenario(
+  const std::string h5s = record_run(
       dir, "short",
       "[simulation]\nt_end = 0.05\n\n"
       "[[block]]\nname = \"u\"\ntype = \"trajectory.triangle\"\nhigh = 10.0\nrate = 10.0\n\n"
@@ -350,12 +327,12 @@ TEST_CASE("identify: user errors exit 2 and say what to fix") {
 
 TEST_CASE("Hdf5Reader: lists and reads datasets, errors name the file and the dataset") {
   TempDir dir;
-  const std::string h5 = run_scenario(
-      dir, "reader",
-      record_scenario("[[block]]\nname = \"stage\"\ntype = \"math.gain\"\ngain = 2.0\n\n"
-                      "[[block]]\nname = \"both\"\ntype = \"math.mux\"\n",
-                      "stage.u = \"u.y\"\nboth.u1 = \"u.y\"\nboth.u2 = \"stage.y\"\n",
-                      "\"u.y\", \"stage.y\", \"both.y\"", 1.0));
+  const std::string h5 =
+      record_run(dir, "reader",
+                 record_scenario("[[block]]\nname = \"stage\"\ntype = \"math.gain\"\ngain = 2.0\n\n"
+                                 "[[block]]\nname = \"both\"\ntype = \"math.mux\"\n",
+                                 "stage.u = \"u.y\"\nboth.u1 = \"u.y\"\nboth.u2 = \"stage.y\"\n",
+                                 "\"u.y\", \"stage.y\", \"both.y\"", 1.0));
   const piezosim::Hdf5Reader reader(h5);
   const std::vector<std::string> signals = reader.datasets("/signals");
   CHECK(signals == std::vector<std::string>{"/signals/both/y", "/signals/stage/y", "/signals/u/y"});

@@ -18,17 +18,37 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// `args` is appended to the executable path as is (quote what needs quoting).
-inline CliResult run_cli(const std::string& args) {
-  const std::string cmd = std::string("\"") + PZ_CLI_PATH + "\" " + args + " 2>&1";
+/// Runs `cmd` in the shell; stdout and stderr together.
+inline CliResult run_shell(const std::string& cmd) {
   CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buf{};
   while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+/// `args` is appended to the executable path as is (quote what needs quoting).
+inline CliResult run_cli(const std::string& args) {
+  return run_shell(std::string("\"") + PZ_CLI_PATH + "\" " + args);
+}
+
+/// Why `mpirun -n 2 piezosim COMMAND` cannot share work between ranks here (no mpirun, or a
+/// piezosim built without MPI: `COMMAND --help` says "MPI: yes" when it can), or "".
+inline std::string mpi_missing(const std::string& command) {
+  if (run_shell("command -v mpirun").status != 0) return "no mpirun";
+  if (run_cli(command + " --help").output.find("MPI: yes") == std::string::npos) {
+    return "piezosim built without MPI";
+  }
+  return "";
+}
+
+/// `mpirun -n RANKS piezosim ARGS` (as root too, more ranks than cores allowed).
+inline CliResult run_mpi(int ranks, const std::string& args) {
+  return run_shell("mpirun --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) +
+                   " \"" + PZ_CLI_PATH + "\" " + args);
 }
 
 /// run_cli with the process' address space capped at `megabytes` (ulimit -v): a limit that is

@@ -2,6 +2,8 @@
 // produced by the direct operator.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "blocks/hysteresis/pi_identification.hpp"
@@ -144,6 +146,16 @@ TEST_CASE("pi identification: per-operator eta by coordinate descent") {
   const std::vector<double> y = simulate({{"thresholds", r}, {"weights", w}, {"eta", eta}}, u);
   const PiFit common = fit_modified_pi(u, y, r, EtaSearch::kCommon);
   const PiFit per = fit_modified_pi(u, y, r, EtaSearch::kPerOperator);
+  double eta_error = 0.0;
+  double weight_error = 0.0;
+  for (std::size_t i = 1; i < r.size(); ++i)
+    eta_error = std::max(eta_error, std::abs(per.eta[i] - eta[i]));
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    weight_error = std::max(weight_error, std::abs(per.weights[i] - w[i]));
+  }
+  MESSAGE("per-operator eta: max |eta error| " << eta_error << ", max |w error| " << weight_error
+                                               << ", RMS " << per.errors.rms << " (common "
+                                               << common.errors.rms << ")");
   CHECK(per.errors.rms < 1e-3 * common.errors.rms);
   for (std::size_t i = 1; i < r.size(); ++i) CHECK(std::abs(per.eta[i] - eta[i]) < 1e-4);
   for (std::size_t i = 0; i < r.size(); ++i) CHECK(std::abs(per.weights[i] - w[i]) < 1e-6);

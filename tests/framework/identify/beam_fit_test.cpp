@@ -3,11 +3,20 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "framework/identify/beam_fit.hpp"
+#include "support/identify_support.hpp"
 
 using namespace piezosim::identify;
+using piezosim::testing::CliResult;
+using piezosim::testing::first_block;
+using piezosim::testing::read_text;
+using piezosim::testing::run_cli;
+using piezosim::testing::TempDir;
 
 namespace {
 
@@ -30,6 +39,23 @@ std::vector<double> sixteen_points() {
   std::vector<double> x;
   for (int j = 1; j <= 16; ++j) x.push_back(485.0 * kMicro * j / 16.0);
   return x;
+}
+
+/// A number in the shortest text that reads back to the same double.
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// The value of the summary line `#   NAME = VALUE …` of identify beam's output (NaN without).
+double summary_value(const std::string& output, const std::string& name) {
+  std::istringstream in(output);
+  const std::string head = "#   " + name + " = ";
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(head, 0) == 0) return std::stod(line.substr(head.size()));
+  }
+  return NAN;
 }
 
 }  // namespace
@@ -124,4 +150,87 @@ TEST_CASE("identify beam: the measured 52.3/203.0/382.5 kHz, discontinuous again
     CHECK(stepped.x[i] >= box.lower[i]);
     CHECK(stepped.x[i] <= box.upper[i]);
   }
+}
+
+TEST_CASE("identify beam --shape: Table 6.1's set from its own frequencies and shape points") {
+  // The data of the library test above (three modes, 16 points), given through the command
+  // line: the frequencies with --frequencies, the shape points as a CSV file x, mode, value.
+  const BeamParameters truth = table_6_1_discontinuous();
+  const std::vector<double> points = sixteen_points();
+  const BeamPrediction made = predict_beam(truth, 3, points);
+  REQUIRE(made.frequencies.size() == 3);
+  const TempDir dir;
+  std::string csv = "x,mode,value\n# x (m), mode (1 … 3), w (m)\n";
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      csv += exact(points[j]) + "," + std::to_string(r + 1) + "," +
+             exact(made.shapes[r][j] / truth.shape_scales[r]) + "\n";
+    }
+  }
+  const std::string shape = dir.write("shape.csv", csv);
+  const std::string freqs = exact(made.frequencies[0]) + "," + exact(made.frequencies[1]) + "," +
+                            exact(made.frequencies[2]);
+  const std::string out = dir.file("beam.toml");
+  const CliResult r = run_cli("identify beam --frequencies " + freqs + " --shape " + shape +
+                              " --max-evals 6000 --block-name probe -o " + out);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("(frequencies and 16 shape points per mode, W = 0.5)") != std::string::npos);
+  const toml::table block = first_block(read_text(out));
+  CHECK(block["type"].value<std::string>() == "plant.stepped_beam");
+  const toml::array* lengths = block["lengths"].as_array();
+  const toml::array* mass = block["mass_over_rigidity"].as_array();
+  REQUIRE(lengths != nullptr);
+  REQUIRE(mass != nullptr);
+  REQUIRE(lengths->size() == 3);
+  REQUIRE(mass->size() == 3);
+  const double l1 = (*lengths)[0].value<double>().value_or(NAN);
+  const double l2 = l1 + (*lengths)[1].value<double>().value_or(NAN);
+  const double length = l2 + (*lengths)[2].value<double>().value_or(NAN);
+  const double m1 = (*mass)[0].value<double>().value_or(NAN);
+  const double m3 = (*mass)[2].value<double>().value_or(NAN);
+  MESSAGE("identify beam --shape: L = " << length / kMicro << " µm, L1 = " << l1 / kMicro
+                                        << ", L2 = " << l2 / kMicro << ", m1/EI1 = " << m1
+                                        << ", m3/EI3 = " << m3);
+  // The tolerances of the library test: the data are the same bits.
+  CHECK(std::abs(l1 / truth.steps[0] - 1.0) < 0.02);
+  CHECK(std::abs(l2 / truth.steps[1] - 1.0) < 0.02);
+  CHECK(std::abs(length / truth.length - 1.0) < 0.002);
+  CHECK(std::abs(m1 / truth.mass_over_rigidity[0] - 1.0) < 0.02);
+  CHECK(std::abs(m3 / truth.mass_over_rigidity[2] - 1.0) < 0.05);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double mu = summary_value(r.output, "mu" + std::to_string(k + 1));
+    CAPTURE(k);
+    CHECK(std::abs(mu / truth.shape_scales[k] - 1.0) < 0.05);
+  }
+  CHECK(summary_value(r.output, "L1") == doctest::Approx(l1).epsilon(1e-5));
+}
+
+TEST_CASE("identify beam --shape: malformed points are user errors that say where") {
+  const TempDir dir;
+  const std::string f = " --frequencies 52300,203000,382500 --max-evals 10 ";
+  const auto run = [&](const std::string& csv, const std::string& extra = "") {
+    return run_cli("identify beam" + f + "--shape " + dir.write("s.csv", csv) + extra);
+  };
+  CliResult r = run("x,mode,value\n1e-4,4,1e-6\n");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("s.csv:2: mode 4 is not one of 1 … 3") != std::string::npos);
+  r = run("x,mode,value\n1e-4,1,1e-6\n1e-4,2,1e-6\n");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("no value of mode 3 at x = 0.0001") != std::string::npos);
+  r = run("x,mode,value\n1e-4,1,1e-6,7\n");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("s.csv:2: has 4 fields, expected 3") != std::string::npos);
+  r = run("x,mode,value\n1e-4,1,abc\n");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("s.csv:2") != std::string::npos);
+  r = run("x,mode,value\n1e-4,1,1e-6\n1e-4,1,2e-6\n");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("given twice") != std::string::npos);
+  r = run_cli("identify beam" + f + "--weight 0.3");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("needs --shape") != std::string::npos);
+  r = run_cli("identify beam" + f + "--shape " + dir.file("missing.csv"));
+  CHECK(r.status == 2);
+  CHECK(r.output.find("cannot open") != std::string::npos);
 }

@@ -173,22 +173,6 @@ void check_same_summary(const std::string& a, const std::string& b) {
   }
 }
 
-struct ShellResult {
-  int status = -1;
-  std::string output;
-};
-
-ShellResult run_shell(const std::string& cmd) {
-  ShellResult r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
 const char* kSignals[] = {"/signals/stage/y", "/signals/ref/y", "/signals/pid/u", "/time/log"};
 const char* kMetrics[] = {"/metrics/err/rms_error", "/metrics/err/max_abs_error",
                           "/metrics/err/max_error_percent", "/metrics/err/samples"};
@@ -459,10 +443,8 @@ TEST_CASE("sweep: command-line errors exit 2") {
 }
 
 TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
-  const auto which = run_shell("command -v mpirun");
-  const auto help = run_cli("sweep --help");
-  if (which.status != 0 || help.output.find("MPI: yes") == std::string::npos) {
-    testing::skip(which.status != 0 ? "no mpirun" : "piezosim built without MPI");
+  if (const std::string missing = mpi_missing("sweep"); !missing.empty()) {
+    testing::skip(missing);
     return;
   }
   TempDir dir;
@@ -474,9 +456,7 @@ TEST_CASE("sweep: under mpirun -n 2 the result equals the threaded run") {
   const auto t = run_cli("sweep " + scen + " -o " + threaded + " --threads 2 -q");
   CAPTURE(t.output);
   CHECK(t.status == 3);
-  const auto m =
-      run_shell("mpirun --allow-run-as-root --oversubscribe -n 2 \"" + std::string(PZ_CLI_PATH) +
-                "\" sweep " + scen + " -o " + mpi + " --threads 1 -q");
+  const auto m = run_mpi(2, "sweep " + scen + " -o " + mpi + " --threads 1 -q");
   CAPTURE(m.output);
   CHECK(m.status == 3);
   CHECK(read_number_attribute(mpi, "/sweep", "ranks") == 2);
