@@ -689,13 +689,13 @@ void add_beam_options(CLI::App& beam, Options& o) {
       ->check(CLI::IsMember({"discontinuous", "uniform"}))
       ->capture_default_str();
   beam.add_option("--shape", o.shape_file,
-                  "measured mode-shape points: CSV rows x (m), mode (1 … K), value (m), after a "
-                  "header `x,mode,value`; every mode at the same points (Eq. 6.19; needs three "
-                  "frequencies)")
+                  "measured mode-shape points (Eq. 6.19), a CSV file: a header `x,mode,value`,\n"
+                  "then x (m), mode (1 … K), amplitude (m) per row; every mode at the same points")
       ->type_name("FILE.csv");
   beam.add_option("--weight", o.weight,
-                  "W of (6.19): the shapes' share of the error, the frequencies' is 1 − W")
+                  "W of (6.19), the shapes' share of the error (the frequencies': 1 − W)")
       ->check(CLI::Range(0.0, 1.0))
+      ->type_name("W")
       ->capture_default_str();
   beam.add_option("--method", o.method, "the optimiser (default global)")->type_name("NAME");
   beam.add_option("--max-evals", o.max_evals, "evaluations the optimiser may make")

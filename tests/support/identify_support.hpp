@@ -1,6 +1,6 @@
 // Helpers of the `piezosim identify` tests: record data with a run, then read the [[block]]
 // that identify printed (tests/scenarios/identify_test.cpp, fit_stage_test.cpp,
-// tests/framework/identify/beam_fit_test.cpp).
+// tests/framework/identify/beam_fit_test.cpp, plant_fit_test.cpp).
 #pragma once
 
 #include <doctest/doctest.h>

@@ -10,6 +10,7 @@
 #include "framework/identify/logged_pair.hpp"
 #include "framework/identify/plant_fit.hpp"
 #include "support/cli.hpp"
+#include "support/identify_support.hpp"
 
 using namespace piezosim;
 using namespace piezosim::testing;
@@ -29,12 +30,7 @@ std::string record(const TempDir& dir, const std::string& name, const std::strin
       plant + "\n[connections]\n" +
       (dac ? "dac.u = \"drive.y\"\nstage.u = \"dac.y\"\n" : "stage.u = \"drive.y\"\n") +
       "\n[log]\nsignals = [\"" + (dac ? "dac" : "drive") + ".y\", \"stage.y\"]\nperiod = 20e-6\n";
-  const std::string toml = dir.write(name + ".toml", text);
-  const std::string h5 = dir.file(name + ".h5");
-  const CliResult r = run_cli("run \"" + toml + "\" -q -o \"" + h5 + "\"");
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  return h5;
+  return record_run(dir, name, text);
 }
 
 const char* kStage =
