@@ -191,7 +191,10 @@ TEST_CASE("identify beam --shape: Table 6.1's set from its own frequencies and s
   const double m3 = (*mass)[2].value<double>().value_or(NAN);
   MESSAGE("identify beam --shape: L = " << length / kMicro << " µm, L1 = " << l1 / kMicro
                                         << ", L2 = " << l2 / kMicro << ", m1/EI1 = " << m1
-                                        << ", m3/EI3 = " << m3);
+                                        << ", m3/EI3 = " << m3
+                                        << ", mu = " << summary_value(r.output, "mu1") * kMicro
+                                        << ", " << summary_value(r.output, "mu2") * kMicro << ", "
+                                        << summary_value(r.output, "mu3") * kMicro << " /µm");
   // The tolerances of the library test: the data are the same bits.
   CHECK(std::abs(l1 / truth.steps[0] - 1.0) < 0.02);
   CHECK(std::abs(l2 / truth.steps[1] - 1.0) < 0.02);
