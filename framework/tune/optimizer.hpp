@@ -1,8 +1,8 @@
 // The one optimiser layer of piezosim: a bounded, derivative-free minimisation (or
 // maximisation) of a black-box function with inequality constraints, on NLopt (Debian's
-// libnlopt, 2.7). `piezosim tune`, `identify …` fits and the η search of `identify pi` all go
-// through optimize(); nothing in piezosim writes its own optimiser. docs/tuning.md is the user's
-// view of the methods.
+// libnlopt, 2.7). `piezosim tune`, `identify …` fits and `identify pi`'s η search and joint η
+// refinement all go through optimize(); nothing in piezosim writes its own optimiser.
+// docs/tuning.md is the user's view of the methods.
 //
 // Methods (OptimizerOptions::method):
 //   "local"   LN_SBPLX without constraints, LN_COBYLA with them;
