@@ -28,8 +28,9 @@ namespace piezosim::blocks {
 /// coordinates: the recursion above, unchanged. Connected:
 ///   - while active < 0.5 the output is 0 and not used: the integral stands still, e and D
 ///     keep following the measurement so that ė is the true ė(t) at the restart (Eq. 4.3);
-///   - at the rising edge (hit t_si) I restarts from 0 and the output is the increment
-///     v_i(0) = 0 of Eq. (4.5): u is continuous under the supervisor's held v(t_si);
+///   - at the rising edge (hit t_si) I restarts from 0, ∫_{t_si}^{t_si} e dτ (Eq. 4.4), and
+///     the output is the increment v_i(0⁺) = kp·e_k + kd·D_k of Eq. (4.6): held over the
+///     period t_si < t after the hit, it answers a jump at the hit that saw it;
 ///   - after it u_k = kp·e_k + ki·I_k + kd·D_k with I = ∫_{t_si}^t e dτ (Eq. 4.4, 4.6).
 /// The new position origin x(t_si) of (4.2) leaves e = x_d − x unchanged (both shift), so the
 /// PID's increment needs no origin of its own. A block already active at its first hit (the
@@ -124,7 +125,7 @@ BlockDescription Pid::description() {
       .input("y", 1, "", "measurement")
       .optional_input("active", 1, "1",
                       "1 = in charge, 0 = standing by; its rising edge restarts the integral "
-                      "and u from 0 (Eq. 4.4–4.6); unconnected: always active",
+                      "from 0, u from kp·e + kd·ė (Eq. 4.4–4.6); unconnected: always active",
                       1.0)
       .output("u", 1, "", "control, held between hits")
       .param(kPeriod)
@@ -176,18 +177,20 @@ Pid::Step Pid::compute() const {
   // Reciprocals precomputed: a division would sit on the path from e to u of every hit.
   s.derivative = tau_ > 0.0 ? (tau_ * derivative_ + s.error - error_) * inverse_tau_period_
                             : (s.error - error_) * inverse_period_;
-  if (!s.active || !was_active_) {
-    // Standing by, or the restart at t_si: Eq. (4.4) integrates from t_si, and the increment
-    // of (4.5) is 0 at the switch itself.
-    s.integral = s.active ? 0.0 : integral_;
+  if (!s.active) {
+    // Standing by: the output is not in use and the integral stands still.
+    s.integral = integral_;
     s.u = 0.0;
     return s;
   }
-  s.integral = integral_ + increment;
+  // The restart at t_si (rising edge): Eq. (4.4) integrates from t_si, so I = 0 at the switch
+  // hit; the proportional and derivative terms of (4.6) act at once.
+  const bool restart = !was_active_;
+  s.integral = restart ? 0.0 : integral_ + increment;
   const double u = kp_ * s.error + ki_ * s.integral + kd_ * s.derivative;
   // Clamping anti-windup: integrating would only drive a saturated output further, so the
   // integral keeps its value; the output stays at the limit the controller asks for.
-  const double push = ki_ * increment;
+  const double push = restart ? 0.0 : ki_ * increment;
   if ((u > u_max_ && push > 0.0) || (u < u_min_ && push < 0.0)) s.integral = integral_;
   s.u = u < u_min_ ? u_min_ : (u > u_max_ ? u_max_ : u);
   return s;

@@ -15,14 +15,16 @@ namespace piezosim::blocks {
 /// robust adaptive one in the paper) and mode 2 the one for steps (the PID):
 ///   mode 1 → 2 when |ė_k| > e_dtr   (a jump of the reference)
 ///   mode 2 → 1 when |e_k| ≤ e_tr    (the step is tracked)
-/// At a switch at hit k = t_si the supervisor holds v(t_si) = u_{k−1}, its own last output, and
-/// outputs it unchanged at the switch, then v(t_si) + u_mode after it: Eq. (4.5)–(4.7)
-///   u_k = v(t_si)            at the switch,
-///   u_k = v(t_si) + u_mode   at the hits after it (t_si < t),
-/// so u is continuous at a switch (bumpless). The controller taking over restarts on the rising
-/// edge of its `active` input (its integrals reset, its position origin moved to x(t_si)) and
-/// outputs the increment v_i(t_i) of (4.5). At t = 0 the initial mode's controller is in charge
-/// in the original coordinates with v = 0 held.
+/// At a switch at hit k = t_si the supervisor holds v(t_si) = u_{k−1}, the control the DAC holds
+/// at the switching instant (its own last output), and from that hit on outputs
+///   u_k = v(t_si) + u_mode,k                                          Eq. (4.5)–(4.7)
+/// The condition t_si < t of (4.5)–(4.7) is met by the interval (t_k, t_{k+1}) on which the
+/// held u_k acts: the controller taking over answers at the hit that saw the jump (4.1), not
+/// one period later. It restarts on the rising edge of its `active` input (its integrals reset,
+/// its position origin moved to x(t_si)) and outputs the increment v_i(t_i) of (4.5), which at
+/// t_i = 0⁺ is not 0 (the PID's kp·e + kd·ė, Eq. 4.6): u jumps at a switch as the paper's law
+/// does. At t = 0 the initial mode's controller is in charge in the original coordinates with
+/// v = 0 held.
 ///
 /// `mode`, `active1` and `active2` depend on r and y only, and `u` on u1 and u2 (and on r, y
 /// through the decision): the loop controller → u1 → supervisor → active1 → controller passes
@@ -87,9 +89,11 @@ const IntegerParam kInitialMode =
 }  // namespace
 
 BlockDescription Switching::description() {
-  return BlockDescription{"supervisor.switching",
-                          "Switches between a tracking controller (1) and a step controller (2) "
-                          "on |ė| > e_dtr and |e| ≤ e_tr, bumplessly (Eq. 4.1–4.8)."}
+  return BlockDescription{
+      "supervisor.switching",
+      "Switches between a tracking controller (1) and a step controller (2) "
+      "on |ė| > e_dtr and |e| ≤ e_tr: v(t_si) held plus the new one's increment "
+      "(Eq. 4.1–4.8)."}
       .input("r", 1, "m", "reference x_d")
       .input("y", 1, "m", "measured position x")
       .input("u1", 1, "", "controller 1 (continuous tracking): its increment since its restart")
@@ -144,8 +148,8 @@ Switching::Decision Switching::decide() const {
 }
 
 double Switching::control(const Decision& d) const {
-  // Eq. (4.6)/(4.7) hold for t_si < t: at the switch itself u is v(t_si).
-  if (d.switched) return d.held;
+  // Eq. (4.6)/(4.7): v(t_si) plus the increment of the controller in charge, at the switch
+  // hit too (its output is held over t_si < t < t_si + T).
   return d.held + in(d.mode == 1 ? kU1 : kU2)[0];
 }
 

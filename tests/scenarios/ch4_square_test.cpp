@@ -57,6 +57,8 @@ TEST_CASE("scenario ch4_square: chirp-tuned gains ring after a jump, step-tuned 
     CAPTURE(s.overshoot);
     CAPTURE(s.crossings);
     CAPTURE(s.settling_time);
+    MESSAGE(loop << ": overshoot " << 100.0 * s.overshoot << " %, " << s.crossings
+                 << " sign changes, settled to 2 % after " << 1e3 * s.settling_time << " ms");
     // Every loop converges (Fig. 4.5: "stable convergence"), to within 1 % of the jump.
     CHECK(s.final_error < 0.01 * kJump);
     return s;

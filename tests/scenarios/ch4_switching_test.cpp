@@ -68,22 +68,31 @@ TEST_CASE("scenario ch4_switching: the supervisor beats each controller alone") 
   CHECK(sw.rms < 0.7 * pid.rms);
   CHECK(sw.max < 0.7 * ra.max);
   CHECK(sw.max < 0.7 * pid.max);
+  // Counted over the jumps too: the step controller takes each jump at the hit that sees it
+  // (Eq. 4.1, 4.6), so the switching loop is no later at a jump than either alone.
+  CHECK(sw.rms_all < ra.rms_all);
+  CHECK(sw.rms_all < pid.rms_all);
 }
 
-TEST_CASE("scenario ch4_switching: mode 2 at every jump, back to 1 once tracked, u bumpless") {
+TEST_CASE(
+    "scenario ch4_switching: mode 2 at every jump, answered at once, back to 1 once tracked") {
   const ScenarioRun run("ch4_switching");
   const std::vector<double> t = run.time();
   const std::vector<double> mode = run.signal("sup", "mode");
   const std::vector<double> u = run.signal("sup", "u");
+  const std::vector<double> u_ra = run.signal("ra", "u");
+  const std::vector<double> u_pid = run.signal("pid", "u");
   const std::vector<double> ref = run.signal("ref");
+  const double kp = 1.11132e7;  // V/m, the scenario's step PID
   int to_step = 0, to_tracking = 0;
   for (std::size_t k = 1; k < t.size(); ++k) {
     CHECK((mode[k] == 1.0 || mode[k] == 2.0));
     if (mode[k] == mode[k - 1]) continue;
-    // Bumpless at every switch, the start-up's included.
     CAPTURE(t[k]);
-    // Eq. (4.5)–(4.7) hold for t_si < t: at the switch the control is v(t_si), the last one.
-    CHECK(u[k] == u[k - 1]);
+    // Eq. (4.5)–(4.7), the start-up's switch included: at the switch hit the control is
+    // v(t_si), the last one, plus the increment of the controller taking over; held by the DAC
+    // it acts for t_si < t.
+    CHECK(u[k] == u[k - 1] + (mode[k] == 2.0 ? u_pid[k] : u_ra[k]));
     // The start from rest to the square's 0.5 µm: the supervisor sees it at the first hit
     // where ė exists and the stage moves; the statistics leave it out, so do the counts.
     if (t[k] < kStartUp) continue;
@@ -92,6 +101,10 @@ TEST_CASE("scenario ch4_switching: mode 2 at every jump, back to 1 once tracked,
       // Only a jump of the reference triggers it: the harmonic alone moves by < 25 nm per
       // period.
       CHECK(std::abs(ref[k] - ref[k - 1]) > 0.5e-6);
+      // The PID answers the jump at the hit that saw it: its increment holds kp·e for the
+      // 1 µm error (it would be 0 if the restart waited a period).
+      CHECK(u_pid[k] * (ref[k] - ref[k - 1]) > 0.0);
+      CHECK(std::abs(u_pid[k]) > 0.5 * kp * 1e-6);
     } else {
       ++to_tracking;
     }
@@ -101,10 +114,13 @@ TEST_CASE("scenario ch4_switching: mode 2 at every jump, back to 1 once tracked,
   CHECK(to_step == 5);
   CHECK(to_tracking == 4);
   CHECK(mode.back() == 2.0);
-  // Back to the RA within 2 ms of each jump: the step controller is there only for steps.
+  // Back to the RA within a tenth of the time to the next jump: the step controller is there
+  // only for steps. (The overshoot-free PID reaches |e| ≤ e_tr within 2 ms after a rising
+  // jump; after a falling one it lags the harmonic by tens of nm and first crosses the 5 nm
+  // band after about 5 ms.)
   double in_mode2 = 0.0;
   for (std::size_t k = 0; k + 1 < t.size(); ++k) {
     if (t[k] >= kStartUp && mode[k] == 2.0) in_mode2 += t[k + 1] - t[k];
   }
-  CHECK(in_mode2 < 2e-3 * to_tracking);
+  CHECK(in_mode2 < 0.1 * kJumpPeriod * to_tracking);
 }

@@ -53,21 +53,22 @@ TEST_CASE("control.pid: unconnected `active` is today's PID, whatever its buffer
 }
 
 TEST_CASE(
-    "control.pid: stand-by outputs 0; the rising edge restarts I and u from 0; ė stays true") {
+    "control.pid: stand-by outputs 0; the rising edge restarts I from 0, u from kp·e + kd·ė") {
   // T = 0.5, kp = 1, ki = 1, kd = 0.25; e = 1, 1, 2, 2, 3, 3, 3; active 1, 1, 0, 0, 1, 1, 1.
   //   k = 0, 1: in charge from t = 0 (no restart): I = 0.5, 1.0; D = 2, 0 → u = 2, 2
   //   k = 2, 3: standing by: u = 0, I not advanced; D = (e_k − e_{k−1})/T still = 2, 0
-  //   k = 4: the rising edge (t_si): I = 0 (Eq. 4.4 integrates from t_si), u = v_i(0) = 0
+  //   k = 4: the rising edge (t_si): I = 0 (Eq. 4.4 integrates from t_si), u = v_i(0⁺) =
+  //          kp·e + kd·D = 3 + 0.25·(3 − 2)/0.5 = 3.5 (Eq. 4.6, held over t_si < t)
   //   k = 5: I = T·e_5 = 1.5, D = (3 − 3)/T = 0 → u = 3 + 1.5 = 4.5 (no derivative kick: e_4
   //          was followed while standing by, Eq. 4.3: ė_i = ė)
   //   k = 6: I = 3 → u = 6
   BlockHarness h = pid_with({{"period", 0.5}, {"kp", 1.0}, {"ki", 1.0}, {"kd", 0.25}});
   const V u = run(h, V{1, 1, 2, 2, 3, 3, 3}, V{1, 1, 0, 0, 1, 1, 1}, 0.5);
-  CHECK(u == V{2.0, 2.0, 0.0, 0.0, 0.0, 4.5, 6.0});
+  CHECK(u == V{2.0, 2.0, 0.0, 0.0, 3.5, 4.5, 6.0});
 
-  // A controller standing by from t = 0 restarts at its first rising edge.
+  // A controller standing by from t = 0 restarts at its first rising edge: u = kp·e there.
   h.initialize();
-  CHECK(run(h, V{1, 1, 1, 1}, V{0, 0, 1, 1}, 0.5) == V{0.0, 0.0, 0.0, 1.5});
+  CHECK(run(h, V{1, 1, 1, 1}, V{0, 0, 1, 1}, 0.5) == V{0.0, 0.0, 1.0, 1.5});
 }
 
 TEST_CASE("control.pid: the restart with the trapezoidal rule integrates from t_si") {

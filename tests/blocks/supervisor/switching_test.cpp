@@ -1,5 +1,5 @@
-// supervisor.switching: the switching rule (4.1), the hold of v(t_si) and the bumpless restart
-// (4.5)–(4.7), driven by hand.
+// supervisor.switching: the switching rule (4.1), the hold of v(t_si) and the restart (4.5)–(4.7),
+// driven by hand.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -99,22 +99,23 @@ TEST_CASE("supervisor.switching: 1 → 2 when |ė| > e_dtr, strictly, 2 → 1 wh
   CHECK(hit(h, 7, 0.0, 0.25, 0.0, 0.0).mode == 1.0);
 }
 
-TEST_CASE("supervisor.switching: holds v(t_si), is continuous at a switch, adds the increment") {
+TEST_CASE("supervisor.switching: holds v(t_si) and adds the increment from the switch hit on") {
   BlockHarness h = supervisor();
   // Mode 1, controller 1 drives: u = 0 + u1.
   CHECK(hit(h, 0, 0.0, 0.0, 1.5, 100.0).u == 1.5);
   CHECK(hit(h, 1, 0.0, 0.0, 2.5, 100.0).u == 2.5);
-  // A jump: at the switch u is the last output, v(t_si) = 2.5, whatever u1, u2 say.
+  // A jump: at the switch u is the last output, v(t_si) = 2.5, plus controller 2's increment
+  // at this hit (Eq. 4.6: the DAC holds it over t_si < t); controller 1 is ignored.
   const Hit at_switch = hit(h, 2, 1.0, 0.0, 7.0, 100.0);
   CHECK(at_switch.mode == 2.0);
-  CHECK(at_switch.u == 2.5);
+  CHECK(at_switch.u == 102.5);
   // After it: v(t_si) + controller 2's increment; controller 1 is ignored.
   CHECK(hit(h, 3, 1.0, 0.5, 7.0, 0.75).u == 3.25);
   CHECK(hit(h, 4, 1.0, 0.625, -9.0, 1.25).u == 3.75);
-  // Back to mode 1: again continuous, now holding 3.75 …
+  // Back to mode 1: now holding 3.75, plus controller 1's increment at the switch …
   const Hit back = hit(h, 5, 1.0, 1.0, -9.0, 50.0);
   CHECK(back.mode == 1.0);
-  CHECK(back.u == 3.75);
+  CHECK(back.u == 3.75 - 9.0);
   // … and adding controller 1's increment since its restart.
   CHECK(hit(h, 6, 1.0, 1.0, 0.5, 50.0).u == 4.25);
 }
@@ -128,7 +129,7 @@ TEST_CASE("supervisor.switching: initial_mode = 2 starts with the step controlle
   CHECK(first.u == -2.0);  // v = 0 held at t = 0, original coordinates
   const Hit settled = hit(h, 1, 1.0, 0.875, 5.0, -2.0);  // |e| = 1/8 ≤ 1/4
   CHECK(settled.mode == 1.0);
-  CHECK(settled.u == -2.0);
+  CHECK(settled.u == -2.0 + 5.0);  // v(t_si) = −2 held, plus controller 1
   // A new run starts over in the initial mode with v = 0.
   h.initialize();
   CHECK(h.out("mode") == 2.0);
@@ -144,14 +145,14 @@ TEST_CASE("supervisor.switching: output() is pure, the state advances only in up
   for (int call = 0; call < 3; ++call) {
     h.eval(kT);
     CHECK(h.out("mode") == 2.0);
-    CHECK(h.out("u") == 1.0);
+    CHECK(h.out("u") == 1.0 + 9.0);
   }
   // As the engine does: (mode, active) first with stale controller outputs, then u again with
   // the fresh ones; the decision does not change in between.
   h.set_input("u1", -4.0);
   h.eval(kT);
   CHECK(h.out("mode") == 2.0);
-  CHECK(h.out("u") == 1.0);
+  CHECK(h.out("u") == 1.0 + 9.0);
   h.block().update(h.context(kT));
   CHECK(hit(h, 2, 1.0, 0.0, -4.0, 9.0).u == 10.0);
 }
@@ -252,24 +253,31 @@ TEST_CASE("supervisor.switching in a loop: two PIDs, the step handed to the fast
     const bool switched = k > 0 && mode[k] != mode[k - 1];
     if (switched) {
       held = u[k - 1];
-      CHECK(u[k] == u[k - 1]);  // bumpless
       (mode[k] == 2.0 ? up : down) = k;
-    } else {
-      // u = v(t_si) + the increment of the one in charge, exactly.
-      CHECK(u[k] == held + (mode[k] == 1.0 ? u1[k] : u2[k]));
     }
-    // The one standing by outputs 0; the one restarting outputs v_i(0) = 0.
+    // u = v(t_si) + the increment of the one in charge, exactly, at the switch hit too.
+    CHECK(u[k] == held + (mode[k] == 1.0 ? u1[k] : u2[k]));
+    // The one standing by outputs 0.
     if (mode[k] == 1.0) CHECK(u2[k] == 0.0);
     if (mode[k] == 2.0) CHECK(u1[k] == 0.0);
-    if (switched) CHECK((mode[k] == 1.0 ? u1[k] : u2[k]) == 0.0);
+    // pid1 (integral only) restarts its integral at t_si: its increment there is 0.
+    if (switched && mode[k] == 1.0) CHECK(u1[k] == 0.0);
   }
   // The jump at 5 ms hands over at once (ė = 1 µm / 50 µs = 0.02 m/s > e_dtr) …
   REQUIRE(up > 0);
   CHECK(times[up] == doctest::Approx(5e-3).epsilon(1e-9));
+  // … and pid2 answers at that hit, Eq. (4.6) at t_si⁺: kp·e + kd·ė with ė the backward
+  // difference (the reference jumped from 0 to 1 µm, the stage had not moved yet).
+  const double e_up = 1e-6 - y[up];
+  const double e_before = 0.0 - y[up - 1];
+  CHECK(u2[up] == doctest::Approx(1.296e7 * e_up + 800.0 * (e_up - e_before) / 50e-6));
   // … and the fast controller brings the stage within e_tr, which hands it back.
   REQUIRE(down > up);
   CHECK(std::abs(1e-6 - y[down]) < 1e-8);
-  CHECK(times[down] < 8e-3);
+  // Within about two time constants of the stage's slow pole, ωn(ζ − √(ζ² − 1)) = 463 rad/s
+  // (2.2 ms): the sampled PID cancels it only nearly, and its small residue is the last
+  // 20 nm the error takes to enter the 5 nm band.
+  CHECK(times[down] < 10e-3);
   // The slow one holds the position from there on: no restart of the integral pulls it away.
   CHECK(std::abs(1e-6 - y.back()) < 2e-8);
 }
