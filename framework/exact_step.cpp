@@ -147,6 +147,10 @@ ExactLinearStep::HeldKernel ExactLinearStep::held_kernel_for(int n, int held) {
       return apply_held<3, 1>;
     case 4 * 16 + 1:
       return apply_held<4, 1>;
+    case 4 * 16 + 2:
+      return apply_held<4, 2>;
+    case 4 * 16 + 4:  // plant.xy_stage: ux, uy, wx, wy
+      return apply_held<4, 4>;
     default:
       return nullptr;
   }
