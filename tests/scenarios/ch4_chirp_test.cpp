@@ -99,3 +99,28 @@ TEST_CASE("scenario ch4_chirp: Table 4.1's printed chirp gains are past the samp
   CAPTURE(worst);
   CHECK(worst > 0.2 * kAmplitude);
 }
+
+TEST_CASE("scenario ch4_chirp: with 1 nm of sensor noise the PID is the better at low frequency") {
+  // docs/control.md, "Why, and what would change it": the RA differentiates the sampled
+  // position, so sensor noise sets a flat floor under its error, while the PID's error grows
+  // with frequency from a lower floor; the two cross between 25 and 60 Hz (Fig. 4.4: "after
+  // about 30 Hz"). The sweep up to 120 Hz (12 s), white noise of 1 nm rms at every ADC.
+  std::string noise = "--set simulation.t_end=12.0";
+  for (const char* loop : {"ra_chirp", "pid_chirp", "ra_step", "pid_step"}) {
+    noise += std::string(" --set ") + loop + "_adc.noise_rms=1e-9";
+  }
+  const ScenarioRun run("ch4_chirp", noise);
+  const std::vector<double> t = run.time();
+  const std::vector<double> ra = run.signal("ra_chirp_error", "e");
+  const std::vector<double> pid = run.signal("pid_chirp_error", "e");
+  const double ra15 = max_percent_near(t, ra, 15.0), pid15 = max_percent_near(t, pid, 15.0);
+  const double ra100 = max_percent_near(t, ra, 100.0), pid100 = max_percent_near(t, pid, 100.0);
+  MESSAGE("1 nm sensor noise: max |e| at 15 Hz RA "
+          << ra15 << " %, PID " << pid15 << " %; at 100 Hz RA " << ra100 << " %, PID " << pid100
+          << " %");
+  // The RA's floor is about the noise itself (1 nm = 0.1 % of the amplitude, peaks of ~3σ) …
+  CHECK(ra15 > 0.1);
+  // … above the PID's at low frequency, below it once the PID's error has grown.
+  CHECK(pid15 < ra15);
+  CHECK(ra100 < pid100);
+}
