@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framework/block.hpp"
+#include "framework/error.hpp"
 #include "framework/parameter.hpp"
 
 namespace piezosim {
@@ -54,6 +55,11 @@ class ParamHandle : public ParamSpec {
   decltype(auto) read(const BlockArgs& args) const { return read(*args.params); }
   /// Whether an optional parameter without a default was given.
   bool given(const BlockArgs& args) const { return args.params->has(name); }
+  /// A bad value of this parameter (the loader adds the file, line and block): the name comes
+  /// from the declaration, so a message cannot name another parameter.
+  ParameterError error(std::string what, std::string hint = {}) const {
+    return ParameterError(name, std::move(what), std::move(hint));
+  }
 
  private:
   static constexpr ParamKind kind_of() {

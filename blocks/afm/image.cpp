@@ -72,10 +72,9 @@ const PeriodParam kPeriod =
 
 std::int64_t pixel_count(double n, const char* axis) {
   if (!(n >= 1.0 && n <= kMaxPixels && n == std::floor(n))) {
-    throw ParameterError("pixels",
-                         std::string("the ") + axis + " count must be a whole number in [1, " +
-                             std::to_string(static_cast<int>(kMaxPixels)) + "]",
-                         "e.g. pixels = [256, 256]");
+    throw kPixels.error(std::string("the ") + axis + " count must be a whole number in [1, " +
+                            std::to_string(static_cast<int>(kMaxPixels)) + "]",
+                        "e.g. pixels = [256, 256]");
   }
   return static_cast<std::int64_t>(n);
 }

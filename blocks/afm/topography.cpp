@@ -156,9 +156,9 @@ struct Matrix {
 Matrix read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw ParameterError("file", "cannot open '" + path + "'",
-                         "check the path; in a scenario file a relative path is read from the "
-                         "scenario's folder, with --set from the current directory");
+    throw kFile.error("cannot open '" + path + "'",
+                      "check the path; in a scenario file a relative path is read from the "
+                      "scenario's folder, with --set from the current directory");
   }
   Matrix m;
   std::string line;
@@ -175,12 +175,11 @@ Matrix read_csv(const std::string& path) {
           text.substr(start, comma == std::string_view::npos ? comma : comma - start);
       double v = 0.0;
       if (!parse_number(field, v)) {
-        throw ParameterError("file",
-                             path + ":" + std::to_string(line_no) + ": field " +
-                                 std::to_string(fields + 1) + " '" + std::string(trim(field)) +
-                                 "' is not a finite number",
-                             "a height map is a matrix of numbers (m), one row per line, "
-                             "comma-separated, without a header");
+        throw kFile.error(path + ":" + std::to_string(line_no) + ": field " +
+                              std::to_string(fields + 1) + " '" + std::string(trim(field)) +
+                              "' is not a finite number",
+                          "a height map is a matrix of numbers (m), one row per line, "
+                          "comma-separated, without a header");
       }
       m.values.push_back(v);
       ++fields;
@@ -188,18 +187,16 @@ Matrix read_csv(const std::string& path) {
       start = comma + 1;
     }
     if (m.rows > 0 && fields != m.cols) {
-      throw ParameterError("file",
-                           path + ":" + std::to_string(line_no) + ": has " +
-                               std::to_string(fields) + " values, the first row " +
-                               std::to_string(m.cols),
-                           "every row of the height map needs the same number of values");
+      throw kFile.error(path + ":" + std::to_string(line_no) + ": has " + std::to_string(fields) +
+                            " values, the first row " + std::to_string(m.cols),
+                        "every row of the height map needs the same number of values");
     }
     m.cols = fields;
     ++m.rows;
   }
   if (m.rows == 0) {
-    throw ParameterError("file", path + ": holds no heights",
-                         "write the height map as comma-separated rows of numbers (m)");
+    throw kFile.error(path + ": holds no heights",
+                      "write the height map as comma-separated rows of numbers (m)");
   }
   return m;
 }
@@ -211,16 +208,16 @@ Matrix read_hdf5(const std::string& file, const std::string& dataset) {
   } catch (const ParameterError&) {
     throw;
   } catch (const Error& e) {
-    throw ParameterError("file", e.what(), "name a 2-D numeric dataset: file.h5:/path/to/it");
+    throw kFile.error(e.what(), "name a 2-D numeric dataset: file.h5:/path/to/it");
   }
   if (read.rows == 0 || read.cols == 0) {
-    throw ParameterError("file", file + ":" + dataset + " is empty",
-                         "the height map needs at least one value");
+    throw kFile.error(file + ":" + dataset + " is empty",
+                      "the height map needs at least one value");
   }
   for (double v : read.data) {
     if (!std::isfinite(v)) {
-      throw ParameterError("file", file + ":" + dataset + " holds a non-finite height",
-                           "replace NaN or inf entries of the map by heights");
+      throw kFile.error(file + ":" + dataset + " holds a non-finite height",
+                        "replace NaN or inf entries of the map by heights");
     }
   }
   return Matrix{std::move(read.data), read.rows, read.cols};
@@ -271,8 +268,8 @@ Topography::Topography(const BlockArgs& args)
     refuse(args, kXRange, "file");
     refuse(args, kYRange, "file");
     if (!kPitch.given(args)) {
-      throw ParameterError("pitch", "is required with pattern = \"grating\"",
-                           "give the period of the lines, e.g. pitch = 5e-6");
+      throw kPitch.error("is required with pattern = \"grating\"",
+                         "give the period of the lines, e.g. pitch = 5e-6");
     }
     height_ = kHeight.read(args);
     pitch_ = kPitch.read(args);
@@ -283,8 +280,8 @@ Topography::Topography(const BlockArgs& args)
   } else {
     refuse(args, kPitch, "grating");  // (height, duty and angle have defaults: not told apart)
     if (!kFile.given(args)) {
-      throw ParameterError("file", "is required with pattern = \"file\"",
-                           "name a CSV matrix of heights, or file.h5:/dataset");
+      throw kFile.error("is required with pattern = \"file\"",
+                        "name a CSV matrix of heights, or file.h5:/dataset");
     }
     const std::vector<double> x_range = read_range(args, kXRange);
     const std::vector<double> y_range = read_range(args, kYRange);

@@ -50,8 +50,7 @@ DiscreteTransferFunction::DiscreteTransferFunction(const BlockArgs& args)
   std::vector<double> b = kNum.read(args);
   std::vector<double> a = kDen.read(args);
   if (a.empty() || a[0] == 0.0) {
-    throw ParameterError("den", "den[0] must not be 0 (H would not be causal)",
-                         "e.g. den = [1.0, -0.5]");
+    throw kDen.error("den[0] must not be 0 (H would not be causal)", "e.g. den = [1.0, -0.5]");
   }
   const double a0 = a[0];
   for (double& v : b) v /= a0;

@@ -71,10 +71,10 @@ Notch::Notch(const BlockArgs& args) : DirectFormFilterBlock(args) {
   const double depth = kDepth.read(args);
   const double nyquist = 0.5 / period;
   if (!(f0 < nyquist)) {
-    throw ParameterError("frequency", "must be below the Nyquist frequency 1/(2·period)");
+    throw kFrequency.error("must be below the Nyquist frequency 1/(2·period)");
   }
   if (!(width < nyquist)) {
-    throw ParameterError("width", "must be below the Nyquist frequency 1/(2·period)");
+    throw kWidth.error("must be below the Nyquist frequency 1/(2·period)");
   }
   const double c = std::cos(2.0 * std::numbers::pi * f0 * period);
   const double tb = std::tan(std::numbers::pi * width * period);

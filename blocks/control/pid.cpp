@@ -152,7 +152,7 @@ Pid::Pid(const BlockArgs& args)
   inverse_period_ = 1.0 / period_;
   inverse_tau_period_ = 1.0 / (tau_ + period_);
   if (!(u_min_ <= u_max_)) {
-    throw ParameterError("u_min", "must be <= `u_max`", "swap `u_min` and `u_max`");
+    throw kUMin.error("must be <= `u_max`", "swap `u_min` and `u_max`");
   }
   set_sample_time(SampleTime::discrete(kPeriod.read(args), kOffset.read(args)));
 }

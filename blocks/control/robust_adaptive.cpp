@@ -180,8 +180,8 @@ RobustAdaptive::Estimates RobustAdaptive::initial_estimates(const BlockArgs& arg
       kWn.given(args) || kZeta.given(args) || kGain.given(args) || kCouplingGain.given(args);
   if (kInitialEstimates.given(args)) {
     if (any_stage) {
-      throw ParameterError("initial_estimates", "is given together with wn/zeta/gain/coupling_gain",
-                           "give either initial_estimates or the stage's wn, zeta, gain");
+      throw kInitialEstimates.error("is given together with wn/zeta/gain/coupling_gain",
+                                    "give either initial_estimates or the stage's wn, zeta, gain");
     }
     const std::vector<double>& v = kInitialEstimates.read(args);
     return {v[0], v[1], v[2], v[3], v[4]};
@@ -219,10 +219,9 @@ RobustAdaptive::RobustAdaptive(const BlockArgs& args)
     lower_[i] = kLowerBounds.given(args) ? lower[i] : -kInf;
     upper_[i] = upper[i];
     if (!(lower_[i] <= upper_[i])) {
-      throw ParameterError("lower_bounds",
-                           "element " + std::to_string(i) + " (" + kEstimateNames[i] +
-                               ") is above upper_bounds' element",
-                           "make every lower bound <= its upper bound");
+      throw kLowerBounds.error("element " + std::to_string(i) + " (" + kEstimateNames[i] +
+                                   ") is above upper_bounds' element",
+                               "make every lower bound <= its upper bound");
     }
     if (!(lower_[i] <= initial_[i] && initial_[i] <= upper_[i])) {
       throw ParameterError(kInitialEstimates.given(args) ? "initial_estimates" : "lower_bounds",

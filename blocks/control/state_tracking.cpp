@@ -115,8 +115,7 @@ StateTracking::StateTracking(const BlockArgs& args) : Block(args), plant_(args) 
     }
   }
   if ((law_ == Law::kSoftSliding) != kEpsilon.given(args)) {
-    throw ParameterError("epsilon",
-                         law_ == Law::kSoftSliding ? "is missing" : "is used by soft_sliding only",
+    throw kEpsilon.error(law_ == Law::kSoftSliding ? "is missing" : "is used by soft_sliding only",
                          "epsilon is the boundary layer of sat(s/ε) in (5.51)");
   }
   if (linear) {

@@ -60,20 +60,19 @@ SampleHold::SampleHold(const BlockArgs& args)
   if (kRange.given(args)) {
     const std::vector<double>& range = kRange.read(args);
     if (range.size() != 2) {
-      throw ParameterError("range",
-                           "must be [lo, hi], got " + std::to_string(range.size()) + " values");
+      throw kRange.error("must be [lo, hi], got " + std::to_string(range.size()) + " values");
     }
     lo_ = range[0];
     hi_ = range[1];
     if (!(lo_ < hi_)) {
-      throw ParameterError("range", "must be [lo, hi] with lo < hi", "e.g. range = [-10.0, 10.0]");
+      throw kRange.error("must be [lo, hi] with lo < hi", "e.g. range = [-10.0, 10.0]");
     }
     saturate_ = true;
   }
   if (bits > 0) {
     if (!saturate_) {
-      throw ParameterError("bits", "quantisation needs the converter's span `range`",
-                           "add range = [lo, hi], or set bits = 0");
+      throw kBits.error("quantisation needs the converter's span `range`",
+                        "add range = [lo, hi], or set bits = 0");
     }
     if (!std::isfinite(lo_) || !std::isfinite(hi_)) {
       throw ParameterError(

@@ -70,10 +70,9 @@ Creep::Creep(const BlockArgs& args)
       tau_(kTimeConstants.read(args)),
       u0_(kInitialInput.read(args)) {
   if (tau_.size() != c_.size()) {
-    throw ParameterError("time_constants",
-                         "has " + std::to_string(tau_.size()) + " values but `creep_gains` has " +
-                             std::to_string(c_.size()),
-                         "give one time constant per creep gain");
+    throw kTimeConstants.error("has " + std::to_string(tau_.size()) +
+                                   " values but `creep_gains` has " + std::to_string(c_.size()),
+                               "give one time constant per creep gain");
   }
   declare_continuous_state(static_cast<int>(c_.size()));
   set_sample_time(SampleTime::continuous());

@@ -92,16 +92,14 @@ Preisach::Preisach(const BlockArgs& args) : Block(args) {
     }
   }
   if (mu.rows() != n || mu.cols() != n) {
-    throw ParameterError("weights", "must be " + std::to_string(n) + "×" + std::to_string(n) +
-                                        " (one row and one column per threshold), got " +
-                                        std::to_string(mu.rows()) + "×" +
-                                        std::to_string(mu.cols()));
+    throw kWeights.error("must be " + std::to_string(n) + "×" + std::to_string(n) +
+                         " (one row and one column per threshold), got " +
+                         std::to_string(mu.rows()) + "×" + std::to_string(mu.cols()));
   }
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       if (mu(i, j) != 0.0) {
-        throw ParameterError("weights",
-                             "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+        throw kWeights.error("entry (" + std::to_string(i) + ", " + std::to_string(j) +
                                  ") is above the diagonal (α < β) but not 0",
                              "a relay needs α_i ≥ β_j: put the weights in the lower triangle");
       }

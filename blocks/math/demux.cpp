@@ -39,8 +39,7 @@ Demux::Demux(const BlockArgs& args) : Block(args) {
   int total = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > 1e9) {
-      throw ParameterError("widths",
-                           "element " + std::to_string(i) + " must be a whole number >= 1");
+      throw kWidths.error("element " + std::to_string(i) + " must be a whole number >= 1");
     }
     const int width = static_cast<int>(w[i]);
     declare_output(numbered_port("y", i + 1), width, "");

@@ -69,8 +69,8 @@ Expression::Expression(const BlockArgs& args) : Block(args) {
       (void)ignored;
       const std::size_t k = input_index(name);
       if (k == 0) {
-        throw ParameterError("expression", "names `" + name + "`, which is not an input",
-                             "the inputs are u1, u2, …");
+        throw kExpression.error("names `" + name + "`, which is not an input",
+                                "the inputs are u1, u2, …");
       }
       if (k > n) n = k;
     }
@@ -88,9 +88,9 @@ Expression::Expression(const BlockArgs& args) : Block(args) {
     if (suffix != std::string::npos) message.resize(suffix);
     const std::size_t column =
         std::min(static_cast<std::size_t>(e.GetPos() < 0 ? 0 : e.GetPos()) + 1, text.size() + 1);
-    throw ParameterError("expression",
-                         message + " at column " + std::to_string(column) + " of \"" + text + "\"",
-                         "muparser syntax: + - * / ^, sin(), exp(), sqrt(), min(a, b), …");
+    throw kExpression.error(
+        message + " at column " + std::to_string(column) + " of \"" + text + "\"",
+        "muparser syntax: + - * / ^, sin(), exp(), sqrt(), min(a, b), …");
   }
 }
 

@@ -46,9 +46,8 @@ BlockDescription Integrator::description() {
 Integrator::Integrator(const BlockArgs& args) : Block(args) {
   const Eigen::MatrixXd& init = kInitial.read(args);
   if (init.rows() != 1 && init.cols() != 1) {
-    throw ParameterError("initial", "must be a number or a list, got a " +
-                                        std::to_string(init.rows()) + "×" +
-                                        std::to_string(init.cols()) + " matrix");
+    throw kInitial.error("must be a number or a list, got a " + std::to_string(init.rows()) + "×" +
+                         std::to_string(init.cols()) + " matrix");
   }
   initial_.assign(init.data(), init.data() + init.size());
   broadcast_ = initial_.size() == 1;

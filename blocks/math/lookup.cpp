@@ -65,19 +65,18 @@ BlockDescription Lookup::description() {
 
 Lookup::Lookup(const BlockArgs& args) : Block(args), x_(kX.read(args)), y_(kY.read(args)) {
   if (x_.size() < 2) {
-    throw ParameterError("x", "needs at least 2 breakpoints, got " + std::to_string(x_.size()),
-                         "e.g. x = [0.0, 1.0], y = [0.0, 2.0]");
+    throw kX.error("needs at least 2 breakpoints, got " + std::to_string(x_.size()),
+                   "e.g. x = [0.0, 1.0], y = [0.0, 2.0]");
   }
   if (y_.size() != x_.size()) {
-    throw ParameterError("y", "must have as many values as `x` (" + std::to_string(x_.size()) +
-                                  "), got " + std::to_string(y_.size()));
+    throw kY.error("must have as many values as `x` (" + std::to_string(x_.size()) + "), got " +
+                   std::to_string(y_.size()));
   }
   for (std::size_t i = 1; i < x_.size(); ++i) {
     if (!(x_[i - 1] < x_[i])) {
-      throw ParameterError("x",
-                           "must be strictly increasing: x[" + std::to_string(i) +
-                               "] is not above x[" + std::to_string(i - 1) + "]",
-                           "sort the breakpoints (with their y) and merge repeated ones");
+      throw kX.error("must be strictly increasing: x[" + std::to_string(i) + "] is not above x[" +
+                         std::to_string(i - 1) + "]",
+                     "sort the breakpoints (with their y) and merge repeated ones");
     }
   }
   const std::string& interpolation = kInterpolation.read(args);
@@ -86,8 +85,8 @@ Lookup::Lookup(const BlockArgs& args) : Block(args), x_(kX.read(args)), y_(kY.re
                                                 : Interpolation::kLinear;
   extrapolate_ = kExtrapolation.read(args) == "linear";
   if (extrapolate_ && interpolation_ != Interpolation::kLinear) {
-    throw ParameterError("extrapolation", "\"linear\" needs interpolation = \"linear\"",
-                         "use extrapolation = \"clip\"");
+    throw kExtrapolation.error("\"linear\" needs interpolation = \"linear\"",
+                               "use extrapolation = \"clip\"");
   }
 }
 

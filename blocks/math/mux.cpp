@@ -50,17 +50,15 @@ Mux::Mux(const BlockArgs& args) : Block(args) {
   std::vector<int> widths;
   if (kWidths.given(args)) {
     const std::vector<double>& w = kWidths.read(args);
-    if (w.empty()) throw ParameterError("widths", "must not be empty", "e.g. widths = [1, 2]");
+    if (w.empty()) throw kWidths.error("must not be empty", "e.g. widths = [1, 2]");
     if (w.size() > static_cast<std::size_t>(kMaxInputs)) {
-      throw ParameterError("widths",
-                           "declares " + std::to_string(w.size()) +
-                               " inputs; a mux takes at most " + std::to_string(kMaxInputs),
-                           "mux the signals in stages (a mux of muxes)");
+      throw kWidths.error("declares " + std::to_string(w.size()) + " inputs; a mux takes at most " +
+                              std::to_string(kMaxInputs),
+                          "mux the signals in stages (a mux of muxes)");
     }
     for (std::size_t i = 0; i < w.size(); ++i) {
       if (w[i] != std::floor(w[i]) || w[i] < 1 || w[i] > static_cast<double>(kMaxWidth)) {
-        throw ParameterError("widths",
-                             "element " + std::to_string(i) + " must be a whole number >= 1");
+        throw kWidths.error("element " + std::to_string(i) + " must be a whole number >= 1");
       }
       widths.push_back(static_cast<int>(w[i]));
     }
@@ -76,12 +74,11 @@ void Mux::finalize_widths() {
   std::int64_t total = 0;  // 4096 inputs of up to 10^6 entries each: summed in 64 bits
   for (const auto& port : inputs()) total += port.width;
   if (total > kMaxWidth) {
-    throw ParameterError("widths",
-                         "y would have " + std::to_string(total) +
-                             " entries; a mux output has "
-                             "at most " +
-                             std::to_string(kMaxWidth),
-                         "mux fewer or narrower signals");
+    throw kWidths.error("y would have " + std::to_string(total) +
+                            " entries; a mux output has "
+                            "at most " +
+                            std::to_string(kMaxWidth),
+                        "mux fewer or narrower signals");
   }
   set_output_width(0, static_cast<int>(total));
 }

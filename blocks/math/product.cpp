@@ -41,14 +41,13 @@ BlockDescription Product::description() {
 Product::Product(const BlockArgs& args) : Block(args) {
   const std::string& ops = kOps.read(args);
   if (ops.empty()) {
-    throw ParameterError("ops", "must have at least one character", "write e.g. \"**\"");
+    throw kOps.error("must have at least one character", "write e.g. \"**\"");
   }
   for (std::size_t i = 0; i < ops.size(); ++i) {
     if (ops[i] != '*' && ops[i] != '/') {
-      throw ParameterError("ops",
-                           std::string("character ") + std::to_string(i + 1) + " is '" + ops[i] +
-                               "'; only '*' and '/' are allowed",
-                           "write one '*' or '/' per input, e.g. \"*/\"");
+      throw kOps.error(std::string("character ") + std::to_string(i + 1) + " is '" + ops[i] +
+                           "'; only '*' and '/' are allowed",
+                       "write one '*' or '/' per input, e.g. \"*/\"");
     }
     divide_.push_back(ops[i] == '/');
     declare_input(numbered_port("u", i + 1), kInferredWidth, "", true);
@@ -59,11 +58,9 @@ void Product::finalize_widths() {
   const int width = in_width(0);
   for (int i = 1; i < static_cast<int>(divide_.size()); ++i) {
     if (in_width(i) != width) {
-      throw ParameterError("ops",
-                           "inputs must have the same width, but u1 has " + std::to_string(width) +
-                               " and u" + std::to_string(i + 1) + " has " +
-                               std::to_string(in_width(i)),
-                           "connect signals of equal width");
+      throw kOps.error("inputs must have the same width, but u1 has " + std::to_string(width) +
+                           " and u" + std::to_string(i + 1) + " has " + std::to_string(in_width(i)),
+                       "connect signals of equal width");
     }
   }
   set_output_width(0, width);

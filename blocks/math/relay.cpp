@@ -67,8 +67,7 @@ Relay::Relay(const BlockArgs& args)
       on_value_(kOnValue.read(args)),
       off_value_(kOffValue.read(args)) {
   if (!(off_ <= on_)) {
-    throw ParameterError("off", "must be <= `on` (the hysteresis band is [off, on])",
-                         "swap `on` and `off`");
+    throw kOff.error("must be <= `on` (the hysteresis band is [off, on])", "swap `on` and `off`");
   }
   declare_zero_crossings(2, {+1, -1});
   set_needs_commit();

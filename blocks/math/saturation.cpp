@@ -39,7 +39,7 @@ BlockDescription Saturation::description() {
 Saturation::Saturation(const BlockArgs& args)
     : Block(args), lower_(kLower.read(args)), upper_(kUpper.read(args)) {
   if (!(lower_ <= upper_)) {
-    throw ParameterError("upper", "must be >= `lower`", "swap `lower` and `upper`");
+    throw kUpper.error("must be >= `lower`", "swap `lower` and `upper`");
   }
 }
 

@@ -42,14 +42,13 @@ BlockDescription Sum::description() {
 Sum::Sum(const BlockArgs& args) : Block(args) {
   const std::string& signs = kSigns.read(args);
   if (signs.empty()) {
-    throw ParameterError("signs", "must have at least one character", "write e.g. \"+-\"");
+    throw kSigns.error("must have at least one character", "write e.g. \"+-\"");
   }
   for (std::size_t i = 0; i < signs.size(); ++i) {
     if (signs[i] != '+' && signs[i] != '-') {
-      throw ParameterError("signs",
-                           std::string("character ") + std::to_string(i + 1) + " is '" + signs[i] +
-                               "'; only '+' and '-' are allowed",
-                           "write one '+' or '-' per input, e.g. \"+-\"");
+      throw kSigns.error(std::string("character ") + std::to_string(i + 1) + " is '" + signs[i] +
+                             "'; only '+' and '-' are allowed",
+                         "write one '+' or '-' per input, e.g. \"+-\"");
     }
     signs_.push_back(signs[i] == '+' ? 1.0 : -1.0);
     declare_input(numbered_port("u", i + 1), kInferredWidth, "", true);
@@ -60,11 +59,10 @@ void Sum::finalize_widths() {
   const int width = in_width(0);
   for (int i = 1; i < static_cast<int>(signs_.size()); ++i) {
     if (in_width(i) != width) {
-      throw ParameterError("signs",
-                           "inputs must have the same width, but u1 has " + std::to_string(width) +
-                               " and u" + std::to_string(i + 1) + " has " +
-                               std::to_string(in_width(i)),
-                           "connect signals of equal width, or use math.mux/demux");
+      throw kSigns.error("inputs must have the same width, but u1 has " + std::to_string(width) +
+                             " and u" + std::to_string(i + 1) + " has " +
+                             std::to_string(in_width(i)),
+                         "connect signals of equal width, or use math.mux/demux");
     }
   }
   set_output_width(0, width);

@@ -97,7 +97,7 @@ BlockDescription TrackingError::description() {
 TrackingError::TrackingError(const BlockArgs& args)
     : Block(args), t_from_(kTFrom.read(args)), t_to_(kTTo.read(args)), unit_(kUnit.read(args)) {
   if (!(t_from_ <= t_to_)) {
-    throw ParameterError("t_to", "must be >= `t_from`", "the window is [t_from, t_to]");
+    throw kTTo.error("must be >= `t_from`", "the window is [t_from, t_to]");
   }
   discrete_ = kPeriod.given(args);
   if (discrete_) {

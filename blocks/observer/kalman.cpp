@@ -125,18 +125,18 @@ void KalmanObserver::configure(const LinearModel& m) {
   } else if (q_.rows() == n && q_.cols() == n) {
     w = q_;
   } else {
-    throw ParameterError("Q", "must be " + std::to_string(b_.cols()) + "×" +
-                                  std::to_string(b_.cols()) + " (on the input) or " +
-                                  std::to_string(n) + "×" + std::to_string(n) + " (on the states)");
+    throw kQ.error("must be " + std::to_string(b_.cols()) + "×" + std::to_string(b_.cols()) +
+                   " (on the input) or " + std::to_string(n) + "×" + std::to_string(n) +
+                   " (on the states)");
   }
   if (!w.isApprox(w.transpose()) ||
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w).eigenvalues().minCoeff() <
           -1e-12 * w.norm()) {
-    throw ParameterError("Q", "must be symmetric and positive semidefinite");
+    throw kQ.error("must be symmetric and positive semidefinite");
   }
   if (r_.rows() != p || r_.cols() != p || !positive_definite(r_)) {
-    throw ParameterError("R", "must be a " + std::to_string(p) + "×" + std::to_string(p) +
-                                  " symmetric positive definite matrix (one row per output)");
+    throw kR.error("must be a " + std::to_string(p) + "×" + std::to_string(p) +
+                   " symmetric positive definite matrix (one row per output)");
   }
   try {
     if (period_ > 0) {
@@ -155,7 +155,7 @@ void KalmanObserver::configure(const LinearModel& m) {
       gain_ = observer_design::continuous_kalman_gain(a_, c_, w, r_);
     }
   } catch (const std::invalid_argument& e) {
-    throw ParameterError("Q", std::string("and R give no filter: ") + e.what());
+    throw kQ.error(std::string("and R give no filter: ") + e.what());
   }
   conditioning_ = observer_design::observability_conditioning(a_, c_);
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);

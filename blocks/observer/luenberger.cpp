@@ -82,8 +82,8 @@ BlockDescription LuenbergerObserver::description() {
 
 LuenbergerObserver::LuenbergerObserver(const BlockArgs& args) : Block(args), plant_(args) {
   if (kL.given(args) == kPoles.given(args)) {
-    throw ParameterError("L", kL.given(args) ? "and `poles` are both given" : "is missing",
-                         "give the gain L, or the observer poles to place");
+    throw kL.error(kL.given(args) ? "and `poles` are both given" : "is missing",
+                   "give the gain L, or the observer poles to place");
   }
   if (kL.given(args)) gain_ = kL.read(args);
   if (kPoles.given(args)) poles_ = kPoles.read(args);
@@ -109,24 +109,24 @@ void LuenbergerObserver::configure(const LinearModel& m) {
     l = *gain_;
     if (l.rows() == 1 && l.cols() == n && p == 1 && n > 1) l.transposeInPlace();
     if (l.rows() != n || l.cols() != p) {
-      throw ParameterError("L", "must be " + std::to_string(n) + "×" + std::to_string(p) +
-                                    " (states × outputs), got " + std::to_string(l.rows()) + "×" +
-                                    std::to_string(l.cols()));
+      throw kL.error("must be " + std::to_string(n) + "×" + std::to_string(p) +
+                     " (states × outputs), got " + std::to_string(l.rows()) + "×" +
+                     std::to_string(l.cols()));
     }
   } else {
     if (p != 1) {
-      throw ParameterError("poles", "are placed for one output; the model has " + std::to_string(p),
-                           "give L, or use observer.kalman for several outputs");
+      throw kPoles.error("are placed for one output; the model has " + std::to_string(p),
+                         "give L, or use observer.kalman for several outputs");
     }
     const auto poles = pole_list(poles_);
     if (static_cast<Eigen::Index>(poles.size()) != n) {
-      throw ParameterError("poles", "needs " + std::to_string(n) + " poles (one per state), got " +
-                                        std::to_string(poles.size()));
+      throw kPoles.error("needs " + std::to_string(n) + " poles (one per state), got " +
+                         std::to_string(poles.size()));
     }
     try {
       l = observer_design::place_observer(m.a, m.c, poles);
     } catch (const std::invalid_argument& e) {
-      throw ParameterError("poles", std::string("cannot be placed: ") + e.what());
+      throw kPoles.error(std::string("cannot be placed: ") + e.what());
     }
   }
   conditioning_ = observer_design::observability_conditioning(m.a, m.c);

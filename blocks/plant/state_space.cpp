@@ -72,8 +72,7 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
     : Block(args), a_(kA.read(args)), b_(kB.read(args)), c_(kC.read(args)) {
   const Eigen::Index n = a_.rows();
   if (a_.cols() != n) {
-    throw ParameterError("A", "must be square, got " + dims(a_),
-                         "write A as a list of n rows of n values");
+    throw kA.error("must be square, got " + dims(a_), "write A as a list of n rows of n values");
   }
   if (b_.rows() == 1 && n > 1 && b_.cols() == n) b_.transposeInPlace();  // [b1, …, bn] → column
   if (b_.rows() != n) {
@@ -92,10 +91,9 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
     d_ = kD.read(args);
     if (d_.rows() == 1 && d_.cols() == 1 && d_(0, 0) == 0.0) d_ = Eigen::MatrixXd::Zero(p, m);
     if (d_.rows() != p || d_.cols() != m) {
-      throw ParameterError("D",
-                           "must be " + dims(p, m) + " (C is " + dims(c_) + ", B is " + dims(b_) +
-                               "), got " + dims(d_),
-                           "D is p×m: one row per output, one column per input");
+      throw kD.error("must be " + dims(p, m) + " (C is " + dims(c_) + ", B is " + dims(b_) +
+                         "), got " + dims(d_),
+                     "D is p×m: one row per output, one column per input");
     }
   } else {
     d_ = Eigen::MatrixXd::Zero(p, m);
@@ -105,8 +103,8 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
   x0_ = kX0.read(args);
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
-    throw ParameterError("x0", "must have " + std::to_string(n) + " values (A is " + dims(a_) +
-                                   "), got " + std::to_string(x0_.size()));
+    throw kX0.error("must have " + std::to_string(n) + " values (A is " + dims(a_) + "), got " +
+                    std::to_string(x0_.size()));
   }
 
   rhs_ = LinearRhs(a_, b_);

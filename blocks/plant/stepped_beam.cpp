@@ -120,9 +120,9 @@ BeamInput read_beam(const BlockArgs& args) {
   const bool ratio_form = kMassOverRigidity.given(args);
   if (ratio_form) {
     if (kMassPerLength.given(args)) {
-      throw ParameterError("mass_per_length", "is the absolute form; `mass_over_rigidity` is given",
-                           "give either mass_per_length + flexural_rigidity, or "
-                           "mass_over_rigidity + rigidity_ratios");
+      throw kMassPerLength.error("is the absolute form; `mass_over_rigidity` is given",
+                                 "give either mass_per_length + flexural_rigidity, or "
+                                 "mass_over_rigidity + rigidity_ratios");
     }
     const std::vector<double> q = count(kMassOverRigidity, n);
     positive_entries(kMassOverRigidity, q);
@@ -149,8 +149,7 @@ BeamInput read_beam(const BlockArgs& args) {
                            "mass_over_rigidity + rigidity_ratios as Table 6.1 does");
     }
     if (kRigidityRatios.given(args)) {
-      throw ParameterError("rigidity_ratios",
-                           "belongs to the ratio form (with mass_over_rigidity)");
+      throw kRigidityRatios.error("belongs to the ratio form (with mass_over_rigidity)");
     }
     b.mass_per_length = count(kMassPerLength, n);
     positive_entries(kMassPerLength, b.mass_per_length);
@@ -165,16 +164,16 @@ BeamInput read_beam(const BlockArgs& args) {
     b.left = modal::parse_beam_end(ends.substr(0, dash));
     b.right = modal::parse_beam_end(ends.substr(dash + 1));
   } catch (const std::invalid_argument&) {
-    throw ParameterError("ends", "expected \"<left>-<right>\", got \"" + ends + "\"",
-                         "each end is clamped, pinned, free or sliding, e.g. \"clamped-free\"");
+    throw kEnds.error("expected \"<left>-<right>\", got \"" + ends + "\"",
+                      "each end is clamped, pinned, free or sliding, e.g. \"clamped-free\"");
   }
 
   if (kTipMass.given(args) && kTipMassRatio.given(args)) {
-    throw ParameterError("tip_mass_ratio", "give either `tip_mass` or `tip_mass_ratio`, not both");
+    throw kTipMassRatio.error("give either `tip_mass` or `tip_mass_ratio`, not both");
   }
   if (kTipMass.given(args)) {
     if (!in.absolute) {
-      throw ParameterError("tip_mass", "needs absolute masses; the ratio form has none",
+      throw kTipMass.error("needs absolute masses; the ratio form has none",
                            "give `tip_mass_ratio` (μ = m_e/(m_N L)), or `flexural_rigidity` = "
                            "[(EI)_1] to fix the scale");
     }
@@ -192,18 +191,18 @@ BeamInput read_beam(const BlockArgs& args) {
 modal::BeamDamping read_damping(const BlockArgs& args, int modes) {
   modal::BeamDamping d;
   if (kDamping.given(args) && kModalDamping.given(args)) {
-    throw ParameterError("modal_damping", "give either `damping` or `modal_damping`, not both");
+    throw kModalDamping.error("give either `damping` or `modal_damping`, not both");
   }
   if (kDamping.given(args)) d.distributed = kDamping.read(args);
   if (kModalDamping.given(args)) {
     d.modal_ratio = kModalDamping.read(args);
     const auto size = d.modal_ratio.size();
     if (size != 1 && size != static_cast<std::size_t>(modes)) {
-      throw ParameterError("modal_damping", "must have 1 or " + std::to_string(modes) +
-                                                " values, got " + std::to_string(size));
+      throw kModalDamping.error("must have 1 or " + std::to_string(modes) + " values, got " +
+                                std::to_string(size));
     }
     for (double z : d.modal_ratio) {
-      if (z < 0.0) throw ParameterError("modal_damping", "damping ratios must be ≥ 0");
+      if (z < 0.0) throw kModalDamping.error("damping ratios must be ≥ 0");
     }
   }
   return d;
@@ -222,12 +221,12 @@ Eigen::VectorXd read_input(const BlockArgs& args, const modal::SteppedBeamModes&
   const int k = modes.count();
   if (kModalInput.given(args)) {
     if (given > 0) {
-      throw ParameterError("modal_input", "give either the piezo layer or `modal_input`, not both");
+      throw kModalInput.error("give either the piezo layer or `modal_input`, not both");
     }
     const std::vector<double>& f = kModalInput.read(args);
     if (f.size() != static_cast<std::size_t>(k)) {
-      throw ParameterError("modal_input", "must have one value per mode (" + std::to_string(k) +
-                                              "), got " + std::to_string(f.size()));
+      throw kModalInput.error("must have one value per mode (" + std::to_string(k) + "), got " +
+                              std::to_string(f.size()));
     }
     return Eigen::Map<const Eigen::VectorXd>(f.data(), k);
   }
@@ -239,8 +238,8 @@ Eigen::VectorXd read_input(const BlockArgs& args, const modal::SteppedBeamModes&
                          "substrate_thickness (Eq. 6.14), or `modal_input`");
   }
   if (!absolute) {
-    throw ParameterError("flexural_rigidity", "the piezo input needs the absolute scale",
-                         "in the ratio form give flexural_rigidity = [(EI)_1 in N·m²]");
+    throw kRigidity.error("the piezo input needs the absolute scale",
+                          "in the ratio form give flexural_rigidity = [(EI)_1 in N·m²]");
   }
   // Eqs. (6.2), (6.3), (6.14): the layer's moment ½ w_p E_p d31 (t_b + t_p) v, acting at the
   // end l_1 of the first segment, drives mode r with f̄_r = that moment per volt × φ_r'(l_1).

@@ -57,8 +57,8 @@ TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args
   std::vector<double> num = kNum.read(args);
   const std::vector<double>& den = kDen.read(args);
   if (den.front() == 0.0) {
-    throw ParameterError("den", "the leading coefficient den[0] must be nonzero",
-                         "drop leading zeros: den lists the highest power of s first");
+    throw kDen.error("the leading coefficient den[0] must be nonzero",
+                     "drop leading zeros: den lists the highest power of s first");
   }
   // Leading zeros of num do not raise its degree.
   const auto first = std::find_if(num.begin(), num.end(), [](double v) { return v != 0.0; });
@@ -66,11 +66,10 @@ TransferFunctionPlant::TransferFunctionPlant(const BlockArgs& args) : Block(args
   if (num.empty()) num.push_back(0.0);
   const std::size_t n = den.size() - 1;
   if (num.size() > den.size()) {
-    throw ParameterError("num",
-                         "has degree " + std::to_string(num.size() - 1) +
-                             ", above the degree of den (" + std::to_string(n) +
-                             "): the transfer function is not proper",
-                         "a physical plant needs deg num <= deg den");
+    throw kNum.error("has degree " + std::to_string(num.size() - 1) +
+                         ", above the degree of den (" + std::to_string(n) +
+                         "): the transfer function is not proper",
+                     "a physical plant needs deg num <= deg den");
   }
   const double lead = den.front();
   std::vector<double> a(n + 1);  // a[k]: coefficient of s^(n−k), a[0] = 1

@@ -46,10 +46,9 @@ BlockDescription ConstantTrajectory::description() {
 ConstantTrajectory::ConstantTrajectory(const BlockArgs& args) : TrajectorySource(args) {
   const Eigen::MatrixXd& v = kValue.read(args);
   if (v.rows() != 1 && v.cols() != 1) {
-    throw ParameterError("value",
-                         "must be a number or a list, got a " + std::to_string(v.rows()) + "×" +
-                             std::to_string(v.cols()) + " matrix",
-                         "write a single list of values, e.g. value = [1.0, 2.0]");
+    throw kValue.error("must be a number or a list, got a " + std::to_string(v.rows()) + "×" +
+                           std::to_string(v.cols()) + " matrix",
+                       "write a single list of values, e.g. value = [1.0, 2.0]");
   }
   value_.assign(v.data(), v.data() + v.size());
   const int width = static_cast<int>(value_.size());

@@ -214,19 +214,18 @@ std::size_t FromFileTrajectory::read_csv(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    throw ParameterError("file", "'" + path + "' is not a regular file (a folder?)",
-                         "name the CSV file itself");
+    throw kFile.error("'" + path + "' is not a regular file (a folder?)",
+                      "name the CSV file itself");
   }
   const std::uintmax_t bytes = ec ? 0 : std::filesystem::file_size(path, ec);
   if (!ec && bytes > kMaxCsvBytes) {
     char size[64];
     std::snprintf(size, sizeof size, "%.1f GiB (%ju bytes)",
                   static_cast<double>(bytes) / static_cast<double>(std::uintmax_t{1} << 30), bytes);
-    throw ParameterError("file",
-                         "'" + path + "' is " + size + "; a CSV table is read whole, at most " +
-                             std::to_string(kMaxCsvBytes >> 30) + " GiB",
-                         "resample the table to the rate the run needs, or store it as an HDF5 "
-                         "dataset and name it with `dataset`");
+    throw kFile.error("'" + path + "' is " + size + "; a CSV table is read whole, at most " +
+                          std::to_string(kMaxCsvBytes >> 30) + " GiB",
+                      "resample the table to the rate the run needs, or store it as an HDF5 "
+                      "dataset and name it with `dataset`");
   }
   std::ifstream in(path);
   if (!in) {
@@ -236,7 +235,7 @@ std::size_t FromFileTrajectory::read_csv(const std::string& path) {
         "with --set from the current directory");
   }
   const auto fail = [&](std::size_t line, const std::string& what, const std::string& hint) {
-    throw ParameterError("file", path + ":" + std::to_string(line) + ": " + what, hint);
+    throw kFile.error(path + ":" + std::to_string(line) + ": " + what, hint);
   };
 
   std::string line;

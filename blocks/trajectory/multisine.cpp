@@ -61,10 +61,9 @@ MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
   if (phases_.empty()) {
     phases_.assign(n, 0.0);
   } else if (phases_.size() != n) {
-    throw ParameterError("phases",
-                         "has " + std::to_string(phases_.size()) + " values but `amplitudes` has " +
-                             std::to_string(n),
-                         "give one phase per amplitude, or leave `phases` out for all zero");
+    throw kPhases.error("has " + std::to_string(phases_.size()) + " values but `amplitudes` has " +
+                            std::to_string(n),
+                        "give one phase per amplitude, or leave `phases` out for all zero");
   }
   omegas_.reserve(n);
   for (double fi : f) omegas_.push_back(2.0 * std::numbers::pi * fi);

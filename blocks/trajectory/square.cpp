@@ -56,7 +56,7 @@ SquareTrajectory::SquareTrajectory(const BlockArgs& args)
   half_ = half && !half->is_zero() ? *half : event_time(0.5 / f);
   half_seconds_ = half_.to_double();
   if (!(half_seconds_ > 0.0)) {
-    throw ParameterError("frequency", "is too high: its half period rounds to zero");
+    throw kFrequency.error("is too high: its half period rounds to zero");
   }
   set_sample_time(SampleTime::continuous());
   declare_time_event({half_, half_});

@@ -55,8 +55,8 @@ TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
       high_(kHigh.read(args)),
       rate_(kRate.read(args)) {
   if (!(high_ > low_)) {
-    throw ParameterError("high", "must be greater than `low`",
-                         "the wave runs between low and high; swap them or widen the span");
+    throw kHigh.error("must be greater than `low`",
+                      "the wave runs between low and high; swap them or widen the span");
   }
   // The half period (high − low)/rate as an exact fraction of the decimal values the user
   // wrote, falling back to the double quotient when they have no small fraction.
@@ -78,8 +78,8 @@ TriangleTrajectory::TriangleTrajectory(const BlockArgs& args)
   half_ = half && !half->is_zero() ? *half : event_time((high_ - low_) / rate_);
   half_seconds_ = half_.to_double();
   if (!(half_seconds_ > 0.0)) {
-    throw ParameterError("rate", "gives a zero half period (high − low)/rate",
-                         "use a smaller rate or a wider span");
+    throw kRate.error("gives a zero half period (high − low)/rate",
+                      "use a smaller rate or a wider span");
   }
   set_sample_time(SampleTime::continuous());
   declare_time_event({half_, half_});
