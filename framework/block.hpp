@@ -143,10 +143,13 @@ struct BlockArgs {
   const Parameters* params = nullptr;
 };
 
-/// A scheduled time event: at first + k·period (k = 0, 1, …; period zero = once).
+/// A scheduled time event: at first + k·period (k = 0, 1, …; period zero = once). A periodic
+/// event with a count fires `count` times (k < count), the last at first + (count − 1)·period:
+/// a table's evenly spaced samples end with the table, not at t_end.
 struct TimeEventSpec {
   Rational first;
   Rational period{0, 1};
+  std::int64_t count = 0;  ///< occurrences of a periodic event; 0 = until t_end
 };
 
 class Block {

@@ -38,7 +38,8 @@
 //   - exact discretisation: a linear block whose inputs are held between instants (or come
 //     from a linear generator) is not integrated; at t_next its state becomes
 //     x ← Φ(T)x + Γ(T)u, T = t_next − t (framework/exact_step.hpp);
-//   - the precomputed cycle: with no solver, no time events and no log window the instants
+//   - the precomputed cycle: with no solver, no time events left to fire and no log window the
+//     instants
 //     repeat with the hyperperiod of the rates and log period; the plans, log rows due and
 //     exact transitions of one hyperperiod are worked out once and replayed, bit for bit what
 //     the loop computes (engine/cycle.cpp; tests/framework/engine/cycle_test.cpp).
@@ -109,7 +110,7 @@ class Simulator final : private OdeProblem {
   /// are returned as kFailed, not thrown; `interrupt` (if set) is polled at every instant.
   RunResult run(LogSink* log, const std::atomic<bool>* interrupt = nullptr);
 
-  /// A strictly periodic schedule (no solver, no time events, no log window) runs from a cycle
+  /// A strictly periodic schedule (no solver, no time events left, no log window) runs from a cycle
   /// of instants worked out once (on by default). Off, every instant takes the general path,
   /// which the cycle reproduces bit for bit (tests compare the two).
   void set_cycles(bool on) { cycles_enabled_ = on; }
@@ -169,6 +170,9 @@ class Simulator final : private OdeProblem {
   /// The index in groups_ of the rate group with this period and offset, or −1.
   int group_index(const Rational& period, const Rational& offset) const;
   void make_rate_groups();  ///< and the time events, and each block's signal-rate group
+  /// @throws ScenarioError when the rates, periodic time events and log period would make more
+  /// instants than [simulation] max_instants.
+  void check_instants() const;
   void partition_mri();
   /// The (block, output port) of every logged signal. @throws ScenarioError for unknown names.
   std::vector<std::pair<int, int>> resolve_log_signals() const;
@@ -191,6 +195,8 @@ class Simulator final : private OdeProblem {
   /// Dense logging: logs the rows in (from_tick, stop_tick) up to t_reached from the interpolant;
   /// t_from is from_tick in seconds.
   void log_dense(std::int64_t from_tick, double t_from, std::int64_t stop_tick, double t_reached);
+  /// Whether a time event is still to fire (the heap's earliest is not "never").
+  bool time_events_pending() const;
   /// The instants of one hyperperiod of the rates after the instant at `tick` (cycle_), when
   /// the schedule is strictly periodic and the cycle is short; false otherwise.
   bool build_cycle(std::int64_t tick);

@@ -3,8 +3,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -20,7 +18,8 @@ namespace {
 struct PluginState {
   std::vector<std::string> loaded;  ///< canonical paths, in load order
   bool allowed = true;
-  /// The plugin whose initialisers run (during dlopen), for the terminate handler.
+  /// The plugin whose initialisers run (during dlopen), for plugin_registration_error().
+  bool loading = false;
   std::string loading_path;
   SourceLocation loading_where;
 };
@@ -40,32 +39,29 @@ bool has_elf_header(const std::string& path) {
          magic[3] == 'F';
 }
 
-/// An exception out of a plugin's static initialisers (a block's description() that throws
-/// inside PZ_REGISTER_BLOCK) cannot be caught: no handler is above ld.so's call of them, so the
-/// C++ runtime calls std::terminate. This handler, set only for the dlopen() of a plugin, turns
-/// that into the user error it is: a message naming the plugin and the exception, exit status 2,
-/// instead of an abort and a core dump.
-[[noreturn]] void on_terminate_while_loading() {
-  std::string what = "std::terminate was called while its initialisers ran";
-  if (const std::exception_ptr e = std::current_exception()) {
-    try {
-      std::rethrow_exception(e);
-    } catch (const std::exception& x) {
-      what = x.what();
-    } catch (...) {
-      what = "an exception that is not a std::exception";
-    }
+/// The message of the exception being handled (in a catch block or a terminate handler).
+std::string current_exception_text() {
+  const std::exception_ptr e = std::current_exception();
+  if (!e) return "std::terminate was called while its initialisers ran";
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
   }
-  const PluginState& s = state();
-  const std::string text = format_diagnostic(
-      s.loading_where, "plugin '" + s.loading_path + "': a block registration threw: " + what,
-      "fix the block's description() (its names, ports and parameters) and rebuild the plugin");
-  std::fprintf(stderr, "%s\n", text.c_str());
-  std::fflush(stderr);
-  std::_Exit(2);  // the user error status (framework/cli/exit_codes.hpp: kExitUser)
 }
 
 }  // namespace
+
+std::optional<ScenarioError> plugin_registration_error() {
+  const PluginState& s = state();
+  if (!s.loading) return std::nullopt;
+  return ScenarioError(
+      s.loading_where,
+      "plugin '" + s.loading_path + "': a block registration threw: " + current_exception_text(),
+      "fix the block's description() (its names, ports and parameters) and rebuild the plugin");
+}
 
 void set_plugins_allowed(bool allowed) { state().allowed = allowed; }
 
@@ -95,25 +91,26 @@ void load_plugin(const std::string& path, const SourceLocation& where) {
   registry.begin_plugin(key);
   // RTLD_NOW: an unresolved symbol (a plugin built against other headers) fails here, not in
   // the middle of a run. RTLD_LOCAL: two plugins may use the same helper names.
+  state().loading = true;
   state().loading_path = path;
   state().loading_where = where;
-  const std::terminate_handler previous = std::set_terminate(on_terminate_while_loading);
   // glibc declares dlopen() noexcept, yet lets the exception of a static initialiser unwind out
   // of it; called through a pointer without noexcept, the catch below is not optimised away.
-  // Where the exception cannot unwind, the terminate handler reports the same error.
+  // Where the exception cannot unwind, std::terminate runs instead, and the command line's
+  // handler reports the same error (plugin_registration_error, framework/cli/main.cpp).
   void* (*const volatile open_library)(const char*, int) = dlopen;
   void* handle = nullptr;
   try {
     handle = open_library(key.c_str(), RTLD_NOW | RTLD_LOCAL);
-  } catch (const std::exception& x) {
-    std::set_terminate(previous);
+  } catch (...) {
+    const std::optional<ScenarioError> error = plugin_registration_error();  // loading: set
+    state().loading = false;
     (void)registry.end_plugin();
     internal::discard_plugin_registrations();
-    throw ScenarioError(
-        where, "plugin '" + path + "': a block registration threw: " + x.what(),
-        "fix the block's description() (its names, ports and parameters) and rebuild the plugin");
+    if (error) throw *error;
+    throw;
   }
-  std::set_terminate(previous);
+  state().loading = false;
   const BlockRegistry::PluginReport report = registry.end_plugin();
   // Registrations stay held back until every check passed: a refused plugin adds no type. The
   // library itself stays mapped (its initialisers ran; unloading it could run its destructors

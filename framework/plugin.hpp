@@ -12,6 +12,7 @@
 // soon as it is loaded; nothing here sandboxes it. `--no-plugins` refuses every plugin.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,5 +30,13 @@ void set_plugins_allowed(bool allowed);
 
 /// The canonical paths of the plugins loaded so far, in load order.
 std::vector<std::string> loaded_plugins();
+
+/// While load_plugin() runs a plugin's static initialisers (its dlopen()): the error that the
+/// exception being handled (std::current_exception) is, a block registration that threw,
+/// naming the plugin: what load_plugin() throws when the exception reaches it. std::nullopt at
+/// any other time. Also for the command line's terminate handler (framework/cli/main.cpp): the
+/// C++ standard lets an exception out of a static initialiser end in std::terminate (g++ and
+/// glibc unwind it out of dlopen() instead, where load_plugin() catches it).
+std::optional<ScenarioError> plugin_registration_error();
 
 }  // namespace piezosim

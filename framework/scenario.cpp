@@ -93,6 +93,17 @@ Rational read_time(const Reader& r, const toml::node& n, const std::string& key,
   return *value;
 }
 
+/// A raisable limit (`[log] max_rows`, `[simulation] max_instants`): a whole number, also
+/// written as a float (2e12), from 1 to 9e18 (int64 with room). `hint` names its default.
+std::int64_t read_limit(const Reader& r, const toml::node& n, const std::string& key,
+                        const std::string& hint) {
+  const auto v = as_number(n);
+  if (!v || !(*v >= 1.0 && *v <= 9e18) || *v != std::floor(*v)) {
+    r.fail(r.at(n), "'" + key + "' must be a whole number from 1 to 9e18", hint);
+  }
+  return static_cast<std::int64_t>(*v);
+}
+
 /// "block.port" written as one string; the block may be an inner one ("x_axis.stage.y"): the
 /// port is what follows the last dot.
 PortRef read_signal_ref(const Reader& r, const toml::node& n, const std::string& key) {
@@ -253,8 +264,12 @@ void read_simulation(const Reader& r, const toml::table& t, Scenario& sc) {
       sc.t_end = read_time(r, node, k, false);
       sc.t_end_where = r.at(node);
       have_end = true;
+    } else if (k == "max_instants") {
+      sc.max_instants =
+          read_limit(r, node, k, "the default is 1e14 instants; write e.g. max_instants = 1e15");
     } else {
-      r.fail(r.at(key), "unknown key '" + k + "' in [simulation]", unknown_key_hint(k, {"t_end"}));
+      r.fail(r.at(key), "unknown key '" + k + "' in [simulation]",
+             unknown_key_hint(k, {"t_end", "max_instants"}));
     }
   }
   if (!have_end) {
@@ -419,13 +434,7 @@ void read_log(const Reader& r, const toml::table& t, Scenario& sc) {
     } else if (k == "level") {
       level = &node;
     } else if (k == "max_rows") {
-      // A whole number, also written as a float (2e12): the limit is read like a count.
-      const auto v = as_number(node);
-      if (!v || !(*v >= 1.0 && *v <= 9e18) || *v != std::floor(*v)) {
-        r.fail(r.at(node), "'max_rows' must be a whole number from 1 to 9e18",
-               "the default is 1e10 rows; write e.g. max_rows = 2e10");
-      }
-      log.max_rows = static_cast<std::int64_t>(*v);
+      log.max_rows = read_limit(r, node, k, "the default is 1e10 rows; write e.g. max_rows = 2e10");
     } else {
       r.fail(r.at(key), "unknown key '" + k + "' in [log]", unknown_key_hint(k, keys));
     }

@@ -1,6 +1,6 @@
 // The scenario: a TOML file read strictly into plain structs (DESIGN §4).
 //
-//   [simulation]  t_end
+//   [simulation]  t_end, max_instants
 //   [solver]      method, rtol, atol, max_step, fast, fast_step, max_internal_steps
 //   [[block]]     name, type, then the type's parameters
 //   [connections] input = "output", e.g. `pid.r = "ref.y"`
@@ -17,6 +17,7 @@
 // diagram builder calls; it maps a ParameterError back to the location recorded here.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -102,6 +103,12 @@ struct Scenario {
   std::vector<std::string> overrides;  ///< the --set arguments, as typed
   Rational t_end{0, 1};
   SourceLocation t_end_where;
+  /// The most instants a run may take, counted before it starts from every rate, periodic time
+  /// event and log period (a 1e-9 s period with t_end = 1e9 s fits the tick counter but would
+  /// run for decades): refused before the run when exceeded; [simulation] max_instants raises
+  /// it. The default is about a month of CPU at the engine's fastest (~20 ns an instant).
+  std::int64_t max_instants = kDefaultMaxInstants;
+  static constexpr std::int64_t kDefaultMaxInstants = 100'000'000'000'000;
   SolverSpec solver;
   std::vector<BlockEntry> blocks;
   std::vector<Connection> connections;

@@ -91,6 +91,8 @@ pz_test_plugin(pz_faulty_blocks ${PZ_FAULT_PLUGINS}/faulty_blocks.cpp ${PZ_PLUGI
 pz_test_plugin(pz_no_entry ${PZ_FAULT_PLUGINS}/no_entry.cpp)
 pz_test_plugin(pz_other_abi ${PZ_FAULT_PLUGINS}/other_abi.cpp)
 pz_test_plugin(pz_registration_throws ${PZ_FAULT_PLUGINS}/registration_throws.cpp ${PZ_PLUGIN_ENTRY})
+pz_test_plugin(pz_registration_terminates ${PZ_FAULT_PLUGINS}/registration_terminates.cpp
+               ${PZ_PLUGIN_ENTRY})
 pz_test_plugin(pz_twin_a ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
 pz_test_plugin(pz_twin_b ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
 target_compile_definitions(piezosim_tests PRIVATE PZ_TEST_PLUGIN_DIR="${PZ_TEST_PLUGIN_DIR}")

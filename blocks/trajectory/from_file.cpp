@@ -204,7 +204,8 @@ FromFileTrajectory::FromFileTrajectory(const BlockArgs& args) : TrajectorySource
     uniform = d.has_value() && *d == *step;
   }
   if (uniform) {
-    declare_time_event({instants.front(), *step});
+    // Exactly the table's samples: the event ends with the last row, not at t_end.
+    declare_time_event({instants.front(), *step, static_cast<std::int64_t>(instants.size())});
   } else {
     for (const Rational& r : instants) declare_time_event({r, Rational{0, 1}});
   }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -148,6 +149,22 @@ std::string usage_text() {
   return text;
 }
 
+std::terminate_handler g_default_terminate = nullptr;
+
+/// std::terminate while a plugin's static initialisers run (a block registration that throws,
+/// where the exception cannot unwind out of dlopen(): the C++ standard lets an implementation
+/// terminate there) is the user error load_plugin() would have thrown: its message and status
+/// 2, instead of an abort and a core dump. Any other terminate goes on to the default handler.
+[[noreturn]] void on_terminate() {
+  if (const auto error = plugin_registration_error()) {
+    std::fprintf(stderr, "%s\n", error->what());
+    std::fflush(stderr);
+    std::_Exit(kExitUser);
+  }
+  if (g_default_terminate != nullptr) g_default_terminate();
+  std::abort();
+}
+
 int dispatch(const std::vector<std::string>& args) {
   CLI::App top("the piezosim command line", "piezosim");
   top.formatter_fn(
@@ -208,6 +225,7 @@ int main(int argc, char** argv) {
   // the process (or a sweep's thread) once used.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  piezosim::cli::g_default_terminate = std::set_terminate(piezosim::cli::on_terminate);
   try {
     return piezosim::cli::dispatch(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const std::exception& e) {

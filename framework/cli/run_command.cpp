@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -16,6 +15,7 @@
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/cli/progress_bar.hpp"
+#include "framework/cli/stop_signals.hpp"
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/plugin.hpp"
@@ -27,16 +27,6 @@
 namespace piezosim::cli {
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-std::atomic<int> g_signal{0};  ///< SIGINT or SIGTERM: which one stopped the run
-
-// SIGTERM (a job scheduler's or `kill`'s stop) is handled as Ctrl-C is: the run stops at its next
-// check and the file is closed normally.
-extern "C" void on_sigint(int signal) {
-  g_signal.store(signal);
-  g_interrupted.store(true);
-}
 
 /// The plugins loaded (framework/plugin.hpp): native code a scenario brought in says so.
 void print_plugins() {
@@ -90,8 +80,8 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
               << "\n  hint: check that the folder exists and is writable, or pass -o\n";
     return kExitUser;
   }
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
+  // SIGTERM is handled as Ctrl-C is: the run stops at its next check, the file is closed normally.
+  const std::atomic<bool>* const stop = catch_stop_signals();
   const bool show_progress = !quiet && isatty(STDERR_FILENO) != 0;
   ProgressBar bar({}, std::chrono::seconds(1));  // a run shorter than 1 s shows no bar
   const double t_end = sc.t_end.to_double();
@@ -100,7 +90,7 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
   }
   RunResult r;
   try {
-    r = sim.run(log.get(), &g_interrupted);
+    r = sim.run(log.get(), stop);
   } catch (const UserError&) {
     throw;
   } catch (const std::exception& e) {
@@ -117,7 +107,7 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
     std::cerr << "piezosim: " << (r.status == RunResult::Status::kFailed ? "run failed: " : "")
               << r.message << "\n  no row was logged: " << out << " is untouched\n";
     if (r.status == RunResult::Status::kFailed) return kExitRun;
-    return g_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted;
+    return stopped_exit_status();
   }
   log->close(run_meta(sc, sim, r), r.metrics);
   write_included_files(out, included);
@@ -128,10 +118,9 @@ int run_scenario(const Scenario& sc, const std::string& output, bool quiet) {
     return kExitRun;
   }
   if (r.status == RunResult::Status::kInterrupted) {
-    const bool terminated = g_signal.load() == SIGTERM;
-    std::cerr << "piezosim: " << (terminated ? "terminated by SIGTERM, " : "") << r.message << "; "
-              << out << " is valid up to there\n";
-    return terminated ? kExitTerminated : kExitInterrupted;
+    std::cerr << "piezosim: " << (stopped_by_sigterm() ? "terminated by SIGTERM, " : "")
+              << r.message << "; " << out << " is valid up to there\n";
+    return stopped_exit_status();
   }
   return kExitOk;
 }

@@ -11,8 +11,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -27,6 +25,7 @@
 #include "framework/cli/exit_codes.hpp"
 #include "framework/cli/mpi/mpi_module.hpp"
 #include "framework/cli/progress_bar.hpp"
+#include "framework/cli/stop_signals.hpp"
 #include "framework/sweep/sweep.hpp"
 #include "output/sweep_file.hpp"
 
@@ -34,13 +33,10 @@ namespace piezosim::cli {
 
 namespace {
 
-std::atomic<bool> g_sweep_interrupted{false};
-extern "C" void on_sweep_sigint(int) { g_sweep_interrupted.store(true); }
-
 /// The help's last lines (of a threaded sweep; under MPI, see the description).
 const char* kSweepExitStatus =
     "exit status: 0 every run completed, 2 user error, 3 some runs failed (see the summary),\n"
-    "130 interrupted";
+    "130 interrupted (Ctrl-C), 143 terminated (SIGTERM)";
 
 /// World size announced by an MPI launcher, or 0 when not launched by one.
 int launcher_world_size() {
@@ -335,20 +331,22 @@ int command_sweep(const std::vector<std::string>& args) {
         if (p.finished) bar.clear();
       };
     }
-    opt.interrupt = &g_sweep_interrupted;
+    // SIGTERM is handled as Ctrl-C is: the runs stop, the summary lists which ones completed.
+    opt.interrupt = catch_stop_signals();
     opt.comm = mpi.get();
-    std::signal(SIGINT, on_sweep_sigint);
     SweepFile files;  // the sweep's files are HDF5 (output/sweep_file.hpp)
     const SweepOutcome out = run_sweep(plan, opt, files);
+    const bool stopped = out.exit_status == kExitInterrupted;
     if (speaker) {
       if (!a.quiet) print_summary(plan, out);
       report_failures(plan, out);
-      if (out.exit_status == kExitInterrupted) {
-        std::cerr << "piezosim: sweep interrupted; " << out.output
-                  << " lists the runs that completed\n";
+      if (stopped) {
+        std::cerr << "piezosim: sweep "
+                  << (stopped_by_sigterm() ? "terminated by SIGTERM" : "interrupted") << "; "
+                  << out.output << " lists the runs that completed\n";
       }
     }
-    return out.exit_status;
+    return stopped ? stopped_exit_status() : out.exit_status;
   } catch (const UserError& e) {
     if (speaker) std::cerr << e.what() << "\n";
     return kExitUser;

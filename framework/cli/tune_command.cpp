@@ -6,8 +6,6 @@
 // on NLopt through framework/tune/optimizer.hpp); the [tune] table of the scenario says the
 // same as the flags, which override it. docs/tuning.md is the user's view.
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +18,7 @@
 #include "framework/cli/command_line.hpp"
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
+#include "framework/cli/stop_signals.hpp"
 #include "framework/error.hpp"
 #include "framework/scenario.hpp"
 #include "framework/sweep/spec.hpp"
@@ -29,9 +28,6 @@
 namespace piezosim::cli {
 
 namespace {
-
-std::atomic<bool> g_tune_interrupted{false};
-extern "C" void on_tune_sigint(int) { g_tune_interrupted.store(true); }
 
 /// The tune file when -o is not given: the run file's name with "-tune" before ".h5".
 std::string default_tune_output(const Scenario& sc) {
@@ -192,8 +188,8 @@ int command_tune(const std::vector<std::string>& args) {
     opt.threads = spec.threads > 0
                       ? spec.threads
                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    opt.interrupt = &g_tune_interrupted;
-    std::signal(SIGINT, on_tune_sigint);
+    // SIGTERM is handled as Ctrl-C is: the starts stop, the best point so far is written.
+    opt.interrupt = catch_stop_signals();
     const TuneOutcome out = run_tune(plan, spec, opt);
     const OptimizerResult& r = out.result;
 
@@ -233,9 +229,10 @@ int command_tune(const std::vector<std::string>& args) {
       status = kExitUser;
     }
     if (r.interrupted) {
-      std::cerr << "piezosim tune: interrupted; the best point so far is above and in " << out_file
-                << "\n";
-      return kExitInterrupted;
+      std::cerr << "piezosim tune: "
+                << (stopped_by_sigterm() ? "terminated by SIGTERM" : "interrupted")
+                << "; the best point so far is above and in " << out_file << "\n";
+      return stopped_exit_status();
     }
     if (!r.found) {
       std::cerr << "piezosim tune: no evaluation succeeded (every run failed); " << out_file

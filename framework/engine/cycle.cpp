@@ -9,14 +9,14 @@
 namespace piezosim {
 
 bool Simulator::build_cycle(std::int64_t tick) {
-  // Without a solver, time events or a log window, every instant comes from a rate group or a
-  // log period, so the instants after one that a rate or period hit repeat with the least
-  // common multiple of the periods. Each of them gets the plan and log rows the general path
-  // would work out, once, and the run then walks the cycle.
+  // Without a solver, time events still to fire or a log window, every instant comes from a
+  // rate group or a log period, so the instants after one that a rate or period hit repeat
+  // with the least common multiple of the periods. Each of them gets the plan and log rows the
+  // general path would work out, once, and the run then walks the cycle.
   constexpr std::size_t kMaxCycleInstants = 1024;
   cycle_.clear();
   cycle_transitions_.clear();
-  if (!cycles_enabled_ || integrator_ || !time_events_.empty() || !extra_stops_.empty() ||
+  if (!cycles_enabled_ || integrator_ || time_events_pending() || !extra_stops_.empty() ||
       dense_axis_ != nullptr || log_t_from_ > 0.0 || log_to_tick_ < end_tick_ ||
       groups_.size() > 64 || axes_.size() > 32) {
     return false;

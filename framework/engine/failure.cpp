@@ -20,6 +20,12 @@ std::string engine_detail::count_text(double n) {
   return buf;
 }
 
+std::string engine_detail::limit_text(double n) {
+  if (n < 1e15) return count_text(std::ceil(n));
+  const double unit = std::pow(10.0, std::floor(std::log10(n)) - 2.0);  // the third digit's
+  return count_text(std::ceil(n / unit) * unit);
+}
+
 using engine_detail::seconds_text;
 
 void engine_detail::rethrow_naming_block(const Block& b, double t) {

@@ -177,9 +177,9 @@ void Simulator::process_instant(std::int64_t tick, double t) {
         engine_detail::rethrow_naming_block(b, t);
       }
       ++stats_.time_events;
+      ++te.fired;
       changed = true;
-      const bool again = te.period > 0 && te.period < TimeEventSource::kNever - te.next;
-      te.next = again ? te.next + te.period : TimeEventSource::kNever;
+      te.next = te.again() ? te.next + te.period : TimeEventSource::kNever;
     } else {
       te.next = TimeEventSource::kNever;  // before the run's start (a negative time): never
     }

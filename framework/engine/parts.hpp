@@ -31,7 +31,15 @@ struct Simulator::TimeEventSource {
   std::size_t order = 0;  ///< declaration order (blocks in diagram order)
   std::int64_t first = 0;
   std::int64_t period = 0;     ///< 0 = once
+  std::int64_t count = 0;      ///< TimeEventSpec::count: occurrences of a periodic one; 0 = all
+  std::int64_t fired = 0;      ///< occurrences so far in this run
   std::int64_t next = kNever;  ///< kNever = no more
+
+  /// Whether the event fires again after the occurrence at `next` (just fired): a period, a
+  /// count not yet reached, and a next time the counter can hold.
+  bool again() const {
+    return period > 0 && (count <= 0 || fired < count) && period < kNever - next;
+  }
 
   static bool later(const TimeEventSource& a, const TimeEventSource& b) {
     return a.next != b.next ? a.next > b.next : a.order > b.order;
@@ -92,6 +100,9 @@ namespace engine_detail {
 std::string seconds_text(double s);
 /// A count for messages: whole below 10^15 ("1000000"), else "1e+21".
 std::string count_text(double n);
+/// A limit that takes n, for a hint ("raise it with max_rows = …"): count_text of n rounded up
+/// (to a whole number, or to the three digits count_text prints above 10^15).
+std::string limit_text(double n);
 
 /// Call inside a catch block around a call of block `b` at time `t`: piezosim's own errors
 /// (RunError, UserError, Error) pass unchanged; anything else the block threw (a plugin's

@@ -32,6 +32,10 @@ class CollectingSink final : public MetricSink, public ImageSink {
 
 }  // namespace
 
+bool Simulator::time_events_pending() const {
+  return !time_events_.empty() && time_events_.front().next != TimeEventSource::kNever;
+}
+
 RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   const auto wall_start = Clock::now();
   RunResult result;
@@ -54,7 +58,10 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   }
   for (auto& step : exact_steps_) step->reset();
   for (auto& g : groups_) g->next = g->offset_ticks;
-  for (auto& te : time_events_) te.next = te.first;
+  for (auto& te : time_events_) {
+    te.next = te.first;
+    te.fired = 0;
+  }
   std::make_heap(time_events_.begin(), time_events_.end(), TimeEventSource::later);
   const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);
   const std::int64_t to_tick =
@@ -139,8 +146,9 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
         process_instant(next, t_next);
         tick = next;
         t = t_next;
-        // After the first instant that a rate hit, a periodic schedule runs from its cycle.
-        if (!cycle_tried) {
+        // After the first instant that a rate hit, a periodic schedule runs from its cycle; with
+        // time events, once the last of them has fired (a table's samples end with the table).
+        if (!cycle_tried && !time_events_pending()) {
           cycle_tried = true;
           cycle_ready = build_cycle(tick);
         }

@@ -13,12 +13,14 @@
 namespace piezosim {
 
 using engine_detail::count_text;
+using engine_detail::limit_text;
 using engine_detail::seconds_text;
 
 Simulator::Simulator(Diagram& diagram, const Scenario& scenario, const WarningCallback& warn)
     : diagram_(diagram), scenario_(scenario), settings_(scenario.solver.settings) {
   make_time_base(warn);
   make_rate_groups();
+  check_instants();
   const LogSpec& log = scenario_.log;
   log_t_from_ = log.t_from.to_double();
   log_t_to_ = log.t_to ? log.t_to->to_double() : std::numeric_limits<double>::infinity();
@@ -137,6 +139,7 @@ void Simulator::make_rate_groups() {
       src.order = time_events_.size();
       src.first = time_base_.ticks(ev.first);
       src.period = time_base_.ticks(ev.period);
+      src.count = ev.count;
       time_events_.push_back(src);
     }
   }
@@ -148,6 +151,74 @@ void Simulator::make_rate_groups() {
     if (rate.kind != SignalRate::Kind::kDiscrete) continue;
     rate_group_of_block_[static_cast<std::size_t>(v)] = group_index(rate.period, rate.offset);
   }
+}
+
+void Simulator::check_instants() const {
+  // Each source's instants in [0, t_end], counted exactly in ticks; their sum bounds the run's
+  // instants from above (an instant two sources share counts twice). The source with the most
+  // is named: it is where a mistyped period or t_end shows.
+  const std::int64_t end = end_tick_;
+  // The hits first + k·period in [0, end] (k < count when count > 0); period 0: once.
+  const auto hits = [end](std::int64_t first, std::int64_t period, std::int64_t count) {
+    if (first < 0 || first > end) return 0.0;
+    if (period <= 0) return 1.0;
+    const double n = static_cast<double>((end - first) / period) + 1.0;
+    return count > 0 ? std::min(n, static_cast<double>(count)) : n;
+  };
+  double total = 0.0;
+  double most = -1.0;
+  std::string culprit;
+  const SourceLocation* where = &scenario_.t_end_where;
+  const auto count = [&](double n, const std::string& what, const SourceLocation* at) {
+    total += n;
+    if (n <= most) return;
+    most = n;
+    culprit = what;
+    if (at != nullptr) where = at;
+  };
+  const auto block_where = [this](int v) -> const SourceLocation* {
+    const BlockEntry* entry = diagram_.nodes()[static_cast<std::size_t>(v)].entry;
+    return entry != nullptr ? &entry->where : nullptr;
+  };
+  const auto block_text = [this](int v) {
+    const Block& b = diagram_.block(v);
+    return "block '" + b.name() + "' (" + b.type() + ")";
+  };
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const RateGroup& grp = *groups_[g];
+    const auto first =
+        std::find(group_of_block_.begin(), group_of_block_.end(), static_cast<int>(g));
+    const int v = static_cast<int>(first - group_of_block_.begin());
+    count(
+        hits(grp.offset_ticks, grp.period_ticks, 0),
+        "sample hits of " + block_text(v) + " every " + seconds_text(grp.period.to_double()) + " s",
+        block_where(v));
+  }
+  for (const TimeEventSource& te : time_events_) {
+    count(hits(te.first, te.period, te.count), "time events of " + block_text(te.block),
+          block_where(te.block));
+  }
+  const LogSpec& log = scenario_.log;
+  if (log.mode == LogSpec::Mode::kPeriod) {
+    const std::int64_t period = time_base_.ticks(log.period);
+    const std::int64_t from = time_base_.ticks(log.t_from);
+    const std::int64_t to = log.t_to ? std::min(time_base_.ticks(*log.t_to), end) : end;
+    const std::int64_t first = (from + period - 1) / period * period;  // as Simulator::run
+    if (period > 0 && first <= to) {
+      count(static_cast<double>((to - first) / period) + 1.0,
+            "log times every " + seconds_text(log.period.to_double()) + " s", &log.where);
+    }
+  }
+  if (total <= static_cast<double>(scenario_.max_instants)) return;
+  throw ScenarioError(
+      *where,
+      "the rates, time events and log times of this run schedule " + count_text(total) +
+          " instants from t = 0 to t_end = " + seconds_text(scenario_.t_end.to_double()) + " s (" +
+          count_text(most) + " of them " + culprit + "); the limit is max_instants = " +
+          count_text(static_cast<double>(scenario_.max_instants)),
+      "check the period and t_end (1e14 instants take weeks of CPU); or raise the limit with "
+      "max_instants = " +
+          limit_text(total) + " in [simulation]");
 }
 
 void Simulator::partition_mri() {
@@ -307,7 +378,7 @@ void Simulator::check_log_rows() const {
             " s; the limit is max_rows = " + count_text(static_cast<double>(log.max_rows)),
         "log less (a longer [log] period, a window t_from … t_to, fewer rates) or shorten t_end; "
         "or raise the limit with max_rows = " +
-            count_text(std::ceil(rows)) + " in [log]");
+            limit_text(rows) + " in [log]");
   }
 }
 

@@ -16,12 +16,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "framework/diagram.hpp"
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
+#include "support/quickstart_adc_loop.hpp"
 
 namespace {
 
@@ -33,48 +35,14 @@ constexpr double kKp = 2.0e5, kKi = 5.0e8, kKd = 20.0;
 constexpr double kAmp = 15e-6, kFreq = 50.0, kOffset = 15e-6;
 constexpr double kRtol = 1e-8, kAtol = 1e-12;
 
-const char* kScenario = R"(
-[simulation]
-t_end = 10.0
-[solver]
-method = "erk"
-rtol = 1e-8
-atol = 1e-12
-exact_linear = false        # the same integration as the hand-written loop
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-offset = 15e-6
-[[block]]
-name = "adc"
-type = "daq.sample_hold"
-period = 50e-6
-bits = 16
-range = [0.0, 60e-6]
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2.0e5
-ki = 5.0e8
-kd = 20.0
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-[connections]
-pid.r = "ref.y"
-pid.y = "adc.y"
-stage.u = "pid.u"
-adc.u = "stage.y"
-[log]
-signals = ["ref.y", "stage.y", "pid.u"]
-period = 50e-6
-)";
+// The engine's side: the same loop as scenario text (its values are the constants above).
+const std::string kScenario =
+    piezosim::testing::QuickstartAdcLoop{
+        .t_end = "10.0",
+        .solver =
+            "method = \"erk\"\nrtol = 1e-8\natol = 1e-12\n"
+            "exact_linear = false        # the same integration as the hand-written loop\n"}
+        .text();
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

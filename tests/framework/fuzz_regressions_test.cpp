@@ -136,3 +136,21 @@ TEST_CASE("fuzz finding: an HDF5 file with a corrupt root object header is a cle
     CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
   }
 }
+
+TEST_CASE("fuzz finding: an evenly spaced table's periodic event ends with the table") {
+  // regressions/from_file/uniform_table_periodic_event_never_stops: four rows 1 ns apart
+  // declare one periodic event, which fired every nanosecond until t_end, 5·10⁷ instants in the
+  // fuzz target's 50 ms (10⁹ in 1 s). It now has a count (TimeEventSpec::count): the table's
+  // four samples, then the run goes straight on to t_end.
+  const std::string input = bytes_of(piezosim::testing::source_path(
+      "tests/fuzz/regressions/from_file/uniform_table_periodic_event_never_stops"));
+  piezosim::fuzz::from_file_input(input);  // as the fuzzer runs it: returns, and soon
+  const piezosim::RunResult r = run_table(input.substr(1), "0.05");
+  CHECK(r.status == piezosim::RunResult::Status::kCompleted);
+  CHECK(r.stats.time_events == 4);
+  CHECK(r.stats.instants == 5);  // t = 0, 1, 2, 3 ns and t_end
+  // The same table for 1e6 s: still four events (the tick is 1 ns, t_end 10^15 ticks).
+  const piezosim::RunResult long_run = run_table(input.substr(1), "1e6");
+  CHECK(long_run.stats.time_events == 4);
+  CHECK(long_run.stats.instants == 5);
+}

@@ -19,56 +19,15 @@
 #include "framework/scenario.hpp"
 #include "framework/sweep/plan.hpp"
 #include "fuzz/fuzz_support.hpp"
+#include "support/quickstart_adc_loop.hpp"
 
 namespace piezosim::fuzz {
 
-// scenarios/quickstart.toml, shortened: the loop every --set in the docs is written against.
-inline constexpr const char* kBase = R"([simulation]
-t_end = 0.01
-
-[solver]
-method = "erk"
-rtol = 1e-8
-
-[[block]]
-name = "ref"
-type = "trajectory.sine"
-amplitude = 15e-6
-frequency = 50.0
-offset = 15e-6
-
-[[block]]
-name = "adc"
-type = "daq.sample_hold"
-period = 50e-6
-bits = 16
-range = [0.0, 60e-6]
-
-[[block]]
-name = "pid"
-type = "control.pid"
-period = 50e-6
-kp = 2.0e5
-ki = 5.0e8
-kd = 20.0
-
-[[block]]
-name = "stage"
-type = "plant.second_order"
-wn = 2700.0
-zeta = 0.3
-gain = 1e-6
-
-[connections]
-pid.r   = "ref.y"
-pid.y   = "adc.y"
-stage.u = "pid.u"
-adc.u   = "stage.y"
-
-[log]
-signals = ["ref.y", "stage.y", "pid.u"]
-period = 50e-6
-)";
+/// The quickstart loop (tests/support/quickstart_adc_loop.hpp), made once.
+inline const std::string& base_text() {
+  static const std::string text = testing::QuickstartAdcLoop{}.text();
+  return text;
+}
 
 /// The scenario's path: in the work folder, so that a relative file value resolves there.
 inline std::string base_path() { return work_dir().file("quickstart.toml"); }
@@ -93,16 +52,16 @@ inline void build(const std::string& text, const std::vector<std::string>& overr
 
 inline void fuzz_set(std::string_view body) {
   const std::vector<std::string> overrides = lines_of(body);
-  const Scenario sc = parse_scenario(kBase, base_path(), overrides);
+  const Scenario sc = parse_scenario(base_text(), base_path(), overrides);
   // Property: the sweeps' cached parse applies the same overrides to the same text.
-  const ScenarioText cached(kBase, base_path());
+  const ScenarioText cached(base_text(), base_path());
   if (cached.text_as_run(overrides) != sc.text_as_run) std::abort();
   auto diagram = Diagram::build(sc);
   const Simulator sim(*diagram, sc);
 }
 
 inline void fuzz_sweep(std::string_view body) {
-  const std::string text = std::string(kBase) + "\n[sweep]\n" + std::string(body) + "\n";
+  const std::string text = base_text() + "\n[sweep]\n" + std::string(body) + "\n";
   const SweepPlan plan = plan_sweep(text, base_path());
   // Runs 1–3 too (plan_sweep built run 0): a value out of a parameter's range is refused here.
   for (std::size_t i = 1; i < plan.size() && i < 4; ++i) build(text, plan.run_overrides(i));

@@ -95,14 +95,16 @@ class BlockHarness {
 
   /// Calls on_time_event, in time order, for every occurrence of the block's time events that
   /// is due at or before t and has not fired yet (as the engine does before evaluating
-  /// outputs at t). Occurrence k of {first, period} is at first + k·period.
+  /// outputs at t). Occurrence k of {first, period} is at first + k·period (k < count when
+  /// the event has one).
   void fire_time_events(double t) {
     const auto& specs = block_->time_events();
     while (true) {
       std::size_t best = specs.size();
       double best_time = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < specs.size(); ++i) {
-        if (specs[i].period.is_zero() && next_event_[i] > 0) continue;  // a one-shot, done
+        if (specs[i].period.is_zero() && next_event_[i] > 0) continue;         // a one-shot, done
+        if (specs[i].count > 0 && next_event_[i] >= specs[i].count) continue;  // its count, done
         const double ti = event_time(specs[i], next_event_[i]);
         if (ti < best_time) {
           best_time = ti;

@@ -72,6 +72,7 @@ TEST_CASE("trajectory.from_file: hold, several value columns, a uniform table's 
   REQUIRE(h.block().time_events().size() == 1);
   CHECK(h.block().time_events()[0].first == Rational{1, 10});
   CHECK(h.block().time_events()[0].period == Rational{1, 10});
+  CHECK(h.block().time_events()[0].count == 4);  // the table's rows: it ends with them
   CHECK(h.output("y").size() == 2);
 
   h.advance(0.0);  // before the table: its first row
@@ -85,8 +86,9 @@ TEST_CASE("trajectory.from_file: hold, several value columns, a uniform table's 
   CHECK(h.output("dy") == std::vector<double>{0.0, 0.0});
   h.advance(0.39);
   CHECK(h.output("y") == std::vector<double>{3.0, 30.0});
-  h.advance(2.0);  // after the table (periodic events keep coming: harmless)
+  h.advance(2.0);  // after the table: its periodic event ended with the fourth row
   CHECK(h.output("y") == std::vector<double>{4.0, 40.0});
+  CHECK(h.time_events_fired() == 4);
 }
 
 TEST_CASE("trajectory.from_file: malformed files are ParameterErrors naming the file and line") {

@@ -145,3 +145,17 @@ TEST_CASE("plugin faults: validate and run list the plugins loaded, --no-plugins
   CHECK(run_cli("validate \"" + source_path("scenarios/quickstart.toml") + "\" --no-plugins")
             .status == 0);
 }
+
+TEST_CASE("plugin faults: a registration that ends in std::terminate is the same error, no crash") {
+  // pz_registration_terminates throws inside a noexcept function of its initialiser, so the
+  // exception never reaches load_plugin(): std::terminate runs while the plugin loads (what the
+  // C++ standard lets any exception out of a static initialiser do). The command line's
+  // terminate handler reports the error load_plugin() would have thrown, status 2, no abort.
+  const auto r = run_cli("blocks --plugin \"" + plugin("pz_registration_terminates") + "\"");
+  CAPTURE(r.output);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("plugin '" + plugin("pz_registration_terminates") +
+                      "': a block registration threw: the description of "
+                      "faulty.terminates is broken") != std::string::npos);
+  CHECK(r.output.find("hint: fix the block's description()") != std::string::npos);
+}

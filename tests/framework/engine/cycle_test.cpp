@@ -197,3 +197,28 @@ TEST_CASE("cycles: periods without a short common multiple take the general path
                                    "t_end = 0.0537", "t_end = 0.02");
   CHECK(check_same(text).result.stats.cycle_instants == 0);
 }
+
+TEST_CASE("cycles: after an evenly spaced table's last sample, the rates run from the cycle") {
+  // trajectory.from_file of five rows 1 ms apart declares one periodic event of five
+  // occurrences (TimeEventSpec::count); once the last has fired, only the 100 µs rate is left
+  // and the cycle takes over, with the general path's values and rows.
+  TempDir dir;
+  const std::string table = dir.write("table.csv", "t,y\n0,1\n1e-3,2\n2e-3,3\n3e-3,4\n4e-3,5\n");
+  const std::string text =
+      "[simulation]\nt_end = 0.02\n[[block]]\nname = \"src\"\n"
+      "type = \"trajectory.from_file\"\nfile = \"" +
+      table +
+      "\"\ninterpolation = \"hold\"\n[[block]]\nname = \"adc\"\n"
+      "type = \"daq.sample_hold\"\nperiod = 1e-4\n"
+      "[connections]\nadc.u = \"src.y\"\n[log]\nsignals = [\"adc.y\"]\n";
+  const Outcome o = check_same(text);
+  REQUIRE(o.result.status == RunResult::Status::kCompleted);
+  CHECK(o.result.stats.time_events == 5);
+  CHECK(o.result.stats.instants == 201);  // every 100 µs from 0 to 20 ms; the samples are hits
+  CHECK(o.result.stats.cycle_instants >= 150);  // from the first instant after 4 ms
+  const auto& y = o.values[0];  // /signals/adc/y: the table, held, then its last value
+  REQUIRE(y.size() == 201);
+  CHECK(y[5] == 1.0);
+  CHECK(y[25] == 3.0);
+  CHECK(y[200] == 5.0);
+}
