@@ -162,7 +162,8 @@ void Simulator::check_instants() const {
   const auto hits = [end](std::int64_t first, std::int64_t period, std::int64_t count) {
     if (first < 0 || first > end) return 0.0;
     if (period <= 0) return 1.0;
-    const double n = static_cast<double>((end - first) / period) + 1.0;
+    const std::int64_t later = (end - first) / period;  // hits after the first, exactly
+    const double n = static_cast<double>(later) + 1.0;
     return count > 0 ? std::min(n, static_cast<double>(count)) : n;
   };
   double total = 0.0;
@@ -199,13 +200,15 @@ void Simulator::check_instants() const {
           block_where(te.block));
   }
   const LogSpec& log = scenario_.log;
-  if (log.mode == LogSpec::Mode::kPeriod) {
-    const std::int64_t period = time_base_.ticks(log.period);
+  const std::int64_t log_period = time_base_.ticks(log.period);
+  if (log.mode == LogSpec::Mode::kPeriod && log_period > 0) {
+    const std::int64_t period = log_period;
     const std::int64_t from = time_base_.ticks(log.t_from);
     const std::int64_t to = log.t_to ? std::min(time_base_.ticks(*log.t_to), end) : end;
     const std::int64_t first = (from + period - 1) / period * period;  // as Simulator::run
-    if (period > 0 && first <= to) {
-      count(static_cast<double>((to - first) / period) + 1.0,
+    if (first <= to) {
+      const std::int64_t later = (to - first) / period;
+      count(static_cast<double>(later) + 1.0,
             "log times every " + seconds_text(log.period.to_double()) + " s", &log.where);
     }
   }

@@ -10,7 +10,9 @@ namespace {
 
 class TerminatingBlock : public piezosim::Block {
  public:
-  static piezosim::BlockDescription description() {
+  // Not inlined: the compiler would turn a throw it sees inside the noexcept function into a
+  // plain call of std::terminate, with no exception to report.
+  [[gnu::noinline]] static piezosim::BlockDescription description() {
     throw std::invalid_argument("the description of faulty.terminates is broken");
   }
   explicit TerminatingBlock(const piezosim::BlockArgs& a) : Block(a) {}
