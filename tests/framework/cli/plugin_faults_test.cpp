@@ -154,8 +154,10 @@ TEST_CASE("plugin faults: a registration that ends in std::terminate is the same
   const auto r = run_cli("blocks --plugin \"" + plugin("pz_registration_terminates") + "\"");
   CAPTURE(r.output);
   CHECK(r.status == 2);
-  // Named by the plugin; the exception's text is not always there (with g++ 12 the handler
-  // sees no current exception on this path), so only the error's own words are checked.
+  // Named by the plugin; the exception's own text is not there: g++ 12 calls std::terminate()
+  // straight from the noexcept function's landing pad, without catching the exception, so the
+  // handler has no current exception to quote ("std::terminate was called while its
+  // initialisers ran" stands in).
   CHECK(r.output.find("plugin '" + plugin("pz_registration_terminates") +
                       "': a block registration threw: ") != std::string::npos);
   CHECK(r.output.find("hint: fix the block's description()") != std::string::npos);
