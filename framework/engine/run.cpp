@@ -140,6 +140,9 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
         for (std::int64_t s : extra_stops_) {
           if (s > tick) next = std::min(next, s);
         }
+        // With no time event left before it, this instant is one of the periodic schedule's
+        // (a rate's or the log period's): a cycle may start there.
+        const bool periodic_instant = !time_events_pending();
         // One tick-to-seconds division per instant, passed on to everything that needs it.
         const double t_next = time_base_.seconds(next);
         advance_to(tick, t, next, t_next);
@@ -147,8 +150,10 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
         tick = next;
         t = t_next;
         // After the first instant that a rate hit, a periodic schedule runs from its cycle; with
-        // time events, once the last of them has fired (a table's samples end with the table).
-        if (!cycle_tried && !time_events_pending()) {
+        // time events, from the first such instant after the last of them has fired (a table's
+        // samples end with the table). Not at the last event's own instant: it need not be one
+        // of the schedule's, and the cycle would repeat its offset.
+        if (!cycle_tried && periodic_instant) {
           cycle_tried = true;
           cycle_ready = build_cycle(tick);
         }

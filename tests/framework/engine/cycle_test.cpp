@@ -222,3 +222,28 @@ TEST_CASE("cycles: after an evenly spaced table's last sample, the rates run fro
   CHECK(y[25] == 3.0);
   CHECK(y[200] == 5.0);
 }
+
+TEST_CASE("cycles: a time event between two hits: the cycle starts at the next hit, not there") {
+  // A step at 2.5 ms among 1 kHz hits: its instant is not one of the schedule's, and a cycle
+  // started there would repeat its 0.5 ms offset (hits every 0.5 ms).
+  const std::string text = R"(
+[simulation]
+t_end = 0.01
+[[block]]
+name = "step"
+type = "trajectory.step"
+time = 2.5e-3
+[[block]]
+name = "adc"
+type = "daq.sample_hold"
+period = 1e-3
+[connections]
+adc.u = "step.y"
+[log]
+signals = ["adc.y"]
+)";
+  const Outcome o = check_same(text);
+  CHECK(o.result.stats.instants == 12);  // 0, 1, …, 10 ms and the step at 2.5 ms
+  CHECK(o.result.stats.sample_hits == 11);
+  CHECK(o.result.stats.cycle_instants > 0);
+}
