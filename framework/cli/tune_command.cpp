@@ -8,8 +8,6 @@
 // starts and rank 0 gathers them (framework/tune/tune_ranks.hpp, framework/cli/mpi_launch.hpp).
 // docs/tuning.md is the user's view.
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +21,7 @@
 #include "framework/cli/commands.hpp"
 #include "framework/cli/exit_codes.hpp"
 #include "framework/cli/mpi_launch.hpp"
+#include "framework/cli/stop_signals.hpp"
 #include "framework/error.hpp"
 #include "framework/scenario.hpp"
 #include "framework/sweep/spec.hpp"
@@ -32,9 +31,6 @@
 namespace piezosim::cli {
 
 namespace {
-
-std::atomic<bool> g_tune_interrupted{false};
-extern "C" void on_tune_sigint(int) { g_tune_interrupted.store(true); }
 
 /// The tune file when -o is not given: the run file's name with "-tune" before ".h5".
 std::string default_tune_output(const Scenario& sc) {
@@ -199,9 +195,9 @@ int command_tune(const std::vector<std::string>& args) {
     opt.threads = spec.threads > 0 ? spec.threads
                   : ranks > 1      ? threads_per_rank()
                               : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    opt.interrupt = &g_tune_interrupted;
+    // SIGTERM is handled as Ctrl-C is: the starts stop, the best point so far is written.
+    opt.interrupt = catch_stop_signals();
     opt.comm = mpi.get();
-    std::signal(SIGINT, on_tune_sigint);
     const TuneOutcome out = run_tune(plan, spec, opt);
     if (!speaker) return every_rank(0);
     const OptimizerResult& r = out.result;
@@ -244,9 +240,10 @@ int command_tune(const std::vector<std::string>& args) {
       status = kExitUser;
     }
     if (r.interrupted) {
-      std::cerr << "piezosim tune: interrupted; the best point so far is above and in " << out_file
-                << "\n";
-      return every_rank(kExitInterrupted);
+      std::cerr << "piezosim tune: "
+                << (stopped_by_sigterm() ? "terminated by SIGTERM" : "interrupted")
+                << "; the best point so far is above and in " << out_file << "\n";
+      return every_rank(stopped_exit_status());
     }
     if (!r.found) {
       std::cerr << "piezosim tune: no evaluation succeeded (every run failed); " << out_file

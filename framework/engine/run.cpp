@@ -32,6 +32,10 @@ class CollectingSink final : public MetricSink, public ImageSink {
 
 }  // namespace
 
+bool Simulator::time_events_pending() const {
+  return !time_events_.empty() && time_events_.front().next != TimeEventSource::kNever;
+}
+
 RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   const auto wall_start = Clock::now();
   RunResult result;
@@ -54,7 +58,10 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
   }
   for (auto& step : exact_steps_) step->reset();
   for (auto& g : groups_) g->next = g->offset_ticks;
-  for (auto& te : time_events_) te.next = te.first;
+  for (auto& te : time_events_) {
+    te.next = te.first;
+    te.fired = 0;
+  }
   std::make_heap(time_events_.begin(), time_events_.end(), TimeEventSource::later);
   const std::int64_t from_tick = time_base_.ticks(scenario_.log.t_from);
   const std::int64_t to_tick =
@@ -133,14 +140,20 @@ RunResult Simulator::run(LogSink* log, const std::atomic<bool>* interrupt) {
         for (std::int64_t s : extra_stops_) {
           if (s > tick) next = std::min(next, s);
         }
+        // With no time event left before it, this instant is one of the periodic schedule's
+        // (a rate's or the log period's): a cycle may start there.
+        const bool periodic_instant = !time_events_pending();
         // One tick-to-seconds division per instant, passed on to everything that needs it.
         const double t_next = time_base_.seconds(next);
         advance_to(tick, t, next, t_next);
         process_instant(next, t_next);
         tick = next;
         t = t_next;
-        // After the first instant that a rate hit, a periodic schedule runs from its cycle.
-        if (!cycle_tried) {
+        // After the first instant that a rate hit, a periodic schedule runs from its cycle; with
+        // time events, from the first such instant after the last of them has fired (a table's
+        // samples end with the table). Not at the last event's own instant: it need not be one
+        // of the schedule's, and the cycle would repeat its offset.
+        if (!cycle_tried && periodic_instant) {
           cycle_tried = true;
           cycle_ready = build_cycle(tick);
         }
