@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
@@ -472,19 +473,49 @@ std::string text_as_run_of(const std::string& text, const std::string& path,
   return os.str();
 }
 
-void apply_override(Reader& r, toml::table& root, const std::string& text) {
+/// `value` as the TOML node its text would parse to, the table { v = value }: a ParameterSetting
+/// put into a scenario table without text. A Rational is its text ("1/3000"), which read_param
+/// reads back exactly for a period.
+toml::table value_node(const ParamValue& value) {
+  struct Visit {
+    toml::table& out;
+    void operator()(double v) const { out.insert("v", v); }
+    void operator()(std::int64_t v) const { out.insert("v", v); }
+    void operator()(bool v) const { out.insert("v", v); }
+    void operator()(const std::string& v) const { out.insert("v", v); }
+    void operator()(const std::vector<double>& v) const {
+      toml::array a;
+      for (const double x : v) a.push_back(x);
+      out.insert("v", std::move(a));
+    }
+    void operator()(const Eigen::MatrixXd& m) const {
+      toml::array rows;
+      for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        toml::array row;
+        for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+        rows.push_back(std::move(row));
+      }
+      out.insert("v", std::move(rows));
+    }
+    void operator()(const std::vector<std::string>& v) const {
+      toml::array a;
+      for (const auto& x : v) a.push_back(x);
+      out.insert("v", std::move(a));
+    }
+    void operator()(const Rational& v) const { out.insert("v", v.str()); }
+  };
+  toml::table out;
+  std::visit(Visit{out}, value);
+  return out;
+}
+
+/// Sets `path` ("block.param", "solver.rtol") of `root` to `value`: the override `text`
+/// ("path=value", for messages) after its value was read.
+void assign_override(Reader& r, toml::table& root, const std::string& text,
+                     const ParameterTarget& target_name, const toml::node& value) {
   const SourceLocation where{"--set " + text, 0, 0};
-  const auto eq = text.find('=');
-  const std::string path = eq == std::string::npos ? text : text.substr(0, eq);
-  const auto target_name = split_target(path);
-  if (eq == std::string::npos || !target_name) {
-    throw ScenarioError(where, "override '" + text + "' is not block.param=value",
-                        "write e.g. --set pid.kp=3e5 or --set solver.rtol=1e-9");
-  }
-  const std::string& owner = target_name->owner;
-  const std::string& key = target_name->key;
-  toml::table parsed = parse_override_value(text.substr(eq + 1));
-  const toml::node& value = *parsed.get("v");
+  const std::string& owner = target_name.owner;
+  const std::string& key = target_name.key;
   if (internal::assign_block_key(r, root, owner, key, value, where)) return;
   if (!is_section_name(owner)) {
     throw ScenarioError(where, "override '" + text + "': no block named '" + owner + "'",
@@ -495,6 +526,33 @@ void apply_override(Reader& r, toml::table& root, const std::string& text) {
   toml::table& section = *root.get_as<toml::table>(owner);
   section.insert_or_assign(key, value);
   r.located_at[section.get(key)] = where;
+}
+
+[[noreturn]] void not_an_override(const std::string& text) {
+  throw ScenarioError(SourceLocation{"--set " + text, 0, 0},
+                      "override '" + text + "' is not block.param=value",
+                      "write e.g. --set pid.kp=3e5 or --set solver.rtol=1e-9");
+}
+
+void apply_override(Reader& r, toml::table& root, const std::string& text) {
+  const auto eq = text.find('=');
+  const std::string path = eq == std::string::npos ? text : text.substr(0, eq);
+  const auto target_name = split_target(path);
+  if (eq == std::string::npos || !target_name) not_an_override(text);
+  const toml::table parsed = parse_override_value(text.substr(eq + 1));
+  assign_override(r, root, text, *target_name, *parsed.get("v"));
+}
+
+/// A ParameterSetting applied as apply_override applies its text, without the text.
+void apply_setting(Reader& r, toml::table& root, const ParameterSetting& s) {
+  if (!s.value) {
+    apply_override(r, root, s.text);
+    return;
+  }
+  const auto target_name = split_target(s.target);
+  if (!target_name) not_an_override(s.text);
+  const toml::table node = value_node(*s.value);
+  assign_override(r, root, s.text, *target_name, *node.get("v"));
 }
 
 }  // namespace
@@ -595,13 +653,23 @@ const std::vector<SolverKeyDoc>& solver_key_docs() {
 
 Scenario parse_scenario(const std::string& text, const std::string& path,
                         const std::vector<std::string>& overrides) {
+  return parse_scenario(text, path, overrides, {});
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& path,
+                        const std::vector<std::string>& overrides,
+                        const std::vector<ParameterSetting>& settings) {
   Reader r{path};
   toml::table root = parse_root(text, path);
   Scenario sc;
   sc.path = path;
   sc.overrides = overrides;
   for (const auto& o : overrides) apply_override(r, root, o);
-  sc.text_as_run = text_as_run_of(text, path, overrides, root);
+  for (const auto& s : settings) {
+    apply_setting(r, root, s);
+    sc.overrides.push_back(s.text);
+  }
+  sc.text_as_run = text_as_run_of(text, path, sc.overrides, root);
 
   static const std::vector<std::string> sections = {"plugins",     "simulation", "solver", "block",
                                                     "connections", "log",        "sweep",  "tune"};
@@ -668,27 +736,50 @@ std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides)
   return text_as_run_of(impl_->text, impl_->path, overrides, root);
 }
 
+namespace {
+
+/// The declared parameter `key` of entry's type, or nullptr (`name` and `type` are not ones).
+const ParamSpec* declared_param(const BlockEntry& entry, const std::string& key) {
+  if (key == "name" || key == "type") return nullptr;
+  const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
+  return reg == nullptr ? nullptr : reg->description.find_param(key);
+}
+
+/// What parse_scenario does with an overridden block parameter: the node read by the block
+/// reader and located at the override (read_blocks' r.at(value) for an overridden node).
+/// The copy matters: like apply_override's insert_or_assign, it drops the source regions of
+/// the value's elements, which messages about an element then (do not) show.
+void set_block_param(BlockEntry& entry, const ParamSpec& spec, const std::string& key,
+                     const toml::node& node, const SourceLocation& where) {
+  toml::table holder;
+  holder.insert_or_assign(key, node);
+  const toml::node& value = *holder.get(key);
+  Reader r{entry.where.file};
+  r.located_at[&value] = where;
+  entry.params.set(key, read_param(r, spec, value, entry.name), r.at(value));
+}
+
+}  // namespace
+
 bool apply_parameter_override(BlockEntry& entry, const std::string& override_text) {
   const auto eq = override_text.find('=');
   const std::string path = override_text.substr(0, std::min(eq, override_text.size()));
   const auto target = split_target(path);
   if (eq == std::string::npos || !target || target->owner != entry.name) return false;
-  const std::string& key = target->key;
-  if (key == "name" || key == "type") return false;
-  const BlockRegistry::Entry* reg = BlockRegistry::instance().find(entry.type);
-  const ParamSpec* spec = reg == nullptr ? nullptr : reg->description.find_param(key);
+  const ParamSpec* spec = declared_param(entry, target->key);
   if (spec == nullptr) return false;
-  // What parse_scenario does with it: the value parsed as TOML, read by the block reader, and
-  // located at the override (read_blocks' r.at(value) for an overridden node).
-  // The copy matters: like apply_override's insert_or_assign, it drops the source regions of
-  // the value's elements, which messages about an element then (do not) show.
   const toml::table parsed = parse_override_value(override_text.substr(eq + 1));
-  toml::table holder;
-  holder.insert_or_assign(key, *parsed.get("v"));
-  const toml::node& value = *holder.get(key);
-  Reader r{entry.where.file};
-  r.located_at[&value] = SourceLocation{"--set " + override_text, 0, 0};
-  entry.params.set(key, read_param(r, *spec, value, entry.name), r.at(value));
+  set_block_param(entry, *spec, target->key, *parsed.get("v"),
+                  SourceLocation{"--set " + override_text, 0, 0});
+  return true;
+}
+
+bool apply_parameter_value(BlockEntry& entry, const std::string& key, const ParamValue& value,
+                           const SourceLocation& where) {
+  const ParamSpec* spec = declared_param(entry, key);
+  if (spec == nullptr) return false;
+  const toml::table node = value_node(value);
+  set_block_param(entry, *spec, key, *node.get("v"), where);
   return true;
 }
 

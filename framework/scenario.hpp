@@ -115,11 +115,31 @@ struct Scenario {
   const SubsystemEntry* find_subsystem(const std::string& name) const;
 };
 
+/// A key set to a value that is already a value, not text: a sweep's swept value, the
+/// optimiser's point (framework/sweep/, framework/tune/). It sets what the --set `text` sets,
+/// and sets it as parse_scenario would read that text, without writing or parsing TOML.
+struct ParameterSetting {
+  std::string target;  ///< "pid.kp", "x_axis.pid.kp" (inside subsystem x_axis), "solver.rtol"
+  /// Absent for a value no ParamValue holds (a list mixing numbers and strings, rows of
+  /// different lengths: never a valid parameter): `text` is then applied as a --set is, so the
+  /// message is the one --set gives.
+  std::optional<ParamValue> value;
+  /// "target=value" as --set writes it: where messages locate the value ("--set pid.kp=2e+05"),
+  /// and the run's Scenario::overrides and text_as_run header.
+  std::string text;
+};
+
 /// Parses and checks a scenario text. `path` names it in messages; `overrides` are
 /// "block.param=value" (or "solver.rtol=…", "simulation.t_end=…", "log.file=…") strings
 /// applied before checking. @throws ScenarioError.
 Scenario parse_scenario(const std::string& text, const std::string& path,
                         const std::vector<std::string>& overrides = {});
+/// parse_scenario with `settings` applied after `overrides`, each put into the scenario's table
+/// as the node its text would parse to (Scenario::overrides lists `overrides`, then the
+/// settings' text). @throws ScenarioError, with the messages of the same --set texts.
+Scenario parse_scenario(const std::string& text, const std::string& path,
+                        const std::vector<std::string>& overrides,
+                        const std::vector<ParameterSetting>& settings);
 
 /// The text of the scenario file `path` (byte for byte). @throws ScenarioError when it cannot
 /// be read.
@@ -174,6 +194,12 @@ bool is_section_name(const std::string& owner);
 /// @throws ScenarioError for a value of the wrong kind, with parse_scenario's message.
 /// Ranges are checked later, by make_block (Diagram::build, Diagram::replace_block).
 bool apply_parameter_override(BlockEntry& entry, const std::string& override_text);
+/// apply_parameter_override for a value that is not text: sets parameter `key` of `entry` to
+/// `value`, read by the loader's reader exactly as the same value written as TOML would be, and
+/// located at `where`. Returns false, changing nothing, when `key` is not a declared parameter
+/// of the block. @throws ScenarioError for a value of the wrong kind.
+bool apply_parameter_value(BlockEntry& entry, const std::string& key, const ParamValue& value,
+                           const SourceLocation& where);
 
 /// The documented [solver] keys, for `piezosim describe solver` and docs.
 struct SolverKeyDoc {

@@ -46,9 +46,8 @@ SweepPlan plan_sweep(const std::string& text, const std::string& path,
   // The first combination must be a valid scenario: an error there (a misspelt solver key, a
   // value of the wrong kind) would be the same in every run. Later combinations that are not
   // valid (a value out of range) become runs with status "invalid".
-  const auto overrides = p.run_overrides(0);
   try {
-    const Scenario sc = parse_scenario(text, path, overrides);
+    const Scenario sc = parse_scenario(text, path, sets, p.spec.settings(0));
     auto diagram = Diagram::build(sc);
     Simulator sim(*diagram, sc, warn);
   } catch (const UserError& e) {

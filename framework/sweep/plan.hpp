@@ -20,7 +20,8 @@ struct SweepPlan {
   SweepSpec spec;
 
   std::size_t size() const { return spec.size(); }
-  /// `sets` followed by run i's "block.param=value" strings.
+  /// `sets` followed by run i's "block.param=value" strings (what `piezosim run --set` of the
+  /// run takes; the runs themselves set spec.settings(i), not this text).
   std::vector<std::string> run_overrides(std::size_t i) const;
 };
 

@@ -8,29 +8,23 @@
 
 namespace piezosim {
 
-namespace {
-
-/// The block of `base` whose declared parameter the override "block.param=value" sets, or −1
-/// when it sets anything else (a framework key, a block's name or type, an unknown key).
-int overridden_block(const Scenario& base, const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) return -1;
-  const auto target = split_target(text.substr(0, eq));
-  if (!target) return -1;
-  const std::string& owner = target->owner;
-  const std::string& key = target->key;
-  if (key == "name" || key == "type") return -1;
+SettingTarget resolve_setting_target(const Scenario& base, const std::string& path) {
+  SettingTarget out;
+  const auto target = split_target(path);
+  if (!target || target->key == "name" || target->key == "type") return out;
   // parse_scenario looks for a block of that name first, then [simulation], [solver], [log].
   for (std::size_t b = 0; b < base.blocks.size(); ++b) {
     const BlockEntry& e = base.blocks[b];
-    if (e.name != owner) continue;
+    if (e.name != target->owner) continue;
     const BlockRegistry::Entry* reg = BlockRegistry::instance().find(e.type);
-    return reg != nullptr && reg->description.find_param(key) != nullptr ? static_cast<int>(b) : -1;
+    if (reg != nullptr && reg->description.find_param(target->key) != nullptr) {
+      out.block = static_cast<int>(b);
+      out.key = target->key;
+    }
+    return out;
   }
-  return -1;
+  return out;
 }
-
-}  // namespace
 
 struct RunWorker::Kept {
   Scenario sc;  ///< plan.base with the block overrides of the last run (the diagram points in)
@@ -39,26 +33,36 @@ struct RunWorker::Kept {
 };
 
 RunWorker::RunWorker(const SweepPlan& plan, bool reuse, SweepSink* sink)
-    : plan_(plan), reuse_(reuse), sink_(sink) {}
+    : plan_(plan), reuse_(reuse), sink_(sink) {
+  sweep_targets_.reserve(plan.spec.parameters.size());
+  for (const auto& p : plan.spec.parameters) {
+    sweep_targets_.push_back(resolve_setting_target(plan.base, p.name));
+  }
+}
 RunWorker::~RunWorker() = default;
 
-bool RunWorker::reuse_kept(const std::vector<std::string>& own,
+bool RunWorker::reuse_kept(const std::vector<ParameterSetting>& own,
                            const std::vector<std::string>& overrides,
-                           const std::vector<int>& blocks) {
+                           const std::vector<SettingTarget>& targets) {
   Kept& k = *kept_;
   const std::size_t n = plan_.base.blocks.size();
   if (k.sc.blocks.size() != n || k.diagram->size() != static_cast<int>(n)) return false;
   std::vector<char> affected(n, 0);
-  for (const int b : blocks) affected[static_cast<std::size_t>(b)] = 1;
+  for (const auto& t : targets) affected[static_cast<std::size_t>(t.block)] = 1;
   // Every block this run sets, and every block an earlier run set: back to the plan's values,
   // then this run's overrides in order (the last of a key wins, as in parse_scenario).
   for (std::size_t b = 0; b < n; ++b) {
     if (affected[b] || k.changed[b]) k.sc.blocks[b].params = plan_.base.blocks[b].params;
   }
   for (std::size_t j = 0; j < own.size(); ++j) {
-    if (!apply_parameter_override(k.sc.blocks[static_cast<std::size_t>(blocks[j])], own[j])) {
-      return false;
-    }
+    BlockEntry& entry = k.sc.blocks[static_cast<std::size_t>(targets[j].block)];
+    // A value: set as is, located where a --set of its text would be; a text (run_overrides):
+    // read as --set reads it.
+    const bool applied =
+        own[j].value ? apply_parameter_value(entry, targets[j].key, *own[j].value,
+                                             SourceLocation{"--set " + own[j].text, 0, 0})
+                     : apply_parameter_override(entry, own[j].text);
+    if (!applied) return false;
   }
   for (std::size_t b = 0; b < n; ++b) {
     if (!affected[b] && !k.changed[b]) continue;
@@ -77,36 +81,48 @@ RunRecord RunWorker::run_one(std::size_t index, const std::string& file,
     rec.index = index;
     return rec;  // kNotRun
   }
-  return run(index, plan_.spec.overrides(index), file, interrupt);  // own: without plan_.sets
+  // own: without plan_.sets
+  return run(index, plan_.spec.settings(index), sweep_targets_, file, interrupt);
 }
 
 RunRecord RunWorker::run_overrides(std::size_t index, const std::vector<std::string>& own,
                                    const std::atomic<bool>* interrupt) {
-  return run(index, own, std::string(), interrupt);
+  std::vector<ParameterSetting> settings;
+  std::vector<SettingTarget> targets;
+  for (const auto& o : own) {
+    const std::string path = o.substr(0, o.find('='));
+    settings.push_back({path, std::nullopt, o});  // text: read as --set reads it
+    targets.push_back(path.size() == o.size() ? SettingTarget{}
+                                              : resolve_setting_target(plan_.base, path));
+  }
+  return run(index, settings, targets, std::string(), interrupt);
 }
 
-RunRecord RunWorker::run(std::size_t index, const std::vector<std::string>& own,
-                         const std::string& file, const std::atomic<bool>* interrupt) {
+RunRecord RunWorker::run_settings(std::size_t index, const std::vector<ParameterSetting>& own,
+                                  const std::vector<SettingTarget>& targets,
+                                  const std::atomic<bool>* interrupt) {
+  return run(index, own, targets, std::string(), interrupt);
+}
+
+RunRecord RunWorker::run(std::size_t index, const std::vector<ParameterSetting>& own,
+                         const std::vector<SettingTarget>& targets, const std::string& file,
+                         const std::atomic<bool>* interrupt) {
   RunRecord rec;
   rec.index = index;
   if (interrupt != nullptr && interrupt->load()) return rec;  // kNotRun
 
   // 1. The combination as a scenario, built: on the kept diagram when only block parameters
-  //    change, else parsed and built from scratch.
-  std::vector<std::string> overrides = plan_.sets;
-  overrides.insert(overrides.end(), own.begin(), own.end());
-  std::vector<int> blocks;  // the block of each of the run's own overrides
+  //    change, else parsed and built from scratch with the values put into its table.
+  std::vector<std::string> overrides = plan_.sets;  // the run's --set texts, for its records
+  for (const auto& o : own) overrides.push_back(o.text);
   bool block_parameters_only = reuse_;
-  for (const auto& o : own) {
-    blocks.push_back(overridden_block(plan_.base, o));
-    block_parameters_only = block_parameters_only && blocks.back() >= 0;
-  }
+  for (const auto& t : targets) block_parameters_only = block_parameters_only && t.block >= 0;
   Kept* use = nullptr;
   std::unique_ptr<Kept> fresh;
   std::unique_ptr<Simulator> sim;
   if (block_parameters_only && kept_ != nullptr) {
     try {
-      if (reuse_kept(own, overrides, blocks)) {
+      if (reuse_kept(own, overrides, targets)) {
         sim = std::make_unique<Simulator>(*kept_->diagram, kept_->sc);
         use = kept_.get();
         ++reused_;
@@ -121,7 +137,10 @@ RunRecord RunWorker::run(std::size_t index, const std::vector<std::string>& own,
   if (use == nullptr) {
     try {
       fresh = std::make_unique<Kept>();
-      fresh->sc = parse_scenario(plan_.text, plan_.path, overrides);
+      fresh->sc = parse_scenario(plan_.text, plan_.path, plan_.sets, own);
+      // The run file's text as run is the one of the --set texts (made below when needed):
+      // byte for byte, also for a list whose integers a ParamValue holds as doubles.
+      if (!own.empty()) fresh->sc.text_as_run.clear();
       fresh->diagram = Diagram::build(fresh->sc);
       sim = std::make_unique<Simulator>(*fresh->diagram, fresh->sc);
     } catch (const std::exception& e) {
@@ -135,7 +154,7 @@ RunRecord RunWorker::run(std::size_t index, const std::vector<std::string>& own,
       // Structurally the plan's scenario: keep it for the next runs (kept_ owns it now; the
       // Simulator refers to the Scenario and Diagram objects, which do not move).
       fresh->changed.assign(fresh->sc.blocks.size(), 0);
-      for (const int b : blocks) fresh->changed[static_cast<std::size_t>(b)] = 1;
+      for (const auto& t : targets) fresh->changed[static_cast<std::size_t>(t.block)] = 1;
       kept_ = std::move(fresh);
     }
   }

@@ -15,6 +15,15 @@
 
 namespace piezosim {
 
+/// Where one of a run's own values goes on a kept diagram, resolved once per plan (or per
+/// tuned variable), not per run.
+struct SettingTarget {
+  int block = -1;   ///< the plan's block whose declared parameter it sets; −1: anything else
+  std::string key;  ///< that parameter's name
+};
+/// The target of `path` ("block.param", "x_axis.pid.kp", "solver.rtol") in `base`.
+SettingTarget resolve_setting_target(const Scenario& base, const std::string& path);
+
 /// Runs combinations of `plan`, one at a time (one worker per thread): the combination as a
 /// scenario, built, Simulator::run, and — when `file` is not empty — logged by the sink to
 /// `file` (SweepSink::log_run). Never throws: every failure becomes the record's status and
@@ -23,10 +32,11 @@ namespace piezosim {
 /// Diagram reuse. Parsing the scenario and building the diagram cost as much as a short run, so
 /// a worker keeps the scenario and diagram of its last run. A run whose own overrides all name
 /// parameters of blocks re-creates only those blocks (and any an earlier run changed), through
-/// apply_parameter_override and Diagram::replace_block — the loader's readers and make_block,
+/// apply_parameter_value and Diagram::replace_block — the loader's readers and make_block,
 /// so values are checked as parse_scenario and Diagram::build check them — and makes a new
 /// Simulator (cheap: no parsing, no graph). It parses and builds from scratch when
-///   - an override names anything else (simulation.t_end, a solver or log key): structure;
+///   - a value names anything else (simulation.t_end, a solver or log key): structure, a fresh
+///     parse with the values put into the scenario's table (parse_scenario's settings);
 ///   - a re-created block does not declare the same ports, widths, sample time, state size, …
 ///     (Diagram::replace_block says no); that build is then kept for the next runs;
 ///   - re-creating fails: the full path then reports the run (kInvalid, parse_scenario's or
@@ -52,6 +62,11 @@ class RunWorker {
   /// contract as run_one (record index `index`).
   RunRecord run_overrides(std::size_t index, const std::vector<std::string>& own,
                           const std::atomic<bool>* interrupt = nullptr);
+  /// run_overrides with values, not text: `own` set after the plan's --set, `targets[j]` the
+  /// resolved target of own[j] (resolve_setting_target, once for all the caller's runs).
+  RunRecord run_settings(std::size_t index, const std::vector<ParameterSetting>& own,
+                         const std::vector<SettingTarget>& targets,
+                         const std::atomic<bool>* interrupt = nullptr);
 
   /// Runs that used the kept diagram, and runs that parsed and built (tests, benchmarks).
   std::size_t reused_runs() const { return reused_; }
@@ -59,14 +74,18 @@ class RunWorker {
 
  private:
   struct Kept;
-  /// Prepares a run on the kept diagram: `own` its overrides, `overrides` the plan's --set and
-  /// then `own`, `blocks` the block each of `own` sets. False when it needs a full build.
-  bool reuse_kept(const std::vector<std::string>& own, const std::vector<std::string>& overrides,
-                  const std::vector<int>& blocks);
-  RunRecord run(std::size_t index, const std::vector<std::string>& own, const std::string& file,
+  /// Prepares a run on the kept diagram: `own` its values, `overrides` the plan's --set and
+  /// then the text of `own`, `targets` where each of `own` goes. False when it needs a full
+  /// build.
+  bool reuse_kept(const std::vector<ParameterSetting>& own,
+                  const std::vector<std::string>& overrides,
+                  const std::vector<SettingTarget>& targets);
+  RunRecord run(std::size_t index, const std::vector<ParameterSetting>& own,
+                const std::vector<SettingTarget>& targets, const std::string& file,
                 const std::atomic<bool>* interrupt);
 
   const SweepPlan& plan_;
+  std::vector<SettingTarget> sweep_targets_;  ///< of plan_.spec.parameters, resolved once
   bool reuse_;
   SweepSink* sink_;
   std::unique_ptr<Kept> kept_;          ///< the last run's scenario and diagram

@@ -69,23 +69,47 @@ bool SweepValue::operator==(const SweepValue& o) const {
   }
 }
 
-std::vector<std::string> SweepSpec::overrides(std::size_t i) const {
-  std::vector<std::string> out;
+std::optional<ParamValue> SweepValue::param_value() const {
+  switch (kind) {
+    case Kind::kNumber:
+      return ParamValue(number);
+    case Kind::kInteger:
+      return ParamValue(integer);
+    case Kind::kBool:
+      return ParamValue(integer != 0);
+    case Kind::kString:
+      return ParamValue(text);
+    case Kind::kOther:
+      break;
+  }
+  if (list == nullptr) return std::nullopt;
+  return *list;
+}
+
+std::vector<ParameterSetting> SweepSpec::settings(std::size_t i) const {
+  std::vector<ParameterSetting> out;
   out.reserve(parameters.size());
   for (std::size_t j = 0; j < parameters.size(); ++j) {
     const SweepParameter& p = parameters[j];
     const SweepValue& v = values[i][j];
-    // Overrides are read like --set (from the current directory); a path written in the
+    // Settings are read like --set (from the current directory); a path written in the
     // scenario's [sweep] is the scenario's, like one written in the block.
     if (!p.file_folder.empty() && v.kind == SweepValue::Kind::kString && !v.text.empty() &&
         std::filesystem::path(v.text).is_relative()) {
       SweepValue resolved = v;
       resolved.text = (std::filesystem::path(p.file_folder) / v.text).lexically_normal().string();
-      out.push_back(p.name + "=" + resolved.toml());
+      out.push_back({p.name, resolved.param_value(), p.name + "=" + resolved.toml()});
       continue;
     }
-    out.push_back(p.name + "=" + v.toml());
+    out.push_back({p.name, v.param_value(), p.name + "=" + v.toml()});
   }
+  return out;
+}
+
+std::vector<std::string> SweepSpec::overrides(std::size_t i) const {
+  std::vector<std::string> out;
+  out.reserve(parameters.size());
+  for (auto& s : settings(i)) out.push_back(std::move(s.text));
   return out;
 }
 

@@ -8,12 +8,15 @@
 //   # monte_carlo: runs = 100, seed = 7, "stage.wn" = { normal = [2700, 50] } | { uniform = [lo,
 //   hi] }
 //
-// Each run is the scenario with "block.param=value" overrides (parse_scenario's --set mechanism),
+// Each run is the scenario with its values set as ParameterSettings (no text is written or
+// parsed), exactly as the "block.param=value" overrides of parse_scenario's --set would set them,
 // so a run of the sweep is bit-identical to `piezosim run FILE --set block.param=value` with the
 // value printed here (the shortest text that reads back to the same double).
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,10 @@ struct SweepValue {
   double number = 0.0;       ///< kNumber; kInteger and kBool as a double too
   std::int64_t integer = 0;  ///< kInteger, kBool (0/1)
   std::string text;          ///< kString: the string; kOther: its TOML text (an array, a table)
+  /// kOther: the list as the ParamValue it reads as (numbers → std::vector<double>, strings →
+  /// std::vector<std::string>, rows of numbers of one length → Eigen::MatrixXd); absent when
+  /// no ParamValue holds it (a list mixing kinds). Shared: a grid repeats it in many runs.
+  std::shared_ptr<const ParamValue> list;
 
   static SweepValue of(double v);
   static SweepValue of_integer(std::int64_t v);
@@ -37,6 +44,9 @@ struct SweepValue {
   std::string toml() const;
   /// For tables, CSV and messages: toml() without the quotes of a string.
   std::string display() const;
+  /// The value as it is set on a scenario (ParameterSetting::value), without text; absent for a
+  /// kOther list that no ParamValue holds.
+  std::optional<ParamValue> param_value() const;
   bool operator==(const SweepValue& o) const;
 };
 
@@ -64,8 +74,10 @@ struct SweepSpec {
   SourceLocation where;  ///< the [sweep] header
 
   std::size_t size() const { return values.size(); }
-  /// "block.param=value" of run `i`, in parameter order; a relative value of a file-path
-  /// parameter resolved against its file_folder.
+  /// The values of run `i`, in parameter order, as settings of the scenario; a relative value
+  /// of a file-path parameter resolved against its file_folder.
+  std::vector<ParameterSetting> settings(std::size_t i) const;
+  /// The text of settings(i): "block.param=value", what `piezosim run --set` of the run takes.
   std::vector<std::string> overrides(std::size_t i) const;
 };
 

@@ -13,15 +13,25 @@ namespace piezosim {
 
 namespace {
 
-/// "block.param=value" for each varied parameter, the value in the shortest exact text (so an
-/// evaluation is bit-identical to `piezosim run --set` with the printed value).
-std::vector<std::string> overrides_of(const TuneSpec& spec, const std::vector<double>& x) {
-  std::vector<std::string> own;
+/// Each varied parameter set to its value of `x`, as a value; its text (for messages and the
+/// run's records) the "block.param=value" of the shortest exact text, so an evaluation is
+/// bit-identical to `piezosim run --set` with the printed value.
+std::vector<ParameterSetting> settings_of(const TuneSpec& spec, const std::vector<double>& x) {
+  std::vector<ParameterSetting> own;
   own.reserve(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    own.push_back(spec.vary[i].name + "=" + exact_number_text(x[i]));
+    own.push_back({spec.vary[i].name, ParamValue(x[i]),
+                   spec.vary[i].name + "=" + exact_number_text(x[i])});
   }
   return own;
+}
+
+/// Where each varied parameter goes on a kept diagram, resolved once for the whole tune.
+std::vector<SettingTarget> targets_of(const TuneSpec& spec, const Scenario& base) {
+  std::vector<SettingTarget> out;
+  out.reserve(spec.vary.size());
+  for (const TuneVariable& v : spec.vary) out.push_back(resolve_setting_target(base, v.name));
+  return out;
 }
 
 /// The run's objective and constraints as the optimiser wants them.
@@ -95,9 +105,10 @@ OptimizerProblem tune_problem(const SweepPlan& plan, const TuneSpec& spec,
     p.constraint_names.push_back(c.text());
     p.constraint_scales.push_back(c.bound != 0.0 ? std::abs(c.bound) : 1.0);
   }
-  p.evaluate = [&spec, &workers, interrupt](const std::vector<double>& x, int worker) {
+  p.evaluate = [&spec, &workers, interrupt, targets = targets_of(spec, plan.base)](
+                   const std::vector<double>& x, int worker) {
     RunWorker& w = *workers.at(static_cast<std::size_t>(worker));
-    return evaluation_of(spec, w.run_overrides(0, overrides_of(spec, x), interrupt));
+    return evaluation_of(spec, w.run_settings(0, settings_of(spec, x), targets, interrupt));
   };
   return p;
 }
@@ -152,7 +163,8 @@ TuneOutcome run_tune(const SweepPlan& plan, const TuneSpec& spec, const TuneRunO
 
   TuneOutcome out;
   out.start_x = start_point(problem, 0, o.seed);
-  out.start_run = workers[0]->run_overrides(0, overrides_of(spec, out.start_x), opt.interrupt);
+  out.start_run = workers[0]->run_settings(0, settings_of(spec, out.start_x),
+                                           targets_of(spec, plan.base), opt.interrupt);
   if (out.start_run.status == RunStatus::kCompleted) {
     // A misspelt metric would make every evaluation fail: say so now, with the names there are.
     std::vector<std::string> wanted{spec.metric};

@@ -436,3 +436,36 @@ TEST_CASE("sweep: strings and lists are swept as TOML values, the summary keeps 
   CHECK(s.overrides(0) == std::vector<std::string>{"adc.range=[0.0, 6e-05]"});
   CHECK(s.overrides(1) == std::vector<std::string>{"adc.range=[0, 1e-04]"});
 }
+
+TEST_CASE("sweep: the runs' values are ParamValues, their text the overrides'") {
+  const std::string text = kBase +
+                           "[sweep]\nmode = \"zip\"\n\"pid.kp\" = [2e5, 3]\n"
+                           "\"pid.discretisation\" = [\"backward_euler\", \"trapezoidal\"]\n"
+                           "\"adc.range\" = [[0, 6e-5], [[1, 2], [3, 4]]]\n"
+                           "\"adc.bits\" = [[1, \"a\"], [true]]\n";
+  const SweepSpec s = parse_sweep(text, "t.toml");
+  REQUIRE(s.size() == 2);
+  const std::vector<ParameterSetting> run0 = s.settings(0);
+  const std::vector<ParameterSetting> run1 = s.settings(1);
+  REQUIRE(run0.size() == 4);
+  for (std::size_t j = 0; j < run0.size(); ++j) {
+    CHECK(run0[j].target == s.parameters[j].name);
+    CHECK(run0[j].text == s.overrides(0)[j]);
+    CHECK(run1[j].text == s.overrides(1)[j]);
+  }
+  REQUIRE(run0[0].value);
+  CHECK(std::get<double>(*run0[0].value) == 2e5);
+  CHECK(std::get<std::int64_t>(*run1[0].value) == 3);  // an integer stays one: the reader
+                                                        // converts it for the parameter's kind
+  CHECK(std::get<std::string>(*run1[1].value) == "trapezoidal");
+  // A list of numbers (an integer read as the loader reads it into a list: a double), rows.
+  CHECK(std::get<std::vector<double>>(*run0[2].value) == std::vector<double>{0.0, 6e-5});
+  const auto& m = std::get<Eigen::MatrixXd>(*run1[2].value);
+  REQUIRE(m.rows() == 2);
+  REQUIRE(m.cols() == 2);
+  CHECK(m(1, 0) == 3.0);
+  // Lists no ParamValue holds travel as their text (then read as --set reads it).
+  CHECK_FALSE(run0[3].value);
+  CHECK_FALSE(run1[3].value);
+  CHECK(run0[3].text == "adc.bits=[1, \"a\"]");
+}
