@@ -58,10 +58,10 @@ bool RunWorker::reuse_kept(const std::vector<ParameterSetting>& own,
     BlockEntry& entry = k.sc.blocks[static_cast<std::size_t>(targets[j].block)];
     // A value: set as is, located where a --set of its text would be; a text (run_overrides):
     // read as --set reads it.
-    const bool applied =
-        own[j].value ? apply_parameter_value(entry, targets[j].key, *own[j].value,
-                                             SourceLocation{"--set " + own[j].text, 0, 0})
-                     : apply_parameter_override(entry, own[j].text);
+    const bool applied = own[j].value
+                             ? apply_parameter_value(entry, targets[j].key, *own[j].value,
+                                                     SourceLocation{"--set " + own[j].text, 0, 0})
+                             : apply_parameter_override(entry, own[j].text);
     if (!applied) return false;
   }
   for (std::size_t b = 0; b < n; ++b) {

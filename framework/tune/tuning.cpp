@@ -20,8 +20,8 @@ std::vector<ParameterSetting> settings_of(const TuneSpec& spec, const std::vecto
   std::vector<ParameterSetting> own;
   own.reserve(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    own.push_back({spec.vary[i].name, ParamValue(x[i]),
-                   spec.vary[i].name + "=" + exact_number_text(x[i])});
+    own.push_back(
+        {spec.vary[i].name, ParamValue(x[i]), spec.vary[i].name + "=" + exact_number_text(x[i])});
   }
   return own;
 }

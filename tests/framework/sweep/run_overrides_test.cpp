@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "framework/sweep/plan.hpp"
-#include "framework/sweep/spec.hpp"  // exact_number_text
 #include "framework/sweep/run_worker.hpp"
+#include "framework/sweep/spec.hpp"  // exact_number_text
 #include "support/cli.hpp"
 #include "support/compare.hpp"
 

@@ -456,7 +456,7 @@ TEST_CASE("sweep: the runs' values are ParamValues, their text the overrides'") 
   REQUIRE(run0[0].value);
   CHECK(std::get<double>(*run0[0].value) == 2e5);
   CHECK(std::get<std::int64_t>(*run1[0].value) == 3);  // an integer stays one: the reader
-                                                        // converts it for the parameter's kind
+                                                       // converts it for the parameter's kind
   CHECK(std::get<std::string>(*run1[1].value) == "trapezoidal");
   // A list of numbers (an integer read as the loader reads it into a list: a double), rows.
   CHECK(std::get<std::vector<double>>(*run0[2].value) == std::vector<double>{0.0, 6e-5});
