@@ -14,6 +14,7 @@
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
 #include "framework/scenario_reading.hpp"
+#include "framework/toml_param_value.hpp"
 
 namespace piezosim {
 
@@ -734,6 +735,67 @@ std::string ScenarioText::text_as_run(const std::vector<std::string>& overrides)
   Reader r{impl_->path};
   for (const auto& o : overrides) apply_override(r, root, o);
   return text_as_run_of(impl_->text, impl_->path, overrides, root);
+}
+
+namespace {
+
+/// A numeric array's elements as doubles (an integer converted, as the loader reads it into a
+/// number list), or nullopt when an element is not a number.
+std::optional<std::vector<double>> numbers_of(const toml::array& a) {
+  std::vector<double> out;
+  out.reserve(a.size());
+  for (const auto& el : a) {
+    if (const auto* f = el.as_floating_point()) {
+      out.push_back(f->get());
+    } else if (const auto* i = el.as_integer()) {
+      out.push_back(static_cast<double>(i->get()));
+    } else {
+      return std::nullopt;
+    }
+  }
+  return out;
+}
+
+std::optional<ParamValue> array_value(const toml::array& a) {
+  if (auto numbers = numbers_of(a)) return ParamValue(std::move(*numbers));
+  std::vector<std::string> strings;
+  for (const auto& el : a) {
+    if (const auto* s = el.as_string()) strings.push_back(s->get());
+  }
+  if (strings.size() == a.size()) return ParamValue(std::move(strings));
+  std::vector<std::vector<double>> rows;
+  for (const auto& el : a) {
+    const auto* row = el.as_array();
+    auto numbers = row == nullptr ? std::nullopt : numbers_of(*row);
+    if (!numbers || (!rows.empty() && numbers->size() != rows.front().size())) return std::nullopt;
+    rows.push_back(std::move(*numbers));
+  }
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                    static_cast<Eigen::Index>(rows.front().size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < rows[i].size(); ++j) {
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+    }
+  }
+  return ParamValue(std::move(m));
+}
+
+}  // namespace
+
+std::optional<ParamValue> param_value_of(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) return ParamValue(f->get());
+  if (const auto* i = node.as_integer()) return ParamValue(i->get());
+  if (const auto* b = node.as_boolean()) return ParamValue(b->get());
+  if (const auto* s = node.as_string()) return ParamValue(s->get());
+  if (const auto* a = node.as_array()) return array_value(*a);
+  return std::nullopt;
+}
+
+ParameterSetting parse_setting(const std::string& override_text) {
+  const auto eq = override_text.find('=');
+  if (eq == std::string::npos) return {override_text, std::nullopt, override_text};
+  const toml::table parsed = parse_override_value(override_text.substr(eq + 1));
+  return {override_text.substr(0, eq), param_value_of(*parsed.get("v")), override_text};
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include "framework/engine.hpp"
 #include "framework/error.hpp"
 #include "framework/registry.hpp"
+#include "framework/toml_param_value.hpp"
 
 namespace piezosim {
 
@@ -38,6 +39,8 @@ RunWorker::RunWorker(const SweepPlan& plan, bool reuse, SweepSink* sink)
   for (const auto& p : plan.spec.parameters) {
     sweep_targets_.push_back(resolve_setting_target(plan.base, p.name));
   }
+  sets_.reserve(plan.sets.size());
+  for (const auto& s : plan.sets) sets_.push_back(parse_setting(s));
 }
 RunWorker::~RunWorker() = default;
 
@@ -137,10 +140,13 @@ RunRecord RunWorker::run(std::size_t index, const std::vector<ParameterSetting>&
   if (use == nullptr) {
     try {
       fresh = std::make_unique<Kept>();
-      fresh->sc = parse_scenario(plan_.text, plan_.path, plan_.sets, own);
+      // The plan's --set (parsed once, sets_), then the run's own values.
+      std::vector<ParameterSetting> settings = sets_;
+      settings.insert(settings.end(), own.begin(), own.end());
+      fresh->sc = parse_scenario(plan_.text, plan_.path, {}, settings);
       // The run file's text as run is the one of the --set texts (made below when needed):
       // byte for byte, also for a list whose integers a ParamValue holds as doubles.
-      if (!own.empty()) fresh->sc.text_as_run.clear();
+      if (!overrides.empty()) fresh->sc.text_as_run.clear();
       fresh->diagram = Diagram::build(fresh->sc);
       sim = std::make_unique<Simulator>(*fresh->diagram, fresh->sc);
     } catch (const std::exception& e) {

@@ -86,6 +86,8 @@ class RunWorker {
 
   const SweepPlan& plan_;
   std::vector<SettingTarget> sweep_targets_;  ///< of plan_.spec.parameters, resolved once
+  /// plan_.sets, their values parsed once: what a fresh build sets before a run's own values.
+  std::vector<ParameterSetting> sets_;
   bool reuse_;
   SweepSink* sink_;
   std::unique_ptr<Kept> kept_;          ///< the last run's scenario and diagram

@@ -14,6 +14,7 @@
 #include "framework/sweep/draws.hpp"
 #include "framework/sweep/spec.hpp"
 #include "framework/sweep/toml_text.hpp"
+#include "framework/toml_param_value.hpp"
 #include "framework/toml_reading.hpp"
 
 namespace piezosim {
@@ -64,50 +65,6 @@ std::string array_text(const Reader& r, const toml::array& a, const std::string&
   return s + "]";
 }
 
-/// A numeric array's elements as doubles (an integer as the loader reads it into a number
-/// list: converted), or nullopt when an element is not a number.
-std::optional<std::vector<double>> numbers_of(const toml::array& a) {
-  std::vector<double> out;
-  out.reserve(a.size());
-  for (const auto& el : a) {
-    if (const auto* f = el.as_floating_point()) {
-      out.push_back(f->get());
-    } else if (const auto* i = el.as_integer()) {
-      out.push_back(static_cast<double>(i->get()));
-    } else {
-      return std::nullopt;
-    }
-  }
-  return out;
-}
-
-/// The ParamValue a swept list reads as (SweepValue::list): numbers, strings, or rows of numbers
-/// of one length; nullopt for any other list. An empty list is an empty number list, which
-/// reads as the same empty TOML array.
-std::optional<ParamValue> list_param_value(const toml::array& a) {
-  if (auto numbers = numbers_of(a)) return ParamValue(std::move(*numbers));
-  std::vector<std::string> strings;
-  for (const auto& el : a) {
-    if (const auto* s = el.as_string()) strings.push_back(s->get());
-  }
-  if (strings.size() == a.size()) return ParamValue(std::move(strings));
-  std::vector<std::vector<double>> rows;
-  for (const auto& el : a) {
-    const auto* row = el.as_array();
-    auto numbers = row == nullptr ? std::nullopt : numbers_of(*row);
-    if (!numbers || (!rows.empty() && numbers->size() != rows.front().size())) return std::nullopt;
-    rows.push_back(std::move(*numbers));
-  }
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
-                    static_cast<Eigen::Index>(rows.front().size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < rows[i].size(); ++j) {
-      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
-    }
-  }
-  return ParamValue(std::move(m));
-}
-
 SweepValue list_value(const Reader& r, const toml::node& el, const std::string& key) {
   SweepValue v;
   if (const auto* f = el.as_floating_point()) {
@@ -131,7 +88,7 @@ SweepValue list_value(const Reader& r, const toml::node& el, const std::string& 
   if (const auto* a = el.as_array()) {
     v.kind = SweepValue::Kind::kOther;
     v.text = array_text(r, *a, key);
-    if (auto list = list_param_value(*a)) v.list = std::make_shared<const ParamValue>(*list);
+    if (auto list = param_value_of(*a)) v.list = std::make_shared<const ParamValue>(*list);
     v.number = std::numeric_limits<double>::quiet_NaN();
     return v;
   }

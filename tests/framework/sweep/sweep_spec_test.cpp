@@ -13,6 +13,7 @@
 #include "framework/sweep/draws.hpp"
 #include "framework/sweep/record_bytes.hpp"
 #include "framework/sweep/sweep.hpp"
+#include "framework/toml_param_value.hpp"
 #include "support/pid_loop_fixture.hpp"
 #include "support/run_scenario.hpp"
 
@@ -468,4 +469,17 @@ TEST_CASE("sweep: the runs' values are ParamValues, their text the overrides'") 
   CHECK_FALSE(run0[3].value);
   CHECK_FALSE(run1[3].value);
   CHECK(run0[3].text == "adc.bits=[1, \"a\"]");
+}
+
+TEST_CASE("sweep: a --set given to a sweep is parsed once into a ParameterSetting") {
+  const ParameterSetting kp = parse_setting("pid.kp=3e5");
+  CHECK(kp.target == "pid.kp");
+  CHECK(kp.text == "pid.kp=3e5");
+  REQUIRE(kp.value);
+  CHECK(std::get<double>(*kp.value) == 3e5);
+  CHECK(std::get<std::int64_t>(*parse_setting("adc.bits=12").value) == 12);
+  CHECK(std::get<std::string>(*parse_setting("solver.method=erk").value) == "erk");  // bare word
+  CHECK(std::get<std::string>(*parse_setting("log.file=\"a=b.h5\"").value) == "a=b.h5");
+  CHECK_FALSE(parse_setting("pid.kp").value);  // no value: applied (and refused) as its text
+  CHECK_FALSE(parse_setting("x_axis.set={ \"pid.kp\" = 1.0 }").value);  // a table: its text
 }
