@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -12,6 +14,7 @@
 #include "framework/sweep/draws.hpp"
 #include "framework/sweep/spec.hpp"
 #include "framework/sweep/toml_text.hpp"
+#include "framework/toml_param_value.hpp"
 #include "framework/toml_reading.hpp"
 
 namespace piezosim {
@@ -85,6 +88,7 @@ SweepValue list_value(const Reader& r, const toml::node& el, const std::string& 
   if (const auto* a = el.as_array()) {
     v.kind = SweepValue::Kind::kOther;
     v.text = array_text(r, *a, key);
+    if (auto list = param_value_of(*a)) v.list = std::make_shared<const ParamValue>(*list);
     v.number = std::numeric_limits<double>::quiet_NaN();
     return v;
   }

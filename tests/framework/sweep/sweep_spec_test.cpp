@@ -13,6 +13,7 @@
 #include "framework/sweep/draws.hpp"
 #include "framework/sweep/record_bytes.hpp"
 #include "framework/sweep/sweep.hpp"
+#include "framework/toml_param_value.hpp"
 #include "support/pid_loop_fixture.hpp"
 #include "support/run_scenario.hpp"
 
@@ -435,4 +436,50 @@ TEST_CASE("sweep: strings and lists are swept as TOML values, the summary keeps 
   REQUIRE(s.size() == 2);
   CHECK(s.overrides(0) == std::vector<std::string>{"adc.range=[0.0, 6e-05]"});
   CHECK(s.overrides(1) == std::vector<std::string>{"adc.range=[0, 1e-04]"});
+}
+
+TEST_CASE("sweep: the runs' values are ParamValues, their text the overrides'") {
+  const std::string text = kBase +
+                           "[sweep]\nmode = \"zip\"\n\"pid.kp\" = [2e5, 3]\n"
+                           "\"pid.discretisation\" = [\"backward_euler\", \"trapezoidal\"]\n"
+                           "\"adc.range\" = [[0, 6e-5], [[1, 2], [3, 4]]]\n"
+                           "\"adc.bits\" = [[1, \"a\"], [true]]\n";
+  const SweepSpec s = parse_sweep(text, "t.toml");
+  REQUIRE(s.size() == 2);
+  const std::vector<ParameterSetting> run0 = s.settings(0);
+  const std::vector<ParameterSetting> run1 = s.settings(1);
+  REQUIRE(run0.size() == 4);
+  for (std::size_t j = 0; j < run0.size(); ++j) {
+    CHECK(run0[j].target == s.parameters[j].name);
+    CHECK(run0[j].text == s.overrides(0)[j]);
+    CHECK(run1[j].text == s.overrides(1)[j]);
+  }
+  REQUIRE(run0[0].value);
+  CHECK(std::get<double>(*run0[0].value) == 2e5);
+  CHECK(std::get<std::int64_t>(*run1[0].value) == 3);  // an integer stays one: the reader
+                                                       // converts it for the parameter's kind
+  CHECK(std::get<std::string>(*run1[1].value) == "trapezoidal");
+  // A list of numbers (an integer read as the loader reads it into a list: a double), rows.
+  CHECK(std::get<std::vector<double>>(*run0[2].value) == std::vector<double>{0.0, 6e-5});
+  const auto& m = std::get<Eigen::MatrixXd>(*run1[2].value);
+  REQUIRE(m.rows() == 2);
+  REQUIRE(m.cols() == 2);
+  CHECK(m(1, 0) == 3.0);
+  // Lists no ParamValue holds travel as their text (then read as --set reads it).
+  CHECK_FALSE(run0[3].value);
+  CHECK_FALSE(run1[3].value);
+  CHECK(run0[3].text == "adc.bits=[1, \"a\"]");
+}
+
+TEST_CASE("sweep: a --set given to a sweep is parsed once into a ParameterSetting") {
+  const ParameterSetting kp = parse_setting("pid.kp=3e5");
+  CHECK(kp.target == "pid.kp");
+  CHECK(kp.text == "pid.kp=3e5");
+  REQUIRE(kp.value);
+  CHECK(std::get<double>(*kp.value) == 3e5);
+  CHECK(std::get<std::int64_t>(*parse_setting("adc.bits=12").value) == 12);
+  CHECK(std::get<std::string>(*parse_setting("solver.method=erk").value) == "erk");  // bare word
+  CHECK(std::get<std::string>(*parse_setting("log.file=\"a=b.h5\"").value) == "a=b.h5");
+  CHECK_FALSE(parse_setting("pid.kp").value);  // no value: applied (and refused) as its text
+  CHECK_FALSE(parse_setting("x_axis.set={ \"pid.kp\" = 1.0 }").value);  // a table: its text
 }
