@@ -141,7 +141,10 @@ TEST_CASE("core blocks: output, derivatives, update, commit and events do not al
       {"metrics.tracking_error", {}},
   };
   CHECK(cases.size() == kTypes.size());
-  for (const auto& [type, params] : cases) {
+  for (const auto& test_case : cases) {
+    // Not a structured binding: clang 14 (the asan preset) cannot capture one in CAPTURE's lambda.
+    const auto& type = test_case.first;
+    const auto& params = test_case.second;
     CAPTURE(type);
     BlockHarness h(type, params);
     auto& block = h.block();

@@ -99,7 +99,9 @@ TEST_CASE(
     for (const auto& [best, gain, offset] :
          {std::tuple<std::string, double, double>{"inv4_a", 7.341, 5.760},
           std::tuple<std::string, double, double>{"inv5_b", 9.157, -1.106}}) {
-      CAPTURE(best);
+      const auto& best_of_case =
+          best;  // clang 14 (asan preset) cannot capture a structured binding
+      CAPTURE(best_of_case);
       const auto [g, b] = line_fit(run.signal("stage_" + best), run.signal("amp_" + best));
       CHECK(std::abs(g - gain) < 2e-3);
       CHECK(std::abs(b - offset) < 2e-3);

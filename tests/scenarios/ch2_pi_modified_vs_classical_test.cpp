@@ -79,7 +79,9 @@ TEST_CASE("scenario ch2_pi_modified_vs_classical: the modified operator fits bet
          {std::pair<std::string, PrintedFit>{"err_classical", classical},
           std::pair<std::string, PrintedFit>{"err_modified", modified},
           std::pair<std::string, PrintedFit>{"err_conventional", conventional}}) {
-      CAPTURE(block);
+      const auto& block_of_case =
+          block;  // clang 14 (asan preset) cannot capture a structured binding
+      CAPTURE(block_of_case);
       CHECK(run.metric(block, "rms_error") == doctest::Approx(fit.rms).epsilon(1e-5));
       CHECK(run.metric(block, "max_abs_error") == doctest::Approx(fit.max_abs).epsilon(1e-5));
       CHECK(run.metric(block, "samples") == static_cast<double>(u.size()));

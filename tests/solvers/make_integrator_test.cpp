@@ -12,7 +12,9 @@ TEST_CASE("make_integrator: each method yields its integrator") {
   const std::pair<const char*, const char*> expected[] = {
       {"erk", "ERKStep"}, {"ark", "ARKStep implicit"}, {"mri", "MRIStep"}, {"rk4", "RK4"}};
   for (const auto& [method, prefix] : expected) {
-    CAPTURE(method);
+    const auto& method_of_case =
+        method;  // clang 14 (asan preset) cannot capture a structured binding
+    CAPTURE(method_of_case);
     auto integrator = make_integrator(testing::accurate_settings(method), osc, 2, 1, {-1});
     REQUIRE(integrator != nullptr);
     CHECK(integrator->description().rfind(prefix, 0) == 0);

@@ -37,7 +37,8 @@ TEST_CASE("trajectory sources: unit sets y, dy and ddy, without it they are unit
       {"trajectory.from_file", {{"file", table()}}},
   };
   for (const auto& [type, params] : required) {
-    CAPTURE(type);
+    const auto& type_of_case = type;  // clang 14 (asan preset) cannot capture a structured binding
+    CAPTURE(type_of_case);
     auto with_unit = params;
     with_unit["unit"] = std::string("m");
     BlockHarness h(type, with_unit);

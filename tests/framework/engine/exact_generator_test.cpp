@@ -101,7 +101,8 @@ TEST_CASE("exact generator: a plant fed by a sine is advanced exactly, for y, dy
       {"ddy", Eigen::RowVector3d(-kAmp * w * w, 0, 0)},
   };
   for (const auto& [port, h] : ports) {
-    CAPTURE(port);
+    const auto& port_of_case = port;  // clang 14 (asan preset) cannot capture a structured binding
+    CAPTURE(port_of_case);
     const Trace tr = run_trace(scenario(port, "method = \"erk\""));
     REQUIRE(tr.exact_blocks.size() == 1);
     CHECK(tr.exact_blocks[0] == "stage");

@@ -86,7 +86,8 @@ TEST_CASE("tune ranks: two shares of the starts, merged, are one process with al
   REQUIRE(a.size() == 4);
   REQUIRE(b.size() == 4);
   for (const auto& [k, runs] : a) {
-    CAPTURE(k);
+    const auto& k_of_case = k;  // clang 14 (asan preset) cannot capture a structured binding
+    CAPTURE(k_of_case);
     const auto& other = b.at(k);
     REQUIRE(other.size() == runs.size());
     for (std::size_t i = 0; i < runs.size(); ++i) {
