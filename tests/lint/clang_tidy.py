@@ -82,9 +82,11 @@ def stamp_of(entry, config, version, src, build):
     try:
         if inputs is None:
             raise OSError
-        for path in sorted(set(inputs)):
-            h.update(path.replace(build, "<build>").replace(src, "<src>").encode())
-            h.update(file_digest(path).encode())
+        # Sorted by the normalised name: the clone's own path must not change the order.
+        named = {path.replace(build, "<build>").replace(src, "<src>"): path for path in inputs}
+        for name in sorted(named):
+            h.update(name.encode())
+            h.update(file_digest(named[name]).encode())
     except OSError:  # no depfile, or a header gone since: preprocess instead
         pre = subprocess.run(preprocess_command(entry), cwd=entry["directory"],
                              capture_output=True, check=False)
