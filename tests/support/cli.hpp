@@ -59,16 +59,8 @@ inline CliResult run_cli_capped(const std::string& args, int megabytes) {
   (void)megabytes;
   return run_cli(args);
 #else
-  const std::string cmd = "ulimit -v " + std::to_string(megabytes * 1024) + "; \"" + PZ_CLI_PATH +
-                          "\" " + args + " 2>&1";
-  CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return run_shell("ulimit -v " + std::to_string(megabytes * 1024) + "; \"" + PZ_CLI_PATH + "\" " +
+                   args);
 #endif
 }
 
@@ -76,18 +68,9 @@ inline CliResult run_cli_capped(const std::string& args, int megabytes) {
 /// status (-1 when the signal killed it instead of being handled) and output.
 inline CliResult run_cli_signalled(const std::string& args, const std::string& signal,
                                    double seconds) {
-  const std::string cmd = std::string("\"") + PZ_CLI_PATH + "\" " + args +
-                          " 2>&1 & pid=$!; sleep " + std::to_string(seconds) + "; kill -" + signal +
-                          " $pid; wait $pid";
-  CliResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int raw = pclose(pipe);
   // sh's status is the command's (wait); one killed by the signal is 128 + its number there.
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return run_shell(std::string("\"") + PZ_CLI_PATH + "\" " + args + " 2>&1 & pid=$!; sleep " +
+                   std::to_string(seconds) + "; kill -" + signal + " $pid; wait $pid");
 }
 
 /// A fresh temporary directory, removed when the object dies.
