@@ -23,12 +23,14 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 # ccache where it is installed (.ci/install-deps installs it): a fresh clone recompiles only what
 # changed since this machine last built it. CCACHE_BASEDIR takes the clone's own path out of the
-# hash. PZ_CCACHE=OFF, or a launcher of one's own, turns it off.
+# hash; CCACHE_NOHASHDIR keeps the build folder out of it too, which -g (the asan preset) would
+# otherwise put there. PZ_CCACHE=OFF, or a launcher of one's own, turns it off.
 option(PZ_CCACHE "Compile through ccache when it is installed" ON)
 find_program(PZ_CCACHE_PROGRAM ccache)
 if(PZ_CCACHE AND PZ_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER
-      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${PZ_CCACHE_PROGRAM})
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${PZ_CCACHE_PROGRAM})
   set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_CXX_COMPILER_LAUNCHER})
 endif()
 

@@ -5,10 +5,11 @@ list(FILTER PZ_TEST_SOURCES EXCLUDE REGEX "/tests/(benchmarks|data|fuzz)/|/tests
 add_executable(piezosim_tests main.cpp ${PZ_TEST_SOURCES})
 target_link_libraries(piezosim_tests PRIVATE piezosim_core doctest::doctest ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(piezosim_tests PRIVATE
-  PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PZ_CLI_PATH="$<TARGET_FILE:piezosim>"
-  PZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The tests and benchmarks read these paths at run time (tests/support/build_paths.hpp), so
+# that no object's command line holds the clone's path and ccache hits in a fresh clone.
+set(PZ_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/build_paths.txt CONTENT
+  "source_dir=${PROJECT_SOURCE_DIR}\nbinary_dir=${PROJECT_BINARY_DIR}\ncli=$<TARGET_FILE:piezosim>\nplugin_dir=${PZ_TEST_PLUGIN_DIR}\n")
 add_dependencies(piezosim_tests piezosim)
 # The CLI's pure helpers that have unit tests of their own (the rest is tested by running it).
 target_sources(piezosim_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/cli/progress_bar.cpp)
@@ -41,15 +42,11 @@ foreach(src ${PZ_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-  target_compile_definitions(${name} PRIVATE PZ_CLI_PATH="$<TARGET_FILE:piezosim>"
-                             PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} piezosim)
 endforeach()
 target_sources(piezosim-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_w2.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_afm.cpp
                ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_tune.cpp)
-# The AFM workload reads scenarios/ch3_afm_raster.toml from the source tree.
-target_compile_definitions(piezosim-bench PRIVATE PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Python post-processing tests (output/python): each tests/output/python/test_*.py is one ctest test,
 # run with Debian's python3 (which has h5py and numpy), against the built CLI.
@@ -79,7 +76,6 @@ set_tests_properties(lint:clang-format lint:clang-tidy PROPERTIES LABELS lint)
 # loader's refusals and a plugin block's faults at run time. Built here beside the tests rather
 # than out of tree against an installation, which plugin_test.cpp already covers.
 set(PZ_PLUGIN_ENTRY ${PROJECT_SOURCE_DIR}/cmake/piezosim_plugin_entry.cpp)
-set(PZ_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 function(pz_test_plugin name)
   add_library(${name} MODULE ${ARGN})
   target_link_libraries(${name} PRIVATE piezosim_headers)
@@ -95,4 +91,3 @@ pz_test_plugin(pz_registration_terminates ${PZ_FAULT_PLUGINS}/registration_termi
                ${PZ_PLUGIN_ENTRY})
 pz_test_plugin(pz_twin_a ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
 pz_test_plugin(pz_twin_b ${PZ_FAULT_PLUGINS}/twin.cpp ${PZ_PLUGIN_ENTRY})
-target_compile_definitions(piezosim_tests PRIVATE PZ_TEST_PLUGIN_DIR="${PZ_TEST_PLUGIN_DIR}")

@@ -17,6 +17,7 @@
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
+#include "support/build_paths.hpp"
 
 namespace {
 
@@ -24,7 +25,7 @@ using Clock = std::chrono::steady_clock;
 
 /// The scenario file without its [sweep] table: one run at the file's 30 Hz.
 std::string single_run_text() {
-  const std::string path = std::string(PZ_SOURCE_DIR) + "/scenarios/ch3_afm_raster.toml";
+  const std::string path = piezosim::testing::source_path("scenarios/ch3_afm_raster.toml");
   std::ifstream in(path);
   if (!in) {
     std::fprintf(stderr, "AFM: cannot read %s\n", path.c_str());

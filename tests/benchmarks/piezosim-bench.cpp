@@ -40,6 +40,7 @@
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
 #include "output/hdf5_reader.hpp"
+#include "support/build_paths.hpp"
 
 namespace {
 
@@ -318,7 +319,7 @@ double run_process_time(const std::string& scenario_text, const std::string& out
     std::fprintf(stderr, "cannot write %s\n", file.c_str());
     std::exit(1);
   }
-  const double t = process_time({PZ_CLI_PATH, "run", file, "-o", out, "--quiet"}, reps);
+  const double t = process_time({piezosim::testing::cli_path(), "run", file, "-o", out, "--quiet"}, reps);
   std::filesystem::remove(file);
   return t;
 }
@@ -335,7 +336,7 @@ std::vector<double> logged_column(const std::string& file, const std::string& da
 //   (b) with `mri`, the rods the fast partition, against single-rate `erk` and `ark`.
 
 std::string read_source(const std::string& rel) {
-  const std::string path = std::string(PZ_SOURCE_DIR) + "/" + rel;
+  const std::string path = piezosim::testing::source_path(rel);
   std::FILE* f = std::fopen(path.c_str(), "r");
   if (f == nullptr) {
     std::fprintf(stderr, "cannot read %s\n", path.c_str());

@@ -30,6 +30,7 @@
 #include "framework/engine.hpp"
 #include "framework/scenario.hpp"
 #include "output/hdf5_log.hpp"
+#include "support/build_paths.hpp"
 
 namespace {
 
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
     }
     const double t_end = hours * 3600.0;
     const piezosim::Scenario sc = piezosim::load_scenario(
-        std::string(PZ_SOURCE_DIR) + "/scenarios/quickstart.toml",
+        piezosim::testing::source_path("scenarios/quickstart.toml"),
         {"simulation.t_end=" + std::to_string(t_end), "log.period=" + std::to_string(log_period)});
     auto diagram = piezosim::Diagram::build(sc);
     piezosim::Simulator sim(*diagram, sc);

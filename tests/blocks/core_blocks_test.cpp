@@ -12,6 +12,7 @@
 #include "framework/registry.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/block_harness.hpp"
+#include "support/build_paths.hpp"
 
 namespace {
 using piezosim::BlockRegistry;
@@ -68,12 +69,11 @@ TEST_CASE("core blocks: every type is registered and documented") {
   }
 }
 
-#ifdef PZ_SOURCE_DIR
 TEST_CASE("core blocks: the type name is the path blocks/<family>/<name>.cpp") {
   // Every folder of blocks/ is a family. A .cpp there that registers a block is named after its
   // type; one that registers none is code its family shares (hysteresis/play_operator.cpp,
   // memory_model.cpp, pi_identification.cpp) and must not look like a block's file.
-  const auto blocks_dir = std::filesystem::path(PZ_SOURCE_DIR) / "blocks";
+  const auto blocks_dir = std::filesystem::path(piezosim::testing::build_paths().source_dir) / "blocks";
   std::set<std::string> families;
   for (const auto& f : std::filesystem::directory_iterator(blocks_dir)) {
     if (f.is_directory()) families.insert(f.path().filename().string());
@@ -106,7 +106,6 @@ TEST_CASE("core blocks: the type name is the path blocks/<family>/<name>.cpp") {
   }
   CHECK(files >= 34);  // 31 blocks and the hysteresis family's 3 shared sources
 }
-#endif
 
 TEST_CASE("core blocks: output, derivatives, update, commit and events do not allocate") {
   Eigen::MatrixXd a(2, 2);

@@ -17,8 +17,6 @@ foreach(target scenario from_file overrides)
   add_executable(${exe} ${exe}.cpp)
   target_link_libraries(${exe} PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${HDF5_INCLUDE_DIRS})
-  target_compile_definitions(${exe} PRIVATE PZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             PZ_CLI_PATH="$<TARGET_FILE:piezosim>")
   target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
   # New inputs go to the build tree's corpus; the seeds and regressions are only read.
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})

@@ -13,6 +13,7 @@
 #include "output/hdf5_reader.hpp"
 #include "support/identify_support.hpp"
 #include "support/scenario_support.hpp"
+#include "support/build_paths.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;
@@ -66,7 +67,7 @@ std::vector<double> numbers(const toml::table& block, const char* key) {
 
 std::string stdout_of(const std::string& args) {
   // Without 2>&1: the TOML on stdout must parse on its own.
-  const std::string cmd = std::string("\"") + PZ_CLI_PATH + "\" " + args + " 2>/dev/null";
+  const std::string cmd = "\"" + piezosim::testing::cli_path() + "\" " + args + " 2>/dev/null";
   std::string out;
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);

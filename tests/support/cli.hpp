@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/build_paths.hpp"
+
 namespace piezosim::testing {
 
 struct CliResult {
@@ -32,7 +34,7 @@ inline CliResult run_shell(const std::string& cmd) {
 
 /// `args` is appended to the executable path as is (quote what needs quoting).
 inline CliResult run_cli(const std::string& args) {
-  return run_shell(std::string("\"") + PZ_CLI_PATH + "\" " + args);
+  return run_shell("\"" + cli_path() + "\" " + args);
 }
 
 /// Why `mpirun -n 2 piezosim COMMAND` cannot share work between ranks here (no mpirun, or a
@@ -48,7 +50,7 @@ inline std::string mpi_missing(const std::string& command) {
 /// `mpirun -n RANKS piezosim ARGS` (as root too, more ranks than cores allowed).
 inline CliResult run_mpi(int ranks, const std::string& args) {
   return run_shell("mpirun --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) +
-                   " \"" + PZ_CLI_PATH + "\" " + args);
+                   " \"" + cli_path() + "\" " + args);
 }
 
 /// run_cli with the process' address space capped at `megabytes` (ulimit -v): a limit that is
@@ -59,7 +61,7 @@ inline CliResult run_cli_capped(const std::string& args, int megabytes) {
   (void)megabytes;
   return run_cli(args);
 #else
-  return run_shell("ulimit -v " + std::to_string(megabytes * 1024) + "; \"" + PZ_CLI_PATH + "\" " +
+  return run_shell("ulimit -v " + std::to_string(megabytes * 1024) + "; \"" + cli_path() + "\" " +
                    args);
 #endif
 }
@@ -69,7 +71,7 @@ inline CliResult run_cli_capped(const std::string& args, int megabytes) {
 inline CliResult run_cli_signalled(const std::string& args, const std::string& signal,
                                    double seconds) {
   // sh's status is the command's (wait); one killed by the signal is 128 + its number there.
-  return run_shell(std::string("\"") + PZ_CLI_PATH + "\" " + args + " 2>&1 & pid=$!; sleep " +
+  return run_shell("\"" + cli_path() + "\" " + args + " 2>&1 & pid=$!; sleep " +
                    std::to_string(seconds) + "; kill -" + signal + " $pid; wait $pid");
 }
 
@@ -93,10 +95,6 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
-
-inline std::string source_path(const std::string& rel) {
-  return std::string(PZ_SOURCE_DIR) + "/" + rel;
-}
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);

@@ -182,7 +182,7 @@ TEST_CASE("cli: Ctrl-C stops the run cleanly with a valid file") {
   TempDir dir;
   const std::string out = dir.file("long.h5");
   // A quickstart that would take minutes; interrupted after half a second.
-  const std::string cmd = "sh -c '\"" + std::string(PZ_CLI_PATH) + "\" run " +
+  const std::string cmd = "sh -c '\"" + cli_path() + "\" run " +
                           source_path("scenarios/quickstart.toml") + " -q -o " + out +
                           " --set simulation.t_end=1000 & pid=$!; sleep 0.7; kill -INT $pid; "
                           "wait $pid; echo status=$?'";

@@ -183,7 +183,7 @@ TEST_CASE("output faults: SIGTERM stops a run like Ctrl-C: status 143 and a vali
   if (child == 0) {
     const std::string redirect = log;
     std::freopen(redirect.c_str(), "w", stderr);
-    ::execl(PZ_CLI_PATH, PZ_CLI_PATH, "run", kQuickstart.c_str(), "-q", "--set",
+    ::execl(cli_path().c_str(), cli_path().c_str(), "run", kQuickstart.c_str(), "-q", "--set",
             "simulation.t_end=1e5", "-o", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -221,7 +221,7 @@ TEST_CASE("output faults: a run that fails before its first row leaves an existi
   CHECK(read_text(out) == precious);
 
   const std::string scen = dir.write(
-      "fails_at_once.toml", "plugins = [\"" + std::string(PZ_TEST_PLUGIN_DIR) +
+      "fails_at_once.toml", "plugins = [\"" + build_paths().plugin_dir +
                                 "/libpz_faulty_blocks.so\"]\n[simulation]\nt_end = 0.01\n"
                                 "[[block]]\nname = \"src\"\ntype = \"trajectory.constant\"\n"
                                 "value = 1.0\n[[block]]\nname = \"bad\"\ntype = "

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string plugin(const std::string& name) {
-  return std::string(PZ_TEST_PLUGIN_DIR) + "/lib" + name + ".so";
+  return build_paths().plugin_dir + "/lib" + name + ".so";
 }
 
 /// A sine through the plugin block `type` (parameter at = `at`), logged every millisecond.

@@ -31,7 +31,7 @@ TEST_CASE("plugin: the custom-block tutorial builds out of tree and runs") {
   const std::string prefix = dir.file("prefix");
   std::string log;
   REQUIRE_MESSAGE(
-      shell("cmake --install \"" + std::string(PZ_BINARY_DIR) + "\" --prefix \"" + prefix + "\"",
+      shell("cmake --install \"" + build_paths().binary_dir + "\" --prefix \"" + prefix + "\"",
             &log) == 0,
       log);
   const std::string piezosim = prefix + "/bin/piezosim";

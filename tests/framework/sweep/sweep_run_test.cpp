@@ -366,9 +366,9 @@ TEST_CASE("sweep: 1 thread and 2 threads give identical results") {
   // The path taken with a libhdf5 that is not thread-safe (each logged run holds the HDF5 mutex).
   const std::string serial = dir.file("serial.h5");
   const auto help =
-      run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) + "\" sweep --help");
+      run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() + "\" sweep --help");
   CHECK(help.output.find("HDF5 thread-safe: no") != std::string::npos);
-  const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + std::string(PZ_CLI_PATH) +
+  const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() +
                             "\" sweep " + scen + " -o " + serial + " -j 2 -q");
   CAPTURE(r4.output);
   REQUIRE(r4.status == 0);
@@ -476,7 +476,7 @@ TEST_CASE("sweep: Ctrl-C stops the sweep, the summary says which runs ran") {
   TempDir dir;
   const std::string out = dir.file("long.h5");
   // Twelve runs that would take minutes each; interrupted after 0.7 s.
-  const std::string cmd = "sh -c '\"" + std::string(PZ_CLI_PATH) + "\" sweep " +
+  const std::string cmd = "sh -c '\"" + cli_path() + "\" sweep " +
                           source_path("scenarios/sweep_pid_gains.toml") + " -q -o " + out +
                           " -j 2 --set simulation.t_end=1000 & pid=$!; sleep 0.7; "
                           "kill -INT $pid; wait $pid; echo status=$?'";
