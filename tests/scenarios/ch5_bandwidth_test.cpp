@@ -79,6 +79,33 @@ Eigen::MatrixXd closed_loop(int model_modes, const std::vector<double>& poles) {
   m << a, -g * b * k, l * c, am - g * bm * k - l * cm;
   return m;
 }
+
+/// The same law on the plant's own first `model_modes` modal states (q₁…q_k, q̇₁…q̇_k), no
+/// observer: d/dt x = (A − gBK P) x, P selecting those states of the 4-mode plant.
+Eigen::MatrixXd closed_loop_on_plant_states(int model_modes) {
+  const auto plant = bandwidth_rod(4), model = bandwidth_rod(model_modes);
+  const Eigen::MatrixXd am = model.state_matrix(), bm = model.input_matrix();
+  const Eigen::MatrixXd cm = model.displacement_row();
+  const double g = 1.0 / (cm * am * bm)(0, 0);
+  const Eigen::MatrixXd k = cm * am * am + 7e4 * cm * am + 1.225e9 * cm;
+  const int n = plant.modes();
+  Eigen::MatrixXd select = Eigen::MatrixXd::Zero(2 * model_modes, 2 * n);
+  for (int i = 0; i < model_modes; ++i) {
+    select(i, i) = 1;
+    select(model_modes + i, n + i) = 1;
+  }
+  return plant.state_matrix() - g * plant.input_matrix() * k * select;
+}
+
+std::complex<double> rightmost_of(const Eigen::MatrixXd& m) {
+  const Eigen::VectorXcd eig = piezosim::blocks::observer_design::balanced_eigenvalues(m);
+  std::complex<double> worst(-1e300, 0);
+  for (Eigen::Index i = 0; i < eig.size(); ++i) {
+    if (eig(i).real() > worst.real() || (eig(i).real() == worst.real() && eig(i).imag() > 0))
+      worst = eig(i);
+  }
+  return worst;
+}
 }  // namespace
 
 /// The right-most eigenvalue of the k-mode loop of the scenario (its observer poles as written).
@@ -88,14 +115,7 @@ std::complex<double> rightmost(int k) {
       {-4.0e4, -4.6e4, -5.2e4, -5.8e4},
       {-4.0e4, -4.4e4, -4.8e4, -5.2e4, -5.6e4, -6.0e4},
       {-4.0e4, -4.4e4, -4.8e4, -5.2e4, -5.6e4, -6.0e4, -6.4e4, -6.8e4}};
-  const Eigen::VectorXcd eig = piezosim::blocks::observer_design::balanced_eigenvalues(
-      closed_loop(k, poles[static_cast<std::size_t>(k - 1)]));
-  std::complex<double> worst(-1e300, 0);
-  for (Eigen::Index i = 0; i < eig.size(); ++i) {
-    if (eig(i).real() > worst.real() || (eig(i).real() == worst.real() && eig(i).imag() > 0))
-      worst = eig(i);
-  }
-  return worst;
+  return rightmost_of(closed_loop(k, poles[static_cast<std::size_t>(k - 1)]));
 }
 
 TEST_CASE(
@@ -117,6 +137,18 @@ TEST_CASE(
   CHECK(w[2].real() > 0);
   CHECK(w[3].real() > 0);
   CHECK(w[3].real() > 10 * w[2].real());
+
+  // Which spillover: the same law fed the plant's own first k modal states instead of the
+  // observer's estimate is stable for every k; the neglected modes keep about their own
+  // damping (0.1–0.3 1/s). The observer is what destabilises the 2- and 3-mode loops: the
+  // neglected modes enter its innovation through y (observation spillover).
+  for (int k = 1; k <= 4; ++k) {
+    const auto v = rightmost_of(closed_loop_on_plant_states(k));
+    MESSAGE(k << " modes, no observer: right-most closed-loop eigenvalue " << v << " 1/s");
+    CHECK(v.real() < 0);
+    CHECK(v.real() > -1.0);  // still the lightly damped zeros or neglected modes
+    if (k == 4) CHECK(v.real() == doctest::Approx(w[4].real()).epsilon(1e-6));
+  }
 
   // The simulated 3-mode loop grows at that rate: its error envelope over the last two periods
   // of the unstable oscillation against the two before.
