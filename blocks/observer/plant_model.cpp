@@ -15,18 +15,17 @@ PlantModel::PlantModel(const BlockArgs& args)
   const bool any = kA.given(args) || kB.given(args) || kC.given(args);
   if (!block_.empty()) {
     if (any) {
-      throw ParameterError("model", "is given together with A, B or C",
-                           "give either `model` or the matrices A, B and C");
+      throw kModel.error("is given together with A, B or C",
+                         "give either `model` or the matrices A, B and C");
     }
     return;
   }
   if (!output_.empty()) {
-    throw ParameterError("model_output", "needs `model`", "remove it, or name the `model`");
+    throw kModelOutput.error("needs `model`", "remove it, or name the `model`");
   }
   for (const MatrixParam* p : {&kA, &kB, &kC}) {
     if (!p->given(args)) {
-      throw ParameterError(p->name, "is missing",
-                           "give A, B and C, or name a linear block with `model = \"…\"`");
+      throw p->error("is missing", "give A, B and C, or name a linear block with `model = \"…\"`");
     }
   }
   LinearModel& m = given_;
@@ -35,17 +34,16 @@ PlantModel::PlantModel(const BlockArgs& args)
   m.c = kC.read(args);
   const Eigen::Index n = m.a.rows();
   if (m.a.cols() != n || n == 0) {
-    throw ParameterError("A", "must be square, got " + dims(m.a),
-                         "write A as a list of n rows of n values");
+    throw kA.error("must be square, got " + dims(m.a), "write A as a list of n rows of n values");
   }
   if (m.b.rows() == 1 && n > 1 && m.b.cols() == n) m.b.transposeInPlace();
   if (m.b.rows() != n) {
-    throw ParameterError(
-        "B", "must have " + std::to_string(n) + " rows (A is " + dims(m.a) + "), got " + dims(m.b));
+    throw kB.error("must have " + std::to_string(n) + " rows (A is " + dims(m.a) + "), got " +
+                   dims(m.b));
   }
   if (m.c.cols() != n) {
-    throw ParameterError("C", "must have " + std::to_string(n) + " columns (A is " + dims(m.a) +
-                                  "), got " + dims(m.c));
+    throw kC.error("must have " + std::to_string(n) + " columns (A is " + dims(m.a) + "), got " +
+                   dims(m.c));
   }
   m.d = Eigen::MatrixXd::Zero(m.c.rows(), m.b.cols());
   m.input_offsets = {0};

@@ -319,7 +319,8 @@ double run_process_time(const std::string& scenario_text, const std::string& out
     std::fprintf(stderr, "cannot write %s\n", file.c_str());
     std::exit(1);
   }
-  const double t = process_time({piezosim::testing::cli_path(), "run", file, "-o", out, "--quiet"}, reps);
+  const double t =
+      process_time({piezosim::testing::cli_path(), "run", file, "-o", out, "--quiet"}, reps);
   std::filesystem::remove(file);
   return t;
 }

@@ -73,7 +73,8 @@ TEST_CASE("core blocks: the type name is the path blocks/<family>/<name>.cpp") {
   // Every folder of blocks/ is a family. A .cpp there that registers a block is named after its
   // type; one that registers none is code its family shares (hysteresis/play_operator.cpp,
   // memory_model.cpp, pi_identification.cpp) and must not look like a block's file.
-  const auto blocks_dir = std::filesystem::path(piezosim::testing::build_paths().source_dir) / "blocks";
+  const auto blocks_dir =
+      std::filesystem::path(piezosim::testing::build_paths().source_dir) / "blocks";
   std::set<std::string> families;
   for (const auto& f : std::filesystem::directory_iterator(blocks_dir)) {
     if (f.is_directory()) families.insert(f.path().filename().string());

@@ -11,9 +11,9 @@
 
 #include "framework/error.hpp"
 #include "output/hdf5_reader.hpp"
+#include "support/build_paths.hpp"
 #include "support/identify_support.hpp"
 #include "support/scenario_support.hpp"
-#include "support/build_paths.hpp"
 
 using namespace piezosim::testing;
 using namespace piezosim::testing::scen;

@@ -23,8 +23,8 @@ struct BuildPaths {
 /// The paths of build_paths.txt (lines `key=value`) in the running program's folder.
 inline const BuildPaths& build_paths() {
   static const BuildPaths paths = [] {
-    const auto file = std::filesystem::read_symlink("/proc/self/exe").parent_path() /
-                      "build_paths.txt";
+    const auto file =
+        std::filesystem::read_symlink("/proc/self/exe").parent_path() / "build_paths.txt";
     std::ifstream in(file);
     if (!in) {
       throw std::runtime_error(file.string() +

@@ -365,11 +365,10 @@ TEST_CASE("sweep: 1 thread and 2 threads give identical results") {
   check_same_summary(one, two);
   // The path taken with a libhdf5 that is not thread-safe (each logged run holds the HDF5 mutex).
   const std::string serial = dir.file("serial.h5");
-  const auto help =
-      run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() + "\" sweep --help");
+  const auto help = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() + "\" sweep --help");
   CHECK(help.output.find("HDF5 thread-safe: no") != std::string::npos);
-  const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() +
-                            "\" sweep " + scen + " -o " + serial + " -j 2 -q");
+  const auto r4 = run_shell("PIEZOSIM_HDF5_ASSUME_UNSAFE=1 \"" + cli_path() + "\" sweep " + scen +
+                            " -o " + serial + " -j 2 -q");
   CAPTURE(r4.output);
   REQUIRE(r4.status == 0);
   check_same_summary(one, serial);
