@@ -174,6 +174,9 @@ class Simulator final : private OdeProblem {
   /// instants than [simulation] max_instants.
   void check_instants() const;
   void partition_mri();
+  /// mri: warns of every feedback loop of continuous signals with state blocks on both sides
+  /// of the partition.
+  void warn_partition_cuts_loops(const WarningCallback& warn) const;
   /// The (block, output port) of every logged signal. @throws ScenarioError for unknown names.
   std::vector<std::pair<int, int>> resolve_log_signals() const;
   void make_log_axes(const std::vector<std::pair<int, int>>& selected);

@@ -1,6 +1,9 @@
 // The engine's setup (framework/engine.hpp): the time base, rate groups, time events, the MRI
 // partition, the log's signals and axes, the blocks advanced exactly, which outputs are read.
 // Everything a run looks up is resolved here, once.
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/strong_components.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <limits>
@@ -39,7 +42,10 @@ Simulator::Simulator(Diagram& diagram, const Scenario& scenario, const WarningCa
   if (diagram_.root_count() > 0 && settings_.max_step <= 0.0 && settings_.method != "rk4") {
     settings_.max_step = scenario_.t_end.to_double() / 50.0;
   }
-  if (settings_.method == "mri") partition_mri();
+  if (settings_.method == "mri") {
+    partition_mri();
+    if (warn) warn_partition_cuts_loops(warn);
+  }
 
   const std::vector<std::pair<int, int>> selected = resolve_log_signals();
   make_log_axes(selected);  // before select_exact_blocks: a continuous axis sets one_step_
@@ -247,6 +253,51 @@ void Simulator::partition_mri() {
     } else {
       slow_blocks_.push_back(v);
     }
+  }
+}
+
+void Simulator::warn_partition_cuts_loops(const WarningCallback& warn) const {
+  // MRIStep evolves the slow states inside a slow step only through the forcing fixed at the
+  // slow stages, so a loop closed through both partitions is stepped explicitly at the slow
+  // step: a fast loop cut this way needs a slow step that resolves it, or the run goes
+  // unstable (ch6_stage_probe: the probe's loop stays within `fast`). A loop counts only
+  // through signals that vary inside a step (continuous rate): held values break it.
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+  const auto& nodes = diagram_.nodes();
+  const std::size_t n = nodes.size();
+  Graph g(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const int d : nodes[i].drivers) {
+      if (d < 0) continue;
+      if (nodes[static_cast<std::size_t>(d)].rate.kind != SignalRate::Kind::kContinuous) continue;
+      boost::add_edge(static_cast<std::size_t>(d), i, g);
+    }
+  }
+  std::vector<int> component(n);
+  const int count = boost::strong_components(
+      g, boost::make_iterator_property_map(component.begin(), boost::get(boost::vertex_index, g)));
+  const auto names_in = [&](const std::vector<int>& blocks, int c) {
+    std::string text;
+    for (const int v : blocks) {
+      if (component[static_cast<std::size_t>(v)] != c) continue;
+      text += (text.empty() ? "" : ", ") + diagram_.block(v).name();
+    }
+    return text;
+  };
+  for (int c = 0; c < count; ++c) {
+    const std::string fast = names_in(fast_blocks_, c), slow = names_in(slow_blocks_, c);
+    if (fast.empty() || slow.empty()) continue;
+    std::string loop;
+    for (int v = 0; v < static_cast<int>(n); ++v) {
+      if (component[static_cast<std::size_t>(v)] == c) {
+        loop += (loop.empty() ? "" : ", ") + diagram_.block(v).name();
+      }
+    }
+    warn("mri: the feedback loop through " + loop + " has state blocks in the fast partition (" +
+         fast + ") and in the slow one (" + slow +
+         "); the slow states see the loop only at the slow method's stages, so a fast loop "
+         "needs a slow step (max_step) that resolves it; to avoid that, list all of them in "
+         "[solver] fast, or none");
   }
 }
 

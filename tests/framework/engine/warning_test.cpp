@@ -46,3 +46,75 @@ TEST_CASE("periods without a common tick of 1 ps warn through the callback, once
 }
 
 TEST_CASE("commensurate periods give no warning") { CHECK(warnings_for("1e-4").empty()); }
+
+namespace {
+
+/// Two second-order plants `a` (fast) and `b` (slow) under mri, `b` driving `a` and `a`
+/// driving `b` through `b_input` (with `link`'s extra blocks and connections).
+std::vector<std::string> mri_warnings(const std::string& fast, const std::string& b_input,
+                                      const std::string& link_blocks = "",
+                                      const std::string& link_connections = "") {
+  const Scenario sc = parse_scenario(R"(
+[simulation]
+t_end = 1e-3
+[solver]
+method = "mri"
+max_step = 1e-5
+fast = )" + fast + R"(
+[[block]]
+name = "ref"
+type = "trajectory.sine"
+amplitude = 1.0
+frequency = 100.0
+[[block]]
+name = "sum"
+type = "math.sum"
+signs = "+-"
+[[block]]
+name = "a"
+type = "plant.second_order"
+wn = 27000.0
+zeta = 0.3
+[[block]]
+name = "b"
+type = "plant.second_order"
+wn = 600.0
+zeta = 0.5
+)" + link_blocks + R"(
+[connections]
+sum.u1 = "ref.y"
+sum.u2 = "a.y"
+b.u = ")" + b_input + R"("
+a.u = "b.y"
+)" + link_connections,
+                                     "mri_loop.toml");
+  auto diagram = Diagram::build(sc);
+  std::vector<std::string> warnings;
+  const Simulator sim(*diagram, sc, [&](const std::string& w) { warnings.push_back(w); });
+  return warnings;
+}
+
+}  // namespace
+
+TEST_CASE("mri: a continuous feedback loop across the partition warns, naming both sides") {
+  const auto w = mri_warnings(R"(["a"])", "sum.y");
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("feedback loop through sum, a, b") != std::string::npos);
+  CHECK(w[0].find("fast partition (a)") != std::string::npos);
+  CHECK(w[0].find("slow one (b)") != std::string::npos);
+  CHECK(w[0].find("[solver] fast") != std::string::npos);
+}
+
+TEST_CASE("mri: no warning when the loop is inside one partition or broken by a hold") {
+  CHECK(mri_warnings(R"(["a", "b"])", "sum.y").empty());
+  // The slow plant reads the error through a sample-and-hold: held between instants, the loop
+  // does not couple the partitions inside a step.
+  CHECK(mri_warnings(R"(["a"])", "adc.y", R"(
+[[block]]
+name = "adc"
+type = "daq.sample_hold"
+period = 1e-4
+)",
+                     "adc.u = \"sum.y\"\n")
+            .empty());
+}
