@@ -5,7 +5,10 @@
 //     every logged value finite, /meta status "complete";
 //   - and what the throughput is (instants and logged rows per wall second).
 //
-//   soak [hours=24] [log_period_s=50e-6] [out=/tmp/piezosim_soak.h5]
+//   soak [hours=24] [log_period_s=50e-6 | none] [out=/tmp/piezosim_soak.h5]
+//
+// `none` runs without a log (no file, no sink): the resident set's growth is then the engine's
+// alone, to set against a logged run's.
 //
 // SIGINT or SIGTERM stop it early as they stop `piezosim run`: the file is closed and checked
 // for the rows logged until then.
@@ -22,6 +25,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -143,10 +147,12 @@ FileCheck check_file(const std::string& path, double period, hsize_t expected_ro
 int main(int argc, char** argv) {
   try {
     const double hours = argc > 1 ? std::stod(argv[1]) : 24.0;
-    const double log_period = argc > 2 ? std::stod(argv[2]) : 50e-6;
+    const bool logged = !(argc > 2 && std::string(argv[2]) == "none");
+    const double log_period = argc > 2 && logged ? std::stod(argv[2]) : 50e-6;
     const std::string out = argc > 3 ? argv[3] : "/tmp/piezosim_soak.h5";
     if (!(hours > 0 && hours <= 1000) || !(log_period >= 50e-6 && log_period <= 3600)) {
-      std::fprintf(stderr, "usage: soak [hours (0, 1000]] [log_period_s >= 50e-6] [out.h5]\n");
+      std::fprintf(stderr,
+                   "usage: soak [hours (0, 1000]] [log_period_s >= 50e-6 | none] [out.h5]\n");
       return 2;
     }
     const double t_end = hours * 3600.0;
@@ -155,11 +161,15 @@ int main(int argc, char** argv) {
         {"simulation.t_end=" + std::to_string(t_end), "log.period=" + std::to_string(log_period)});
     auto diagram = piezosim::Diagram::build(sc);
     piezosim::Simulator sim(*diagram, sc);
-    piezosim::Hdf5Log log(out, sc.text_as_run);
-    log.configure(sc.log);
-
-    std::printf("soak: quickstart, %.6g simulated hours at 20 kHz, log period %.6g s, file %s\n",
-                hours, log_period, out.c_str());
+    std::unique_ptr<piezosim::Hdf5Log> log;
+    if (logged) {
+      log = std::make_unique<piezosim::Hdf5Log>(out, sc.text_as_run);
+      log->configure(sc.log);
+      std::printf("soak: quickstart, %.6g simulated hours at 20 kHz, log period %.6g s, file %s\n",
+                  hours, log_period, out.c_str());
+    } else {
+      std::printf("soak: quickstart, %.6g simulated hours at 20 kHz, no log\n", hours);
+    }
     std::printf("  %8s %10s %10s %12s\n", "sim h", "wall s", "RSS MiB", "instants/s");
     const auto start = Clock::now();
     int next_hour = 0;
@@ -181,9 +191,9 @@ int main(int argc, char** argv) {
     });
     std::signal(SIGINT, on_stop);
     std::signal(SIGTERM, on_stop);
-    const piezosim::RunResult r = sim.run(&log, &g_stop);
+    const piezosim::RunResult r = sim.run(log.get(), &g_stop);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-    log.close({}, r.metrics);
+    if (log) log->close({}, r.metrics);
     const double rss_end = rss_mib();
     rss_max = std::max(rss_max, rss_end);
     std::printf("  %8.3f %10.1f %10.1f %12.3g  (end)\n", r.stats.t_reached / 3600.0, wall, rss_end,
@@ -196,6 +206,15 @@ int main(int argc, char** argv) {
       std::printf("soak: stopped early (%s): %.3f of %.6g simulated hours\n", r.message.c_str(),
                   r.stats.t_reached / 3600.0, hours);
     }
+    std::printf("soak: RSS first hour %.1f MiB, largest %.1f MiB, peak (VmHWM) %.1f MiB\n",
+                rss_first, rss_max, peak_rss_mib());
+    if (!log) {
+      std::printf(
+          "soak: %ld instants in %.1f s wall: %.3g instants/s, %.3g simulated s per wall s\n",
+          r.stats.instants, wall, static_cast<double>(r.stats.instants) / wall,
+          r.stats.t_reached / wall);
+      return 0;
+    }
     const auto expected_rows = static_cast<hsize_t>(r.stats.logged_rows);
     const auto check_start = Clock::now();
     const FileCheck c = check_file(out, log_period, expected_rows);
@@ -205,8 +224,6 @@ int main(int argc, char** argv) {
         "%.3g simulated s per wall s\n",
         r.stats.instants, r.stats.logged_rows, wall, static_cast<double>(r.stats.instants) / wall,
         static_cast<double>(r.stats.logged_rows) / wall, r.stats.t_reached / wall);
-    std::printf("soak: RSS first hour %.1f MiB, largest %.1f MiB, peak (VmHWM) %.1f MiB\n",
-                rss_first, rss_max, peak_rss_mib());
     std::printf("soak: file %s, %.3g GB, %llu rows: %s (checked in %.1f s)\n", out.c_str(),
                 static_cast<double>(std::filesystem::file_size(out)) / 1e9,
                 static_cast<unsigned long long>(c.rows),
