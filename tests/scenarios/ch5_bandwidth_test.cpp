@@ -180,3 +180,46 @@ TEST_CASE(
   MESSAGE("3 modes: simulated growth " << rate << " 1/s, eigenvalue " << w[3].real() << " 1/s");
   CHECK(rate == doctest::Approx(w[3].real()).epsilon(0.01));
 }
+
+TEST_CASE("ch5_bandwidth_state: on the plant's own modal states, k modes track up to mode k") {
+  // Fig. 5.11's trend without the observer: at the plant's mode r + 1 every controller of r
+  // modes or fewer is beyond its bandwidth (worse than not moving: the error exceeds the
+  // 10 µm amplitude), while those of r + 1 modes or more track.
+  std::string text = read_text(source_path("scenarios/ch5_bandwidth_state.toml"));
+  text = text.substr(0, text.find("[sweep]"));
+  TempDir dir;
+  const std::string file = dir.write("bws.toml", text);
+  const auto errors = [&](const std::string& frequency) {
+    const std::string out = dir.file("bws_" + frequency + ".h5");
+    const auto r = run_cli("run " + file + " -q -o " + out + " --set ref.frequency=" + frequency +
+                           " --set simulation.t_end=0.8e-3");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    std::vector<double> e;
+    for (int k = 1; k <= 4; ++k) {
+      const auto d = piezosim::testing::read_dataset(
+          out, "/metrics/err" + std::to_string(k) + "/max_abs_error");
+      REQUIRE(d.ok);
+      e.push_back(d.data.at(0));
+    }
+    MESSAGE(frequency << " Hz: steady error 1-4 modes " << e[0] << ", " << e[1] << ", " << e[2]
+                      << ", " << e[3] << " m");
+    return e;
+  };
+  const double amplitude = 10e-6;
+  const auto at_mode2 = errors("24e3");  // 24.1 kHz, the plant's second mode
+  CHECK(at_mode2[0] > amplitude);
+  CHECK(at_mode2[1] < 0.15 * amplitude);
+  CHECK(at_mode2[2] < 0.15 * amplitude);
+  CHECK(at_mode2[3] < 1e-9);
+  const auto at_mode3 = errors("43e3");  // 43.0 kHz, the third
+  CHECK(at_mode3[0] > amplitude);
+  CHECK(at_mode3[1] > amplitude);
+  CHECK(at_mode3[2] < 0.15 * amplitude);
+  CHECK(at_mode3[3] < 1e-9);
+  // Below the second mode every loop tracks, and more modes track better.
+  const auto below = errors("5e3");
+  for (int k = 0; k < 3; ++k)
+    CHECK(below[static_cast<std::size_t>(k + 1)] < below[static_cast<std::size_t>(k)]);
+  CHECK(below[0] < 0.1 * amplitude);
+}
