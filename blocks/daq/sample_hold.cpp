@@ -75,9 +75,8 @@ SampleHold::SampleHold(const BlockArgs& args)
                         "add range = [lo, hi], or set bits = 0");
     }
     if (!std::isfinite(lo_) || !std::isfinite(hi_)) {
-      throw ParameterError(
-          "range", "must be finite for quantisation (bits > 0)",
-          "give the converter's span, e.g. range = [-10.0, 10.0], or set bits = 0");
+      throw kRange.error("must be finite for quantisation (bits > 0)",
+                         "give the converter's span, e.g. range = [-10.0, 10.0], or set bits = 0");
     }
     quantise_ = true;
     const double levels = std::ldexp(1.0, static_cast<int>(bits));
@@ -139,7 +138,7 @@ void SampleHold::update(const Context& ctx) {
     const int w = in_width(0);
     double* slot = line_.data() + head_ * static_cast<std::size_t>(w);
     for (int j = 0; j < w; ++j) slot[j] = convert(j);
-    head_ = (head_ + 1) % delay_;
+    if (++head_ == delay_) head_ = 0;  // a ring of `delay` slots, without a division per hit
   }
   draw_noise();
 }

@@ -73,8 +73,7 @@ BlockDescription Preisach::description() {
 Preisach::Preisach(const BlockArgs& args) : Block(args) {
   const std::vector<double>& thresholds = kThresholds.read(args);
   if (thresholds.size() > kMaxThresholds) {
-    throw ParameterError(
-        "thresholds",
+    throw kThresholds.error(
         "a grid of " + std::to_string(thresholds.size()) + " × " +
             std::to_string(thresholds.size()) + " relays is larger than the limit of " +
             std::to_string(kMaxThresholds) + " × " + std::to_string(kMaxThresholds),
@@ -86,8 +85,8 @@ Preisach::Preisach(const BlockArgs& args) : Block(args) {
   const int n = static_cast<int>(thresholds_.size());
   for (int i = 1; i < n; ++i) {
     if (!(thresholds_[i] > thresholds_[i - 1])) {
-      throw ParameterError(
-          "thresholds", "must be strictly increasing",
+      throw kThresholds.error(
+          "must be strictly increasing",
           "element " + std::to_string(i) + " is not larger than element " + std::to_string(i - 1));
     }
   }

@@ -160,8 +160,8 @@ void KalmanObserver::configure(const LinearModel& m) {
   conditioning_ = observer_design::observability_conditioning(a_, c_);
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
-    throw ParameterError(
-        "x0", "must have " + std::to_string(n) + " values, got " + std::to_string(x0_.size()));
+    throw kX0.error("must have " + std::to_string(n) + " values, got " +
+                    std::to_string(x0_.size()));
   }
   prior_.assign(static_cast<std::size_t>(n), 0.0);
   corrected_.assign(static_cast<std::size_t>(n), 0.0);

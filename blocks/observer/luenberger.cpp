@@ -135,8 +135,8 @@ void LuenbergerObserver::configure(const LinearModel& m) {
   b_l_ << m.b, l;
   if (x0_.empty()) x0_.assign(static_cast<std::size_t>(n), 0.0);
   if (static_cast<Eigen::Index>(x0_.size()) != n) {
-    throw ParameterError(
-        "x0", "must have " + std::to_string(n) + " values, got " + std::to_string(x0_.size()));
+    throw kX0.error("must have " + std::to_string(n) + " values, got " +
+                    std::to_string(x0_.size()));
   }
   set_input_width(kU, static_cast<int>(m.b.cols()));
   set_input_width(kY, static_cast<int>(p));

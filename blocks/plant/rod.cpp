@@ -71,8 +71,8 @@ modal::RodProperties rod_properties(const BlockArgs& args) {
   const bool has_area = kArea.given(args);
   const bool has_diameter = kDiameter.given(args);
   if (has_area == has_diameter) {
-    throw ParameterError(
-        has_area ? "diameter" : "area",
+    const NumberParam& culprit = has_area ? kDiameter : kArea;
+    throw culprit.error(
         has_area ? "give either `area` or `diameter`, not both" : "the cross-section is missing",
         "set `area` (m²) or `diameter` (m) of the rod");
   }

@@ -76,14 +76,14 @@ StateSpacePlant::StateSpacePlant(const BlockArgs& args)
   }
   if (b_.rows() == 1 && n > 1 && b_.cols() == n) b_.transposeInPlace();  // [b1, …, bn] → column
   if (b_.rows() != n) {
-    throw ParameterError(
-        "B", "must have " + std::to_string(n) + " rows (A is " + dims(a_) + "), got " + dims(b_),
+    throw kB.error(
+        "must have " + std::to_string(n) + " rows (A is " + dims(a_) + "), got " + dims(b_),
         "B is n×m: one row per state, one column per input");
   }
   const Eigen::Index m = b_.cols();
   if (c_.cols() != n) {
-    throw ParameterError(
-        "C", "must have " + std::to_string(n) + " columns (A is " + dims(a_) + "), got " + dims(c_),
+    throw kC.error(
+        "must have " + std::to_string(n) + " columns (A is " + dims(a_) + "), got " + dims(c_),
         "C is p×n: one row per output, one column per state");
   }
   const Eigen::Index p = c_.rows();

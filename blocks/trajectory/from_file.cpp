@@ -230,8 +230,8 @@ std::size_t FromFileTrajectory::read_csv(const std::string& path) {
   }
   std::ifstream in(path);
   if (!in) {
-    throw ParameterError(
-        "file", "cannot open '" + path + "'",
+    throw kFile.error(
+        "cannot open '" + path + "'",
         "check the path; in a scenario file a relative path is read from the scenario's folder, "
         "with --set from the current directory");
   }

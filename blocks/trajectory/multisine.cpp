@@ -53,8 +53,7 @@ MultisineTrajectory::MultisineTrajectory(const BlockArgs& args)
   const std::vector<double>& f = kFrequencies.read(args);
   const std::size_t n = amplitudes_.size();
   if (f.size() != n) {
-    throw ParameterError(
-        "frequencies",
+    throw kFrequencies.error(
         "has " + std::to_string(f.size()) + " values but `amplitudes` has " + std::to_string(n),
         "give one frequency per amplitude");
   }
