@@ -46,15 +46,17 @@ class Pid final : public Block {
 
  private:
   struct Step {
-    double error;
+    double error;  // e = r − y: with `active`, all the step depends on of this hit's inputs
     double integral;
     double derivative;
     double u;
     bool active;
   };
-  Step compute() const;
+  /// The step of this hit from the inputs and (I, e, D) of the last; written into `s` in place
+  /// (the cache), not returned, so that no copy of it sits on the hit's path.
+  void compute(Step& s) const;
   /// Whether `active` reads as in charge at this hit (always, when it is unconnected).
-  bool active_now() const;
+  bool active_now() const { return active_ == nullptr || active_[0] > 0.5; }
 
   double period_;  // T, s
   double kp_;
@@ -70,13 +72,15 @@ class Pid final : public Block {
   double error_ = 0.0;       // e_{k−1}
   double derivative_ = 0.0;  // D_{k−1}
   bool was_active_ = true;   // `active` at hit k − 1 (true before the first: no restart there)
+  // The inputs' signals, resolved once per run (initialize()): a hit reads them without going
+  // through the port table. active_ is null when `active` is unconnected.
+  const double* r_ = nullptr;
+  const double* y_ = nullptr;
+  const double* active_ = nullptr;
   // A cache, not state: the step output() computed, with the inputs it saw, so that update()
   // at the same hit need not compute it again. update() uses it only when the inputs are still
   // those (a trial-stage or repeated output() in between cannot leave a stale step behind).
   mutable Step pending_{};
-  mutable double pending_r_ = 0.0;
-  mutable double pending_y_ = 0.0;
-  mutable bool pending_active_ = true;
   mutable bool has_pending_ = false;
 };
 
@@ -164,44 +168,41 @@ void Pid::initialize(double* x0) {
   derivative_ = 0.0;
   was_active_ = true;
   has_pending_ = false;
+  r_ = in(kR);
+  y_ = in(kY);
+  active_ = input_connected(kActive) ? in(kActive) : nullptr;
   if (double* u = out(0)) u[0] = 0.0;  // held before the first hit, also after an earlier run
 }
 
-bool Pid::active_now() const { return !input_connected(kActive) || in(kActive)[0] > 0.5; }
-
-Pid::Step Pid::compute() const {
-  Step s{};
-  s.active = active_now();
-  s.error = in(kR)[0] - in(kY)[0];
-  const double increment = trapezoidal_ ? period_ * (s.error + error_) * 0.5 : period_ * s.error;
+void Pid::compute(Step& s) const {
+  // Locals first, `s` written once at the end: `s` is the member pending_, and stores into it
+  // would otherwise make the compiler reload the other members after each.
+  const bool active = active_now();
+  const double error = r_[0] - y_[0];
+  const double increment = trapezoidal_ ? period_ * (error + error_) * 0.5 : period_ * error;
   // Reciprocals precomputed: a division would sit on the path from e to u of every hit.
-  s.derivative = tau_ > 0.0 ? (tau_ * derivative_ + s.error - error_) * inverse_tau_period_
-                            : (s.error - error_) * inverse_period_;
-  if (!s.active) {
-    // Standing by: the output is not in use and the integral stands still.
-    s.integral = integral_;
-    s.u = 0.0;
-    return s;
+  const double derivative = tau_ > 0.0 ? (tau_ * derivative_ + error - error_) * inverse_tau_period_
+                                       : (error - error_) * inverse_period_;
+  double integral = integral_;
+  double u = 0.0;  // standing by: the output is not in use and the integral stands still
+  if (active) {
+    // The restart at t_si (rising edge): Eq. (4.4) integrates from t_si, so I = 0 at the switch
+    // hit; the proportional and derivative terms of (4.6) act at once. Never without `active`.
+    const bool restart = active_ != nullptr && !was_active_;
+    integral = restart ? 0.0 : integral_ + increment;
+    const double raw = kp_ * error + ki_ * integral + kd_ * derivative;
+    // Clamping anti-windup: integrating would only drive a saturated output further, so the
+    // integral keeps its value; the output stays at the limit the controller asks for.
+    const double push = restart ? 0.0 : ki_ * increment;
+    if ((raw > u_max_ && push > 0.0) || (raw < u_min_ && push < 0.0)) integral = integral_;
+    u = raw < u_min_ ? u_min_ : (raw > u_max_ ? u_max_ : raw);
   }
-  // The restart at t_si (rising edge): Eq. (4.4) integrates from t_si, so I = 0 at the switch
-  // hit; the proportional and derivative terms of (4.6) act at once.
-  const bool restart = !was_active_;
-  s.integral = restart ? 0.0 : integral_ + increment;
-  const double u = kp_ * s.error + ki_ * s.integral + kd_ * s.derivative;
-  // Clamping anti-windup: integrating would only drive a saturated output further, so the
-  // integral keeps its value; the output stays at the limit the controller asks for.
-  const double push = restart ? 0.0 : ki_ * increment;
-  if ((u > u_max_ && push > 0.0) || (u < u_min_ && push < 0.0)) s.integral = integral_;
-  s.u = u < u_min_ ? u_min_ : (u > u_max_ ? u_max_ : u);
-  return s;
+  s = Step{error, integral, derivative, u, active};
 }
 
 void Pid::output(const Context& ctx) const {
   (void)ctx;
-  pending_ = compute();
-  pending_r_ = in(kR)[0];
-  pending_y_ = in(kY)[0];
-  pending_active_ = pending_.active;
+  compute(pending_);
   has_pending_ = true;
   out(0)[0] = pending_.u;
 }
@@ -210,16 +211,16 @@ void Pid::update(const Context& ctx) {
   (void)ctx;
   // The engine updates after all outputs of the hit, with the inputs output() saw, so its step
   // is the one to store; computed afresh when update() comes without an output() or with other
-  // inputs than the last output() saw. compute() depends only on the inputs and (I, e, D),
-  // which change only here: equal inputs give the same step.
-  const bool cached = has_pending_ && pending_r_ == in(kR)[0] && pending_y_ == in(kY)[0] &&
-                      pending_active_ == active_now();
-  const Step s = cached ? pending_ : compute();
+  // inputs than the last output() saw. compute() depends only on e = r − y, `active` and
+  // (I, e, D), which change only here: equal e and `active` give the same step.
+  const bool cached =
+      has_pending_ && pending_.error == r_[0] - y_[0] && pending_.active == active_now();
+  if (!cached) compute(pending_);
   has_pending_ = false;
-  integral_ = s.integral;
-  error_ = s.error;
-  derivative_ = s.derivative;
-  was_active_ = s.active;
+  integral_ = pending_.integral;
+  error_ = pending_.error;
+  derivative_ = pending_.derivative;
+  was_active_ = pending_.active;
 }
 
 }  // namespace piezosim::blocks

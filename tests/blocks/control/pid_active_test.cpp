@@ -16,6 +16,7 @@ BlockHarness pid_with(std::map<std::string, piezosim::ParamValue> params, bool c
   BlockHarness h("control.pid", std::move(params));
   auto& inputs = h.block().mutable_inputs();
   inputs.at(static_cast<std::size_t>(h.block().find_input("active"))).connected = connected;
+  h.initialize();  // as the engine does: the wiring is known before every run's initialize()
   return h;
 }
 
