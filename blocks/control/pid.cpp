@@ -68,6 +68,8 @@ class Pid final : public Block {
   double u_min_;
   double u_max_;
   bool trapezoidal_ = false;
+  bool plain_ = false;       // the defaults but the gains: no limits, no filter, backward Euler, no
+                             // `active` (set per run in initialize(), when the wiring is known)
   double integral_ = 0.0;    // I_{k−1}
   double error_ = 0.0;       // e_{k−1}
   double derivative_ = 0.0;  // D_{k−1}
@@ -171,14 +173,23 @@ void Pid::initialize(double* x0) {
   r_ = in(kR);
   y_ = in(kY);
   active_ = input_connected(kActive) ? in(kActive) : nullptr;
+  plain_ = active_ == nullptr && !trapezoidal_ && tau_ == 0.0 && u_min_ == -kInf && u_max_ == kInf;
   if (double* u = out(0)) u[0] = 0.0;  // held before the first hit, also after an earlier run
 }
 
 void Pid::compute(Step& s) const {
   // Locals first, `s` written once at the end: `s` is the member pending_, and stores into it
   // would otherwise make the compiler reload the other members after each.
-  const bool active = active_now();
   const double error = r_[0] - y_[0];
+  if (plain_) {
+    // The defaults (no limits, no filter, backward Euler, `active` unconnected): the general
+    // path below reduces to this, the same operations in the same order, bit for bit.
+    const double integral = integral_ + period_ * error;
+    const double derivative = (error - error_) * inverse_period_;
+    s = Step{error, integral, derivative, kp_ * error + ki_ * integral + kd_ * derivative, true};
+    return;
+  }
+  const bool active = active_now();
   const double increment = trapezoidal_ ? period_ * (error + error_) * 0.5 : period_ * error;
   // Reciprocals precomputed: a division would sit on the path from e to u of every hit.
   const double derivative = tau_ > 0.0 ? (tau_ * derivative_ + error - error_) * inverse_tau_period_
