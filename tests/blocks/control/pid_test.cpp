@@ -156,3 +156,25 @@ TEST_CASE("control.pid: output() caches nothing that a trial, repeated or missin
   }
   CHECK(u == expected);
 }
+
+TEST_CASE("control.pid: the default PID's own path computes what the general path does") {
+  // Limits too wide to act take the general path (with the clamp and anti-windup tests); the
+  // defaults take the plain one. Both must give the same u, bit for bit, on an irregular error.
+  const double period = 1.0 / 20000;
+  const std::map<std::string, piezosim::ParamValue> plain{
+      {"period", period}, {"kp", 2e5}, {"ki", 5e8}, {"kd", 20.0}};
+  auto general = plain;
+  general["u_min"] = -1e300;
+  general["u_max"] = 1e300;
+  V r, y;
+  for (int k = 0; k < 200; ++k) {
+    r.push_back(15e-6 * std::sin(0.0157 * k));
+    y.push_back(14e-6 * std::sin(0.0157 * k - 0.3) + 1e-9 * std::cos(3.7 * k));
+  }
+  BlockHarness a("control.pid", plain);
+  BlockHarness b("control.pid", general);
+  const V ua = run(a, r, y, period);
+  const V ub = run(b, r, y, period);
+  CHECK(ua == ub);
+  CHECK(std::abs(ua.back()) > 0.0);
+}
