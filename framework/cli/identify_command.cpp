@@ -43,6 +43,7 @@
 #include "framework/identify/beam_fit.hpp"
 #include "framework/identify/logged_pair.hpp"
 #include "framework/identify/plant_fit.hpp"
+#include "output/logged_pair_file.hpp"
 
 namespace piezosim::cli {
 

@@ -9,6 +9,7 @@
 #include "framework/identify/fit_scenario.hpp"
 #include "framework/identify/logged_pair.hpp"
 #include "framework/identify/plant_fit.hpp"
+#include "output/logged_pair_file.hpp"
 #include "support/cli.hpp"
 #include "support/identify_support.hpp"
 
