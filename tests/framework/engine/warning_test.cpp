@@ -13,8 +13,17 @@ using namespace piezosim;
 
 namespace {
 
+/// What the Simulator of `text` warns of, through its callback.
+std::vector<std::string> simulator_warnings(const std::string& text, const std::string& name) {
+  const Scenario sc = parse_scenario(text, name);
+  auto diagram = Diagram::build(sc);
+  std::vector<std::string> warnings;
+  const Simulator sim(*diagram, sc, [&](const std::string& w) { warnings.push_back(w); });
+  return warnings;
+}
+
 std::vector<std::string> warnings_for(const std::string& period) {
-  const Scenario sc = parse_scenario(R"(
+  return simulator_warnings(R"(
 [simulation]
 t_end = 0.01
 [[block]]
@@ -28,11 +37,7 @@ period = )" + period + R"(
 [connections]
 adc.u = "u.y"
 )",
-                                     "warning.toml");
-  auto diagram = Diagram::build(sc);
-  std::vector<std::string> warnings;
-  const Simulator sim(*diagram, sc, [&](const std::string& w) { warnings.push_back(w); });
-  return warnings;
+                            "warning.toml");
 }
 
 }  // namespace
@@ -54,7 +59,7 @@ namespace {
 std::vector<std::string> mri_warnings(const std::string& fast, const std::string& b_input,
                                       const std::string& link_blocks = "",
                                       const std::string& link_connections = "") {
-  const Scenario sc = parse_scenario(R"(
+  return simulator_warnings(R"(
 [simulation]
 t_end = 1e-3
 [solver]
@@ -87,11 +92,7 @@ sum.u2 = "a.y"
 b.u = ")" + b_input + R"("
 a.u = "b.y"
 )" + link_connections,
-                                     "mri_loop.toml");
-  auto diagram = Diagram::build(sc);
-  std::vector<std::string> warnings;
-  const Simulator sim(*diagram, sc, [&](const std::string& w) { warnings.push_back(w); });
-  return warnings;
+                            "mri_loop.toml");
 }
 
 }  // namespace
