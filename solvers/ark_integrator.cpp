@@ -48,12 +48,8 @@ class ArkIntegrator final : public sundials::ArkodeIntegrator {
           "ARKStepSetDeltaGammaMax", ARKStepGetReturnFlagName);
     description_ = std::string("ARKStep implicit (SUNDIALS ") + sundials_compat::kVersion +
                    "), SDIRK 4(3) [ARKODE_SDIRK_5_3_4], Newton + dense LU, difference-quotient "
-                   "Jacobian, rtol=" +
-                   sundials::format_number(settings.rtol) +
-                   ", atol=" + sundials::format_number(settings.atol);
-    if (settings.max_step > 0.0) {
-      description_ += ", max_step=" + sundials::format_number(settings.max_step);
-    }
+                   "Jacobian, " +
+                   sundials::tolerances_text(settings, true);
   }
 
   std::string description() const override { return description_; }

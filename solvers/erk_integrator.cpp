@@ -24,12 +24,8 @@ class ErkIntegrator final : public sundials::ArkodeIntegrator {
     check(ERKStepSetMaxStep(mem_.get(), settings.max_step), "ERKStepSetMaxStep",
           ERKStepGetReturnFlagName);
     description_ = std::string("ERKStep (SUNDIALS ") + sundials_compat::kVersion +
-                   "), Dormand-Prince 5(4) [ARKODE_DORMAND_PRINCE_7_4_5], rtol=" +
-                   sundials::format_number(settings.rtol) +
-                   ", atol=" + sundials::format_number(settings.atol);
-    if (settings.max_step > 0.0) {
-      description_ += ", max_step=" + sundials::format_number(settings.max_step);
-    }
+                   "), Dormand-Prince 5(4) [ARKODE_DORMAND_PRINCE_7_4_5], " +
+                   sundials::tolerances_text(settings, true);
   }
 
   std::string description() const override { return description_; }

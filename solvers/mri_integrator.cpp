@@ -80,8 +80,7 @@ class MriIntegrator final : public sundials::ArkodeIntegrator {
     if (settings.fast_step > 0.0) {
       description_ += "fixed step " + sundials::format_number(settings.fast_step) + " s";
     } else {
-      description_ += "rtol=" + sundials::format_number(settings.rtol) +
-                      ", atol=" + sundials::format_number(settings.atol);
+      description_ += sundials::tolerances_text(settings, false);
     }
   }
 

@@ -127,4 +127,13 @@ std::string format_number(double value) {
   return text;
 }
 
+std::string tolerances_text(const SolverSettings& settings, bool with_max_step) {
+  std::string text =
+      "rtol=" + format_number(settings.rtol) + ", atol=" + format_number(settings.atol);
+  if (with_max_step && settings.max_step > 0.0) {
+    text += ", max_step=" + format_number(settings.max_step);
+  }
+  return text;
+}
+
 }  // namespace piezosim::sundials

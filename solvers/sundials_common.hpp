@@ -128,4 +128,8 @@ void check_created(const void* object, const char* call, const ErrorSink& sink);
 /// "1e-06": a tolerance as shown in descriptions.
 std::string format_number(double value);
 
+/// "rtol=1e-06, atol=1e-09" and, when `with_max_step` and one is set, ", max_step=…": the
+/// adaptive step's settings as a description shows them.
+std::string tolerances_text(const SolverSettings& settings, bool with_max_step);
+
 }  // namespace piezosim::sundials
