@@ -13,6 +13,16 @@
 
 #include "support/build_paths.hpp"
 
+// Whether this build runs under AddressSanitizer: g++ defines __SANITIZE_ADDRESS__, clang
+// answers __has_feature(address_sanitizer) instead.
+#if defined(__SANITIZE_ADDRESS__)
+#define PZ_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PZ_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 namespace piezosim::testing {
 
 struct CliResult {
@@ -57,7 +67,7 @@ inline CliResult run_mpi(int ranks, const std::string& args) {
 /// checked before allocating passes, an attempt to allocate terabytes fails. Under AddressSanitizer
 /// (which reserves terabytes of shadow memory) the cap is left out.
 inline CliResult run_cli_capped(const std::string& args, int megabytes) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(PZ_TEST_UNDER_ASAN)
   (void)megabytes;
   return run_cli(args);
 #else

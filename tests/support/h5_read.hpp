@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
+#include <cstring>
 #include <limits>
 
 #include <string>
@@ -41,7 +42,7 @@ inline Dataset2 read_dataset(const std::string& file, const std::string& path) {
   return d;
 }
 
-/// A string attribute of an object ("" when absent).
+/// A string attribute of an object ("" when absent); an array of strings is joined with ",".
 inline std::string read_string_attribute(const std::string& file, const std::string& object,
                                          const std::string& name) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -51,21 +52,34 @@ inline std::string read_string_attribute(const std::string& file, const std::str
   hid_t a = H5Aopen_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   if (a >= 0) {
     hid_t t = H5Aget_type(a);
+    // H5Aread writes every element: one pointer (or fixed-size string) per point of the space.
+    const hid_t space = H5Aget_space(a);
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    H5Sclose(space);
+    const auto n = static_cast<std::size_t>(points > 0 ? points : 1);
     if (H5Tis_variable_str(t) > 0) {
-      char* s = nullptr;
+      std::vector<char*> s(n, nullptr);
       hid_t mem = H5Tcopy(H5T_C_S1);
       H5Tset_size(mem, H5T_VARIABLE);
       H5Tset_cset(mem, H5T_CSET_UTF8);
-      if (H5Aread(a, mem, &s) >= 0 && s != nullptr) {
-        out = s;
-        H5free_memory(s);
+      if (H5Aread(a, mem, s.data()) >= 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (s[i] == nullptr) continue;
+          out += (i ? "," : "") + std::string(s[i]);
+          H5free_memory(s[i]);
+        }
       }
       H5Tclose(mem);
     } else {
-      const size_t n = H5Tget_size(t);
-      std::string buf(n, '\0');
+      const size_t size = H5Tget_size(t);
+      std::string buf(size * n, '\0');
       hid_t mem = H5Tcopy(t);
-      if (H5Aread(a, mem, buf.data()) >= 0) out = buf.c_str();
+      if (H5Aread(a, mem, buf.data()) >= 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const char* text = buf.data() + i * size;
+          out += (i ? "," : "") + std::string(text, strnlen(text, size));
+        }
+      }
       H5Tclose(mem);
     }
     H5Tclose(t);
