@@ -127,8 +127,12 @@ void SampleHold::output(const Context& ctx) const {
   if (delay_ == 0) {
     for (int j = 0; j < w; ++j) y[j] = convert(j);
   } else {
-    std::copy_n(line_.begin() + static_cast<std::ptrdiff_t>(head_ * static_cast<std::size_t>(w)), w,
-                y);
+    const double* slot = line_.data() + head_ * static_cast<std::size_t>(w);
+    if (w == 1) {
+      y[0] = slot[0];  // the usual converter: a copy_n of one value would call memmove
+    } else {
+      std::copy_n(slot, w, y);
+    }
   }
 }
 
