@@ -93,19 +93,24 @@ int Diagram::find(const std::string& name) const {
 
 namespace {
 
+/// A block's ParameterError as a ScenarioError at the parameter's line in the scenario (the
+/// block's own line when the parameter is not written there).
+ScenarioError located(const BlockEntry& e, const ParameterError& pe) {
+  SourceLocation where = e.params.location(pe.parameter());
+  if (where.line == 0 && where.file.empty()) where = e.where;
+  return ScenarioError(
+      where,
+      "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() + "' " + pe.message(),
+      pe.hint().empty() ? "`piezosim describe " + e.type + "` documents its parameters"
+                        : pe.hint());
+}
+
 /// make_block for one scenario entry, its ParameterError mapped back to the parameter's line.
 std::unique_ptr<Block> make_entry_block(const BlockEntry& e, Parameters& params) {
   try {
     return make_block(e.type, e.name, params);
   } catch (const ParameterError& pe) {
-    SourceLocation where = e.params.location(pe.parameter());
-    if (where.line == 0 && where.file.empty()) where = e.where;
-    throw ScenarioError(where,
-                        "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
-                            "' " + pe.message(),
-                        pe.hint().empty()
-                            ? "`piezosim describe " + e.type + "` documents its parameters"
-                            : pe.hint());
+    throw located(e, pe);
   } catch (const ScenarioError&) {
     throw;
   } catch (const Error& err) {
@@ -153,14 +158,7 @@ void resolve_block(Block& b, const BlockEntry& e, const BlockLookup& lookup) {
   try {
     resolving->resolve(lookup);
   } catch (const ParameterError& pe) {
-    SourceLocation where = e.params.location(pe.parameter());
-    if (where.line == 0 && where.file.empty()) where = e.where;
-    throw ScenarioError(where,
-                        "block '" + e.name + "' (" + e.type + "): parameter '" + pe.parameter() +
-                            "' " + pe.message(),
-                        pe.hint().empty()
-                            ? "`piezosim describe " + e.type + "` documents its parameters"
-                            : pe.hint());
+    throw located(e, pe);
   }
 }
 

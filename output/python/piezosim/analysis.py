@@ -98,6 +98,17 @@ def _window(name, n):
     raise ValueError(f"unknown window {name!r} (hann, hamming, boxcar)")
 
 
+def _pair_from(t, u, y, t_from):
+    """t, u, y as float arrays, the samples before t_from (if given) dropped."""
+    t = np.asarray(t, float)
+    u = np.asarray(u, float)
+    y = np.asarray(y, float)
+    if t_from is not None:
+        k = t >= t_from
+        t, u, y = t[k], u[k], y[k]
+    return t, u, y
+
+
 def frequency_response(t, u, y, nperseg=None, overlap=0.5, window="hann", t_from=None,
                        hold_u=False, hold_y=False):
     """The H1 estimate H = S_yu / S_uu by Welch's method (averaged windowed FFT cross-spectra).
@@ -106,12 +117,7 @@ def frequency_response(t, u, y, nperseg=None, overlap=0.5, window="hann", t_from
     nperseg: samples per segment (default: the largest power of two <= n/4, at least 16);
     t_from: drop the samples before this time (a start-up transient). Returns a
     FrequencyResponse with the coherence |S_yu|^2 / (S_uu S_yy), 1 where y is linear in u."""
-    t = np.asarray(t, float)
-    u = np.asarray(u, float)
-    y = np.asarray(y, float)
-    if t_from is not None:
-        k = t >= t_from
-        t, u, y = t[k], u[k], y[k]
+    t, u, y = _pair_from(t, u, y, t_from)
     if not is_uniform(t):
         dt = (t[-1] - t[0]) / max(len(t) - 1, 1)
         tu, u = uniform(t, u, dt, hold_u)
@@ -150,12 +156,7 @@ def multisine_response(t, u, y, frequencies, t_from=None):
     offset + sum_k (a_k cos 2 pi f_k t + b_k sin 2 pi f_k t) to u and to y, H_k = Y_k / U_k.
     Exact for a steady-state response sampled at any (even non-uniform) times; t_from drops the
     start-up transient."""
-    t = np.asarray(t, float)
-    u = np.asarray(u, float)
-    y = np.asarray(y, float)
-    if t_from is not None:
-        k = t >= t_from
-        t, u, y = t[k], u[k], y[k]
+    t, u, y = _pair_from(t, u, y, t_from)
     f = np.array(sorted({float(x) for x in np.ravel(frequencies) if x > 0}))
     if len(f) == 0:
         raise ValueError("no positive frequency given")
