@@ -157,6 +157,16 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset, std::size_t max_values) 
   if (cls != H5T_FLOAT && cls != H5T_INTEGER) {
     fail(path_, dataset, "is not numeric", false);
   }
+  // A number is at most 16 bytes (a long double, a 128-bit integer). A corrupt header can
+  // declare an element of petabytes, for which H5Dread would allocate and clear a conversion
+  // buffer of that size: refused here, before any read (a fuzz finding).
+  const std::size_t element = H5Tget_size(type.get());
+  if (element == 0 || element > 16) {
+    fail(path_, dataset,
+         "has numeric elements of " + std::to_string(element) +
+             " bytes; a number is 1 to 16 bytes (is the file corrupt?)",
+         false);
+  }
   if (type.reset() < 0) fail(path_, dataset, "cannot close the datatype");
   H5Id space = own(H5Dget_space(ds.get()), H5Sclose, path_, dataset, "cannot get the dataspace");
   const int rank = H5Sget_simple_extent_ndims(space.get());

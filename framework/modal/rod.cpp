@@ -47,15 +47,26 @@ RodModes::RodModes(const RodProperties& rod, int count) : rod_(rod) {
   const boost::math::tools::eps_tolerance<double> tolerance(52);
   beta_.reserve(static_cast<std::size_t>(count));
   amplitude_.reserve(static_cast<std::size_t>(count));
+  // F at the bracket ends jπ, exactly: F(jπ) = jπ(−1)^j ≠ 0 for j ≥ 1. Evaluated in floating
+  // point, sin(fl(jπ)) ≈ 1e-16·j is not 0, and with a stiff or heavy tip (κ or μθ² past ~1e16,
+  // the limits k → ∞ and m → ∞ of §5.4) that rounding outweighs jπ(−1)^j and gives the end the
+  // wrong sign: no bracket (a fuzz finding, tip_stiffness = 1e84). Near θ = 0 F is computed
+  // accurately.
+  const auto at_multiple_of_pi = [](int j) {
+    return j * std::numbers::pi * (j % 2 == 0 ? 1.0 : -1.0);
+  };
+  // The first root lies near √((1 + κ)/μ) when the tip is heavy (m → ∞), below any fixed
+  // lower end: halve it until F > 0 there (F ≈ (1 + κ)θ − μθ³ for small θ).
+  double first_lo = 1e-9 * std::numbers::pi;
+  while (f(first_lo) <= 0.0 && first_lo > 1e-300) first_lo *= 0.5;
   for (int r = 1; r <= count; ++r) {
     const double pi = std::numbers::pi;
-    // F(jπ) = jπ(−1)^j ≠ 0 for j ≥ 1; near θ = 0, F ≈ (1 + κ)θ > 0.
-    double lo = (r - 1) * pi;
-    if (r == 1) lo = 1e-9 * pi;
+    const double lo = r == 1 ? first_lo : (r - 1) * pi;
     const double hi = r * pi;
+    const double f_lo = r == 1 ? f(lo) : at_multiple_of_pi(r - 1);
     std::uintmax_t iterations = 200;
-    const auto [a, b] =
-        boost::math::tools::toms748_solve(f, lo, hi, f(lo), f(hi), tolerance, iterations);
+    const auto [a, b] = boost::math::tools::toms748_solve(f, lo, hi, f_lo, at_multiple_of_pi(r),
+                                                          tolerance, iterations);
     const double theta = 0.5 * (a + b);
     const double beta = theta / l;
     beta_.push_back(beta);

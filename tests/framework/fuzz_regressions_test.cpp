@@ -154,3 +154,18 @@ TEST_CASE("fuzz finding: an evenly spaced table's periodic event ends with the t
   CHECK(long_run.stats.time_events == 4);
   CHECK(long_run.stats.instants == 5);
 }
+
+TEST_CASE("fuzz finding: an HDF5 number of a huge declared size is refused before the read") {
+  // regressions/from_file/hdf5_huge_element_size_timeout (from_file_fuzzer, a "timeout"): a
+  // corrupt datatype header declared numeric elements of terabytes; H5Dread allocated and
+  // cleared a conversion buffer of that size for over a minute. The reader now refuses any
+  // number that is not 1 to 16 bytes, naming the dataset.
+  const std::string input = bytes_of(piezosim::testing::source_path(
+      "tests/fuzz/regressions/from_file/hdf5_huge_element_size_timeout"));
+  try {
+    piezosim::fuzz::from_file_input(input);
+    FAIL("the corrupt file was accepted");
+  } catch (const UserError& e) {
+    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
+  }
+}

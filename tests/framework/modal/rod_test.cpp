@@ -95,6 +95,33 @@ TEST_CASE("rod modes: closed-form limits, m = 0 and k = 0 is a fixed-free rod, k
   }
 }
 
+TEST_CASE("rod modes: the k → ∞ and m → ∞ limits far past 1e16 still bracket every root") {
+  // Fuzz finding (tests/fuzz/regressions/scenario/rod_huge_tip_stiffness_no_bracket):
+  // tip_stiffness = 1e84 made sin(fl(rπ)) ≈ 1e-16 times κ outweigh F(rπ) = rπ(−1)^r, so the
+  // bracket ends had one sign and the root finder threw. The roots are rπ to double precision.
+  const RodProperties base = table_5_1_rod(0.0, 0.0);
+  const double l = base.length;
+  for (const double k : {1e30, 1e84, 1e300}) {
+    CAPTURE(k);
+    RodProperties stiff = base;
+    stiff.tip_stiffness = k;
+    const RodModes modes(stiff, 8);
+    for (int r = 0; r < 8; ++r) {
+      CHECK(modes.beta(r) * l == doctest::Approx((r + 1) * std::numbers::pi).epsilon(1e-14));
+    }
+  }
+  for (const double m : {1e30, 1e84}) {
+    CAPTURE(m);
+    RodProperties heavy = base;
+    heavy.tip_mass = m;
+    const RodModes modes(heavy, 6);
+    CHECK(modes.beta(0) * l < 1e-9);
+    for (int r = 1; r < 6; ++r) {
+      CHECK(modes.beta(r) * l == doctest::Approx(r * std::numbers::pi).epsilon(1e-14));
+    }
+  }
+}
+
 TEST_CASE("rod modes: mass orthonormality (5.15) and stiffness orthogonality (5.22) to 1e-10") {
   for (const auto& [m, k] : {std::pair{0.02, 1e4}, std::pair{0.0, 1e10}, std::pair{1.0, 0.0}}) {
     const RodProperties rod = table_5_1_rod(m, k);
