@@ -79,9 +79,10 @@ class Pid final : public Block {
   const double* r_ = nullptr;
   const double* y_ = nullptr;
   const double* active_ = nullptr;
-  // A cache, not state: the step output() computed, with the inputs it saw, so that update()
-  // at the same hit need not compute it again. update() uses it only when the inputs are still
-  // those (a trial-stage or repeated output() in between cannot leave a stale step behind).
+  // A cache, not state: the step output() computed (with the e and `active` it saw), so that
+  // update() at the same hit need not compute it again. update() uses it only when e and
+  // `active` are still those (a trial-stage or repeated output() in between cannot leave a
+  // stale step behind).
   mutable Step pending_{};
   mutable bool has_pending_ = false;
 };
