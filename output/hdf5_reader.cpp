@@ -189,6 +189,21 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset, std::size_t max_values) 
              std::to_string(max_values) + " this reader takes",
          false);
   }
+  // HDF5 1.10 copies a compact dataset's values out of its layout message without checking
+  // that the message holds them: a corrupt file declaring more values than the message stores
+  // is a heap over-read inside H5Dread (a fuzz finding). Checked here first.
+  {
+    H5Id create = own(H5Dget_create_plist(ds.get()), H5Pclose, path_, dataset,
+                      "cannot get the creation properties");
+    const hsize_t needed = count * static_cast<hsize_t>(element);
+    if (H5Pget_layout(create.get()) == H5D_COMPACT && H5Dget_storage_size(ds.get()) < needed) {
+      fail(path_, dataset,
+           "is a compact dataset that stores " + std::to_string(H5Dget_storage_size(ds.get())) +
+               " bytes for its " + std::to_string(count) + " values of " + std::to_string(element) +
+               " bytes (is the file corrupt?)",
+           false);
+    }
+  }
   Hdf5Matrix m;
   m.rows = static_cast<std::size_t>(rows);
   m.cols = static_cast<std::size_t>(cols);

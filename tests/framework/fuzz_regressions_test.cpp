@@ -169,3 +169,18 @@ TEST_CASE("fuzz finding: an HDF5 number of a huge declared size is refused befor
     CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
   }
 }
+
+TEST_CASE("fuzz finding: a compact HDF5 dataset that stores fewer bytes than it declares") {
+  // regressions/from_file/hdf5_compact_layout_overread (from_file_fuzzer, an ASan
+  // heap-buffer-overflow inside HDF5's H5D__compact_readvv): the layout message held 3 bytes
+  // for a dataset that declares 32. The reader refuses it before H5Dread, naming the dataset.
+  const std::string input = bytes_of(piezosim::testing::source_path(
+      "tests/fuzz/regressions/from_file/hdf5_compact_layout_overread"));
+  try {
+    piezosim::fuzz::from_file_input(input);
+    FAIL("the corrupt file was accepted");
+  } catch (const UserError& e) {
+    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
+    CHECK(std::string(e.what()).find("compact dataset") != std::string::npos);
+  }
+}
