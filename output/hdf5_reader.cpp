@@ -167,6 +167,26 @@ Hdf5Matrix Hdf5Reader::read(const std::string& dataset, std::size_t max_values) 
              " bytes; a number is 1 to 16 bytes (is the file corrupt?)",
          false);
   }
+  // HDF5's conversions trust a number's bit fields: a corrupt header whose precision, offset or
+  // float fields reach past the element made its bit copy (H5T__bit_get_d) overrun a stack
+  // buffer (a fuzz finding). Refused here, before any conversion.
+  const std::size_t bits = 8 * element;
+  const std::size_t precision = H5Tget_precision(type.get());
+  const int offset = H5Tget_offset(type.get());
+  bool fields_ok =
+      precision > 0 && offset >= 0 && precision + static_cast<std::size_t>(offset) <= bits;
+  if (fields_ok && cls == H5T_FLOAT) {
+    std::size_t sign = 0, exp_pos = 0, exp_size = 0, man_pos = 0, man_size = 0;
+    fields_ok = H5Tget_fields(type.get(), &sign, &exp_pos, &exp_size, &man_pos, &man_size) >= 0 &&
+                sign < precision && exp_size > 0 && exp_pos + exp_size <= precision &&
+                man_size > 0 && man_pos + man_size <= precision;
+  }
+  if (!fields_ok) {
+    fail(path_, dataset,
+         "has a numeric type whose bit fields do not fit its " + std::to_string(element) +
+             " bytes (is the file corrupt?)",
+         false);
+  }
   if (type.reset() < 0) fail(path_, dataset, "cannot close the datatype");
   H5Id space = own(H5Dget_space(ds.get()), H5Sclose, path_, dataset, "cannot get the dataspace");
   const int rank = H5Sget_simple_extent_ndims(space.get());

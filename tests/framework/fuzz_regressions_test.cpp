@@ -184,3 +184,18 @@ TEST_CASE("fuzz finding: a compact HDF5 dataset that stores fewer bytes than it 
     CHECK(std::string(e.what()).find("compact dataset") != std::string::npos);
   }
 }
+
+TEST_CASE("fuzz finding: an HDF5 number whose bit fields reach past its size") {
+  // regressions/from_file/hdf5_number_bit_fields_stack_overrun (from_file_fuzzer, "stack
+  // smashing detected" inside HDF5's H5T__bit_get_d while converting integers to doubles): the
+  // integer type's precision and offset reached past its bytes. Refused before the read.
+  const std::string input = bytes_of(piezosim::testing::source_path(
+      "tests/fuzz/regressions/from_file/hdf5_number_bit_fields_stack_overrun"));
+  try {
+    piezosim::fuzz::from_file_input(input);
+    FAIL("the corrupt file was accepted");
+  } catch (const UserError& e) {
+    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
+    CHECK(std::string(e.what()).find("bit fields") != std::string::npos);
+  }
+}
