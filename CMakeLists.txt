@@ -77,7 +77,23 @@ file(GLOB PZ_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/framework/identify/*.cpp
      ${PROJECT_SOURCE_DIR}/solvers/*.cpp
      ${PROJECT_SOURCE_DIR}/output/*.cpp)
-add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>)
+# What piezosim-hdf5-reader runs (below) is compiled once, into the library and into the helper,
+# which needs nothing else of the library: without libpiezosim.so's dependencies it starts in a
+# third of the time.
+set(PZ_HDF5_READ_SOURCES
+    ${PROJECT_SOURCE_DIR}/framework/error.cpp
+    ${PROJECT_SOURCE_DIR}/output/hdf5_support.cpp
+    ${PROJECT_SOURCE_DIR}/output/hdf5_direct_access.cpp
+    ${PROJECT_SOURCE_DIR}/output/hdf5_helper_access.cpp)
+list(REMOVE_ITEM PZ_CORE_SOURCES ${PZ_HDF5_READ_SOURCES})
+add_library(piezosim_hdf5_read OBJECT ${PZ_HDF5_READ_SOURCES})
+target_link_libraries(piezosim_hdf5_read PUBLIC piezosim_headers)
+target_include_directories(piezosim_hdf5_read PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_options(piezosim_hdf5_read PRIVATE -fno-semantic-interposition)
+set_target_properties(piezosim_hdf5_read PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(piezosim_core SHARED ${PZ_CORE_SOURCES} $<TARGET_OBJECTS:piezosim_blocks>
+                                 $<TARGET_OBJECTS:piezosim_hdf5_read>)
 target_link_libraries(piezosim_core PUBLIC piezosim_headers PRIVATE ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim_core PRIVATE ${HDF5_INCLUDE_DIRS})
 # Every executable that links the library supplies its HDF5 (see cmake/piezosim_hdf5.cmake).
@@ -92,6 +108,15 @@ target_link_options(piezosim_core PRIVATE -Wl,-Bsymbolic-functions)
 set_target_properties(piezosim_core PROPERTIES OUTPUT_NAME piezosim EXPORT_NAME piezosim
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# piezosim-hdf5-reader: the child process in which a Hdf5Reader reads a user's HDF5 file
+# (output/hdf5_file_access.hpp). The library looks for it beside itself (the build tree) or in
+# its piezosim/ folder (an installation).
+add_executable(piezosim_hdf5_reader ${PROJECT_SOURCE_DIR}/output/helper/piezosim_hdf5_reader.cpp
+               $<TARGET_OBJECTS:piezosim_hdf5_read>)
+target_link_libraries(piezosim_hdf5_reader PRIVATE piezosim_headers ${PZ_HDF5_LINK} ${CMAKE_DL_LIBS})
+set_target_properties(piezosim_hdf5_reader PROPERTIES OUTPUT_NAME piezosim-hdf5-reader
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # The CLI.
 file(GLOB PZ_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/framework/cli/*.cpp)
 add_executable(piezosim ${PZ_CLI_SOURCES})
@@ -99,6 +124,7 @@ target_link_libraries(piezosim PRIVATE piezosim_core ${PZ_PRIVATE_DEPS})
 target_include_directories(piezosim PRIVATE ${HDF5_INCLUDE_DIRS})
 set_target_properties(piezosim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_definitions(piezosim PRIVATE PZ_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+add_dependencies(piezosim piezosim_hdf5_reader)
 # MPI: a module the CLI loads only under an MPI launcher (framework/cli/mpi/mpi_module.hpp), so
 # an ordinary start does not load OpenMPI. It lands beside the executable in the build tree.
 if(MPI_C_FOUND)
@@ -117,6 +143,7 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS piezosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS piezosim_hdf5_reader RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/piezosim)
 install(TARGETS piezosim_core piezosim_headers EXPORT piezosimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY framework solvers output blocks DESTINATION include/piezosim

@@ -4,15 +4,23 @@
 // Every HDF5 call is checked; a failure throws piezosim::Error naming the file and the dataset,
 // with the innermost message of HDF5's error stack. A file left by a killed run (still marked
 // as open for SWMR writing) is opened read-only in SWMR-read mode.
+//
+// The files read here come from users (a rig's data, a colleague's run), and HDF5 1.10 itself
+// crashes on some corrupt ones (docs/reliability.md, bug 8). So by default HDF5 reads the file
+// in a child process, piezosim-hdf5-reader, which sends back what was asked: a crash there is an
+// Error naming the file and the signal, and this process carries on (or exits with status 2).
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "output/hdf5_handle.hpp"
-
 namespace piezosim {
+
+namespace hdf5 {
+class FileAccess;
+}
 
 /// A float64 dataset read as a row-major matrix (a 1-D dataset is one column, a scalar 1×1).
 struct Hdf5Matrix {
@@ -24,10 +32,28 @@ struct Hdf5Matrix {
   std::vector<double> column(std::size_t c) const;
 };
 
+/// Where a Hdf5Reader runs HDF5 on its file.
+enum class Hdf5Isolation {
+  /// In piezosim-hdf5-reader, a child process started for each reader (about a millisecond):
+  /// HDF5 crashing on a corrupt file is an Error, not the end of this process. The default.
+  helper,
+  /// In this process: no child, but a file that crashes HDF5 crashes the caller. For callers
+  /// that read only files they trust, and the fuzzers (which measure coverage in-process).
+  in_process,
+};
+
+/// The isolation of every Hdf5Reader constructed without one (initially `helper`).
+Hdf5Isolation default_hdf5_isolation();
+void set_default_hdf5_isolation(Hdf5Isolation isolation);
+
 class Hdf5Reader {
  public:
-  /// Opens `path` read-only. @throws Error when the file does not exist or is not HDF5.
-  explicit Hdf5Reader(const std::string& path);
+  /// Opens `path` read-only. @throws Error when the file does not exist or is not HDF5, or when
+  /// the helper cannot be started (the message names the program and PIEZOSIM_HDF5_READER).
+  explicit Hdf5Reader(const std::string& path, Hdf5Isolation isolation = default_hdf5_isolation());
+  ~Hdf5Reader();
+  Hdf5Reader(Hdf5Reader&&) noexcept;
+  Hdf5Reader& operator=(Hdf5Reader&&) noexcept;
 
   const std::string& path() const { return path_; }
 
@@ -58,7 +84,7 @@ class Hdf5Reader {
 
  private:
   std::string path_;
-  H5Id file_;
+  std::unique_ptr<hdf5::FileAccess> access_;  // one reader is used by one thread at a time
 };
 
 }  // namespace piezosim

@@ -3,6 +3,9 @@
 // (tests/fuzz/corpus/<target>/) is either accepted or refused with a UserError, never anything
 // else. The cases after the loops pin each bug found (docs/reliability.md, "Bugs found").
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -19,6 +22,7 @@
 #include "fuzz/from_file_input.hpp"
 #include "fuzz/overrides_input.hpp"
 #include "fuzz/scenario_input.hpp"
+#include "output/hdf5_reader.hpp"
 #include "support/cli.hpp"
 
 namespace {
@@ -62,6 +66,11 @@ void check_all(const std::string& target, const std::function<void(const std::st
   REQUIRE(inputs("corpus", target).size() >= 10);  // the seeds are there (make_seeds.py)
   for (const char* kind : {"regressions", "corpus"}) {
     for (const fs::path& f : inputs(kind, target)) accepted_or_user_error(f, run);
+  }
+  // The inputs that crash HDF5 itself, which the fuzzers read in-process (tests/fuzz/README.md):
+  // here they go through piezosim's reading process like any user's file.
+  if (fs::exists(piezosim::testing::source_path("tests/fuzz/upstream/" + target))) {
+    for (const fs::path& f : inputs("upstream", target)) accepted_or_user_error(f, run);
   }
 }
 
@@ -198,4 +207,58 @@ TEST_CASE("fuzz finding: an HDF5 number whose bit fields reach past its size") {
     CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
     CHECK(std::string(e.what()).find("bit fields") != std::string::npos);
   }
+}
+
+TEST_CASE("fuzz finding: a corrupt local heap that crashes HDF5 1.10.8 is a clean user error") {
+  // upstream/from_file/hdf5_local_heap_null_memcpy (from_file_fuzzer, a SEGV inside HDF5):
+  // H5HL_protect allocates the local heap's declared size, the allocation fails, and
+  // H5F__accum_read copies into the NULL buffer, inside H5Lexists, HDF5's first lookup (Debian's
+  // h5ls and h5dump crash on the file too). It is HDF5's bug; piezosim reads a user's HDF5 file
+  // in its reading process piezosim-hdf5-reader, where the crash is an Error naming the file.
+  const std::string input = bytes_of(
+      piezosim::testing::source_path("tests/fuzz/upstream/from_file/hdf5_local_heap_null_memcpy"));
+  const piezosim::testing::TempDir dir;
+  const std::string table = dir.write("table.h5", input.substr(1));
+  const std::string dataset = piezosim::fuzz::kFromFileModes[input[0] % 4].settings;
+  REQUIRE(dataset == "dataset = \"/d\"\ntime_dataset = \"/t\"");
+
+  // The file does crash HDF5 when read in-process (in a child of this test, single-threaded):
+  // the test would prove nothing with a file HDF5 reads.
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 2);  // an ASan build's report of the SEGV is not this test's output
+    try {
+      piezosim::Hdf5Reader(table, piezosim::Hdf5Isolation::in_process).read("/d");
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+
+  // Through the reader: an Error naming the file and the reading process.
+  std::string what;
+  try {
+    piezosim::Hdf5Reader(table).read("/d");
+  } catch (const piezosim::Error& e) {
+    what = e.what();
+  }
+  CHECK(what.find("table.h5") != std::string::npos);
+  CHECK(what.find("piezosim-hdf5-reader") != std::string::npos);
+  CHECK(what.find("the file is corrupt") != std::string::npos);
+
+  // The CLI: status 2, the located message, no crash.
+  const std::string scenario = dir.write("s.toml",
+                                         "[simulation]\nt_end = 0.01\n\n[[block]]\nname = \"src\"\n"
+                                         "type = \"trajectory.from_file\"\nfile = \"table.h5\"\n" +
+                                             dataset + "\n");
+  const piezosim::testing::CliResult r =
+      piezosim::testing::run_cli("run \"" + scenario + "\" -o \"" + dir.file("out.h5") + "\"");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("s.toml:8:11: error: block 'src' (trajectory.from_file)") !=
+        std::string::npos);
+  CHECK(r.output.find("piezosim-hdf5-reader") != std::string::npos);
 }

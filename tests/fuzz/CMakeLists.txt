@@ -13,9 +13,11 @@ set(PZ_FUZZ_MAX_LEN_from_file 4096)
 set(PZ_FUZZ_MAX_LEN_overrides 4096)
 
 # from_file's short run goes on past a crash (libFuzzer's fork mode, -ignore_crashes=1): a
-# corrupt local heap crashes HDF5 1.10.8 itself inside H5Lexists (docs/reliability.md, bug 8,
-# not piezosim's to fix), and mutations of the seeds reach it within seconds. Its artifacts are
-# still written; the regression inputs run in the suite (fuzz_regressions_test) either way.
+# corrupt local heap crashes HDF5 1.10.8 itself inside H5Lexists (docs/reliability.md, bug 8),
+# and mutations of the seeds reach it within seconds. piezosim reads a user's HDF5 file in its
+# reading process, where that crash is an Error; the fuzzers read in-process, for coverage
+# (tests/fuzz/README.md, "Upstream crashes"). Its artifacts are still written; the regression
+# and upstream inputs run in the suite (fuzz_regressions_test) either way.
 set(PZ_FUZZ_EXTRA_from_file -fork=1 -ignore_crashes=1)
 
 foreach(target scenario from_file overrides)

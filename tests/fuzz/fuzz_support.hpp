@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "output/hdf5_reader.hpp"
 #include "support/cli.hpp"
 
 namespace piezosim::fuzz {
@@ -26,6 +27,12 @@ inline std::string write_file(const std::string& name, std::string_view bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return path;
 }
+
+/// The fuzzers read HDF5 files in their own process, not in piezosim-hdf5-reader: libFuzzer
+/// measures coverage, and the sanitizers watch, only there. So an input that crashes HDF5 itself
+/// crashes the fuzzer (tests/fuzz/README.md, "HDF5's own crashes"); the library reads a user's
+/// file in the reading process, where that is an Error.
+inline void read_hdf5_in_process() { set_default_hdf5_isolation(Hdf5Isolation::in_process); }
 
 inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};

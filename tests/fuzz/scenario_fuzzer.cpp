@@ -4,6 +4,7 @@
 #include "fuzz/scenario_input.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
+  piezosim::fuzz::read_hdf5_in_process();
   piezosim::fuzz::prepare_scenario_files();
   return 0;
 }
