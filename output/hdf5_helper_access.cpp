@@ -244,9 +244,12 @@ HelperAccess::HelperAccess(std::string path, const std::string& program)
   posix_spawnattr_t attr;
   posix_spawn_file_actions_init(&actions);
   posix_spawnattr_init(&attr);
-  // The helper reads and writes its end as fd 0 (dup2 clears its close-on-exec flag; every
-  // other descriptor of the parent is close-on-exec or left to the helper's stdout/stderr).
+  // The helper reads and writes its end as fd 0 (dup2 clears its close-on-exec flag); its
+  // stdout and stderr are the parent's (a sanitizer's report in the asan build lands there).
   posix_spawn_file_actions_adddup2(&actions, sv[1], 0);
+  // Nothing else of the parent's: HDF5 opens its files without close-on-exec, and a helper
+  // holding a sweep's run file open would keep its lock (flock) alive past the parent's close.
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
   sigset_t defaults;
   sigemptyset(&defaults);
   for (const int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&defaults, sig);

@@ -4,8 +4,10 @@
 // (HDF5 1.10.8's own crash on a corrupt local heap, the reason for it, is pinned in
 // tests/framework/fuzz_regressions_test.cpp.)
 #include <doctest/doctest.h>
+#include <fcntl.h>
 #include <hdf5.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -212,6 +214,20 @@ TEST_CASE("Hdf5Reader: a reading process that fails is an Error naming the file"
   SUBCASE("ends without a word") {
     const HelperProgram p(script(dir, "quiet.sh", "exit 0"));
     CHECK(has(error_of([&] { Hdf5Reader r(path); }), "ended without a reply"));
+  }
+  SUBCASE("holds none of this process's files") {
+    // HDF5 opens files without close-on-exec; a helper holding a run file open would keep its
+    // lock alive past this process's close.
+    const std::string marker = dir.write("marker.txt", "x");
+    const int fd = open(marker.c_str(), O_RDONLY);  // deliberately not O_CLOEXEC
+    REQUIRE(fd >= 0);
+    const std::string fds = dir.file("fds.txt");
+    const HelperProgram p(script(dir, "fds.sh", "ls -l /proc/$$/fd > '" + fds + "'\nexit 3"));
+    CHECK(has(error_of([&] { Hdf5Reader r(path); }), "stopped with status 3"));
+    close(fd);
+    const std::string listing = piezosim::testing::read_text(fds);
+    CHECK(has(listing, "socket:"));  // fd 0, as a check that the listing is the helper's
+    CHECK_FALSE(has(listing, "marker.txt"));
   }
   SUBCASE("crashes in the middle of a session: that and every later call fail") {
     // Answers the open (length 1, status ok), takes one byte of the first request, dies.
