@@ -221,7 +221,8 @@ class HelperAccess final : public FileAccess {
   }
   /// The helper is gone (or misbehaves): reaps it and throws what happened.
   [[noreturn]] void lost(const std::string& object, const std::string& what);
-  void reap();
+  /// Reaps the helper once its socket is closed; true when it had to be killed.
+  bool end_helper();
 
   std::string path_;
   std::string program_;
@@ -279,24 +280,39 @@ HelperAccess::HelperAccess(std::string path, const std::string& program)
 
 HelperAccess::~HelperAccess() {
   if (socket_ >= 0) ::close(socket_);  // the helper reads the end of its input and exits
-  reap();
+  end_helper();
 }
 
-void HelperAccess::reap() {
-  if (pid_ < 0) return;
+bool HelperAccess::end_helper() {
+  if (pid_ < 0) return false;
+  // A helper that is ending (it closed the socket, or it crashed) is gone within milliseconds;
+  // one that is still running after a second with its socket closed is not piezosim's helper
+  // as it should be, and is killed rather than waited for.
+  for (int ms = 0; ms < 1000; ++ms) {
+    const pid_t r = ::waitpid(pid_, &wait_status_, WNOHANG);
+    if (r == pid_ || (r < 0 && errno != EINTR)) {
+      pid_ = -1;
+      return false;
+    }
+    ::usleep(1000);
+  }
+  ::kill(pid_, SIGKILL);
   while (::waitpid(pid_, &wait_status_, 0) < 0 && errno == EINTR) {
   }
   pid_ = -1;
+  return true;
 }
 
 void HelperAccess::lost(const std::string& object, const std::string& what) {
   if (socket_ >= 0) ::close(socket_);
   socket_ = -1;
-  reap();
+  const bool killed = end_helper();
   std::string msg = "HDF5 file '" + path_ + "'";
   if (!object.empty()) msg += ", '" + object + "'";
   const std::string helper = std::filesystem::path(program_).filename().string();
-  if (WIFSIGNALED(wait_status_)) {
+  if (killed) {
+    msg += ": piezosim's reading process " + helper + " " + what + " (and was stopped)";
+  } else if (WIFSIGNALED(wait_status_)) {
     msg += ": HDF5 crashed reading it (" + signal_name(WTERMSIG(wait_status_)) +
            ", in piezosim's reading process " + helper + ")";
   } else if (WIFEXITED(wait_status_) && WEXITSTATUS(wait_status_) != 0) {
@@ -317,9 +333,11 @@ std::string HelperAccess::ask(const MessageOut& request, const std::string& obje
     lost(object, "ended without a reply");
   }
   MessageIn in(reply);
-  const auto status = static_cast<Status>(in.u8());
-  if (!in.ok()) lost(object, "sent an empty reply");
-  if (status == Status::error) {
+  const std::uint8_t status = in.u8();
+  if (!in.ok() || status > static_cast<std::uint8_t>(Status::error)) {
+    lost(object, "sent a reply that does not parse");
+  }
+  if (status == static_cast<std::uint8_t>(Status::error)) {
     std::string what = in.text();
     check(in, object);
     throw Error(what);
@@ -332,9 +350,11 @@ void HelperAccess::await_open() {
   std::string reply;
   if (!recv_message(socket_, reply)) lost("", "ended without a reply");
   MessageIn in(reply);
-  const auto status = static_cast<Status>(in.u8());
-  if (!in.ok()) lost("", "sent an empty reply");
-  if (status == Status::error) {
+  const std::uint8_t status = in.u8();
+  if (!in.ok() || status > static_cast<std::uint8_t>(Status::error)) {
+    lost("", "sent a reply that does not parse");
+  }
+  if (status == static_cast<std::uint8_t>(Status::error)) {
     std::string what = in.text();
     check(in, "");
     throw Error(what);

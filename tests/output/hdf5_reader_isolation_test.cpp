@@ -215,6 +215,14 @@ TEST_CASE("Hdf5Reader: a reading process that fails is an Error naming the file"
     const HelperProgram p(script(dir, "quiet.sh", "exit 0"));
     CHECK(has(error_of([&] { Hdf5Reader r(path); }), "ended without a reply"));
   }
+  SUBCASE("answers nonsense and lingers: stopped, not waited for") {
+    // A reply of one byte that is no status, then a process that would sleep for a minute.
+    const HelperProgram p(
+        script(dir, "odd.sh",
+               "printf '\\001\\000\\000\\000\\000\\000\\000\\000\\007' >&0\nexec sleep 60"));
+    const std::string e = error_of([&] { Hdf5Reader r(path); });
+    CHECK(has(e, "sent a reply that does not parse (and was stopped)"));
+  }
   SUBCASE("holds none of this process's files") {
     // HDF5 opens files without close-on-exec; a helper holding a run file open would keep its
     // lock alive past this process's close.
