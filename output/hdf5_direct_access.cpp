@@ -73,6 +73,9 @@ class DirectAccess final : public FileAccess {
   Hdf5Matrix read(const std::string& dataset, std::size_t max_values) override;
   std::string dimension_scale(const std::string& dataset, unsigned dim) override;
   std::string string_attribute(const std::string& object, const std::string& name) override;
+  void close() override {
+    if (file_.reset() < 0) fail(path_, "", "cannot close the file");
+  }
 
  private:
   std::string path_;

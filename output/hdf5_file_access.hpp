@@ -25,6 +25,8 @@ class FileAccess {
   virtual Hdf5Matrix read(const std::string& dataset, std::size_t max_values) = 0;
   virtual std::string dimension_scale(const std::string& dataset, unsigned dim) = 0;
   virtual std::string string_attribute(const std::string& object, const std::string& name) = 0;
+  /// Ends the access; throws Error when it did not end cleanly (Hdf5Reader::close()).
+  virtual void close() = 0;
 };
 
 /// Opens `path` with HDF5 in this process.

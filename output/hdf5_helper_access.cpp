@@ -188,6 +188,7 @@ class HelperAccess final : public FileAccess {
   }
 
   Hdf5Matrix read(const std::string& dataset, std::size_t max_values) override;
+  void close() override;
 
   std::string dimension_scale(const std::string& dataset, unsigned dim) override {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -324,6 +325,27 @@ void HelperAccess::lost(const std::string& object, const std::string& what) {
   failure_ = msg + "; the file is corrupt or not one HDF5 1.10 can read: write it again " +
              "(h5dump FILE shows whether HDF5 can read it)";
   throw Error(failure_);
+}
+
+void HelperAccess::close() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!failure_.empty()) throw Error(failure_);
+  if (socket_ >= 0) ::close(socket_);
+  socket_ = -1;
+  const bool killed = end_helper();
+  const std::string helper = std::filesystem::path(program_).filename().string();
+  std::string end;
+  if (killed) {
+    end = "did not end when its socket closed (and was stopped)";
+  } else if (WIFSIGNALED(wait_status_)) {
+    end = "ended with " + signal_name(WTERMSIG(wait_status_));
+  } else if (WIFEXITED(wait_status_) && WEXITSTATUS(wait_status_) != 0) {
+    end = "ended with status " + std::to_string(WEXITSTATUS(wait_status_));
+  }
+  if (!end.empty()) {
+    throw Error("HDF5 file '" + path_ + "': piezosim's reading process " + helper + " " + end +
+                " after reading it");
+  }
 }
 
 std::string HelperAccess::ask(const MessageOut& request, const std::string& object) {

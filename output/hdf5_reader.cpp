@@ -37,23 +37,34 @@ Hdf5Reader::Hdf5Reader(Hdf5Reader&&) noexcept = default;
 Hdf5Reader& Hdf5Reader::operator=(Hdf5Reader&&) noexcept = default;
 
 bool Hdf5Reader::has_dataset(const std::string& dataset) const {
-  return access_->has_dataset(dataset);
+  return access().has_dataset(dataset);
 }
 
 std::vector<std::string> Hdf5Reader::datasets(const std::string& group) const {
-  return access_->datasets(group);
+  return access().datasets(group);
 }
 
 Hdf5Matrix Hdf5Reader::read(const std::string& dataset, std::size_t max_values) const {
-  return access_->read(dataset, max_values);
+  return access().read(dataset, max_values);
 }
 
 std::string Hdf5Reader::dimension_scale(const std::string& dataset, unsigned dim) const {
-  return access_->dimension_scale(dataset, dim);
+  return access().dimension_scale(dataset, dim);
 }
 
 std::string Hdf5Reader::string_attribute(const std::string& object, const std::string& name) const {
-  return access_->string_attribute(object, name);
+  return access().string_attribute(object, name);
+}
+
+void Hdf5Reader::close() {
+  if (!access_) return;
+  const std::unique_ptr<hdf5::FileAccess> closing = std::move(access_);
+  closing->close();
+}
+
+hdf5::FileAccess& Hdf5Reader::access() const {
+  if (!access_) throw Error("HDF5 file '" + path_ + "': read after close()");
+  return *access_;
 }
 
 }  // namespace piezosim

@@ -82,7 +82,15 @@ class Hdf5Reader {
   /// A string attribute of an object ("" when the attribute is absent).
   std::string string_attribute(const std::string& object, const std::string& name) const;
 
+  /// Closes the file (and ends the reading process) now, which the destructor does silently.
+  /// @throws Error when that did not end cleanly: HDF5 could not close the file, or the reading
+  /// process ended with a signal or a nonzero status (a sanitizer's report in the asan build).
+  /// Any later call throws Error.
+  void close();
+
  private:
+  hdf5::FileAccess& access() const;
+
   std::string path_;
   std::unique_ptr<hdf5::FileAccess> access_;  // one reader is used by one thread at a time
 };

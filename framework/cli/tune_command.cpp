@@ -97,6 +97,67 @@ TuneFileData file_data(const SweepPlan& plan, const TuneSpec& spec, const TuneOu
   return t;
 }
 
+/// Rank 0 after the tune: prints the result, writes the file; returns the exit status.
+int report_tune(const std::string& file, const std::string& output, bool quiet,
+                const SweepPlan& plan, const TuneSpec& spec, const TuneOutcome& out) {
+  const OptimizerResult& r = out.result;
+
+  const std::string out_file = output.empty() ? default_tune_output(plan.base) : output;
+  const std::string snippet = toml_snippet(spec, r.best_x);
+  if (!r.best_x.empty()) {
+    std::printf("best %s = %s\n", spec.metric.c_str(), exact_number_text(r.best_objective).c_str());
+    for (std::size_t i = 0; i < spec.vary.size(); ++i) {
+      std::printf("%s = %s\n", spec.vary[i].name.c_str(), exact_number_text(r.best_x[i]).c_str());
+    }
+    std::printf("\n%s", snippet.c_str());
+  }
+  if (!quiet) {
+    std::printf("\npiezosim %s: tune of %s\n", PIEZOSIM_VERSION, file.c_str());
+    std::printf("  start       %s = %.6g\n", spec.metric.c_str(), out.start_objective);
+    for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
+      std::printf("  constraint  %s: at start %.6g, at best %.6g (<= 0 holds)\n",
+                  spec.constraints[c].text().c_str(),
+                  out.start_constraints.size() > c ? out.start_constraints[c] : 0.0,
+                  r.best_constraints.size() > c ? r.best_constraints[c] : 0.0);
+    }
+    std::printf("  method      %s, %zu start%s on %d thread%s",
+                r.starts.empty() ? spec.method.c_str() : r.starts.front().algorithm.c_str(),
+                r.starts.size(), r.starts.size() == 1 ? "" : "s", out.threads,
+                out.threads == 1 ? "" : "s");
+    if (out.ranks > 1) std::printf(" on each of %d MPI ranks", out.ranks);
+    std::printf("\n");
+    std::printf("  evaluations %d (%zu on a kept diagram), NLopt: %s\n", r.evaluations,
+                out.reused_runs, r.return_code.c_str());
+  }
+  int status = kExitOk;
+  try {
+    write_tune_file(out_file, file_data(plan, spec, out, snippet));
+    if (!quiet) std::printf("  output      %s (/tune/history, /tune/best)\n", out_file.c_str());
+  } catch (const Error& e) {
+    std::cerr << "piezosim tune: error: cannot write '" << out_file << "': " << e.what()
+              << "\n  hint: check that the folder exists and is writable, or pass -o\n";
+    status = kExitUser;
+  }
+  if (r.interrupted) {
+    std::cerr << "piezosim tune: "
+              << (stopped_by_sigterm() ? "terminated by SIGTERM" : "interrupted")
+              << "; the best point so far is above and in " << out_file << "\n";
+    return stopped_exit_status();
+  }
+  if (!r.found) {
+    std::cerr << "piezosim tune: no evaluation succeeded (every run failed); " << out_file
+              << " /tune/history/status says why\n";
+    return kExitRun;
+  }
+  if (!r.feasible) {
+    std::cerr << "piezosim tune: no evaluated point satisfies every constraint; the best shown "
+                 "is the least violating\n  hint: widen the bounds, relax a constraint or "
+                 "raise --max-evals\n";
+    return kExitRun;
+  }
+  return status;
+}
+
 }  // namespace
 
 int command_tune(const std::vector<std::string>& args) {
@@ -200,61 +261,16 @@ int command_tune(const std::vector<std::string>& args) {
     opt.comm = mpi.get();
     const TuneOutcome out = run_tune(plan, spec, opt);
     if (!speaker) return every_rank(0);
-    const OptimizerResult& r = out.result;
-
-    const std::string out_file = output.empty() ? default_tune_output(plan.base) : output;
-    const std::string snippet = toml_snippet(spec, r.best_x);
-    if (!r.best_x.empty()) {
-      std::printf("best %s = %s\n", spec.metric.c_str(),
-                  exact_number_text(r.best_objective).c_str());
-      for (std::size_t i = 0; i < spec.vary.size(); ++i) {
-        std::printf("%s = %s\n", spec.vary[i].name.c_str(), exact_number_text(r.best_x[i]).c_str());
-      }
-      std::printf("\n%s", snippet.c_str());
-    }
-    if (!quiet) {
-      std::printf("\npiezosim %s: tune of %s\n", PIEZOSIM_VERSION, file.c_str());
-      std::printf("  start       %s = %.6g\n", spec.metric.c_str(), out.start_objective);
-      for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
-        std::printf("  constraint  %s: at start %.6g, at best %.6g (<= 0 holds)\n",
-                    spec.constraints[c].text().c_str(),
-                    out.start_constraints.size() > c ? out.start_constraints[c] : 0.0,
-                    r.best_constraints.size() > c ? r.best_constraints[c] : 0.0);
-      }
-      std::printf("  method      %s, %zu start%s on %d thread%s",
-                  r.starts.empty() ? spec.method.c_str() : r.starts.front().algorithm.c_str(),
-                  r.starts.size(), r.starts.size() == 1 ? "" : "s", out.threads,
-                  out.threads == 1 ? "" : "s");
-      if (out.ranks > 1) std::printf(" on each of %d MPI ranks", out.ranks);
-      std::printf("\n");
-      std::printf("  evaluations %d (%zu on a kept diagram), NLopt: %s\n", r.evaluations,
-                  out.reused_runs, r.return_code.c_str());
-    }
-    int status = kExitOk;
+    // From here only rank 0 works while the others wait in every_rank() for its status: every
+    // way out of report_tune, an exception included, must reach every_rank, or they wait forever.
+    int status = kExitRun;
     try {
-      write_tune_file(out_file, file_data(plan, spec, out, snippet));
-      if (!quiet) std::printf("  output      %s (/tune/history, /tune/best)\n", out_file.c_str());
-    } catch (const Error& e) {
-      std::cerr << "piezosim tune: error: cannot write '" << out_file << "': " << e.what()
-                << "\n  hint: check that the folder exists and is writable, or pass -o\n";
+      status = report_tune(file, output, quiet, plan, spec, out);
+    } catch (const UserError& e) {
+      std::cerr << e.what() << "\n";
       status = kExitUser;
-    }
-    if (r.interrupted) {
-      std::cerr << "piezosim tune: "
-                << (stopped_by_sigterm() ? "terminated by SIGTERM" : "interrupted")
-                << "; the best point so far is above and in " << out_file << "\n";
-      return every_rank(stopped_exit_status());
-    }
-    if (!r.found) {
-      std::cerr << "piezosim tune: no evaluation succeeded (every run failed); " << out_file
-                << " /tune/history/status says why\n";
-      return every_rank(kExitRun);
-    }
-    if (!r.feasible) {
-      std::cerr << "piezosim tune: no evaluated point satisfies every constraint; the best shown "
-                   "is the least violating\n  hint: widen the bounds, relax a constraint or "
-                   "raise --max-evals\n";
-      return every_rank(kExitRun);
+    } catch (const std::exception& e) {
+      std::cerr << "piezosim tune: error: " << e.what() << "\n";
     }
     return every_rank(status);
   } catch (const UserError& e) {

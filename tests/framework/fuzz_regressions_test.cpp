@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -227,8 +228,12 @@ TEST_CASE("fuzz finding: a corrupt local heap that crashes HDF5 1.10.8 is a clea
   const pid_t child = fork();
   REQUIRE(child >= 0);
   if (child == 0) {
+    // The crash is the child's own: not doctest's to report (its handlers are inherited), and
+    // an ASan build's report of it is not this test's output.
+    for (const int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 2);  // an ASan build's report of the SEGV is not this test's output
+    dup2(null, 1);
+    dup2(null, 2);
     try {
       piezosim::Hdf5Reader(table, piezosim::Hdf5Isolation::in_process).read("/d");
     } catch (...) {

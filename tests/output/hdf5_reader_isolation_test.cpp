@@ -105,8 +105,8 @@ std::string script(const piezosim::testing::TempDir& dir, const std::string& nam
 TEST_CASE("Hdf5Reader: the reading process returns what HDF5 in this process returns") {
   const piezosim::testing::TempDir dir;
   const std::string path = write_run_file(dir);
-  const Hdf5Reader helper(path, Hdf5Isolation::helper);
-  const Hdf5Reader direct(path, Hdf5Isolation::in_process);
+  Hdf5Reader helper(path, Hdf5Isolation::helper);
+  Hdf5Reader direct(path, Hdf5Isolation::in_process);
 
   CHECK(helper.datasets("/") == direct.datasets("/"));
   CHECK(helper.datasets("/no/such/group").empty());
@@ -148,6 +148,12 @@ TEST_CASE("Hdf5Reader: the reading process returns what HDF5 in this process ret
         error_of([&] { direct.read("/scenario"); }));  // a string
   CHECK(helper.read("/signals/a/x").rows == 50);
 
+  // The reading process ends cleanly (status 0: in the asan build, no sanitizer or leak report).
+  CHECK_NOTHROW(helper.close());
+  CHECK_NOTHROW(direct.close());
+  CHECK(has(error_of([&] { helper.read("/signals/a/x"); }), "read after close()"));
+  CHECK_NOTHROW(helper.close());  // a second close does nothing
+
   const std::string absent = dir.file("absent.h5");
   CHECK(error_of([&] { Hdf5Reader r(absent, Hdf5Isolation::helper); }) ==
         error_of([&] { Hdf5Reader r(absent, Hdf5Isolation::in_process); }));
@@ -160,7 +166,9 @@ TEST_CASE("Hdf5Reader: a table far larger than a socket's buffer arrives whole")
   const std::string path = dir.file("big.h5");
   const std::size_t n = 3'000'001;  // 24 MB
   write_values(path, "/y", n);
-  const Hdf5Matrix a = Hdf5Reader(path, Hdf5Isolation::helper).read("/y");
+  Hdf5Reader reader(path, Hdf5Isolation::helper);
+  const Hdf5Matrix a = reader.read("/y");
+  CHECK_NOTHROW(reader.close());
   const Hdf5Matrix b = Hdf5Reader(path, Hdf5Isolation::in_process).read("/y");
   REQUIRE(a.rows == n);
   CHECK(a.cols == 1);
@@ -180,8 +188,10 @@ TEST_CASE("Hdf5Reader: readers in several threads each have their own reading pr
   for (int i = 0; i < 4; ++i) {
     threads.emplace_back([&, i] {
       for (int k = 0; k < 5; ++k) {
-        const Hdf5Reader r(path);
-        if (r.read("/y").data == expected) ++ok[static_cast<std::size_t>(i)];
+        Hdf5Reader r(path);
+        const bool same = r.read("/y").data == expected;
+        r.close();
+        if (same) ++ok[static_cast<std::size_t>(i)];
       }
     });
   }
@@ -222,6 +232,16 @@ TEST_CASE("Hdf5Reader: a reading process that fails is an Error naming the file"
                "printf '\\001\\000\\000\\000\\000\\000\\000\\000\\007' >&0\nexec sleep 60"));
     const std::string e = error_of([&] { Hdf5Reader r(path); });
     CHECK(has(e, "sent a reply that does not parse (and was stopped)"));
+  }
+  SUBCASE("ends with a status after serving: close() says so, the destructor does not") {
+    const std::string body =
+        "printf '\\001\\000\\000\\000\\000\\000\\000\\000\\000' >&0\nhead -c 1 >/dev/null\nexit 5";
+    const HelperProgram p(script(dir, "late.sh", body));
+    Hdf5Reader r(path);
+    CHECK(has(error_of([&] { r.close(); }),
+              "reading process late.sh ended with status 5 after "
+              "reading it"));
+    { const Hdf5Reader quiet(path); }  // the destructor: no throw
   }
   SUBCASE("holds none of this process's files") {
     // HDF5 opens files without close-on-exec; a helper holding a run file open would keep its

@@ -49,10 +49,12 @@ TEST_CASE("stop signals: SIGTERM stops a sweep like Ctrl-C: status 143 and its s
 TEST_CASE("stop signals: SIGTERM stops a tune like Ctrl-C: status 143 and the best so far") {
   TempDir dir;
   const std::string out = dir.file("tune.h5");
-  // The global search of scenarios/tune_pid.toml with a budget of hours; stopped after 1.5 s.
-  const CliResult r = run_cli_signalled(
-      "tune " + source_path("scenarios/tune_pid.toml") + " --max-evals 1000000 -q -o " + out,
-      "TERM", 1.5);
+  // The global search of scenarios/tune_pid.toml with a budget of hours and no step tolerance
+  // (with the default 1e-4 it converges in 1.3 s on an idle core, before the signal); stopped
+  // after 1.5 s.
+  const CliResult r = run_cli_signalled("tune " + source_path("scenarios/tune_pid.toml") +
+                                            " --max-evals 1000000 --xtol 0 -q -o " + out,
+                                        "TERM", 1.5);
   CAPTURE(r.output);
   CHECK(r.status == 143);
   CHECK(r.output.find("tune: terminated by SIGTERM; the best point so far") != std::string::npos);
@@ -69,9 +71,9 @@ TEST_CASE("stop signals: SIGTERM stops a tune like Ctrl-C: status 143 and the be
 TEST_CASE("stop signals: Ctrl-C still stops a tune with status 130") {
   TempDir dir;
   const std::string out = dir.file("tune.h5");
-  const CliResult r = run_cli_signalled(
-      "tune " + source_path("scenarios/tune_pid.toml") + " --max-evals 1000000 -q -o " + out, "INT",
-      1.5);
+  const CliResult r = run_cli_signalled("tune " + source_path("scenarios/tune_pid.toml") +
+                                            " --max-evals 1000000 --xtol 0 -q -o " + out,
+                                        "INT", 1.5);
   CAPTURE(r.output);
   CHECK(r.status == 130);
   CHECK(r.output.find("tune: interrupted; the best point so far") != std::string::npos);
