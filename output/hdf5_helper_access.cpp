@@ -20,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <string_view>
 #include <system_error>
 
 #include "framework/error.hpp"
@@ -136,8 +137,9 @@ bool send_message(int fd, const std::string& payload) {
   return send_all(fd, &n, sizeof n) && send_all(fd, payload.data(), payload.size());
 }
 
-/// A message is at most this long; only a read's raw values (which follow a reply) are longer.
-constexpr std::uint64_t kMaxMessage = std::uint64_t{1} << 30;
+/// A message is at most this long (a file of 10⁶ datasets lists in ~50 MB); only a read's raw
+/// values, which follow its reply, are longer.
+constexpr std::uint64_t kMaxMessage = std::uint64_t{1} << 28;
 
 bool recv_message(int fd, std::string& payload) {
   std::uint64_t n = 0;

@@ -1,5 +1,6 @@
-// Reading run files back (serial HDF5 C API): the float64 signal datasets and the list of what
-// a file holds. Used by `piezosim identify`; independent of the writer (hdf5_log.hpp).
+// Reading HDF5 files (serial HDF5 C API): numeric datasets, the list of what a file holds, time
+// axes and string attributes. Used by trajectory.from_file, afm.topography and `piezosim
+// identify`; independent of the writers (hdf5_log.hpp).
 //
 // Every HDF5 call is checked; a failure throws piezosim::Error naming the file and the dataset,
 // with the innermost message of HDF5's error stack. A file left by a killed run (still marked
@@ -34,8 +35,9 @@ struct Hdf5Matrix {
 
 /// Where a Hdf5Reader runs HDF5 on its file.
 enum class Hdf5Isolation {
-  /// In piezosim-hdf5-reader, a child process started for each reader (about a millisecond):
-  /// HDF5 crashing on a corrupt file is an Error, not the end of this process. The default.
+  /// In piezosim-hdf5-reader, a child process started for each reader (one process start,
+  /// ~15 ms on the 2-core VM of docs/reliability.md): HDF5 crashing on a corrupt file is an
+  /// Error, not the end of this process. The default.
   helper,
   /// In this process: no child, but a file that crashes HDF5 crashes the caller. For callers
   /// that read only files they trust, and the fuzzers (which measure coverage in-process).

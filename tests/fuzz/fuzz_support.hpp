@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -32,7 +33,14 @@ inline std::string write_file(const std::string& name, std::string_view bytes) {
 /// measures coverage, and the sanitizers watch, only there. So an input that crashes HDF5 itself
 /// crashes the fuzzer (tests/fuzz/README.md, "HDF5's own crashes"); the library reads a user's
 /// file in the reading process, where that is an Error.
-inline void read_hdf5_in_process() { set_default_hdf5_isolation(Hdf5Isolation::in_process); }
+/// PZ_FUZZ_HDF5_ISOLATION=helper keeps the library's default instead: a run that feeds the
+/// product's own path (the reading process) with corrupt files, blind to HDF5's coverage; a
+/// sanitizer report of the helper shows only in the log ("ERROR: AddressSanitizer").
+inline void read_hdf5_in_process() {
+  const char* choice = std::getenv("PZ_FUZZ_HDF5_ISOLATION");
+  if (choice != nullptr && std::string_view(choice) == "helper") return;
+  set_default_hdf5_isolation(Hdf5Isolation::in_process);
+}
 
 inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
