@@ -90,16 +90,26 @@ LoggedPair read_logged_pair(const std::string& file, const std::string& input,
          "pass the .h5 file written by `piezosim run`");
   }
   LoggedPair pair{file, input, output, {}, {}, {}};
-  pair.u = read_signal(*reader, input, "--input");
-  pair.y = read_signal(*reader, output, "--output");
-  if (pair.u.size() != pair.y.size()) {
-    fail(file,
-         "--input " + input + " has " + std::to_string(pair.u.size()) + " rows but --output " +
-             output + " has " + std::to_string(pair.y.size()),
-         "log both signals on one rate: give [log] a period");
+  // Past the open, what HDF5 says of the file (a lookup that fails, a time axis that cannot be
+  // read, HDF5 crashing in the reading process on a corrupt file) is still the user's file's
+  // fault: a user error (status 2), not a failed identification.
+  try {
+    pair.u = read_signal(*reader, input, "--input");
+    pair.y = read_signal(*reader, output, "--output");
+    if (pair.u.size() != pair.y.size()) {
+      fail(file,
+           "--input " + input + " has " + std::to_string(pair.u.size()) + " rows but --output " +
+               output + " has " + std::to_string(pair.y.size()),
+           "log both signals on one rate: give [log] a period");
+    }
+    if (pair.u.empty()) fail(file, "the signals are empty; nothing to identify");
+    if (need_times) pair.t = read_times(*reader, input, pair.u.size());
+  } catch (const UserError&) {
+    throw;
+  } catch (const Error& e) {
+    fail(file, std::string("cannot read the run file: ") + e.what(),
+         "check the file with h5dump, or write it again with `piezosim run`");
   }
-  if (pair.u.empty()) fail(file, "the signals are empty; nothing to identify");
-  if (need_times) pair.t = read_times(*reader, input, pair.u.size());
   return pair;
 }
 

@@ -266,4 +266,11 @@ TEST_CASE("fuzz finding: a corrupt local heap that crashes HDF5 1.10.8 is a clea
   CHECK(r.output.find("s.toml:8:11: error: block 'src' (trajectory.from_file)") !=
         std::string::npos);
   CHECK(r.output.find("piezosim-hdf5-reader") != std::string::npos);
+
+  // `piezosim identify` on it: the same user error, not a failed identification (status 3).
+  const piezosim::testing::CliResult id =
+      piezosim::testing::run_cli("identify second_order \"" + table + "\" --input /d --output /t");
+  CHECK(id.status == 2);
+  CHECK(id.output.find("cannot read the run file") != std::string::npos);
+  CHECK(id.output.find("piezosim-hdf5-reader") != std::string::npos);
 }
