@@ -215,17 +215,22 @@ class HelperAccess final : public FileAccess {
   }
 
  private:
-  /// Sends `request` and returns the payload of an `ok` reply, past its status byte; an `error`
-  /// reply is thrown as the helper's Error, and a helper that died as what ended it.
+  /// Sends `request` and returns the payload of its `ok` reply (receive()).
   std::string ask(const MessageOut& request, const std::string& object);
+  /// The next reply's payload past its status byte when it is `ok`; an `error` reply is thrown
+  /// as the helper's Error, and a helper that died as what ended it.
+  std::string receive(const std::string& object);
   /// A reply that does not parse means the helper is not piezosim's: treated as its death.
   void check(const MessageIn& in, const std::string& object) {
     if (!in.ok()) lost(object, "sent a reply that does not parse");
   }
   /// The helper is gone (or misbehaves): reaps it and throws what happened.
   [[noreturn]] void lost(const std::string& object, const std::string& what);
+  /// Closes the socket and reaps the helper (end_helper()); true when it had to be killed.
+  bool hang_up();
   /// Reaps the helper once its socket is closed; true when it had to be killed.
   bool end_helper();
+  std::string helper_name() const { return std::filesystem::path(program_).filename().string(); }
 
   std::string path_;
   std::string program_;
@@ -281,9 +286,12 @@ HelperAccess::HelperAccess(std::string path, const std::string& program)
   }
 }
 
-HelperAccess::~HelperAccess() {
+HelperAccess::~HelperAccess() { hang_up(); }
+
+bool HelperAccess::hang_up() {
   if (socket_ >= 0) ::close(socket_);  // the helper reads the end of its input and exits
-  end_helper();
+  socket_ = -1;
+  return end_helper();
 }
 
 bool HelperAccess::end_helper() {
@@ -307,12 +315,10 @@ bool HelperAccess::end_helper() {
 }
 
 void HelperAccess::lost(const std::string& object, const std::string& what) {
-  if (socket_ >= 0) ::close(socket_);
-  socket_ = -1;
-  const bool killed = end_helper();
+  const bool killed = hang_up();
   std::string msg = "HDF5 file '" + path_ + "'";
   if (!object.empty()) msg += ", '" + object + "'";
-  const std::string helper = std::filesystem::path(program_).filename().string();
+  const std::string helper = helper_name();
   if (killed) {
     msg += ": piezosim's reading process " + helper + " " + what + " (and was stopped)";
   } else if (WIFSIGNALED(wait_status_)) {
@@ -332,10 +338,7 @@ void HelperAccess::lost(const std::string& object, const std::string& what) {
 void HelperAccess::close() {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (!failure_.empty()) throw Error(failure_);
-  if (socket_ >= 0) ::close(socket_);
-  socket_ = -1;
-  const bool killed = end_helper();
-  const std::string helper = std::filesystem::path(program_).filename().string();
+  const bool killed = hang_up();
   std::string end;
   if (killed) {
     end = "did not end when its socket closed (and was stopped)";
@@ -345,17 +348,20 @@ void HelperAccess::close() {
     end = "ended with status " + std::to_string(WEXITSTATUS(wait_status_));
   }
   if (!end.empty()) {
-    throw Error("HDF5 file '" + path_ + "': piezosim's reading process " + helper + " " + end +
-                " after reading it");
+    throw Error("HDF5 file '" + path_ + "': piezosim's reading process " + helper_name() + " " +
+                end + " after reading it");
   }
 }
 
 std::string HelperAccess::ask(const MessageOut& request, const std::string& object) {
   if (!failure_.empty()) throw Error(failure_);
+  if (!send_message(socket_, request.bytes())) lost(object, "ended without a reply");
+  return receive(object);
+}
+
+std::string HelperAccess::receive(const std::string& object) {
   std::string reply;
-  if (!send_message(socket_, request.bytes()) || !recv_message(socket_, reply)) {
-    lost(object, "ended without a reply");
-  }
+  if (!recv_message(socket_, reply)) lost(object, "ended without a reply");
   MessageIn in(reply);
   const std::uint8_t status = in.u8();
   if (!in.ok() || status > static_cast<std::uint8_t>(Status::error)) {
@@ -371,18 +377,7 @@ std::string HelperAccess::ask(const MessageOut& request, const std::string& obje
 
 void HelperAccess::await_open() {
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::string reply;
-  if (!recv_message(socket_, reply)) lost("", "ended without a reply");
-  MessageIn in(reply);
-  const std::uint8_t status = in.u8();
-  if (!in.ok() || status > static_cast<std::uint8_t>(Status::error)) {
-    lost("", "sent a reply that does not parse");
-  }
-  if (status == static_cast<std::uint8_t>(Status::error)) {
-    std::string what = in.text();
-    check(in, "");
-    throw Error(what);
-  }
+  receive("");  // an `ok` carries nothing
 }
 
 Hdf5Matrix HelperAccess::read(const std::string& dataset, std::size_t max_values) {
