@@ -96,6 +96,22 @@ TEST_CASE("fuzz inputs: --set and [sweep] values") {
 
 namespace {
 
+/// The UserError message with which the fuzz target refuses regressions/from_file/<name>, the
+/// file named in it (a failed check, and "", when the input is accepted).
+std::string from_file_refusal(const std::string& name) {
+  const std::string input =
+      bytes_of(piezosim::testing::source_path("tests/fuzz/regressions/from_file/" + name));
+  try {
+    piezosim::fuzz::from_file_input(input);
+  } catch (const UserError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("table.h5") != std::string::npos);
+    return what;
+  }
+  FAIL("the corrupt file was accepted");
+  return {};
+}
+
 /// Runs a one-block scenario reading `csv` with trajectory.from_file (hold) for `t_end` s.
 piezosim::RunResult run_table(const std::string& csv, const std::string& t_end) {
   const piezosim::testing::TempDir dir;
@@ -137,14 +153,7 @@ TEST_CASE("fuzz finding: an HDF5 file with a corrupt root object header is a cle
   // regressions/from_file/hdf5_corrupt_root_object_header_leak (from_file_fuzzer): H5Fopen
   // fails inside HDF5 and leaks there (tests/fuzz/lsan.supp); piezosim must still refuse the
   // file with a UserError that names it.
-  const std::string input = bytes_of(piezosim::testing::source_path(
-      "tests/fuzz/regressions/from_file/hdf5_corrupt_root_object_header_leak"));
-  try {
-    piezosim::fuzz::from_file_input(input);
-    FAIL("the corrupt file was accepted");
-  } catch (const UserError& e) {
-    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
-  }
+  from_file_refusal("hdf5_corrupt_root_object_header_leak");
 }
 
 TEST_CASE("fuzz finding: an evenly spaced table's periodic event ends with the table") {
@@ -170,44 +179,23 @@ TEST_CASE("fuzz finding: an HDF5 number of a huge declared size is refused befor
   // corrupt datatype header declared numeric elements of terabytes; H5Dread allocated and
   // cleared a conversion buffer of that size for over a minute. The reader now refuses any
   // number that is not 1 to 16 bytes, naming the dataset.
-  const std::string input = bytes_of(piezosim::testing::source_path(
-      "tests/fuzz/regressions/from_file/hdf5_huge_element_size_timeout"));
-  try {
-    piezosim::fuzz::from_file_input(input);
-    FAIL("the corrupt file was accepted");
-  } catch (const UserError& e) {
-    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
-  }
+  from_file_refusal("hdf5_huge_element_size_timeout");
 }
 
 TEST_CASE("fuzz finding: a compact HDF5 dataset that stores fewer bytes than it declares") {
   // regressions/from_file/hdf5_compact_layout_overread (from_file_fuzzer, an ASan
   // heap-buffer-overflow inside HDF5's H5D__compact_readvv): the layout message held 3 bytes
   // for a dataset that declares 32. The reader refuses it before H5Dread, naming the dataset.
-  const std::string input = bytes_of(piezosim::testing::source_path(
-      "tests/fuzz/regressions/from_file/hdf5_compact_layout_overread"));
-  try {
-    piezosim::fuzz::from_file_input(input);
-    FAIL("the corrupt file was accepted");
-  } catch (const UserError& e) {
-    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
-    CHECK(std::string(e.what()).find("compact dataset") != std::string::npos);
-  }
+  CHECK(from_file_refusal("hdf5_compact_layout_overread").find("compact dataset") !=
+        std::string::npos);
 }
 
 TEST_CASE("fuzz finding: an HDF5 number whose bit fields reach past its size") {
   // regressions/from_file/hdf5_number_bit_fields_stack_overrun (from_file_fuzzer, "stack
   // smashing detected" inside HDF5's H5T__bit_get_d while converting integers to doubles): the
   // integer type's precision and offset reached past its bytes. Refused before the read.
-  const std::string input = bytes_of(piezosim::testing::source_path(
-      "tests/fuzz/regressions/from_file/hdf5_number_bit_fields_stack_overrun"));
-  try {
-    piezosim::fuzz::from_file_input(input);
-    FAIL("the corrupt file was accepted");
-  } catch (const UserError& e) {
-    CHECK(std::string(e.what()).find("table.h5") != std::string::npos);
-    CHECK(std::string(e.what()).find("bit fields") != std::string::npos);
-  }
+  CHECK(from_file_refusal("hdf5_number_bit_fields_stack_overrun").find("bit fields") !=
+        std::string::npos);
 }
 
 TEST_CASE("fuzz finding: a corrupt local heap that crashes HDF5 1.10.8 is a clean user error") {
